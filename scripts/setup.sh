@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Installs every Debian package the stack needs (only what is missing) and builds the package with colcon.
+# Idempotent: a second run installs nothing and rebuilds incrementally.
+# Usage: scripts/setup.sh            (as root on Debian 12)
+set -euo pipefail
+
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+# A pyenv python3 may come first on PATH and lacks catkin_pkg: always use Debian's.
+export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
+
+packages=(
+  build-essential cmake clang-format
+  catkin ros-core-dev libroscpp-dev librosbag-dev python3-rosbag libactionlib-dev
+  libtf2-ros-dev libtf2-geometry-msgs-dev
+  libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libsensor-msgs-dev libvisualization-msgs-dev
+  libactionlib-msgs-dev libmove-base-msgs-dev libros-rosgraph-msgs-dev
+  python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-sensor-msgs python3-visualization-msgs
+  python3-actionlib-msgs python3-move-base-msgs python3-rosgraph-msgs
+  python3-rostest librostest-dev rosbash python3-roslaunch
+  libcv-bridge-dev libimage-transport-dev libdynamic-reconfigure-config-init-mutex-dev rviz
+  libopencv-dev libopencv-contrib-dev libompl-dev libfcl-dev libeigen3-dev libyaml-cpp-dev
+  libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libtbb-dev
+  colcon python3-colcon-ros python3-colcon-cmake python3-colcon-bash
+  python3-matplotlib python3-numpy python3-yaml
+  xvfb xauth libgl1-mesa-dri imagemagick
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${#missing[@]} missing Debian packages: ${missing[*]}"
+  [ "$(id -u)" = 0 ] || { echo "setup: must run as root to install packages" >&2; exit 1; }
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "setup: all ${#packages[@]} Debian packages present"
+fi
+
+# colcon works on a workspace whose src/ holds the package: keep it out of the source tree.
+ws=${UAV_MDP_NAV_WS:-$here/.ws}
+mkdir -p "$ws/src"
+ln -sfn "$here" "$ws/src/uav_mdp_nav"
+cd "$ws"
+echo "setup: building in $ws"
+colcon build --symlink-install --event-handlers console_cohesion- \
+  --cmake-args -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_ENABLE_TESTING=ON \
+  2>&1 | tail -n 40
+test "${PIPESTATUS[0]}" -eq 0
