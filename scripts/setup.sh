@@ -45,7 +45,13 @@ mkdir -p "$ws/src"
 ln -sfn "$here" "$ws/src/uav_mdp_nav"
 cd "$ws"
 echo "setup: building in $ws"
-colcon build --symlink-install --event-handlers console_cohesion- \
-  --cmake-args -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_ENABLE_TESTING=ON \
-  2>&1 | tail -n 40
-test "${PIPESTATUS[0]}" -eq 0
+mkdir -p "$ws/log"
+if ! colcon build --base-paths src --symlink-install \
+    --cmake-args -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_ENABLE_TESTING=ON \
+    > "$ws/log/build_output.txt" 2>&1; then
+  tail -n 60 "$ws/log/build_output.txt"
+  echo "setup: build failed; full log in $ws/log/build_output.txt" >&2
+  exit 1
+fi
+grep -E "warning:" "$ws/log/build_output.txt" | sort -u | head -n 20 || true
+echo "setup: build done ($(grep -c 'warning:' "$ws/log/build_output.txt" || true) compiler warnings)"

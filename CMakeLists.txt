@@ -1,0 +1,128 @@
+cmake_minimum_required(VERSION 3.16)
+project(uav_mdp_nav LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# Warnings apply to this package's own targets only (system and ROS headers are not ours to fix).
+set(UAV_WARNINGS -Wall -Wextra)
+
+set(ROS_COMPONENTS
+  roscpp std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs actionlib_msgs move_base_msgs
+  rosgraph_msgs actionlib tf2 tf2_ros tf2_geometry_msgs cv_bridge image_transport rosbag)
+find_package(catkin REQUIRED COMPONENTS message_generation ${ROS_COMPONENTS})
+
+find_package(Eigen3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco)
+find_package(ompl REQUIRED)
+find_package(fcl REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Boost REQUIRED)
+
+# ---------------------------------------------------------------- messages, services, actions
+set(UAV_MSG_FILES
+  ControllerStatus.msg
+)
+add_message_files(FILES ${UAV_MSG_FILES})
+generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs actionlib_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES uav_mdp_nav_core
+  CATKIN_DEPENDS message_runtime ${ROS_COMPONENTS}
+  DEPENDS EIGEN3 OpenCV
+)
+
+# ---------------------------------------------------------------- ROS-free core library
+# No catkin include directories or libraries here: the core must build without ROS (STYLE.md 1).
+set(UAV_CORE_SOURCES
+  src/core/unicycle_model.cpp
+  src/core/switching_controller.cpp
+  src/core/closed_loop.cpp
+  src/core/unicycle_simulator.cpp
+)
+add_library(uav_mdp_nav_core ${UAV_CORE_SOURCES})
+target_include_directories(uav_mdp_nav_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> ${EIGEN3_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
+target_include_directories(uav_mdp_nav_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS} ${Boost_INCLUDE_DIRS})
+target_link_libraries(uav_mdp_nav_core PUBLIC ${OpenCV_LIBS} ${OMPL_LIBRARIES} fcl yaml-cpp TBB::tbb)
+target_compile_options(uav_mdp_nav_core PRIVATE ${UAV_WARNINGS})
+set_target_properties(uav_mdp_nav_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# ---------------------------------------------------------------- ROS glue (conversions, parameter loading)
+add_library(uav_mdp_nav_ros src/ros/conversions.cpp src/ros/param_loading.cpp)
+target_include_directories(uav_mdp_nav_ros PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(uav_mdp_nav_ros PUBLIC uav_mdp_nav_core ${catkin_LIBRARIES})
+target_compile_options(uav_mdp_nav_ros PRIVATE ${UAV_WARNINGS})
+add_dependencies(uav_mdp_nav_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+
+# ---------------------------------------------------------------- nodes
+function(uav_add_node name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} uav_mdp_nav_ros)
+  target_compile_options(${name} PRIVATE ${UAV_WARNINGS})
+  install(TARGETS ${name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endfunction()
+
+uav_add_node(unicycle_sim src/nodes/unicycle_sim_node.cpp)
+uav_add_node(switching_controller src/nodes/switching_controller_node.cpp)
+uav_add_node(waypoint_follower src/nodes/waypoint_follower_node.cpp)
+
+# ---------------------------------------------------------------- command-line tools (ROS-free)
+function(uav_add_tool name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} uav_mdp_nav_core nlohmann_json::nlohmann_json CLI11::CLI11)
+  target_compile_options(${name} PRIVATE ${UAV_WARNINGS})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(TARGETS ${name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endfunction()
+
+uav_add_tool(controller_compare src/tools/controller_compare.cpp)
+
+# ---------------------------------------------------------------- benchmarks (Google Benchmark)
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  function(uav_add_benchmark name)
+    add_executable(${name} ${ARGN})
+    target_link_libraries(${name} uav_mdp_nav_core benchmark::benchmark)
+    target_compile_options(${name} PRIVATE ${UAV_WARNINGS})
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+  endfunction()
+  uav_add_benchmark(bench_closed_loop bench/closed_loop_bench.cpp)
+else()
+  message(WARNING "Google Benchmark not found (libbenchmark-dev): benchmarks are not built")
+endif()
+
+# ---------------------------------------------------------------- tests
+if(CATKIN_ENABLE_TESTING)
+  # Unit tests: core only, no ROS master.
+  function(uav_add_unit_test name)
+    catkin_add_gtest(${name} ${ARGN})
+    target_link_libraries(${name} uav_mdp_nav_core ${GTEST_MAIN_LIBRARIES})
+    target_compile_options(${name} PRIVATE ${UAV_WARNINGS})
+    target_compile_definitions(${name} PRIVATE UAV_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  endfunction()
+  uav_add_unit_test(test_random test/unit/test_random.cpp)
+  uav_add_unit_test(test_unicycle_model test/unit/test_unicycle_model.cpp)
+  uav_add_unit_test(test_switching_controller test/unit/test_switching_controller.cpp)
+  uav_add_unit_test(test_core_is_ros_free test/unit/test_core_is_ros_free.cpp)
+
+  # ROS glue tests (no master needed either).
+  catkin_add_gtest(test_ros_conversions test/unit/test_ros_conversions.cpp)
+  target_link_libraries(test_ros_conversions uav_mdp_nav_ros ${GTEST_MAIN_LIBRARIES})
+  target_compile_options(test_ros_conversions PRIVATE ${UAV_WARNINGS})
+
+  # Node contract and closed-loop tests with a real roscore.
+  find_package(rostest REQUIRED)
+  add_rostest(test/rostest/controller_sim.test)
+  add_rostest(test/rostest/controller_bad_input.test)
+endif()
+
+install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+install(DIRECTORY launch config maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

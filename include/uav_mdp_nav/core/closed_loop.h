@@ -1,0 +1,114 @@
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "uav_mdp_nav/core/pose2d.h"
+#include "uav_mdp_nav/core/random.h"
+#include "uav_mdp_nav/core/switching_controller.h"
+#include "uav_mdp_nav/core/unicycle_model.h"
+
+namespace uav_mdp_nav
+{
+/// Which controller closes the loop.
+enum class ControllerKind
+{
+  Switching,  ///< eq. 7: DFL, then the heading controller
+  DflOnly,    ///< DFL alone (the paper's Fig. 3-4 comparison)
+};
+
+/// Settings of one closed-loop flight from a start pose to a target.
+struct ClosedLoopConfig
+{
+  ControllerKind controller = ControllerKind::Switching;
+  double dt_s = 0.05;        ///< control and integration step (zero-order hold)
+  double max_time_s = 60.0;  ///< the flight ends here if not arrived
+  std::string validate() const;
+};
+
+/// How a flight ended.
+struct ClosedLoopResult
+{
+  Pose2D final_pose;
+  TargetError final_error;
+  double time_s = 0.0;
+  long steps = 0;
+  bool arrived = false;
+  bool stopped_by_visitor = false;  ///< the visitor ended the flight early (e.g. a collision)
+};
+
+/// Flies controller + unicycle from start to target. The hot loop of the Monte Carlo estimator, so it is a
+/// template: `visit(time_s, true_pose, control_output)` is called after each step, inlined, and returns false to
+/// stop the flight (a collision check, a recorder). `noise` and `rng` may be null for a noise-free flight.
+template <typename Visitor>
+ClosedLoopResult flyClosedLoop(const Pose2D& start, const Pose2D& target, const ControllerParams& params,
+                               const ClosedLoopConfig& config, const NoisyUnicycle* noise, RandomSource* rng,
+                               Visitor&& visit)
+{
+  SwitchingController switching(params);
+  DflController dfl(params);
+  switching.setTarget(target, start);
+  dfl.reset(start, target);
+
+  ClosedLoopResult result;
+  Pose2D pose = start;
+  const long max_steps = static_cast<long>(config.max_time_s / config.dt_s + 0.5);
+  for (long step = 0; step < max_steps; ++step)
+  {
+    ControlOutput out;
+    if (config.controller == ControllerKind::Switching)
+    {
+      out = switching.update(pose, config.dt_s);
+    }
+    else
+    {
+      out.error = targetError(pose, target);
+      out.mode = ControlMode::Dfl;
+      if (out.error.position < params.approach_radius_m)  // where the switching controller would hand over
+      {
+        out.mode = ControlMode::Arrived;
+      }
+      else
+      {
+        out.command = dfl.compute(out.error, config.dt_s);
+      }
+    }
+    if (out.mode == ControlMode::Arrived)
+    {
+      result.arrived = true;
+      result.final_error = out.error;
+      break;
+    }
+    pose = (noise != nullptr && rng != nullptr) ? noise->step(pose, out.command, config.dt_s, *rng)
+                                                : unicycle::propagate(pose, out.command, config.dt_s);
+    result.steps = step + 1;
+    if (!visit(result.steps * config.dt_s, pose, out))
+    {
+      result.stopped_by_visitor = true;
+      break;
+    }
+  }
+  result.final_pose = pose;
+  result.time_s = result.steps * config.dt_s;
+  if (!result.arrived)
+  {
+    result.final_error = targetError(pose, target);
+  }
+  return result;
+}
+
+/// A recorded flight sample.
+struct TrajectorySample
+{
+  double time_s;
+  Pose2D pose;
+  ControlOutput control;
+};
+
+/// flyClosedLoop without a visitor (noise-free when noise is null), optionally recording every step.
+ClosedLoopResult flyClosedLoop(const Pose2D& start, const Pose2D& target, const ControllerParams& params,
+                               const ClosedLoopConfig& config, const NoisyUnicycle* noise = nullptr,
+                               RandomSource* rng = nullptr, std::vector<TrajectorySample>* trajectory = nullptr);
+
+}  // namespace uav_mdp_nav

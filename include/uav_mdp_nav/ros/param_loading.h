@@ -1,0 +1,45 @@
+#pragma once
+
+// Parameter loading for the nodes: defaults live in the core params structs, ROS only overrides them, and a wrong
+// type is an error rather than a silent default (fuse's loadFromROS habit). Validation is the core's validate().
+#include <stdexcept>
+#include <string>
+
+#include <ros/node_handle.h>
+
+#include "uav_mdp_nav/core/switching_controller.h"
+#include "uav_mdp_nav/core/unicycle_model.h"
+
+namespace uav_mdp_nav
+{
+/// A parameter that is set but has the wrong type, or an invalid value; the message names it.
+class ParamError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Overrides value with the parameter `name` of nh when it is set; throws ParamError when it has the wrong type.
+template <typename T>
+void loadParam(const ros::NodeHandle& nh, const std::string& name, T& value)
+{
+  if (!nh.hasParam(name))
+  {
+    return;
+  }
+  if (!nh.getParam(name, value))
+  {
+    throw ParamError("parameter '" + nh.resolveName(name) + "' has the wrong type");
+  }
+}
+
+/// Reads a parameter that must be a finite number > 0 (a rate, a period, a timeout).
+double loadPositiveParam(const ros::NodeHandle& nh, const std::string& name, double default_value);
+
+/// Controller gains and limits (the field names of ControllerParams), validated; throws ParamError.
+ControllerParams loadControllerParams(const ros::NodeHandle& nh);
+
+/// Motion noise of eq. 4 (eta_v, eta_w, sigma_v, sigma_w, noise_mode), validated; throws ParamError.
+MotionNoiseParams loadMotionNoiseParams(const ros::NodeHandle& nh);
+
+}  // namespace uav_mdp_nav

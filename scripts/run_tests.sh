@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# The README's test command: installs what is missing, builds, runs every gtest and rostest, and ends with
+# "tests: N passed, M failed". Exit status is non-zero when any test failed or did not run.
+set -o pipefail  # not -u: ROS and colcon setup scripts read unset variables
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH  # Debian's python3 (with rospy, catkin_pkg) before any pyenv one
+bash "$here/scripts/setup.sh" || { echo "tests: 0 passed, 1 failed (setup or build failed)"; exit 1; }
+
+ws=${UAV_MDP_NAV_WS:-$here/.ws}
+cd "$ws"
+results=$ws/build/uav_mdp_nav/test_results
+rm -rf "$results"
+# shellcheck disable=SC1091
+source "$ws/install/setup.bash" || { echo "tests: 0 passed, 1 failed (cannot source the workspace)"; exit 1; }
+# ROS logs of the test nodes stay inside the workspace.
+export ROS_LOG_DIR=$ws/log/ros ROS_HOME=$ws/log/ros_home
+colcon test --event-handlers console_direct+ --return-code-on-test-failure \
+  --ctest-args --output-on-failure > "$ws/log/test_output.txt" 2>&1
+colcon_status=$?
+grep -E "^\[ *(RUN|OK|FAILED|PASSED) *\]|^\[ROSUNIT\]|^\[ROSTEST\]|Ran [0-9]+ test|FAILURE|ERROR:|SUMMARY|passed|failed" \
+  "$ws/log/test_output.txt" | grep -v "^\[ RUN" | tail -n 200
+/usr/bin/python3 "$here/scripts/count_test_results.py" "$results" "$colcon_status"

@@ -1,0 +1,85 @@
+#include "uav_mdp_nav/core/unicycle_simulator.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace uav_mdp_nav
+{
+std::string SimulatorParams::validate() const
+{
+  std::ostringstream error;
+  if (!(std::isfinite(initial_pose.x) && std::isfinite(initial_pose.y) && std::isfinite(initial_pose.theta)))
+  {
+    error << "simulator 'initial_pose' must be finite, got (" << initial_pose.x << ", " << initial_pose.y << ", "
+          << initial_pose.theta << ")";
+    return error.str();
+  }
+  const std::string noise_error = noise.validate();
+  if (!noise_error.empty())
+  {
+    return noise_error;
+  }
+  const std::pair<const char*, double> non_negative[] = {{"reading_noise_linear_mps", reading_noise_linear_mps},
+                                                         {"reading_noise_angular_radps", reading_noise_angular_radps}};
+  for (const auto& [name, value] : non_negative)
+  {
+    if (!(std::isfinite(value) && value >= 0.0))
+    {
+      error << "simulator '" << name << "' must be finite and >= 0, got " << value;
+      return error.str();
+    }
+  }
+  if (!(std::isfinite(command_timeout_s) && command_timeout_s > 0.0))
+  {
+    error << "simulator 'command_timeout_s' must be finite and > 0, got " << command_timeout_s;
+  }
+  return error.str();
+}
+
+UnicycleSimulator::UnicycleSimulator(const SimulatorParams& params)
+  : params_(params), motion_(params.noise), rng_(params.seed), pose_(params.initial_pose)
+{
+  motion_.startRollout(rng_);  // draws the per-rollout noise; unused in per-step mode
+}
+
+void UnicycleSimulator::setCommand(const Velocity2D& command, double time_s)
+{
+  command_ = command;
+  command_time_s_ = time_s;
+}
+
+bool UnicycleSimulator::commandTimedOut(double time_s) const
+{
+  return time_s - command_time_s_ > params_.command_timeout_s;
+}
+
+Velocity2D UnicycleSimulator::commandInEffect(double time_s) const
+{
+  return commandTimedOut(time_s) ? Velocity2D{} : command_;
+}
+
+void UnicycleSimulator::step(double time_s, double dt)
+{
+  const Velocity2D actual = motion_.actualVelocity(commandInEffect(time_s), dt, rng_);
+  pose_ = unicycle::propagate(pose_, actual, dt);  // eq. 3
+  flown_distance_m_ += actual.linear * dt;
+  flown_turn_rad_ += actual.angular * dt;
+  flown_time_s_ += dt;
+}
+
+VelocityReading UnicycleSimulator::takeVelocityReading()
+{
+  VelocityReading reading;
+  reading.period_s = flown_time_s_;
+  if (flown_time_s_ > 0.0)
+  {
+    reading.velocity.linear =
+        flown_distance_m_ / flown_time_s_ + rng_.standardNormal() * params_.reading_noise_linear_mps;
+    reading.velocity.angular =
+        flown_turn_rad_ / flown_time_s_ + rng_.standardNormal() * params_.reading_noise_angular_radps;
+  }
+  flown_distance_m_ = flown_turn_rad_ = flown_time_s_ = 0.0;
+  return reading;
+}
+
+}  // namespace uav_mdp_nav

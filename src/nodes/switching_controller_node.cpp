@@ -1,0 +1,264 @@
+// switching_controller: drives the drone to /controller/target with the paper's switching controller (eq. 7).
+// Thin node around core SwitchingController.
+//
+// Subscribes: pose_topic (nav_msgs/Odometry or geometry_msgs/PoseWithCovarianceStamped, parameter pose_type),
+//             controller/target (geometry_msgs/PoseStamped, in world_frame)
+// Publishes:  cmd_vel (geometry_msgs/Twist at control_rate_hz), controller/status (uav_mdp_nav/ControllerStatus)
+// It publishes zero velocity and says why (status.reason, log) whenever the pose is missing, stale or invalid, or
+// the target was rejected. Parameters: see config/switching_controller.yaml.
+#include <limits>
+#include <mutex>
+#include <optional>
+
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+
+#include "uav_mdp_nav/ControllerStatus.h"
+#include "uav_mdp_nav/core/switching_controller.h"
+#include "uav_mdp_nav/ros/conversions.h"
+#include "uav_mdp_nav/ros/param_loading.h"
+
+namespace uav_mdp_nav
+{
+class SwitchingControllerNode
+{
+public:
+  SwitchingControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh), cmd_pub_(nh.advertise<geometry_msgs::Twist>("cmd_vel", 10))
+  {
+    status_pub_ = nh_.advertise<uav_mdp_nav::ControllerStatus>("controller/status", 10);
+    try
+    {
+      controller_.emplace(loadControllerParams(pnh));
+      control_rate_hz_ = loadPositiveParam(pnh, "control_rate_hz", control_rate_hz_);
+      pose_timeout_s_ = loadPositiveParam(pnh, "pose_timeout_s", pose_timeout_s_);
+      loadParam(pnh, "pose_topic", pose_topic_);
+      loadParam(pnh, "pose_type", pose_type_);
+      loadParam(pnh, "world_frame", world_frame_);
+    }
+    catch (const ParamError& e)
+    {
+      // Refuse to fly, but leave the drone stopped rather than with whatever command it last had.
+      stopBeforeExit();
+      throw;
+    }
+    if (pose_type_ == "odometry")
+    {
+      pose_sub_ = nh_.subscribe(pose_topic_, 10, &SwitchingControllerNode::onOdometry, this);
+    }
+    else if (pose_type_ == "pose_with_covariance")
+    {
+      pose_sub_ = nh_.subscribe(pose_topic_, 10, &SwitchingControllerNode::onPoseWithCovariance, this);
+    }
+    else
+    {
+      stopBeforeExit();
+      throw ParamError("parameter '" + pnh.resolveName("pose_type") +
+                       "' must be 'odometry' or 'pose_with_covariance', got '" + pose_type_ + "'");
+    }
+    target_sub_ = nh_.subscribe("controller/target", 10, &SwitchingControllerNode::onTarget, this);
+    timer_ = nh_.createTimer(ros::Duration(1.0 / control_rate_hz_), &SwitchingControllerNode::onTimer, this);
+    ROS_INFO("switching_controller: pose from %s (%s), %.0f Hz, epsilon %.3f m", nh_.resolveName(pose_topic_).c_str(),
+             pose_type_.c_str(), control_rate_hz_, controller_->params().switch_radius_m);
+  }
+
+private:
+  void stopBeforeExit()
+  {
+    // Give subscribers a moment to connect so the stop reaches the drone.
+    for (int i = 0; i < 10 && ros::ok(); ++i)
+    {
+      cmd_pub_.publish(geometry_msgs::Twist());
+      ros::WallDuration(0.05).sleep();
+    }
+  }
+
+  void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) { onPose(msg->header, msg->pose.pose); }
+  void onPoseWithCovariance(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg)
+  {
+    onPose(msg->header, msg->pose.pose);
+  }
+
+  void onPose(const std_msgs::Header& header, const geometry_msgs::Pose& pose)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::string problem = firstNonFiniteField(pose);
+    if (!problem.empty())
+    {
+      problem = "pose on " + pose_topic_ + " has non-finite " + problem;
+    }
+    else if (!header.frame_id.empty() && header.frame_id != world_frame_)
+    {
+      problem = "pose on " + pose_topic_ + " is in frame '" + header.frame_id + "', expected '" + world_frame_ + "'";
+    }
+    else
+    {
+      problem = checkQuaternion(pose.orientation);
+    }
+    if (!problem.empty())
+    {
+      pose_problem_ = problem;
+      return;
+    }
+    pose_problem_.clear();
+    pose_ = fromMsg(pose);
+    // Receipt time, not header stamp: a stamp from a skewed clock must not make a dead stream look fresh.
+    pose_time_ = ros::Time::now();
+    has_pose_ = true;
+  }
+
+  void onTarget(const geometry_msgs::PoseStamped::ConstPtr& msg)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::string problem = firstNonFiniteField(msg->pose);
+    if (!problem.empty())
+    {
+      problem = "rejected target with non-finite " + problem;
+    }
+    else if (!msg->header.frame_id.empty() && msg->header.frame_id != world_frame_)
+    {
+      problem = "rejected target in frame '" + msg->header.frame_id + "', expected '" + world_frame_ + "'";
+    }
+    else if (!(problem = checkQuaternion(msg->pose.orientation)).empty())
+    {
+      problem = "rejected target: " + problem;
+    }
+    if (!problem.empty())
+    {
+      ROS_ERROR("switching_controller: %s; stopping the drone", problem.c_str());
+      controller_->clearTarget();
+      target_problem_ = problem;
+      return;
+    }
+    target_problem_.clear();
+    const Pose2D target = fromMsg(msg->pose);
+    controller_->setTarget(target, pose_);
+    ROS_INFO("switching_controller: new target (%.2f, %.2f, %.2f)", target.x, target.y, target.theta);
+  }
+
+  /// Why the controller cannot act safely now, or empty.
+  std::string stopReason(const ros::Time& now) const
+  {
+    if (!target_problem_.empty())
+    {
+      return target_problem_;
+    }
+    if (!pose_problem_.empty())
+    {
+      return pose_problem_;
+    }
+    if (!has_pose_)
+    {
+      return "no pose received on " + pose_topic_ + " yet";
+    }
+    const double age_s = (now - pose_time_).toSec();
+    if (age_s > pose_timeout_s_)
+    {
+      return "pose on " + pose_topic_ + " is stale (" + std::to_string(age_s) + " s old, pose_timeout_s " +
+             std::to_string(pose_timeout_s_) + ")";
+    }
+    return {};
+  }
+
+  void onTimer(const ros::TimerEvent& event)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const ros::Time now = event.current_real;
+    uav_mdp_nav::ControllerStatus status;
+    status.header.stamp = now;
+    status.header.frame_id = world_frame_;
+    status.target.x = controller_->target().x;
+    status.target.y = controller_->target().y;
+    status.target.theta = controller_->target().theta;
+    status.position_error_m = status.heading_error_rad = std::numeric_limits<double>::quiet_NaN();
+
+    const std::string reason = stopReason(now);
+    if (!reason.empty())
+    {
+      status.mode = uav_mdp_nav::ControllerStatus::STOPPED;
+      status.reason = reason;
+      if (reason != last_reason_)
+      {
+        ROS_WARN("switching_controller: %s: zero velocity", reason.c_str());
+      }
+      if (controller_->hasTarget())
+      {
+        controller_->setTarget(controller_->target(), pose_);  // restart DFL from rest once it is safe again
+      }
+    }
+    else
+    {
+      // dt from the timer (sim or wall time); bounded so a hiccup does not integrate the compensator wildly.
+      double dt = (event.current_real - event.last_real).toSec();
+      if (!(dt > 0.0) || dt > 5.0 / control_rate_hz_)
+      {
+        dt = 1.0 / control_rate_hz_;
+      }
+      const ControlOutput out = controller_->update(pose_, dt);
+      status.mode = static_cast<uint8_t>(out.mode);
+      status.command = toMsg(out.command);
+      if (out.mode != ControlMode::Idle)
+      {
+        status.position_error_m = out.error.position;
+        status.heading_error_rad = out.error.theta;
+      }
+      else
+      {
+        status.reason = "no target on controller/target";
+      }
+      if (out.mode == ControlMode::Arrived && last_mode_ != ControlMode::Arrived)
+      {
+        ROS_INFO("switching_controller: arrived (position error %.3f m, heading error %.3f rad)", out.error.position,
+                 out.error.theta);
+      }
+      last_mode_ = out.mode;
+    }
+    last_reason_ = reason;
+    status.mode_name = status.mode == uav_mdp_nav::ControllerStatus::STOPPED
+                           ? "STOPPED"
+                           : toString(static_cast<ControlMode>(status.mode));
+    cmd_pub_.publish(status.command);
+    status_pub_.publish(status);
+  }
+
+  ros::NodeHandle nh_;
+  ros::Publisher cmd_pub_, status_pub_;
+  ros::Subscriber pose_sub_, target_sub_;
+  ros::Timer timer_;
+
+  std::mutex mutex_;  // callbacks and the timer may run on different spinner threads
+  std::optional<SwitchingController> controller_;
+  Pose2D pose_;
+  ros::Time pose_time_;
+  bool has_pose_ = false;
+  std::string pose_problem_, target_problem_, last_reason_;
+  ControlMode last_mode_ = ControlMode::Idle;
+
+  double control_rate_hz_ = 20.0;
+  double pose_timeout_s_ = 0.5;
+  std::string pose_topic_ = "ground_truth/odom";
+  std::string pose_type_ = "odometry";
+  std::string world_frame_ = "map";
+};
+}  // namespace uav_mdp_nav
+
+int main(int argc, char** argv)
+{
+  ros::init(argc, argv, "switching_controller");
+  // Handles that outlive the node: the last handle going away shuts ROS down, and the fatal log with it.
+  ros::NodeHandle nh, pnh("~");
+  try
+  {
+    uav_mdp_nav::SwitchingControllerNode node(nh, pnh);
+    ros::spin();
+  }
+  catch (const uav_mdp_nav::ParamError& e)
+  {
+    ROS_FATAL("switching_controller: %s", e.what());
+    return 1;
+  }
+  return 0;
+}

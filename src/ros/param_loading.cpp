@@ -1,0 +1,66 @@
+#include "uav_mdp_nav/ros/param_loading.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace uav_mdp_nav
+{
+double loadPositiveParam(const ros::NodeHandle& nh, const std::string& name, double default_value)
+{
+  double value = default_value;
+  loadParam(nh, name, value);
+  if (!(std::isfinite(value) && value > 0.0))
+  {
+    std::ostringstream error;
+    error << "parameter '" << nh.resolveName(name) << "' must be finite and > 0, got " << value;
+    throw ParamError(error.str());
+  }
+  return value;
+}
+
+ControllerParams loadControllerParams(const ros::NodeHandle& nh)
+{
+  ControllerParams params;
+  loadParam(nh, "kp1", params.kp1);
+  loadParam(nh, "kp2", params.kp2);
+  loadParam(nh, "kd1", params.kd1);
+  loadParam(nh, "kd2", params.kd2);
+  loadParam(nh, "min_compensator_speed_mps", params.min_compensator_speed_mps);
+  loadParam(nh, "heading_gain_radps", params.heading_gain_radps);
+  loadParam(nh, "heading_shape", params.heading_shape);
+  loadParam(nh, "switch_radius_m", params.switch_radius_m);
+  loadParam(nh, "approach_radius_m", params.approach_radius_m);
+  loadParam(nh, "heading_tolerance_rad", params.heading_tolerance_rad);
+  loadParam(nh, "max_linear_speed_mps", params.max_linear_speed_mps);
+  loadParam(nh, "max_angular_speed_radps", params.max_angular_speed_radps);
+  const std::string error = params.validate();
+  if (!error.empty())
+  {
+    throw ParamError(nh.getNamespace() + ": " + error);
+  }
+  return params;
+}
+
+MotionNoiseParams loadMotionNoiseParams(const ros::NodeHandle& nh)
+{
+  MotionNoiseParams params;
+  loadParam(nh, "eta_v", params.eta_v);
+  loadParam(nh, "eta_w", params.eta_w);
+  loadParam(nh, "sigma_v", params.sigma_v);
+  loadParam(nh, "sigma_w", params.sigma_w);
+  std::string mode = toString(params.mode);
+  loadParam(nh, "noise_mode", mode);
+  if (!parseNoiseMode(mode, &params.mode))
+  {
+    throw ParamError("parameter '" + nh.resolveName("noise_mode") + "' must be 'per_step' or 'per_rollout', got '" +
+                     mode + "'");
+  }
+  const std::string error = params.validate();
+  if (!error.empty())
+  {
+    throw ParamError(nh.getNamespace() + ": " + error);
+  }
+  return params;
+}
+
+}  // namespace uav_mdp_nav

@@ -1,0 +1,47 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "uav_mdp_nav/ros/conversions.h"
+
+using namespace uav_mdp_nav;
+
+TEST(Conversions, PoseRoundTrip)
+{
+  for (double yaw = -3.1; yaw < 3.1; yaw += 0.3)
+  {
+    const Pose2D p{1.5, -2.0, yaw};
+    const Pose2D q = fromMsg(toMsg(p));
+    EXPECT_DOUBLE_EQ(q.x, p.x);
+    EXPECT_DOUBLE_EQ(q.y, p.y);
+    EXPECT_NEAR(q.theta, yaw, 1e-12);
+  }
+}
+
+TEST(Conversions, TwistRoundTrip)
+{
+  const Velocity2D v = fromMsg(toMsg(Velocity2D{0.3, -0.2}));
+  EXPECT_DOUBLE_EQ(v.linear, 0.3);
+  EXPECT_DOUBLE_EQ(v.angular, -0.2);
+}
+
+TEST(Conversions, NamesTheNonFiniteField)
+{
+  geometry_msgs::Pose pose = toMsg(Pose2D{});
+  EXPECT_EQ(firstNonFiniteField(pose), "");
+  pose.orientation.z = NAN;
+  EXPECT_EQ(firstNonFiniteField(pose), "orientation.z");
+  pose.position.y = INFINITY;
+  EXPECT_EQ(firstNonFiniteField(pose), "position.y");
+  geometry_msgs::Twist twist;
+  EXPECT_EQ(firstNonFiniteField(twist), "");
+  twist.angular.z = -INFINITY;
+  EXPECT_EQ(firstNonFiniteField(twist), "angular.z");
+}
+
+TEST(Conversions, RejectsNonUnitQuaternion)
+{
+  geometry_msgs::Quaternion q;  // all zeros: what an unset orientation looks like
+  EXPECT_NE(checkQuaternion(q), "");
+  EXPECT_EQ(checkQuaternion(quaternionFromYaw(0.4)), "");
+}
