@@ -37,6 +37,18 @@ def load(path):
     return runs
 
 
+def finish(fig, ax, xlabel, ylabel, title, path):
+    """Labels, grid, legend; saves the figure and returns its path."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best")
+    ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    return path
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("csv")
@@ -60,15 +72,9 @@ def main():
                     arrowprops=dict(arrowstyle="-|>", color=color, linewidth=2))
     first = next(iter(runs.values()))
     ax.plot(first["x"][0], first["y"][0], "ks", label="start")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
     ax.set_aspect("equal", adjustable="datalim")
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="best")
-    ax.set_title("Trajectories (cf. paper Fig. 3)")
-    fig.tight_layout()
-    xy_path = os.path.join(args.out_dir, "controller_compare_xy.png")
-    fig.savefig(xy_path, dpi=120)
+    xy_path = finish(fig, ax, "x [m]", "y [m]", "Trajectories (cf. paper Fig. 3)",
+                     os.path.join(args.out_dir, "controller_compare_xy.png"))
 
     fig, ax = plt.subplots(figsize=(7, 3.5))
     for name, run in runs.items():
@@ -76,14 +82,8 @@ def main():
         ax.plot(run["t"], run["theta"], style, color=color, label=label, zorder=z)
     if args.target_theta is not None:
         ax.axhline(args.target_theta, color="k", linewidth=0.8, label="target heading")
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("heading theta [rad]")
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="best")
-    ax.set_title("Heading (cf. paper Fig. 4)")
-    fig.tight_layout()
-    heading_path = os.path.join(args.out_dir, "controller_compare_heading.png")
-    fig.savefig(heading_path, dpi=120)
+    heading_path = finish(fig, ax, "time [s]", "heading theta [rad]", "Heading (cf. paper Fig. 4)",
+                          os.path.join(args.out_dir, "controller_compare_heading.png"))
     print(xy_path)
     print(heading_path)
 
