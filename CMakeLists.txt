@@ -46,6 +46,7 @@ set(UAV_CORE_SOURCES
   src/core/switching_controller.cpp
   src/core/closed_loop.cpp
   src/core/unicycle_simulator.cpp
+  src/core/transition_estimator.cpp
 )
 add_library(uav_mdp_nav_core ${UAV_CORE_SOURCES})
 target_include_directories(uav_mdp_nav_core PUBLIC
@@ -112,6 +113,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_unicycle_model test/unit/test_unicycle_model.cpp)
   uav_add_unit_test(test_switching_controller test/unit/test_switching_controller.cpp)
   uav_add_unit_test(test_core_is_ros_free test/unit/test_core_is_ros_free.cpp)
+  uav_add_unit_test(test_transition_estimator test/unit/test_transition_estimator.cpp)
 
   # ROS glue tests (no master needed either).
   catkin_add_gtest(test_ros_conversions test/unit/test_ros_conversions.cpp)

@@ -1,0 +1,85 @@
+#include "uav_mdp_nav/core/transition_estimator.h"
+
+#include <limits>
+#include <sstream>
+
+namespace uav_mdp_nav
+{
+std::string TransitionEstimatorParams::validate() const
+{
+  std::ostringstream error;
+  if (samples < 1)
+  {
+    error << "transition estimator 'samples' must be >= 1, got " << samples;
+  }
+  else if (!(std::isfinite(margin_m) && margin_m > 0.0))
+  {
+    error << "transition estimator 'margin_m' must be finite and > 0, got " << margin_m;
+  }
+  else if (!(std::isfinite(time_limit_factor) && time_limit_factor >= 1.0))
+  {
+    error << "transition estimator 'time_limit_factor' must be finite and >= 1, got " << time_limit_factor;
+  }
+  else if (adaptive && !(std::isfinite(adaptive_ci_width) && adaptive_ci_width > 0.0 && adaptive_ci_width < 1.0))
+  {
+    error << "transition estimator 'adaptive_ci_width' must be in (0, 1), got " << adaptive_ci_width;
+  }
+  else if (adaptive && adaptive_batch < 1)
+  {
+    error << "transition estimator 'adaptive_batch' must be >= 1, got " << adaptive_batch;
+  }
+  else if (threads < 0)
+  {
+    error << "transition estimator 'threads' must be >= 0 (0: every core), got " << threads;
+  }
+  else if (!(std::isfinite(dt_s) && dt_s > 0.0))
+  {
+    error << "transition estimator 'dt_s' must be finite and > 0, got " << dt_s;
+  }
+  if (!error.str().empty())
+  {
+    return error.str();
+  }
+  const std::string controller_error = controller.validate();
+  return controller_error.empty() ? noise.validate() : controller_error;
+}
+
+void wilsonInterval(int successes, int n, double z, double* low, double* high)
+{
+  if (n <= 0)
+  {
+    *low = 0.0;
+    *high = 1.0;
+    return;
+  }
+  const double p = static_cast<double>(successes) / n;
+  const double z2 = z * z;
+  const double denominator = 1.0 + z2 / n;
+  const double centre = (p + z2 / (2.0 * n)) / denominator;
+  const double half_width = z * std::sqrt(p * (1.0 - p) / n + z2 / (4.0 * n * n)) / denominator;
+  *low = std::max(0.0, centre - half_width);
+  *high = std::min(1.0, centre + half_width);
+}
+
+Pose2D hopStartPose(const Hop& hop)
+{
+  return {hop.from_x, hop.from_y, std::atan2(hop.to_y - hop.from_y, hop.to_x - hop.from_x)};
+}
+
+Pose2D hopTargetPose(const Hop& hop)
+{
+  return {hop.to_x, hop.to_y, std::atan2(hop.to_y - hop.from_y, hop.to_x - hop.from_x)};
+}
+
+double nominalTraverseTime(const Hop& hop, const TransitionEstimatorParams& params)
+{
+  ClosedLoopConfig loop;
+  loop.dt_s = params.dt_s;
+  // Generous: a hop at full speed takes length / V_max, plus the DFL's approach.
+  loop.max_time_s =
+      60.0 + 4.0 * std::hypot(hop.to_x - hop.from_x, hop.to_y - hop.from_y) / params.controller.max_linear_speed_mps;
+  const ClosedLoopResult flight = flyClosedLoop(hopStartPose(hop), hopTargetPose(hop), params.controller, loop);
+  return flight.arrived ? flight.time_s : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace uav_mdp_nav
