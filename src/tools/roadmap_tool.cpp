@@ -1,0 +1,135 @@
+// roadmap_tool: builds a PRM roadmap on a map_server map, or validates a roadmap file against a map.
+// Prints one JSON object on stdout; errors go to stderr with a non-zero exit code.
+#include <chrono>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <ompl/util/Console.h>
+
+#include "uav_mdp_nav/core/footprint_collision.h"
+#include "uav_mdp_nav/core/occupancy_map.h"
+#include "uav_mdp_nav/core/prm_builder.h"
+#include "uav_mdp_nav/core/roadmap.h"
+
+namespace
+{
+using uav_mdp_nav::core::DistanceFieldChecker;
+using uav_mdp_nav::core::FclCollisionChecker;
+using uav_mdp_nav::core::OccupancyMap;
+using uav_mdp_nav::core::Roadmap;
+
+double secondsSince(std::chrono::steady_clock::time_point start)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+nlohmann::json validate(const Roadmap& roadmap, const OccupancyMap& map, double footprint_radius_m)
+{
+  const FclCollisionChecker fcl_checker(map, footprint_radius_m);
+  nlohmann::json problems = nlohmann::json::array();
+  for (const auto& p : uav_mdp_nav::core::validateAgainstMap(roadmap, fcl_checker))
+  {
+    const bool is_node = p.kind == uav_mdp_nav::core::RoadmapProblem::Kind::NodeInCollision;
+    nlohmann::json entry = {{"kind", is_node ? "node_in_collision" : "edge_in_collision"}, {"message", p.message}};
+    if (is_node)
+    {
+      entry["id"] = p.node_id;
+    }
+    else
+    {
+      entry["from"] = p.node_id;
+      entry["to"] = p.to_id;
+    }
+    problems.push_back(entry);
+  }
+  return problems;
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  CLI::App app{"Build a PRM roadmap on a map_server map (--map --out), or validate one (--roadmap --map)."};
+  std::string map_path;
+  std::string roadmap_path;
+  std::string out_path;
+  std::string planner_name = "prm";
+  uav_mdp_nav::core::PrmParams params;
+  double footprint_radius_m = uav_mdp_nav::core::kDefaultFootprintRadiusM;
+  app.add_option("--map", map_path, "map_server YAML of the map")->required()->check(CLI::ExistingFile);
+  app.add_option("--roadmap", roadmap_path, "roadmap YAML to validate (validation mode)")->check(CLI::ExistingFile);
+  app.add_option("--out", out_path, "where to write the built roadmap YAML (build mode)");
+  app.add_option("--nodes", params.node_count, "number of roadmap nodes to build")->capture_default_str();
+  app.add_option("--time-budget", params.time_budget_s, "stop building after this many seconds (0: no limit)")
+      ->capture_default_str();
+  app.add_option("--seed", params.seed, "random seed; same seed gives the same roadmap")->capture_default_str();
+  app.add_option("--planner", planner_name, "prm or prmstar")->capture_default_str();
+  auto* radius_opt = app.add_option("--radius", params.connection_radius_m, "PRM: connect all nodes within R m");
+  auto* k_opt = app.add_option("--k", params.k_nearest, "PRM: connect to the K nearest nodes")->capture_default_str();
+  radius_opt->excludes(k_opt);
+  app.add_option("--footprint-radius", footprint_radius_m, "radius of the disc footprint, m")->capture_default_str();
+  app.add_option("--edge-step", params.edge_step_m, "edge check sampling step, m (<= 0.05)")->capture_default_str();
+  app.add_option("--frame-id", params.frame_id, "frame_id written into the roadmap")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  try
+  {
+    const bool validating = !roadmap_path.empty();
+    if (validating == !out_path.empty())
+    {
+      throw std::invalid_argument("give exactly one of --out (build) or --roadmap (validate)");
+    }
+    if (!(footprint_radius_m > 0.0))
+    {
+      throw std::invalid_argument("--footprint-radius must be positive");
+    }
+    params.planner = uav_mdp_nav::core::parsePlanner(planner_name);
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    // Before any OMPL object exists (see seedOmplOnce).
+    uav_mdp_nav::core::seedOmplOnce(params.seed);
+
+    const OccupancyMap map = OccupancyMap::loadFromYaml(map_path);
+    nlohmann::json report;
+    if (validating)
+    {
+      const auto start = std::chrono::steady_clock::now();
+      const Roadmap roadmap = Roadmap::load(roadmap_path);
+      report["problems"] = validate(roadmap, map, footprint_radius_m);
+      report["nodes"] = roadmap.nodeCount();
+      report["edges"] = roadmap.edgeCount();
+      report["components"] = roadmap.componentCount();
+      report["validate_time_s"] = secondsSince(start);
+      std::cout << report.dump(2) << std::endl;
+      return report["problems"].empty() ? 0 : 2;
+    }
+
+    params.validate();
+    const auto start = std::chrono::steady_clock::now();
+    const DistanceFieldChecker field(map, footprint_radius_m, params.edge_step_m);
+    const FclCollisionChecker fcl_checker(map, footprint_radius_m);
+    const double setup_time_s = secondsSince(start);
+    const auto build_start = std::chrono::steady_clock::now();
+    const auto result = uav_mdp_nav::core::buildPrmRoadmap(map, field, &fcl_checker, params);
+    const double build_time_s = secondsSince(build_start);
+    result.roadmap.save(out_path);
+    report["nodes"] = result.roadmap.nodeCount();
+    report["edges"] = result.roadmap.edgeCount();
+    report["components"] = result.roadmap.componentCount();
+    report["build_time_s"] = build_time_s;
+    report["checker_setup_time_s"] = setup_time_s;
+    report["edges_rejected_by_fcl"] = result.edges_rejected_by_fcl;
+    report["nodes_rejected_by_fcl"] = result.nodes_rejected_by_fcl;
+    report["planner"] = planner_name;
+    report["seed"] = params.seed;
+    report["out"] = out_path;
+    std::cout << report.dump(2) << std::endl;
+    return 0;
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << "roadmap_tool: error: " << e.what() << std::endl;
+    return 1;
+  }
+}
