@@ -267,12 +267,15 @@ bool DistanceFieldChecker::isSegmentFree(double x0, double y0, double x1, double
   }
   const double ux = dx / length;
   const double uy = dy / length;
+  // Every point of the swept disc lies within sqrt(r^2 + (step/2)^2) of the nearest sample, so comparing the
+  // samples against that radius (+0.3 mm at r = 0.25 m, step = 2.5 cm) makes the sampled check conservative.
+  const double swept_radius_m = std::hypot(radius_m_, 0.5 * segment_step_m_);
   double s = 0.0;
   while (true)
   {
     const double px = x0 + ux * s;
     const double py = y0 + uy * s;
-    const double free_distance = clearance(px, py) - radius_m_;
+    const double free_distance = clearance(px, py) - swept_radius_m;
     if (!(free_distance > 0.0))
     {
       return false;

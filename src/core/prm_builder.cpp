@@ -9,6 +9,8 @@
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/ValidStateSampler.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -250,6 +252,10 @@ PrmResult buildPrmRoadmap(const OccupancyMap& map, const DistanceFieldChecker& f
       planner->setMaxNearestNeighbors(params.k_nearest);
     }
   }
+  // PRM weighs edges with the problem's objective and dereferences it even when only growing a roadmap.
+  auto problem = std::make_shared<ob::ProblemDefinition>(si);
+  problem->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+  planner->setProblemDefinition(problem);
   planner->setup();
 
   const std::size_t target = params.node_count;

@@ -1,0 +1,162 @@
+// Benchmarks of the maps-and-roadmap core. Run: roadmap_bench [--benchmark_filter=...]
+#include <random>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+#include <ompl/util/Console.h>
+
+#include "uav_mdp_nav/core/footprint_collision.h"
+#include "uav_mdp_nav/core/occupancy_map.h"
+#include "uav_mdp_nav/core/prm_builder.h"
+
+namespace
+{
+using uav_mdp_nav::core::DistanceFieldChecker;
+using uav_mdp_nav::core::FclCollisionChecker;
+using uav_mdp_nav::core::OccupancyMap;
+
+const OccupancyMap& mapNamed(const std::string& name)
+{
+  static const OccupancyMap warehouse =
+      OccupancyMap::loadFromYaml(std::string(UAV_SOURCE_DIR) + "/maps/warehouse.yaml");
+  static const OccupancyMap paper_room =
+      OccupancyMap::loadFromYaml(std::string(UAV_SOURCE_DIR) + "/maps/paper_room.yaml");
+  return name == "warehouse" ? warehouse : paper_room;
+}
+
+/// Fixed random query points over the map (precomputed so the RNG is not timed).
+std::vector<double> randomPoints(const OccupancyMap& map, std::size_t count)
+{
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> ux(map.originX(), map.originX() + map.sizeX());
+  std::uniform_real_distribution<double> uy(map.originY(), map.originY() + map.sizeY());
+  std::vector<double> xy(2 * count);
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    xy[2 * i] = ux(rng);
+    xy[2 * i + 1] = uy(rng);
+  }
+  return xy;
+}
+
+void prmBuild(benchmark::State& state, bool verify_with_fcl)
+{
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const OccupancyMap& map = mapNamed("warehouse");
+  const DistanceFieldChecker field(map, 0.25, 0.025);
+  const FclCollisionChecker fcl_checker(map, 0.25);
+  uav_mdp_nav::core::PrmParams params;
+  params.node_count = static_cast<std::size_t>(state.range(0));
+  params.k_nearest = static_cast<unsigned int>(state.range(1));
+  params.edge_step_m = 0.025;
+  params.verify_with_fcl = verify_with_fcl;
+  std::size_t edges = 0;
+  std::size_t components = 0;
+  for (auto _ : state)
+  {
+    const auto result = uav_mdp_nav::core::buildPrmRoadmap(map, field, &fcl_checker, params);
+    edges = result.roadmap.edgeCount();
+    components = result.roadmap.componentCount();
+    ++params.seed;
+  }
+  state.counters["edges"] = static_cast<double>(edges);
+  state.counters["components"] = static_cast<double>(components);
+}
+
+void BM_PrmBuildWarehouse(benchmark::State& state)
+{
+  prmBuild(state, false);
+}
+BENCHMARK(BM_PrmBuildWarehouse)->Args({1000, 10})->Args({10000, 10})->Args({10000, 6})->Unit(benchmark::kMillisecond);
+
+void BM_PrmBuildWarehouseFclVerified(benchmark::State& state)
+{
+  prmBuild(state, true);
+}
+BENCHMARK(BM_PrmBuildWarehouseFclVerified)->Args({1000, 10})->Args({10000, 10})->Unit(benchmark::kMillisecond);
+
+void distanceFieldIsFree(benchmark::State& state, const std::string& map_name)
+{
+  const OccupancyMap& map = mapNamed(map_name);
+  const DistanceFieldChecker field(map, 0.25);
+  const std::vector<double> xy = randomPoints(map, 1 << 16);
+  const std::size_t n = xy.size() / 2;
+  std::size_t free_count = 0;
+  for (auto _ : state)
+  {
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      free_count += field.isFree(xy[2 * i], xy[2 * i + 1]) ? 1 : 0;
+    }
+    benchmark::DoNotOptimize(free_count);
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * n));
+}
+
+void BM_DistanceFieldIsFreePaperRoom(benchmark::State& state)
+{
+  distanceFieldIsFree(state, "paper_room");
+}
+BENCHMARK(BM_DistanceFieldIsFreePaperRoom);
+
+void BM_DistanceFieldIsFreeWarehouse(benchmark::State& state)
+{
+  distanceFieldIsFree(state, "warehouse");
+}
+BENCHMARK(BM_DistanceFieldIsFreeWarehouse);
+
+void BM_FclIsFreeWarehouse(benchmark::State& state)
+{
+  const OccupancyMap& map = mapNamed("warehouse");
+  const FclCollisionChecker fcl_checker(map, 0.25);
+  const std::vector<double> xy = randomPoints(map, 4096);
+  std::size_t i = 0;
+  std::size_t free_count = 0;
+  for (auto _ : state)
+  {
+    free_count += fcl_checker.isFree(xy[2 * i], xy[2 * i + 1]) ? 1 : 0;
+    i = (i + 1) % 4096;
+  }
+  benchmark::DoNotOptimize(free_count);
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
+}
+BENCHMARK(BM_FclIsFreeWarehouse);
+
+void BM_FclSegmentWarehouse(benchmark::State& state)
+{
+  const OccupancyMap& map = mapNamed("warehouse");
+  const FclCollisionChecker fcl_checker(map, 0.25);
+  const std::vector<double> xy = randomPoints(map, 4096);
+  std::size_t i = 0;
+  std::size_t free_count = 0;
+  for (auto _ : state)
+  {
+    free_count += fcl_checker.isSegmentFree(xy[2 * i], xy[2 * i + 1], xy[2 * i] + 0.7, xy[2 * i + 1] + 0.7) ? 1 : 0;
+    i = (i + 1) % 4096;
+  }
+  benchmark::DoNotOptimize(free_count);
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
+}
+BENCHMARK(BM_FclSegmentWarehouse);
+
+void BM_DistanceFieldSegmentWarehouse(benchmark::State& state)
+{
+  const OccupancyMap& map = mapNamed("warehouse");
+  const DistanceFieldChecker field(map, 0.25);
+  const std::vector<double> xy = randomPoints(map, 4096);
+  std::size_t i = 0;
+  std::size_t free_count = 0;
+  for (auto _ : state)
+  {
+    free_count += field.isSegmentFree(xy[2 * i], xy[2 * i + 1], xy[2 * i] + 0.7, xy[2 * i + 1] + 0.7) ? 1 : 0;
+    i = (i + 1) % 4096;
+  }
+  benchmark::DoNotOptimize(free_count);
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
+}
+BENCHMARK(BM_DistanceFieldSegmentWarehouse);
+
+}  // namespace
+
+BENCHMARK_MAIN();
