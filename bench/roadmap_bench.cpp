@@ -4,6 +4,10 @@
 #include <vector>
 
 #include <benchmark/benchmark.h>
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
 #include <ompl/util/Console.h>
 
 #include "uav_mdp_nav/core/footprint_collision.h"
@@ -106,6 +110,87 @@ void BM_DistanceFieldIsFreeWarehouse(benchmark::State& state)
 }
 BENCHMARK(BM_DistanceFieldIsFreeWarehouse);
 
+/// Latency-bound variant: each query point depends on the previous answer, so queries cannot overlap.
+void BM_DistanceFieldIsFreeDependentWarehouse(benchmark::State& state)
+{
+  const OccupancyMap& map = mapNamed("warehouse");
+  const DistanceFieldChecker field(map, 0.25);
+  const std::vector<double> xy = randomPoints(map, 1 << 16);
+  const std::size_t n = xy.size() / 2;
+  std::size_t k = 0;
+  for (auto _ : state)
+  {
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      k = (k * 2654435761u + (field.isFree(xy[2 * k], xy[2 * k + 1]) ? 1 : 2)) & (n - 1);
+    }
+    benchmark::DoNotOptimize(k);
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * n));
+}
+BENCHMARK(BM_DistanceFieldIsFreeDependentWarehouse);
+
+/// Alternative FCL layout measured against the one we ship: one BVHModel of flat z = 0 triangles (two per
+/// horizontal run of blocked cells). A sphere at z = 0 meets a flat triangle iff the disc meets it in the plane.
+void BM_FclFlatMeshIsFreeWarehouse(benchmark::State& state)
+{
+  const OccupancyMap& map = mapNamed("warehouse");
+  auto mesh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  std::vector<fcl::Vector3d> vertices;
+  std::vector<fcl::Triangle> triangles;
+  const double res = map.resolution();
+  auto add_rect = [&](double x0, double y0, double x1, double y1)
+  {
+    const std::size_t base = vertices.size();
+    vertices.emplace_back(x0, y0, 0.0);
+    vertices.emplace_back(x1, y0, 0.0);
+    vertices.emplace_back(x1, y1, 0.0);
+    vertices.emplace_back(x0, y1, 0.0);
+    triangles.emplace_back(base, base + 1, base + 2);
+    triangles.emplace_back(base, base + 2, base + 3);
+  };
+  for (int iy = 0; iy < map.height(); ++iy)
+  {
+    for (int ix = 0; ix < map.width();)
+    {
+      if (!map.isBlocked(uav_mdp_nav::core::CellIndex{ix, iy}))
+      {
+        ++ix;
+        continue;
+      }
+      const int start = ix;
+      while (ix < map.width() && map.isBlocked(uav_mdp_nav::core::CellIndex{ix, iy}))
+      {
+        ++ix;
+      }
+      add_rect(map.originX() + start * res, map.originY() + iy * res, map.originX() + ix * res,
+               map.originY() + (iy + 1) * res);
+    }
+  }
+  mesh->beginModel();
+  mesh->addSubModel(vertices, triangles);
+  mesh->endModel();
+  const fcl::CollisionObjectd mesh_object(mesh, fcl::Transform3d::Identity());
+  auto sphere = std::make_shared<fcl::Sphered>(0.25);
+  const std::vector<double> xy = randomPoints(map, 4096);
+  std::size_t i = 0;
+  std::size_t free_count = 0;
+  const fcl::CollisionRequestd request;
+  for (auto _ : state)
+  {
+    fcl::Transform3d pose = fcl::Transform3d::Identity();
+    pose.translation() = fcl::Vector3d(xy[2 * i], xy[2 * i + 1], 0.0);
+    fcl::CollisionResultd result;
+    fcl::collide(sphere.get(), pose, mesh.get(), fcl::Transform3d::Identity(), request, result);
+    free_count += result.isCollision() ? 0 : 1;
+    i = (i + 1) % 4096;
+  }
+  benchmark::DoNotOptimize(free_count);
+  state.counters["triangles"] = static_cast<double>(triangles.size());
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
+}
+BENCHMARK(BM_FclFlatMeshIsFreeWarehouse);
+
 void BM_FclIsFreeWarehouse(benchmark::State& state)
 {
   const OccupancyMap& map = mapNamed("warehouse");
@@ -119,6 +204,7 @@ void BM_FclIsFreeWarehouse(benchmark::State& state)
     i = (i + 1) % 4096;
   }
   benchmark::DoNotOptimize(free_count);
+  state.counters["boxes"] = static_cast<double>(fcl_checker.obstacleBoxCount());
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
 }
 BENCHMARK(BM_FclIsFreeWarehouse);

@@ -187,14 +187,14 @@ bool FclCollisionChecker::isSegmentFree(double x0, double y0, double x1, double 
 
 DistanceFieldChecker::DistanceFieldChecker(const OccupancyMap& map, double footprint_radius_m, double segment_step_m,
                                            int supersampling)
-  : origin_x_m_(map.originX())
-  , origin_y_m_(map.originY())
-  , inv_cell_m_(supersampling / map.resolution())
-  , cols_(map.width() * supersampling)
-  , rows_(map.height() * supersampling)
-  , radius_m_(footprint_radius_m)
-  , radius_f_(static_cast<float>(footprint_radius_m))
-  , segment_step_m_(segment_step_m)
+  : origin_x_m_(map.originX()),
+    origin_y_m_(map.originY()),
+    inv_cell_m_(supersampling / map.resolution()),
+    cols_(map.width() * supersampling),
+    rows_(map.height() * supersampling),
+    radius_m_(footprint_radius_m),
+    radius_f_(static_cast<float>(footprint_radius_m)),
+    segment_step_m_(segment_step_m)
 {
   if (!(footprint_radius_m > 0.0))
   {

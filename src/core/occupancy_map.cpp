@@ -124,12 +124,12 @@ std::int8_t pixelToOccupancy(double colour_avg, bool fully_opaque, MapMode mode,
 }  // namespace
 
 OccupancyMap::OccupancyMap(int width, int height, double resolution_m, double origin_x_m, double origin_y_m)
-  : width_(width)
-  , height_(height)
-  , resolution_m_(resolution_m)
-  , origin_x_m_(origin_x_m)
-  , origin_y_m_(origin_y_m)
-  , data_(static_cast<std::size_t>(width) * height, kCellFree)
+  : width_(width),
+    height_(height),
+    resolution_m_(resolution_m),
+    origin_x_m_(origin_x_m),
+    origin_y_m_(origin_y_m),
+    data_(static_cast<std::size_t>(width) * height, kCellFree)
 {
   if (width <= 0 || height <= 0 || !(resolution_m > 0.0) || !std::isfinite(resolution_m))
   {

@@ -224,8 +224,8 @@ PrmResult buildPrmRoadmap(const OccupancyMap& map, const DistanceFieldChecker& f
   si->setStateValidityChecker([edge_field](const ob::State* s) { return edge_field->isFree(stateX(s), stateY(s)); });
   si->setMotionValidator(std::make_shared<SweptDiscMotionValidator>(si, *edge_field));
   const std::uint32_t seed = params.seed;
-  si->setValidStateSamplerAllocator(
-      [seed](const ob::SpaceInformation* info) { return std::make_shared<SeededUniformSampler>(info, seed); });
+  si->setValidStateSamplerAllocator([seed](const ob::SpaceInformation* info)
+                                    { return std::make_shared<SeededUniformSampler>(info, seed); });
   si->setup();
 
   std::shared_ptr<og::PRM> planner;
@@ -242,7 +242,7 @@ PrmResult buildPrmRoadmap(const OccupancyMap& map, const DistanceFieldChecker& f
       og::PRM* prm = planner.get();
       const double radius = params.connection_radius_m;
       auto neighbours = std::make_shared<std::vector<og::PRM::Vertex>>();
-      planner->setConnectionStrategy([prm, radius, neighbours](const og::PRM::Vertex v) -> const auto& {
+      planner->setConnectionStrategy([ prm, radius, neighbours ](const og::PRM::Vertex v) -> const auto& {
         prm->getNearestNeighbors()->nearestR(v, radius, *neighbours);
         return *neighbours;
       });
@@ -259,8 +259,8 @@ PrmResult buildPrmRoadmap(const OccupancyMap& map, const DistanceFieldChecker& f
   planner->setup();
 
   const std::size_t target = params.node_count;
-  ob::PlannerTerminationCondition enough_nodes(
-      [&planner, target] { return target > 0 && planner->milestoneCount() >= target; });
+  ob::PlannerTerminationCondition enough_nodes([&planner, target]
+                                               { return target > 0 && planner->milestoneCount() >= target; });
   if (params.time_budget_s > 0.0)
   {
     planner->growRoadmap(
@@ -280,10 +280,12 @@ PrmResult buildPrmRoadmap(const OccupancyMap& map, const DistanceFieldChecker& f
   std::vector<char> node_ok(vertex_count, 1);
   if (params.verify_with_fcl)
   {
-    tbb::parallel_for(0u, vertex_count, [&](unsigned int v) {
-      const ob::State* s = data.getVertex(v).getState();
-      node_ok[v] = verifier->isFree(stateX(s), stateY(s)) ? 1 : 0;
-    });
+    tbb::parallel_for(0u, vertex_count,
+                      [&](unsigned int v)
+                      {
+                        const ob::State* s = data.getVertex(v).getState();
+                        node_ok[v] = verifier->isFree(stateX(s), stateY(s)) ? 1 : 0;
+                      });
   }
   for (unsigned int v = 0; v < vertex_count; ++v)
   {
@@ -314,11 +316,13 @@ PrmResult buildPrmRoadmap(const OccupancyMap& map, const DistanceFieldChecker& f
   std::vector<char> edge_ok(candidates.size(), 1);
   if (params.verify_with_fcl)
   {
-    tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t i) {
-      const ob::State* a = data.getVertex(candidates[i].first).getState();
-      const ob::State* b = data.getVertex(candidates[i].second).getState();
-      edge_ok[i] = verifier->isSegmentFree(stateX(a), stateY(a), stateX(b), stateY(b)) ? 1 : 0;
-    });
+    tbb::parallel_for(std::size_t{0}, candidates.size(),
+                      [&](std::size_t i)
+                      {
+                        const ob::State* a = data.getVertex(candidates[i].first).getState();
+                        const ob::State* b = data.getVertex(candidates[i].second).getState();
+                        edge_ok[i] = verifier->isSegmentFree(stateX(a), stateY(a), stateX(b), stateY(b)) ? 1 : 0;
+                      });
   }
   for (std::size_t i = 0; i < candidates.size(); ++i)
   {

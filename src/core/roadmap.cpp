@@ -54,9 +54,7 @@ std::size_t findRoot(std::vector<std::size_t>& parent, std::size_t i)
 
 }  // namespace
 
-Roadmap::Roadmap(std::string frame_id) : frame_id_(std::move(frame_id))
-{
-}
+Roadmap::Roadmap(std::string frame_id) : frame_id_(std::move(frame_id)) {}
 
 std::size_t Roadmap::indexOf(int id) const
 {
@@ -170,17 +168,15 @@ void Roadmap::save(const std::string& path) const
   out << YAML::Key << "nodes" << YAML::Value << YAML::BeginSeq;
   for (const RoadmapNode& n : nodes_)
   {
-    out << YAML::Flow << YAML::BeginMap << YAML::Key << "id" << YAML::Value << n.id << YAML::Key << "x"
-        << YAML::Value << shortestDouble(n.x) << YAML::Key << "y" << YAML::Value << shortestDouble(n.y)
-        << YAML::EndMap;
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "id" << YAML::Value << n.id << YAML::Key << "x" << YAML::Value
+        << shortestDouble(n.x) << YAML::Key << "y" << YAML::Value << shortestDouble(n.y) << YAML::EndMap;
   }
   out << YAML::EndSeq;
   out << YAML::Key << "edges" << YAML::Value << YAML::BeginSeq;
   for (const RoadmapEdge& e : edges_)
   {
     out << YAML::Flow << YAML::BeginMap << YAML::Key << "from" << YAML::Value << e.from << YAML::Key << "to"
-        << YAML::Value << e.to << YAML::Key << "length_m" << YAML::Value << shortestDouble(e.length_m)
-        << YAML::EndMap;
+        << YAML::Value << e.to << YAML::Key << "length_m" << YAML::Value << shortestDouble(e.length_m) << YAML::EndMap;
   }
   out << YAML::EndSeq << YAML::EndMap;
 
@@ -280,9 +276,9 @@ std::vector<RoadmapProblem> validateAgainstMap(const Roadmap& roadmap, const Foo
     const RoadmapNode& b = roadmap.node(e.to);
     if (!checker.isSegmentFree(a.x, a.y, b.x, b.y))
     {
-      problems.push_back(RoadmapProblem{RoadmapProblem::Kind::EdgeInCollision, e.from, e.to,
-                                        "edge " + std::to_string(e.from) + "-" + std::to_string(e.to) +
-                                            " is in collision"});
+      problems.push_back(
+          RoadmapProblem{RoadmapProblem::Kind::EdgeInCollision, e.from, e.to,
+                         "edge " + std::to_string(e.from) + "-" + std::to_string(e.to) + " is in collision"});
     }
   }
   return problems;

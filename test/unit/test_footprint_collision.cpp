@@ -100,8 +100,8 @@ void checkAgreement(const std::string& map_name, int queries, unsigned seed)
   EXPECT_GT(fcl_free_count, queries / 5) << map_name;
   EXPECT_LT(fcl_free_count, queries) << map_name;
   EXPECT_LT(disagreements, queries / 20) << map_name;
-  std::printf("[ info ] %s: %d queries, %d free (FCL), %d disagreements, all inside the band\n", map_name.c_str(),
-              queries, fcl_free_count, disagreements);
+  std::printf("[ info ] %s: %d queries, %d free (FCL), %d disagreements, %d outside the band\n", map_name.c_str(),
+              queries, fcl_free_count, disagreements, outside_band);
 }
 
 TEST(FootprintCollision, FclAndDistanceFieldAgreeOnPaperRoom)

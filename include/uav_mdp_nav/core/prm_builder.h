@@ -23,9 +23,9 @@ struct PrmParams
     PrmStar  ///< ompl::geometric::PRMstar, k grows with log(n)
   };
   Planner planner = Planner::Prm;
-  std::size_t node_count = 1000;  ///< stop once the roadmap holds this many nodes (0: time budget only)
-  double time_budget_s = 0.0;     ///< > 0: stop after this long even if node_count is not reached
-  unsigned int k_nearest = 10;    ///< PRM: connect each new node to up to k nearest (if connection_radius_m <= 0)
+  std::size_t node_count = 1000;     ///< stop once the roadmap holds this many nodes (0: time budget only)
+  double time_budget_s = 0.0;        ///< > 0: stop after this long even if node_count is not reached
+  unsigned int k_nearest = 10;       ///< PRM: connect each new node to up to k nearest (if connection_radius_m <= 0)
   double connection_radius_m = 0.0;  ///< PRM: > 0 connects to every node within this radius instead of k nearest
   std::uint32_t seed = 1;            ///< same seed + same map + same parameters => same roadmap
   double edge_step_m = 0.025;        ///< sampling step of the swept edge check on the distance field, <= 0.05
@@ -39,9 +39,9 @@ struct PrmParams
 /// Outcome of a build.
 struct PrmResult
 {
-  Roadmap roadmap;                          ///< nodes 0..N-1 in OMPL vertex order
-  std::size_t edges_rejected_by_fcl = 0;    ///< edges the distance field accepted but FCL did not
-  std::size_t nodes_rejected_by_fcl = 0;    ///< same for nodes (expected 0: the field is conservative)
+  Roadmap roadmap;                        ///< nodes 0..N-1 in OMPL vertex order
+  std::size_t edges_rejected_by_fcl = 0;  ///< edges the distance field accepted but FCL did not
+  std::size_t nodes_rejected_by_fcl = 0;  ///< same for nodes (expected 0: the field is conservative)
 };
 
 /// Parses "prm" / "prmstar". @throws std::invalid_argument otherwise.
