@@ -44,7 +44,7 @@ target_compile_options(roadmap_tool PRIVATE ${UAV_WARNINGS})
 
 # ---- unit tests (plain gtest, no ROS master) ----
 enable_testing()
-foreach(test_name test_occupancy_map test_footprint_collision test_roadmap test_prm_builder)
+foreach(test_name test_occupancy_map test_footprint_collision test_roadmap test_prm_builder test_core_is_ros_free)
   add_executable(${test_name} test/unit/${test_name}.cpp)
   target_link_libraries(${test_name} uav_mdp_nav_core GTest::gtest GTest::gtest_main)
   target_compile_definitions(${test_name} PRIVATE UAV_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

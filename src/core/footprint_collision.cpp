@@ -209,7 +209,8 @@ DistanceFieldChecker::DistanceFieldChecker(const OccupancyMap& map, double footp
     throw std::invalid_argument("DistanceFieldChecker: supersampling must lie in [1, 8]");
   }
   const double sub_cell_m = map.resolution() / supersampling;
-  band_m_ = 0.5 * (1.0 + std::sqrt(2.0)) * sub_cell_m;
+  // True clearance <= centre clearance + sqrt(2)/2 h <= (d - h/2) + sqrt(2)/2 h; the stored bound is d - sqrt(2) h.
+  band_m_ = (1.5 * std::sqrt(2.0) - 0.5) * sub_cell_m + 1e-6;
 
   // Non-zero = free sub-cell; a one sub-cell ring of zeros stands for "outside the map is blocked".
   cv::Mat free_mask(rows_ + 2, cols_ + 2, CV_8U, cv::Scalar(0));

@@ -229,14 +229,15 @@ Roadmap Roadmap::load(const std::string& path)
     const int id = readEntryField<int>(nodes[i], "id", where);
     const double x = readEntryField<double>(nodes[i], "x", where);
     const double y = readEntryField<double>(nodes[i], "y", where);
-    try
+    if (roadmap.hasNode(id))
     {
-      roadmap.addNode(id, x, y);
+      throw RoadmapError(where + ": field 'id': duplicate node id " + std::to_string(id));
     }
-    catch (const RoadmapError& e)
+    if (!std::isfinite(x) || !std::isfinite(y))
     {
-      throw RoadmapError(where + " (field 'id'/'x'/'y'): " + e.what());
+      throw RoadmapError(where + ": field '" + (std::isfinite(x) ? "y" : "x") + "' must be finite");
     }
+    roadmap.addNode(id, x, y);
   }
 
   const YAML::Node edges = root["edges"];
@@ -246,14 +247,29 @@ Roadmap Roadmap::load(const std::string& path)
     const int from = readEntryField<int>(edges[i], "from", where);
     const int to = readEntryField<int>(edges[i], "to", where);
     const double length_m = readEntryField<double>(edges[i], "length_m", where);
-    try
+    if (!roadmap.hasNode(from))
     {
-      roadmap.addEdge(from, to, length_m);
+      throw RoadmapError(where + ": field 'from': unknown node id " + std::to_string(from));
     }
-    catch (const RoadmapError& e)
+    if (!roadmap.hasNode(to))
     {
-      throw RoadmapError(where + " (fields 'from'/'to'/'length_m'): " + e.what());
+      throw RoadmapError(where + ": field 'to': unknown node id " + std::to_string(to));
     }
+    if (from == to)
+    {
+      throw RoadmapError(where + ": fields 'from' and 'to': self loop on node " + std::to_string(from));
+    }
+    if (!std::isfinite(length_m) || length_m < 0.0)
+    {
+      throw RoadmapError(where + ": field 'length_m': must be finite and >= 0 (value " + std::to_string(length_m) +
+                         ")");
+    }
+    if (roadmap.hasEdge(from, to))
+    {
+      throw RoadmapError(where + ": fields 'from' and 'to': duplicate of an earlier edge " + std::to_string(from) +
+                         "-" + std::to_string(to));
+    }
+    roadmap.addEdge(from, to, length_m);
   }
   return roadmap;
 }

@@ -56,13 +56,14 @@ double bruteForceClearance(const OccupancyMap& map, double x, double y, double s
 }
 
 /// Compares FCL, the distance field and the brute-force reference on uniform random points.
-void checkAgreement(const std::string& map_name, int queries, unsigned seed)
+void checkAgreement(const std::string& map_name, int queries, unsigned seed, int supersampling)
 {
   const OccupancyMap map = OccupancyMap::loadFromYaml(mapPath(map_name));
   const double radius = 0.25;
   const FclCollisionChecker fcl_checker(map, radius);
-  const DistanceFieldChecker field(map, radius);
-  ASSERT_LT(field.disagreementBand(), map.resolution());
+  const DistanceFieldChecker field(map, radius, 0.025, supersampling);
+  const double band = field.disagreementBand();
+  EXPECT_NEAR(band, 1.6213 * map.resolution() / supersampling, 1e-4 * map.resolution());
 
   std::mt19937 rng(seed);
   // Slightly beyond the map so that the outside-is-blocked rule is exercised.
@@ -73,6 +74,7 @@ void checkAgreement(const std::string& map_name, int queries, unsigned seed)
   int disagreements = 0;
   int outside_band = 0;
   int fcl_free_count = 0;
+  double widest_disagreement = 0.0;  // largest clearance - radius seen among disagreements
   for (int i = 0; i < queries; ++i)
   {
     const double x = ux(rng);
@@ -88,9 +90,10 @@ void checkAgreement(const std::string& map_name, int queries, unsigned seed)
     if (fcl_free != field_free)
     {
       ++disagreements;
+      widest_disagreement = std::max(widest_disagreement, clearance - radius);
       field_free_fcl_blocked += field_free ? 1 : 0;
-      // Documented band: a disagreement needs the true clearance within one cell of the radius.
-      outside_band += std::abs(clearance - radius) > map.resolution() ? 1 : 0;
+      // Documented band: a disagreement needs the true clearance in (radius, radius + band].
+      outside_band += (clearance < radius - 1e-9 || clearance > radius + band) ? 1 : 0;
     }
   }
   EXPECT_EQ(fcl_vs_reference, 0) << map_name;
@@ -100,18 +103,32 @@ void checkAgreement(const std::string& map_name, int queries, unsigned seed)
   EXPECT_GT(fcl_free_count, queries / 5) << map_name;
   EXPECT_LT(fcl_free_count, queries) << map_name;
   EXPECT_LT(disagreements, queries / 20) << map_name;
-  std::printf("[ info ] %s: %d queries, %d free (FCL), %d disagreements, %d outside the band\n", map_name.c_str(),
-              queries, fcl_free_count, disagreements, outside_band);
+  std::printf(
+      "[ info ] %s, supersampling %d: %d queries, %d free (FCL), %d disagreements, %d outside the band of "
+      "%.4f m (widest seen %.4f m)\n",
+      map_name.c_str(), supersampling, queries, fcl_free_count, disagreements, outside_band, band, widest_disagreement);
 }
 
 TEST(FootprintCollision, FclAndDistanceFieldAgreeOnPaperRoom)
 {
-  checkAgreement("paper_room", 120000, 11);
+  checkAgreement("paper_room", 120000, 11, 2);
 }
 
 TEST(FootprintCollision, FclAndDistanceFieldAgreeOnOffice)
 {
-  checkAgreement("office", 120000, 12);
+  checkAgreement("office", 120000, 12, 2);
+}
+
+TEST(FootprintCollision, FclAndDistanceFieldAgreeOnWarehouseAtOtherSupersampling)
+{
+  checkAgreement("warehouse", 100000, 13, 1);
+  checkAgreement("warehouse", 100000, 14, 4);
+}
+
+TEST(FootprintCollision, DefaultBandIsWithinOneCell)
+{
+  const OccupancyMap map = OccupancyMap::loadFromYaml(mapPath("paper_room"));
+  EXPECT_LT(DistanceFieldChecker(map).disagreementBand(), map.resolution());
 }
 
 /// 3 x 3 m free map, 5 cm cells, with a one-cell-thick wall at x in [1.50, 1.55] from y = 0.5 to 2.5.

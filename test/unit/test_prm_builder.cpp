@@ -173,6 +173,23 @@ TEST_F(PrmBuilderTest, EdgesNeverCrossOneCellWallsEvenWithoutFclPass)
   EXPECT_GT(crossing_candidates, 0);
 }
 
+TEST_F(PrmBuilderTest, WarehouseRoadmapIsCollisionFreeAndConnected)
+{
+  // The warehouse roadmap is generated here rather than shipped (it is large).
+  const OccupancyMap map = loadMap("warehouse");
+  const DistanceFieldChecker field(map);
+  const FclCollisionChecker fcl_checker(map);
+  PrmParams params;
+  params.node_count = 5000;
+  params.k_nearest = 8;
+  params.seed = 21;
+  params.verify_with_fcl = false;  // checked below, independently of the builder
+  const auto result = uav_mdp_nav::core::buildPrmRoadmap(map, field, nullptr, params);
+  EXPECT_EQ(result.roadmap.nodeCount(), 5000u);
+  EXPECT_EQ(result.roadmap.componentCount(), 1u);
+  expectCollisionFree(result.roadmap, fcl_checker);
+}
+
 TEST_F(PrmBuilderTest, TimeBudgetStopsTheBuild)
 {
   const OccupancyMap map = loadMap("paper_room");

@@ -147,23 +147,28 @@ TEST_F(RoadmapFileTest, LoadRejectsBadInput)
   expectError(std::string(kHeader) + "edges: []\n", {"nodes", "missing"});
   expectError(std::string(kHeader) + nodes, {"edges", "missing"});
   expectError(std::string(kHeader) + "nodes: 3\nedges: []\n", {"nodes", "list"});
-  expectError(std::string(kHeader) + nodes + "  - {id: 0, x: 2, y: 0}\nedges: []\n", {"nodes[2]", "duplicate"});
+  expectError(std::string(kHeader) + nodes + "  - {id: 0, x: 2, y: 0}\nedges: []\n", {"nodes[2]", "'id'", "duplicate"});
   expectError(std::string(kHeader) + "nodes:\n  - {id: 0, y: 0}\nedges: []\n", {"nodes[0]", "'x'"});
   expectError(std::string(kHeader) + "nodes:\n  - {id: 0.5, x: 0, y: 0}\nedges: []\n", {"nodes[0]", "'id'"});
-  expectError(std::string(kHeader) + "nodes:\n  - {id: 0, x: .nan, y: 0}\nedges: []\n", {"nodes[0]", "finite"});
+  expectError(std::string(kHeader) + "nodes:\n  - {id: 0, x: .nan, y: 0}\nedges: []\n", {"nodes[0]", "'x'", "finite"});
   expectError(std::string(kHeader) + nodes +
                   "edges:\n  - {from: 0, to: 1, length_m: 1}\n  - {from: 0, to: 7, "
                   "length_m: 1}\n",
-              {"edges[1]", "unknown", "7"});
-  expectError(std::string(kHeader) + nodes + "edges:\n  - {from: 1, to: 1, length_m: 0}\n", {"edges[0]", "self"});
-  expectError(std::string(kHeader) + nodes + "edges:\n  - {from: 0, to: 1, length_m: -2}\n", {"edges[0]", "length"});
-  expectError(std::string(kHeader) + nodes + "edges:\n  - {from: 0, to: 1, length_m: .nan}\n", {"edges[0]", "length"});
+              {"edges[1]", "'to'", "unknown", "7"});
+  expectError(std::string(kHeader) + nodes + "edges:\n  - {from: 1, to: 1, length_m: 0}\n",
+              {"edges[0]", "'from'", "self"});
+  expectError(std::string(kHeader) + nodes + "edges:\n  - {from: 0, to: 1, length_m: -2}\n",
+              {"edges[0]", "'length_m'"});
+  expectError(std::string(kHeader) + nodes + "edges:\n  - {from: 0, to: 1, length_m: .nan}\n",
+              {"edges[0]", "'length_m'"});
+  expectError(std::string(kHeader) + nodes + "edges:\n  - {from: 9, to: 1, length_m: 1}\n",
+              {"edges[0]", "'from'", "unknown", "9"});
   expectError(std::string(kHeader) + nodes + "edges:\n  - {from: 0, to: 1}\n", {"edges[0]", "'length_m'"});
   expectError(std::string(kHeader) + nodes + "edges:\n  - {to: 1, length_m: 1}\n", {"edges[0]", "'from'"});
   expectError(std::string(kHeader) + nodes +
                   "edges:\n  - {from: 0, to: 1, length_m: 1}\n  - {from: 1, to: 0, "
                   "length_m: 1}\n",
-              {"edges[1]", "duplicate"});
+              {"edges[1]", "duplicate", "1-0"});
   expectError("[1, 2]\n", {"mapping"});
   expectError("nodes: [\n", {"YAML"});
   try

@@ -60,9 +60,10 @@ private:
 /// cv::distanceTransform (DIST_L2, DIST_MASK_PRECISE). isFree() is one lookup and one compare.
 ///
 /// Consistency with FclCollisionChecker: the stored value is a lower bound of the true clearance at every point
-/// of its sub-cell, so isFree() == true implies the FCL checker says free. The converse can fail only where the
-/// true clearance lies in (radius, radius + band], band = (1 + sqrt(2)) / 2 * resolution / supersampling,
-/// i.e. 0.81 cells for the default supersampling of 2 (always within one map cell).
+/// of its sub-cell (sub-cell size h = resolution / supersampling), so isFree() == true implies the FCL checker says
+/// free. The converse can fail only where the true clearance lies in (radius, radius + band] with
+/// band = (1.5 sqrt(2) - 0.5) h = 1.62 h: 0.81 map cells for the default supersampling of 2 (within one cell), but
+/// 1.62 cells without supersampling, which is why the field is built on a finer grid than the map.
 class DistanceFieldChecker final : public FootprintChecker
 {
 public:
