@@ -52,6 +52,15 @@ foreach(test_name test_occupancy_map test_footprint_collision test_roadmap test_
   add_test(NAME ${test_name} COMMAND ${test_name})
 endforeach()
 
+# Tool smoke tests: the shipped paper_room roadmap validates; a roadmap on the wrong map must fail.
+add_test(NAME roadmap_tool_validates_paper_room
+  COMMAND roadmap_tool --map ${CMAKE_CURRENT_SOURCE_DIR}/maps/paper_room.yaml
+          --roadmap ${CMAKE_CURRENT_SOURCE_DIR}/maps/paper_room_roadmap.yaml)
+add_test(NAME roadmap_tool_rejects_roadmap_on_wrong_map
+  COMMAND roadmap_tool --map ${CMAKE_CURRENT_SOURCE_DIR}/maps/paper_room.yaml
+          --roadmap ${CMAKE_CURRENT_SOURCE_DIR}/maps/office_roadmap.yaml)
+set_tests_properties(roadmap_tool_rejects_roadmap_on_wrong_map PROPERTIES WILL_FAIL TRUE)
+
 # ---- benchmarks ----
 add_executable(roadmap_bench bench/roadmap_bench.cpp)
 target_link_libraries(roadmap_bench uav_mdp_nav_core benchmark::benchmark)

@@ -223,12 +223,15 @@ Roadmap Roadmap::load(const std::string& path)
   }
 
   const YAML::Node nodes = root["nodes"];
-  for (std::size_t i = 0; i < nodes.size(); ++i)
+  std::size_t i = 0;
+  // Iterators, not operator[]: indexing a yaml-cpp sequence is linear, which made large files quadratic.
+  for (auto it = nodes.begin(); it != nodes.end(); ++it, ++i)
   {
+    const YAML::Node entry = *it;
     const std::string where = file + ": nodes[" + std::to_string(i) + "]";
-    const int id = readEntryField<int>(nodes[i], "id", where);
-    const double x = readEntryField<double>(nodes[i], "x", where);
-    const double y = readEntryField<double>(nodes[i], "y", where);
+    const int id = readEntryField<int>(entry, "id", where);
+    const double x = readEntryField<double>(entry, "x", where);
+    const double y = readEntryField<double>(entry, "y", where);
     if (roadmap.hasNode(id))
     {
       throw RoadmapError(where + ": field 'id': duplicate node id " + std::to_string(id));
@@ -241,12 +244,14 @@ Roadmap Roadmap::load(const std::string& path)
   }
 
   const YAML::Node edges = root["edges"];
-  for (std::size_t i = 0; i < edges.size(); ++i)
+  i = 0;
+  for (auto it = edges.begin(); it != edges.end(); ++it, ++i)
   {
+    const YAML::Node entry = *it;
     const std::string where = file + ": edges[" + std::to_string(i) + "]";
-    const int from = readEntryField<int>(edges[i], "from", where);
-    const int to = readEntryField<int>(edges[i], "to", where);
-    const double length_m = readEntryField<double>(edges[i], "length_m", where);
+    const int from = readEntryField<int>(entry, "from", where);
+    const int to = readEntryField<int>(entry, "to", where);
+    const double length_m = readEntryField<double>(entry, "length_m", where);
     if (!roadmap.hasNode(from))
     {
       throw RoadmapError(where + ": field 'from': unknown node id " + std::to_string(from));

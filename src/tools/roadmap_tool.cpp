@@ -96,11 +96,14 @@ int main(int argc, char** argv)
     {
       const auto start = std::chrono::steady_clock::now();
       const Roadmap roadmap = Roadmap::load(roadmap_path);
+      report["load_time_s"] = secondsSince(start);
+      const auto validate_start = std::chrono::steady_clock::now();
       report["problems"] = validate(roadmap, map, footprint_radius_m);
+      report["validate_time_s"] = secondsSince(validate_start);
+      report["problem_count"] = report["problems"].size();
       report["nodes"] = roadmap.nodeCount();
       report["edges"] = roadmap.edgeCount();
       report["components"] = roadmap.componentCount();
-      report["validate_time_s"] = secondsSince(start);
       std::cout << report.dump(2) << std::endl;
       return report["problems"].empty() ? 0 : 2;
     }
