@@ -41,10 +41,15 @@ public:
   /// @throws MapLoadError naming the file and the field on any bad input.
   static OccupancyMap loadFromYaml(const std::string& yaml_path);
 
+  /// Number of cells along x.
   int width() const { return width_; }
+  /// Number of cells along y.
   int height() const { return height_; }
+  /// Cell size, metres.
   double resolution() const { return resolution_m_; }
+  /// World x of the lower-left corner of cell (0, 0), metres.
   double originX() const { return origin_x_m_; }
+  /// World y of the lower-left corner of cell (0, 0), metres.
   double originY() const { return origin_y_m_; }
   /// World extent of the map along x / y in metres.
   double sizeX() const { return width_ * resolution_m_; }

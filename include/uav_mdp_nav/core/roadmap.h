@@ -43,6 +43,7 @@ public:
   /// An empty roadmap in the given frame.
   explicit Roadmap(std::string frame_id = "map");
 
+  /// Frame of the node coordinates.
   const std::string& frameId() const { return frame_id_; }
   /// Sets the frame of the node coordinates.
   void setFrameId(const std::string& frame_id) { frame_id_ = frame_id; }
@@ -54,9 +55,13 @@ public:
   /// Adds an undirected edge whose length is the Euclidean distance between its nodes.
   void addEdge(int from, int to);
 
+  /// Number of nodes.
   std::size_t nodeCount() const { return nodes_.size(); }
+  /// Number of undirected edges.
   std::size_t edgeCount() const { return edges_.size(); }
+  /// Nodes in insertion order.
   const std::vector<RoadmapNode>& nodes() const { return nodes_; }
+  /// Edges in insertion order.
   const std::vector<RoadmapEdge>& edges() const { return edges_; }
 
   /// True if a node with this id exists.
