@@ -72,16 +72,18 @@ class GridMap:
 def paper_room():
     """6 x 8 m room like the paper's Fig. 2, world x in [-1, 5], y in [-1, 7].
 
-    A block spans most of the room's width at y in [2.5, 3.5]: west of it a 0.80 m gap (x in [-0.9, -0.1]) gives
-    the short, risky route (0.15 m to spare each side of a 0.25 m disc); east of it a 1.9 m passage is the detour.
+    A wall of two blocks spans most of the room's width at y in [2.5, 3.5]. Three ways through it, for a 0.25 m
+    disc: west, a 0.80 m gap (x in [-0.9, -0.1], 0.15 m to spare each side) on the short, risky route; in the
+    middle, a 1.10 m gap (x in [1.2, 2.3], 0.30 m to spare); east, a 1.9 m passage (x in [3.0, 4.9]), the detour.
     """
     m = GridMap(6.0, 8.0, 0.05, (-1.0, -1.0))
     m.border(0.1)
-    m.block(-0.1, 2.5, 3.0, 3.5)  # central block: narrow gap west, wide passage east
+    m.block(-0.1, 2.5, 1.2, 3.5)  # central wall, west block
+    m.block(2.3, 2.5, 3.0, 3.5)  # central wall, east block
     m.block(2.0, 0.3, 3.2, 1.1)  # table, south-east
     m.block(1.2, 5.0, 2.2, 5.8)  # cabinet, north
     m.block(4.5, 4.8, 4.9, 5.2)  # shelf on the east wall
-    m.write("paper_room", "paper_room: 6 x 8 m room, narrow 0.8 m gap west of the central block, detour east")
+    m.write("paper_room", "paper_room: 6 x 8 m room, central wall with gaps of 0.8 m (west) and 1.1 m (middle), 1.9 m detour east")
 
 
 def office():

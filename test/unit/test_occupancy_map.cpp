@@ -145,9 +145,13 @@ TEST_F(OccupancyMapTest, ShippedPaperRoomLoads)
   EXPECT_EQ(map.width(), 120);
   EXPECT_EQ(map.height(), 160);
   EXPECT_DOUBLE_EQ(map.resolution(), 0.05);
-  // The central block at y in [2.5, 3.5], x in [-0.1, 3.0]; the west gap at x in [-0.9, -0.1] is free.
+  // The central wall at y in [2.5, 3.5]: blocks x in [-0.1, 1.2] and [2.3, 3.0]; gaps west and in the middle.
   EXPECT_TRUE(map.isBlocked(map.worldToCell(1.0, 3.0)));
+  EXPECT_TRUE(map.isBlocked(map.worldToCell(2.6, 3.0)));
   EXPECT_FALSE(map.isBlocked(map.worldToCell(-0.5, 3.0)));
+  EXPECT_FALSE(map.isBlocked(map.worldToCell(1.75, 3.0)));
+  EXPECT_FALSE(map.isBlocked(map.worldToCell(1.21, 3.0)));
+  EXPECT_TRUE(map.isBlocked(map.worldToCell(1.19, 3.0)));
   EXPECT_TRUE(map.isBlocked(map.worldToCell(-0.95, 3.0)));  // west wall
   EXPECT_FALSE(map.isBlocked(map.worldToCell(0.0, 0.0)));
 }

@@ -288,7 +288,7 @@ TEST(ShippedRoadmaps, PaperRoomHasNarrowGapAndDetour)
   {
     EXPECT_TRUE(roadmap.hasNode(id)) << id;
   }
-  // State 12 sits in the gap: a 0.25 m disc fits with less than 0.2 m to spare, the larger disc of 0.42 m not.
+  // State 12 sits in the west gap: a 0.25 m disc fits with less than 0.2 m to spare, the larger disc of 0.42 m not.
   const FclCollisionChecker loose(map, 0.25);
   const FclCollisionChecker tight(map, 0.42);
   const auto& gap = roadmap.node(12);
@@ -296,13 +296,20 @@ TEST(ShippedRoadmaps, PaperRoomHasNarrowGapAndDetour)
   EXPECT_FALSE(tight.isFree(gap.x, gap.y));
   EXPECT_TRUE(roadmap.hasEdge(8, 12));
   EXPECT_TRUE(roadmap.hasEdge(12, 14));
+  // The middle gap (state 27) leaves 0.30 m to spare: a 0.5 m disc fits, a 0.6 m one does not.
+  const auto& middle = roadmap.node(27);
+  EXPECT_TRUE(FclCollisionChecker(map, 0.5).isFree(middle.x, middle.y));
+  EXPECT_FALSE(FclCollisionChecker(map, 0.6).isFree(middle.x, middle.y));
+  EXPECT_TRUE(roadmap.hasEdge(9, 27));
+  EXPECT_TRUE(roadmap.hasEdge(27, 16));
   // The detour state 13 has ample room: a 0.8 m disc fits.
   const FclCollisionChecker wide(map, 0.8);
   EXPECT_TRUE(wide.isFree(roadmap.node(13).x, roadmap.node(13).y));
-  // Start 0 -> goal 15 is reachable both through the gap and, with the gap state removed, around the block.
-  EXPECT_TRUE(reachable(roadmap, 0, 15, {}));
-  EXPECT_TRUE(reachable(roadmap, 0, 15, {12}));
-  EXPECT_FALSE(reachable(roadmap, 0, 15, {12, 13}));  // nothing else crosses the block's row
+  // Start 0 -> goal 15 is reachable through each of the three ways across the central wall alone.
+  EXPECT_TRUE(reachable(roadmap, 0, 15, {27, 13}));
+  EXPECT_TRUE(reachable(roadmap, 0, 15, {12, 13}));
+  EXPECT_TRUE(reachable(roadmap, 0, 15, {12, 27}));
+  EXPECT_FALSE(reachable(roadmap, 0, 15, {12, 13, 27}));  // nothing else crosses the wall's row
 }
 
 }  // namespace
