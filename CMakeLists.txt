@@ -60,6 +60,12 @@ add_test(NAME roadmap_tool_rejects_roadmap_on_wrong_map
   COMMAND roadmap_tool --map ${CMAKE_CURRENT_SOURCE_DIR}/maps/paper_room.yaml
           --roadmap ${CMAKE_CURRENT_SOURCE_DIR}/maps/office_roadmap.yaml)
 set_tests_properties(roadmap_tool_rejects_roadmap_on_wrong_map PROPERTIES WILL_FAIL TRUE)
+# Same seed, fresh process: the shipped corridor roadmap must come out byte for byte.
+add_test(NAME roadmap_tool_reproduces_corridor_roadmap
+  COMMAND sh -c "$<TARGET_FILE:roadmap_tool> --map ${CMAKE_CURRENT_SOURCE_DIR}/maps/corridor.yaml --nodes 200 \
+--seed 1 --planner prm --k 8 --out ${CMAKE_CURRENT_BINARY_DIR}/corridor_rebuilt.yaml > /dev/null && \
+${CMAKE_COMMAND} -E compare_files ${CMAKE_CURRENT_BINARY_DIR}/corridor_rebuilt.yaml \
+${CMAKE_CURRENT_SOURCE_DIR}/maps/corridor_roadmap.yaml")
 
 # ---- benchmarks ----
 add_executable(roadmap_bench bench/roadmap_bench.cpp)

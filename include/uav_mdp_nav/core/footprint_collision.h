@@ -57,7 +57,8 @@ private:
 
 /// Fast checker for Monte Carlo inner loops: a precomputed field of conservative clearance (distance to the
 /// nearest blocked cell boundary) sampled on a grid `supersampling` times finer than the map, built with
-/// cv::distanceTransform (DIST_L2, DIST_MASK_PRECISE). isFree() is one lookup and one compare.
+/// cv::distanceTransform (DIST_L2, DIST_MASK_PRECISE: the exact Euclidean transform of Felzenszwalb & Huttenlocher
+/// 2012). isFree() is one lookup and one compare.
 ///
 /// Consistency with FclCollisionChecker: the stored value is a lower bound of the true clearance at every point
 /// of its sub-cell (sub-cell size h = resolution / supersampling), so isFree() == true implies the FCL checker says
