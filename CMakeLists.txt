@@ -28,6 +28,9 @@ find_package(Boost REQUIRED)
 # ---------------------------------------------------------------- messages, services, actions
 set(UAV_MSG_FILES
   ControllerStatus.msg
+  Roadmap.msg
+  RoadmapEdge.msg
+  RoadmapNode.msg
 )
 add_message_files(FILES ${UAV_MSG_FILES})
 generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs actionlib_msgs)
@@ -47,6 +50,10 @@ set(UAV_CORE_SOURCES
   src/core/closed_loop.cpp
   src/core/unicycle_simulator.cpp
   src/core/transition_estimator.cpp
+  src/core/occupancy_map.cpp
+  src/core/footprint_collision.cpp
+  src/core/roadmap.cpp
+  src/core/prm_builder.cpp
 )
 add_library(uav_mdp_nav_core ${UAV_CORE_SOURCES})
 target_include_directories(uav_mdp_nav_core PUBLIC
@@ -57,7 +64,7 @@ target_compile_options(uav_mdp_nav_core PRIVATE ${UAV_WARNINGS})
 set_target_properties(uav_mdp_nav_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ---------------------------------------------------------------- ROS glue (conversions, parameter loading)
-add_library(uav_mdp_nav_ros src/ros/conversions.cpp src/ros/param_loading.cpp)
+add_library(uav_mdp_nav_ros src/ros/conversions.cpp src/ros/param_loading.cpp src/ros/map_conversions.cpp)
 target_include_directories(uav_mdp_nav_ros PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(uav_mdp_nav_ros PUBLIC uav_mdp_nav_core ${catkin_LIBRARIES})
 target_compile_options(uav_mdp_nav_ros PRIVATE ${UAV_WARNINGS})
@@ -74,6 +81,7 @@ endfunction()
 uav_add_node(unicycle_sim src/nodes/unicycle_sim_node.cpp)
 uav_add_node(switching_controller src/nodes/switching_controller_node.cpp)
 uav_add_node(waypoint_follower src/nodes/waypoint_follower_node.cpp)
+uav_add_node(roadmap_builder src/nodes/roadmap_builder_node.cpp)
 
 # ---------------------------------------------------------------- command-line tools (ROS-free)
 function(uav_add_tool name)
@@ -85,6 +93,7 @@ function(uav_add_tool name)
 endfunction()
 
 uav_add_tool(controller_compare src/tools/controller_compare.cpp)
+uav_add_tool(roadmap_tool src/tools/roadmap_tool.cpp)
 
 # ---------------------------------------------------------------- benchmarks (Google Benchmark)
 find_package(benchmark QUIET)
@@ -93,9 +102,11 @@ if(benchmark_FOUND)
     add_executable(${name} ${ARGN})
     target_link_libraries(${name} uav_mdp_nav_core benchmark::benchmark)
     target_compile_options(${name} PRIVATE ${UAV_WARNINGS})
+    target_compile_definitions(${name} PRIVATE UAV_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
   endfunction()
   uav_add_benchmark(bench_closed_loop bench/closed_loop_bench.cpp)
+  uav_add_benchmark(bench_roadmap bench/roadmap_bench.cpp)
 else()
   message(WARNING "Google Benchmark not found (libbenchmark-dev): benchmarks are not built")
 endif()
@@ -114,6 +125,15 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_switching_controller test/unit/test_switching_controller.cpp)
   uav_add_unit_test(test_core_is_ros_free test/unit/test_core_is_ros_free.cpp)
   uav_add_unit_test(test_transition_estimator test/unit/test_transition_estimator.cpp)
+  uav_add_unit_test(test_occupancy_map test/unit/test_occupancy_map.cpp)
+  uav_add_unit_test(test_footprint_collision test/unit/test_footprint_collision.cpp)
+  uav_add_unit_test(test_roadmap test/unit/test_roadmap.cpp)
+  uav_add_unit_test(test_prm_builder test/unit/test_prm_builder.cpp)
+  # The command-line tools, run as a user would (exit codes, JSON, files).
+  uav_add_unit_test(test_tools test/unit/test_tools.cpp)
+  target_link_libraries(test_tools nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_tools PRIVATE UAV_TOOL_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
+  add_dependencies(test_tools controller_compare roadmap_tool)
 
   # ROS glue tests (no master needed either).
   catkin_add_gtest(test_ros_conversions test/unit/test_ros_conversions.cpp)
@@ -124,6 +144,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/rostest/controller_sim.test)
   add_rostest(test/rostest/controller_bad_input.test)
+  add_rostest(test/rostest/roadmap_builder.test)
 endif()
 
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})

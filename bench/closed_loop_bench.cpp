@@ -6,7 +6,7 @@
 
 namespace
 {
-using namespace uav_mdp_nav;
+using namespace uav_mdp_nav::core;
 
 void runFlights(benchmark::State& state, NoiseMode mode, ControllerKind kind)
 {

@@ -6,6 +6,8 @@
 
 namespace uav_mdp_nav
 {
+namespace core
+{
 std::string ClosedLoopConfig::validate() const
 {
   std::ostringstream error;
@@ -39,4 +41,5 @@ ClosedLoopResult flyClosedLoop(const Pose2D& start, const Pose2D& target, const 
                        });
 }
 
+}  // namespace core
 }  // namespace uav_mdp_nav

@@ -4,6 +4,8 @@
 
 namespace uav_mdp_nav
 {
+namespace core
+{
 std::string ControllerParams::validate() const
 {
   const std::pair<const char*, double> positive_fields[] = {
@@ -58,4 +60,5 @@ const char* toString(ControlMode mode)
   return "UNKNOWN";
 }
 
+}  // namespace core
 }  // namespace uav_mdp_nav

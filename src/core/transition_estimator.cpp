@@ -5,6 +5,8 @@
 
 namespace uav_mdp_nav
 {
+namespace core
+{
 std::string TransitionEstimatorParams::validate() const
 {
   std::ostringstream error;
@@ -82,4 +84,5 @@ double nominalTraverseTime(const Hop& hop, const TransitionEstimatorParams& para
   return flight.arrived ? flight.time_s : std::numeric_limits<double>::infinity();
 }
 
+}  // namespace core
 }  // namespace uav_mdp_nav

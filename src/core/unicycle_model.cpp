@@ -4,6 +4,8 @@
 
 namespace uav_mdp_nav
 {
+namespace core
+{
 namespace
 {
 bool isNonNegativeFinite(double value)
@@ -87,4 +89,5 @@ Eigen::Matrix<double, 3, 2> noiseJacobian(const Pose2D& pose, double dt)
 }
 }  // namespace unicycle
 
+}  // namespace core
 }  // namespace uav_mdp_nav

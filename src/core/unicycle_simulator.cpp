@@ -5,6 +5,8 @@
 
 namespace uav_mdp_nav
 {
+namespace core
+{
 std::string SimulatorParams::validate() const
 {
   std::ostringstream error;
@@ -82,4 +84,5 @@ VelocityReading UnicycleSimulator::takeVelocityReading()
   return reading;
 }
 
+}  // namespace core
 }  // namespace uav_mdp_nav

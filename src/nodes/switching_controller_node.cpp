@@ -23,6 +23,8 @@
 
 namespace uav_mdp_nav
 {
+using namespace core;  // this file glues the core to ROS
+
 class SwitchingControllerNode
 {
 public:

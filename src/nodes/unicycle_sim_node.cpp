@@ -19,6 +19,8 @@
 
 namespace uav_mdp_nav
 {
+using namespace core;  // this file glues the core to ROS
+
 class UnicycleSimNode
 {
 public:

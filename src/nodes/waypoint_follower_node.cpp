@@ -20,6 +20,8 @@
 
 namespace uav_mdp_nav
 {
+using namespace core;  // this file glues the core to ROS
+
 namespace
 {
 /// Reads [[x, y, theta], ...]; throws ParamError naming the entry.

@@ -5,6 +5,8 @@
 
 namespace uav_mdp_nav
 {
+using namespace core;  // this file glues the core to ROS
+
 double yawFromQuaternion(const geometry_msgs::Quaternion& q)
 {
   return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));

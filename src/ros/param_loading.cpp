@@ -5,6 +5,8 @@
 
 namespace uav_mdp_nav
 {
+using namespace core;  // this file glues the core to ROS
+
 double loadPositiveParam(const ros::NodeHandle& nh, const std::string& name, double default_value)
 {
   double value = default_value;

@@ -14,7 +14,7 @@
 
 namespace
 {
-using uav_mdp_nav::Pose2D;
+using uav_mdp_nav::core::Pose2D;
 
 /// Parses "x,y,theta" into a pose; throws CLI::ValidationError naming the flag on bad input.
 Pose2D parsePose(const std::string& flag, const std::string& text)
@@ -52,7 +52,7 @@ Pose2D parsePose(const std::string& flag, const std::string& text)
   return {values[0], values[1], values[2]};
 }
 
-nlohmann::json summarize(const uav_mdp_nav::ClosedLoopResult& result)
+nlohmann::json summarize(const uav_mdp_nav::core::ClosedLoopResult& result)
 {
   return {{"final_position_error_m", result.final_error.position},
           {"final_heading_error_rad", std::abs(result.final_error.theta)},
@@ -61,8 +61,8 @@ nlohmann::json summarize(const uav_mdp_nav::ClosedLoopResult& result)
           {"final_pose", {result.final_pose.x, result.final_pose.y, result.final_pose.theta}}};
 }
 
-void writeCsv(const std::string& path, const std::vector<uav_mdp_nav::TrajectorySample>& dfl,
-              const std::vector<uav_mdp_nav::TrajectorySample>& switching)
+void writeCsv(const std::string& path, const std::vector<uav_mdp_nav::core::TrajectorySample>& dfl,
+              const std::vector<uav_mdp_nav::core::TrajectorySample>& switching)
 {
   std::ofstream out(path);
   if (!out)
@@ -70,13 +70,13 @@ void writeCsv(const std::string& path, const std::vector<uav_mdp_nav::Trajectory
     throw std::runtime_error("cannot write --csv file '" + path + "'");
   }
   out << "controller,time_s,x,y,theta,v,w,mode,position_error_m,heading_error_rad\n";
-  const auto write = [&out](const char* name, const std::vector<uav_mdp_nav::TrajectorySample>& samples)
+  const auto write = [&out](const char* name, const std::vector<uav_mdp_nav::core::TrajectorySample>& samples)
   {
     for (const auto& s : samples)
     {
       out << name << ',' << s.time_s << ',' << s.pose.x << ',' << s.pose.y << ',' << s.pose.theta << ','
           << s.control.command.linear << ',' << s.control.command.angular << ','
-          << uav_mdp_nav::toString(s.control.mode) << ',' << s.control.error.position << ',' << s.control.error.theta
+          << uav_mdp_nav::core::toString(s.control.mode) << ',' << s.control.error.position << ',' << s.control.error.theta
           << '\n';
     }
   };
@@ -91,8 +91,8 @@ int main(int argc, char** argv)
   std::string start_text = "0,0,1.5";
   std::string target_text = "1,4,0";
   std::string csv_path;
-  uav_mdp_nav::ClosedLoopConfig config;
-  uav_mdp_nav::ControllerParams params;
+  uav_mdp_nav::core::ClosedLoopConfig config;
+  uav_mdp_nav::core::ControllerParams params;
   app.add_option("--start", start_text, "start pose x,y,theta (m, m, rad)")->capture_default_str();
   app.add_option("--target", target_text, "target pose x,y,theta (m, m, rad)")->capture_default_str();
   app.add_option("--csv", csv_path, "write both trajectories to this CSV file");
@@ -116,12 +116,12 @@ int main(int argc, char** argv)
         return 2;
       }
     }
-    std::vector<uav_mdp_nav::TrajectorySample> dfl_trajectory, switching_trajectory;
-    config.controller = uav_mdp_nav::ControllerKind::DflOnly;
-    const auto dfl = uav_mdp_nav::flyClosedLoop(start, target, params, config, nullptr, nullptr, &dfl_trajectory);
-    config.controller = uav_mdp_nav::ControllerKind::Switching;
+    std::vector<uav_mdp_nav::core::TrajectorySample> dfl_trajectory, switching_trajectory;
+    config.controller = uav_mdp_nav::core::ControllerKind::DflOnly;
+    const auto dfl = uav_mdp_nav::core::flyClosedLoop(start, target, params, config, nullptr, nullptr, &dfl_trajectory);
+    config.controller = uav_mdp_nav::core::ControllerKind::Switching;
     const auto switching =
-        uav_mdp_nav::flyClosedLoop(start, target, params, config, nullptr, nullptr, &switching_trajectory);
+        uav_mdp_nav::core::flyClosedLoop(start, target, params, config, nullptr, nullptr, &switching_trajectory);
     if (!csv_path.empty())
     {
       writeCsv(csv_path, dfl_trajectory, switching_trajectory);

@@ -1,8 +1,10 @@
 """Shared helpers of the rostest nodes: waiting on conditions by wall-clock deadline (sim time may run at any
 speed) and reading yaw from messages."""
 import math
+import subprocess
 import time
 
+import roslib.packages
 import rospy
 
 
@@ -22,3 +24,14 @@ def yaw_of(q):
 
 def wrap(angle):
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def run_node(node_type, *params):
+    """Runs a node of this package with private parameters (name, value) and returns (exit code, output). It must
+    exit by itself within 60 s (a node refusing to start)."""
+    binary = roslib.packages.find_node("uav_mdp_nav", node_type)[0]
+    # A fresh node name each run: private parameters set on the command line stay on the parameter server.
+    name = "bad_%s_%s_%d" % (node_type, "_".join(p[0] for p in params), int(time.time() * 1000) % 100000)
+    args = [binary, "__name:=" + name] + ["_%s:=%s" % p for p in params]
+    done = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=60)
+    return done.returncode, done.stdout.decode(errors="replace")

@@ -2,19 +2,17 @@
 """rostest: NaN/inf in targets, poses and cmd_vel, wrong frames, and invalid parameters get a clear error that
 names the value, and the drone is stopped; nothing crashes."""
 import math
-import subprocess
 import sys
 import threading
 import unittest
 
-import roslib.packages
 import rospy
 import rostest
 from geometry_msgs.msg import PoseStamped, Twist
 from nav_msgs.msg import Odometry
 from uav_mdp_nav.msg import ControllerStatus
 
-from rostest_helpers import wait_for
+from rostest_helpers import run_node, wait_for
 
 
 def pose_stamped(x, y, frame="map"):
@@ -24,16 +22,6 @@ def pose_stamped(x, y, frame="map"):
     msg.pose.position.y = y
     msg.pose.orientation.w = 1.0
     return msg
-
-
-def run_node(node_type, *params):
-    """Runs a node with private parameters; returns (exit code, output). It must exit by itself."""
-    binary = roslib.packages.find_node("uav_mdp_nav", node_type)[0]
-    # A fresh node name each run: private parameters set on the command line stay on the parameter server.
-    name = "bad_%s_%s" % (node_type, "_".join(p[0] for p in params))
-    args = [binary, "__name:=" + name] + ["_%s:=%s" % p for p in params]
-    done = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=60)
-    return done.returncode, done.stdout.decode(errors="replace")
 
 
 class BadInputTest(unittest.TestCase):

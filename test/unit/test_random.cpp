@@ -5,8 +5,8 @@
 
 #include "uav_mdp_nav/core/random.h"
 
-using uav_mdp_nav::RandomSource;
-using uav_mdp_nav::Xoshiro256Plus;
+using uav_mdp_nav::core::RandomSource;
+using uav_mdp_nav::core::Xoshiro256Plus;
 
 TEST(Random, SameSeedSameSequenceDifferentSeedDifferent)
 {

@@ -5,6 +5,7 @@
 #include "uav_mdp_nav/ros/conversions.h"
 
 using namespace uav_mdp_nav;
+using namespace uav_mdp_nav::core;
 
 TEST(Conversions, PoseRoundTrip)
 {

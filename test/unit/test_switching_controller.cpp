@@ -6,7 +6,7 @@
 
 namespace
 {
-using namespace uav_mdp_nav;
+using namespace uav_mdp_nav::core;
 
 // Starts on rings around the target, every heading, including facing away; the controller starts from rest.
 std::vector<Pose2D> startPosesAround(const Pose2D& target)

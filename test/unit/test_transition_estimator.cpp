@@ -6,7 +6,7 @@
 
 namespace
 {
-using namespace uav_mdp_nav;
+using namespace uav_mdp_nav::core;
 
 struct FreeSpace
 {

@@ -8,7 +8,7 @@
 
 namespace
 {
-using namespace uav_mdp_nav;
+using namespace uav_mdp_nav::core;
 
 Eigen::Vector3d toVector(const Pose2D& p)
 {

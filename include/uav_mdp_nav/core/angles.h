@@ -4,6 +4,8 @@
 
 namespace uav_mdp_nav
 {
+namespace core
+{
 /// Wraps an angle to [-pi, pi). Every angle difference and innovation goes through this (DESIGN.md, eq. 5).
 inline double wrapAngle(double angle_rad)
 {
@@ -20,4 +22,5 @@ inline double wrapAngle(double angle_rad)
   return wrapped - M_PI;
 }
 
+}  // namespace core
 }  // namespace uav_mdp_nav

@@ -11,6 +11,8 @@
 
 namespace uav_mdp_nav
 {
+namespace core
+{
 /// Which controller closes the loop.
 enum class ControllerKind
 {
@@ -111,4 +113,5 @@ ClosedLoopResult flyClosedLoop(const Pose2D& start, const Pose2D& target, const 
                                const ClosedLoopConfig& config, const NoisyUnicycle* noise = nullptr,
                                RandomSource* rng = nullptr, std::vector<TrajectorySample>* trajectory = nullptr);
 
+}  // namespace core
 }  // namespace uav_mdp_nav

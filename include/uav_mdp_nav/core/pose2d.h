@@ -2,6 +2,8 @@
 
 namespace uav_mdp_nav
 {
+namespace core
+{
 /// A planar pose in a world frame (REP-103: metres, radians, counter-clockwise from +x).
 struct Pose2D
 {
@@ -17,4 +19,5 @@ struct Velocity2D
   double angular = 0.0;  ///< rad/s, counter-clockwise
 };
 
+}  // namespace core
 }  // namespace uav_mdp_nav

@@ -7,6 +7,8 @@
 
 namespace uav_mdp_nav
 {
+namespace core
+{
 /// xoshiro256+ (Blackman & Vigna 2018): a small, fast, seedable 64-bit generator. It satisfies the C++
 /// UniformRandomBitGenerator concept, so std:: and boost:: distributions accept it.
 class Xoshiro256Plus
@@ -78,4 +80,5 @@ private:
   boost::random::normal_distribution<double> normal_;
 };
 
+}  // namespace core
 }  // namespace uav_mdp_nav

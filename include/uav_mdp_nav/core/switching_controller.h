@@ -9,6 +9,8 @@
 
 namespace uav_mdp_nav
 {
+namespace core
+{
 /// Gains and limits of the switching controller (paper Sec. II-C, III-C). Defaults are the shipped ones.
 struct ControllerParams
 {
@@ -210,4 +212,5 @@ private:
   ControlMode mode_ = ControlMode::Idle;
 };
 
+}  // namespace core
 }  // namespace uav_mdp_nav

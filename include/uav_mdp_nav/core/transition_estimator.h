@@ -17,6 +17,8 @@
 
 namespace uav_mdp_nav
 {
+namespace core
+{
 /// Settings of the estimator; defaults are the shipped ones.
 struct TransitionEstimatorParams
 {
@@ -183,4 +185,5 @@ std::vector<HopEstimate> estimateTransitions(const FootprintChecker& checker, co
   return estimates;
 }
 
+}  // namespace core
 }  // namespace uav_mdp_nav

@@ -11,6 +11,8 @@
 
 namespace uav_mdp_nav
 {
+namespace core
+{
 /// When the motion noise (n_v, n_w) is drawn.
 enum class NoiseMode
 {
@@ -111,4 +113,5 @@ private:
   double rollout_z_w_ = 0.0;
 };
 
+}  // namespace core
 }  // namespace uav_mdp_nav

@@ -9,6 +9,8 @@
 
 namespace uav_mdp_nav
 {
+namespace core
+{
 /// Settings of the kinematic stand-in for the Bebop2.
 struct SimulatorParams
 {
@@ -69,4 +71,5 @@ private:
   double flown_time_s_ = 0.0;
 };
 
+}  // namespace core
 }  // namespace uav_mdp_nav

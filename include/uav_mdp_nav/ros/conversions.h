@@ -15,11 +15,11 @@ namespace uav_mdp_nav
 double yawFromQuaternion(const geometry_msgs::Quaternion& q);
 geometry_msgs::Quaternion quaternionFromYaw(double yaw_rad);
 
-Pose2D fromMsg(const geometry_msgs::Pose& pose);
-geometry_msgs::Pose toMsg(const Pose2D& pose);
+core::Pose2D fromMsg(const geometry_msgs::Pose& pose);
+geometry_msgs::Pose toMsg(const core::Pose2D& pose);
 
-Velocity2D fromMsg(const geometry_msgs::Twist& twist);
-geometry_msgs::Twist toMsg(const Velocity2D& velocity);
+core::Velocity2D fromMsg(const geometry_msgs::Twist& twist);
+geometry_msgs::Twist toMsg(const core::Velocity2D& velocity);
 
 /// Name of the first non-finite field ("position.x", "orientation.w", ...), or empty when all are finite.
 std::string firstNonFiniteField(const geometry_msgs::Pose& pose);

@@ -36,10 +36,10 @@ void loadParam(const ros::NodeHandle& nh, const std::string& name, T& value)
 /// Reads a parameter that must be a finite number > 0 (a rate, a period, a timeout).
 double loadPositiveParam(const ros::NodeHandle& nh, const std::string& name, double default_value);
 
-/// Controller gains and limits (the field names of ControllerParams), validated; throws ParamError.
-ControllerParams loadControllerParams(const ros::NodeHandle& nh);
+/// Controller gains and limits (the field names of core::ControllerParams), validated; throws ParamError.
+core::ControllerParams loadControllerParams(const ros::NodeHandle& nh);
 
 /// Motion noise of eq. 4 (eta_v, eta_w, sigma_v, sigma_w, noise_mode), validated; throws ParamError.
-MotionNoiseParams loadMotionNoiseParams(const ros::NodeHandle& nh);
+core::MotionNoiseParams loadMotionNoiseParams(const ros::NodeHandle& nh);
 
 }  // namespace uav_mdp_nav

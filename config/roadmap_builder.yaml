@@ -1,0 +1,22 @@
+# roadmap_builder: map + roadmap for the planner. Every key is optional but map_file; the value shown is the default.
+
+# map_server-format YAML (image, resolution, origin [x, y, 0], negate, occupied_thresh, free_thresh, mode).
+# Occupied, unknown and out-of-map cells all block the drone.
+# map_file: $(find uav_mdp_nav)/maps/paper_room.yaml   (set by the launch file)
+
+# A roadmap YAML (frame_id, nodes [{id, x, y}], edges [{from, to, length_m}]) to load instead of building one.
+# Every state and edge is checked against the map with the footprint; a collision stops the node.
+roadmap_file: ""
+# Write the roadmap in use (loaded or built) to this file ("" = don't).
+save_roadmap_file: ""
+frame_id: map
+# Radius of the drone's disc footprint (m, > 0): a Bebop2 with its hull.
+footprint_radius_m: 0.25
+
+# PRM build, when roadmap_file is empty (OMPL; every edge checked with the swept footprint every 2.5 cm, then FCL).
+prm_planner: prm            # prm | prmstar
+prm_nodes: 300              # states to grow the roadmap to (>= 0; 0 = time budget only)
+prm_k_nearest: 10           # PRM: connect each state to up to this many nearest (>= 1)
+prm_connection_radius_m: 0.0  # PRM: > 0 connects every pair within this radius instead of k nearest
+prm_time_budget_s: 0.0      # > 0: stop after this long even if prm_nodes is not reached
+prm_seed: 1                 # same seed, map and parameters => the same roadmap

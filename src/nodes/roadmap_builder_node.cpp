@@ -1,0 +1,160 @@
+// roadmap_builder: loads a map_server map, loads or builds (OMPL PRM) the roadmap, checks it with the drone's
+// footprint (FCL), and publishes both. Thin node around core OccupancyMap, FclCollisionChecker, buildPrmRoadmap.
+//
+// Publishes (latched): map (nav_msgs/OccupancyGrid), roadmap (uav_mdp_nav/Roadmap),
+//                      roadmap/markers (visualization_msgs/MarkerArray)
+// Parameters: see config/roadmap_builder.yaml. A missing or malformed map or roadmap, or a roadmap whose states
+// or edges collide, stops the node at start with an error naming the file, field or state ids.
+#include <chrono>
+
+#include <nav_msgs/OccupancyGrid.h>
+#include <ros/ros.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "uav_mdp_nav/core/footprint_collision.h"
+#include "uav_mdp_nav/core/occupancy_map.h"
+#include "uav_mdp_nav/core/prm_builder.h"
+#include "uav_mdp_nav/core/roadmap.h"
+#include "uav_mdp_nav/ros/map_conversions.h"
+#include "uav_mdp_nav/ros/param_loading.h"
+
+namespace uav_mdp_nav
+{
+using namespace core;  // this file glues the core to ROS
+
+class RoadmapBuilderNode
+{
+public:
+  RoadmapBuilderNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+  {
+    std::string map_file, roadmap_file, save_roadmap_file, frame_id = "map";
+    double footprint_radius_m = kDefaultFootprintRadiusM;
+    loadParam(pnh, "map_file", map_file);
+    loadParam(pnh, "roadmap_file", roadmap_file);
+    loadParam(pnh, "save_roadmap_file", save_roadmap_file);
+    loadParam(pnh, "frame_id", frame_id);
+    footprint_radius_m = loadPositiveParam(pnh, "footprint_radius_m", footprint_radius_m);
+    if (map_file.empty())
+    {
+      throw ParamError("parameter '" + pnh.resolveName("map_file") + "' is required (a map_server YAML file)");
+    }
+
+    const auto start = std::chrono::steady_clock::now();
+    const OccupancyMap map = OccupancyMap::loadFromYaml(map_file);
+    const DistanceFieldChecker field(map, footprint_radius_m);
+    const FclCollisionChecker fcl_checker(map, footprint_radius_m);
+    core::Roadmap roadmap = roadmap_file.empty() ? buildRoadmap(pnh, map, field, fcl_checker, frame_id)
+                                                 : loadRoadmap(roadmap_file, fcl_checker);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!save_roadmap_file.empty())
+    {
+      roadmap.save(save_roadmap_file);
+      ROS_INFO("roadmap_builder: saved the roadmap to %s", save_roadmap_file.c_str());
+    }
+    const std::size_t components = roadmap.componentCount();
+    ROS_INFO(
+        "roadmap_builder: map %s (%d x %d cells at %.3f m), roadmap with %zu states, %zu edges, %zu component%s, "
+        "footprint radius %.2f m, in %.2f s",
+        map_file.c_str(), map.width(), map.height(), map.resolution(), roadmap.nodeCount(), roadmap.edgeCount(),
+        components, components == 1 ? "" : "s", footprint_radius_m, seconds);
+    if (components > 1)
+    {
+      ROS_WARN("roadmap_builder: the roadmap has %zu components: some goals are unreachable from some starts",
+               components);
+    }
+
+    map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
+    roadmap_pub_ = nh.advertise<uav_mdp_nav::Roadmap>("roadmap", 1, true);
+    markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("roadmap/markers", 1, true);
+    const ros::Time stamp = ros::Time::now();
+    nav_msgs::OccupancyGrid grid = toMsg(map, frame_id);
+    grid.header.stamp = stamp;
+    grid.info.map_load_time = stamp;
+    map_pub_.publish(grid);
+    uav_mdp_nav::Roadmap roadmap_msg = toMsg(roadmap, footprint_radius_m);
+    roadmap_msg.header.stamp = stamp;
+    roadmap_pub_.publish(roadmap_msg);
+    markers_pub_.publish(roadmapMarkers(roadmap));
+  }
+
+private:
+  static core::Roadmap loadRoadmap(const std::string& roadmap_file, const FclCollisionChecker& fcl_checker)
+  {
+    core::Roadmap roadmap = core::Roadmap::load(roadmap_file);
+    const std::vector<RoadmapProblem> problems = validateAgainstMap(roadmap, fcl_checker);
+    if (!problems.empty())
+    {
+      std::string text = roadmap_file + ": " + std::to_string(problems.size()) + " states or edges collide:";
+      for (std::size_t i = 0; i < problems.size() && i < 10; ++i)
+      {
+        text += "\n  " + problems[i].message;
+      }
+      throw RoadmapError(text);
+    }
+    return roadmap;
+  }
+
+  static core::Roadmap buildRoadmap(const ros::NodeHandle& pnh, const OccupancyMap& map,
+                                    const DistanceFieldChecker& field, const FclCollisionChecker& fcl_checker,
+                                    const std::string& frame_id)
+  {
+    PrmParams params;
+    params.frame_id = frame_id;
+    std::string planner = "prm";
+    int nodes = static_cast<int>(params.node_count), k = static_cast<int>(params.k_nearest),
+        seed = static_cast<int>(params.seed);
+    loadParam(pnh, "prm_planner", planner);
+    loadParam(pnh, "prm_nodes", nodes);
+    loadParam(pnh, "prm_k_nearest", k);
+    loadParam(pnh, "prm_connection_radius_m", params.connection_radius_m);
+    loadParam(pnh, "prm_time_budget_s", params.time_budget_s);
+    loadParam(pnh, "prm_seed", seed);
+    if (nodes < 0 || k < 1 || seed < 0)
+    {
+      throw ParamError("parameters '" + pnh.resolveName("prm_nodes") + "' (>= 0), '" +
+                       pnh.resolveName("prm_k_nearest") + "' (>= 1) and '" + pnh.resolveName("prm_seed") +
+                       "' (>= 0) are out of range");
+    }
+    try
+    {
+      params.planner = parsePlanner(planner);
+      params.node_count = static_cast<std::size_t>(nodes);
+      params.k_nearest = static_cast<unsigned int>(k);
+      params.seed = static_cast<std::uint32_t>(seed);
+      params.validate();
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw ParamError(pnh.getNamespace() + ": " + e.what());
+    }
+    seedOmplOnce(params.seed);
+    ROS_INFO("roadmap_builder: building a %s roadmap of %zu states (seed %u)", planner.c_str(), params.node_count,
+             params.seed);
+    const PrmResult result = buildPrmRoadmap(map, field, &fcl_checker, params);
+    if (result.edges_rejected_by_fcl > 0)
+    {
+      ROS_INFO("roadmap_builder: FCL rejected %zu edges the distance field accepted", result.edges_rejected_by_fcl);
+    }
+    return result.roadmap;
+  }
+
+  ros::Publisher map_pub_, roadmap_pub_, markers_pub_;
+};
+}  // namespace uav_mdp_nav
+
+int main(int argc, char** argv)
+{
+  ros::init(argc, argv, "roadmap_builder");
+  ros::NodeHandle nh, pnh("~");  // outlive the node: the last handle going away shuts ROS down, and the log with it
+  try
+  {
+    uav_mdp_nav::RoadmapBuilderNode node(nh, pnh);
+    ros::spin();
+  }
+  catch (const std::exception& e)  // ParamError, MapLoadError, RoadmapError: each names the file and field
+  {
+    ROS_FATAL("roadmap_builder: %s", e.what());
+    return 1;
+  }
+  return 0;
+}

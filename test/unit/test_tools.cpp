@@ -1,0 +1,125 @@
+// The command-line tools, run as a user runs them: exit codes, JSON on stdout, files written.
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace
+{
+struct ToolRun
+{
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+ToolRun runTool(const std::string& tool, const std::string& args)
+{
+  const std::string command = std::string(UAV_TOOL_DIR) + "/" + tool + " " + args + " 2>&1";
+  ToolRun run;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr)
+  {
+    return run;
+  }
+  std::array<char, 4096> buffer;
+  size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+  {
+    run.output.append(buffer.data(), n);
+  }
+  const int status = pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+nlohmann::json jsonOf(const ToolRun& run)
+{
+  // Tools print one JSON document on stdout; stderr (merged here) only carries progress and errors before it.
+  const auto start = run.output.find('{');
+  return nlohmann::json::parse(run.output.substr(start == std::string::npos ? 0 : start));
+}
+
+std::string source(const std::string& relative) { return std::string(UAV_SOURCE_DIR) + "/" + relative; }
+}  // namespace
+
+TEST(ControllerCompareTool, PaperFig34Case)
+{
+  const auto csv = std::filesystem::temp_directory_path() / "uav_controller_compare_test.csv";
+  const ToolRun run = runTool("controller_compare", "--start 0,0,1.5 --target 1,4,0 --csv " + csv.string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json result = jsonOf(run);
+  EXPECT_LT(result["switching"]["final_heading_error_rad"].get<double>(), 0.02);
+  EXPECT_LT(result["switching"]["final_position_error_m"].get<double>(), 0.1);
+  EXPECT_GT(result["dfl"]["final_heading_error_rad"].get<double>(), 0.5);
+  EXPECT_GT(result["dfl"]["time_s"].get<double>(), 0.0);
+  std::ifstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("controller,time_s,x,y,theta", 0), 0u);
+  int rows = 0;
+  for (std::string line; std::getline(in, line);)
+  {
+    ++rows;
+  }
+  EXPECT_GT(rows, 100);
+}
+
+TEST(ControllerCompareTool, BadPoseNamesTheFlag)
+{
+  ToolRun run = runTool("controller_compare", "--start 1,2 --target 1,4,0");
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.output.find("--start"), std::string::npos) << run.output;
+  run = runTool("controller_compare", "--start 0,0,0 --target 1,nan,0");
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.output.find("--target"), std::string::npos) << run.output;
+  run = runTool("controller_compare", "--dt -0.1");
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.output.find("dt_s"), std::string::npos) << run.output;
+}
+
+TEST(RoadmapTool, ValidatesTheShippedPaperRoomRoadmap)
+{
+  const ToolRun run =
+      runTool("roadmap_tool", "--map " + source("maps/paper_room.yaml") + " --roadmap " +
+                                  source("maps/paper_room_roadmap.yaml"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json result = jsonOf(run);
+  EXPECT_EQ(result["nodes"].get<int>(), 28);
+  EXPECT_EQ(result["components"].get<int>(), 1);
+}
+
+TEST(RoadmapTool, RejectsARoadmapOnTheWrongMap)
+{
+  const ToolRun run = runTool("roadmap_tool", "--map " + source("maps/paper_room.yaml") + " --roadmap " +
+                                              source("maps/office_roadmap.yaml"));
+  EXPECT_NE(run.exit_code, 0) << run.output;
+}
+
+TEST(RoadmapTool, SameSeedReproducesTheShippedCorridorRoadmap)
+{
+  const auto out = std::filesystem::temp_directory_path() / "uav_corridor_rebuilt.yaml";
+  const ToolRun run = runTool("roadmap_tool", "--map " + source("maps/corridor.yaml") +
+                                              " --nodes 200 --seed 1 --planner prm --k 8 --out " + out.string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const auto slurp = [](const std::filesystem::path& path) {
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  };
+  EXPECT_EQ(slurp(out), slurp(source("maps/corridor_roadmap.yaml")));
+}
+
+TEST(RoadmapTool, MissingMapIsAClearError)
+{
+  const ToolRun run = runTool("roadmap_tool", "--map /nonexistent/map.yaml --nodes 10 --out /tmp/x.yaml");
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.output.find("/nonexistent/map.yaml"), std::string::npos) << run.output;
+}
