@@ -191,21 +191,28 @@ void BM_FclFlatMeshIsFreeWarehouse(benchmark::State& state)
 }
 BENCHMARK(BM_FclFlatMeshIsFreeWarehouse);
 
-void BM_FclIsFreeWarehouse(benchmark::State& state)
+/// One query per iteration over 4096 random warehouse points; `query(x, y)` returns whether it is free.
+template <typename Query>
+void queryLoop(benchmark::State& state, const OccupancyMap& map, Query&& query)
 {
-  const OccupancyMap& map = mapNamed("warehouse");
-  const FclCollisionChecker fcl_checker(map, 0.25);
   const std::vector<double> xy = randomPoints(map, 4096);
   std::size_t i = 0;
   std::size_t free_count = 0;
   for (auto _ : state)
   {
-    free_count += fcl_checker.isFree(xy[2 * i], xy[2 * i + 1]) ? 1 : 0;
+    free_count += query(xy[2 * i], xy[2 * i + 1]) ? 1 : 0;
     i = (i + 1) % 4096;
   }
   benchmark::DoNotOptimize(free_count);
-  state.counters["boxes"] = static_cast<double>(fcl_checker.obstacleBoxCount());
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
+}
+
+void BM_FclIsFreeWarehouse(benchmark::State& state)
+{
+  const OccupancyMap& map = mapNamed("warehouse");
+  const FclCollisionChecker fcl_checker(map, 0.25);
+  queryLoop(state, map, [&](double x, double y) { return fcl_checker.isFree(x, y); });
+  state.counters["boxes"] = static_cast<double>(fcl_checker.obstacleBoxCount());
 }
 BENCHMARK(BM_FclIsFreeWarehouse);
 
@@ -213,16 +220,7 @@ void BM_FclSegmentWarehouse(benchmark::State& state)
 {
   const OccupancyMap& map = mapNamed("warehouse");
   const FclCollisionChecker fcl_checker(map, 0.25);
-  const std::vector<double> xy = randomPoints(map, 4096);
-  std::size_t i = 0;
-  std::size_t free_count = 0;
-  for (auto _ : state)
-  {
-    free_count += fcl_checker.isSegmentFree(xy[2 * i], xy[2 * i + 1], xy[2 * i] + 0.7, xy[2 * i + 1] + 0.7) ? 1 : 0;
-    i = (i + 1) % 4096;
-  }
-  benchmark::DoNotOptimize(free_count);
-  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
+  queryLoop(state, map, [&](double x, double y) { return fcl_checker.isSegmentFree(x, y, x + 0.7, y + 0.7); });
 }
 BENCHMARK(BM_FclSegmentWarehouse);
 
@@ -230,16 +228,7 @@ void BM_DistanceFieldSegmentWarehouse(benchmark::State& state)
 {
   const OccupancyMap& map = mapNamed("warehouse");
   const DistanceFieldChecker field(map, 0.25);
-  const std::vector<double> xy = randomPoints(map, 4096);
-  std::size_t i = 0;
-  std::size_t free_count = 0;
-  for (auto _ : state)
-  {
-    free_count += field.isSegmentFree(xy[2 * i], xy[2 * i + 1], xy[2 * i] + 0.7, xy[2 * i + 1] + 0.7) ? 1 : 0;
-    i = (i + 1) % 4096;
-  }
-  benchmark::DoNotOptimize(free_count);
-  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
+  queryLoop(state, map, [&](double x, double y) { return field.isSegmentFree(x, y, x + 0.7, y + 0.7); });
 }
 BENCHMARK(BM_DistanceFieldSegmentWarehouse);
 
