@@ -46,6 +46,12 @@ set(UAV_CORE_SOURCES
   src/core/switching_controller.cpp
   src/core/closed_loop.cpp
   src/core/unicycle_simulator.cpp
+  src/core/marker_map.cpp
+  src/core/observation_model.cpp
+  src/core/ekf.cpp
+  src/core/pinhole_camera.cpp
+  src/core/camera_renderer.cpp
+  src/core/aruco_detector.cpp
 )
 add_library(uav_mdp_nav_core ${UAV_CORE_SOURCES})
 target_include_directories(uav_mdp_nav_core PUBLIC

@@ -1,0 +1,60 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <opencv2/aruco.hpp>
+#include <opencv2/core.hpp>
+
+#include "uav_mdp_nav/core/marker_map.h"
+#include "uav_mdp_nav/core/observation_model.h"
+#include "uav_mdp_nav/core/pinhole_camera.h"
+
+namespace uav_mdp_nav
+{
+/// Settings of the marker detector.
+struct ArucoDetectorParams
+{
+  PinholeCamera camera;
+  ObservationNoiseParams noise;  ///< eq. 6 covariance attached to each observation
+  /// Adaptive-threshold window sizes (px, odd, >= 3): fewer windows is faster; the defaults find markers from
+  /// about 12 px to 200 px side.
+  int threshold_window_min_px = 7;
+  int threshold_window_max_px = 27;
+  int threshold_window_step_px = 20;
+  bool subpixel_corners = true;  ///< cornerRefinementMethod SUBPIX: needed for cm-level range beyond ~2 m
+
+  /// Empty when valid, otherwise a message naming the bad field.
+  std::string validate() const;
+};
+
+/// The result of one frame.
+struct MarkerDetections
+{
+  std::vector<MarkerObservation> observations;  ///< markers the map knows, with range/bearing/incidence and R
+  std::vector<int> unknown_ids;                 ///< detected ids the map does not know (the caller reports them)
+};
+
+/// ArUco detection (Garrido-Jurado et al. 2014, OpenCV's cv::aruco) and per-marker pose by IPPE on the square,
+/// turned into the range/bearing observation of eq. 5 (corrected bearing sign, DESIGN.md) with the covariance of
+/// eq. 6.
+class ArucoDetector
+{
+public:
+  /// Throws std::invalid_argument when params are invalid.
+  ArucoDetector(const ArucoDetectorParams& params, const MarkerMap& markers);
+
+  /// Detects markers on an 8-bit grey image of the camera's size (throws std::invalid_argument otherwise).
+  MarkerDetections detect(const cv::Mat& grey) const;
+
+  const ArucoDetectorParams& params() const { return params_; }
+
+private:
+  ArucoDetectorParams params_;
+  const MarkerMap& markers_;
+  cv::Ptr<cv::aruco::Dictionary> dictionary_;
+  cv::Ptr<cv::aruco::DetectorParameters> detector_parameters_;
+  cv::Matx33d camera_matrix_;
+};
+
+}  // namespace uav_mdp_nav

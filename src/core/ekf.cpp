@@ -1,0 +1,167 @@
+#include "uav_mdp_nav/core/ekf.h"
+
+#include <cmath>
+#include <sstream>
+
+#include <Eigen/Dense>
+
+#include "uav_mdp_nav/core/angles.h"
+
+namespace uav_mdp_nav
+{
+namespace
+{
+bool isSymmetricPositiveDefinite(const Eigen::Matrix3d& m)
+{
+  if (!m.allFinite() || !m.isApprox(m.transpose(), 1e-9))
+  {
+    return false;
+  }
+  return Eigen::LLT<Eigen::Matrix3d>(m).info() == Eigen::Success;
+}
+}  // namespace
+
+std::string EkfParams::validate() const
+{
+  const std::string noise_error = motion_noise.validate();
+  if (!noise_error.empty())
+  {
+    return noise_error;
+  }
+  if (!(std::isfinite(gate_chi2) && gate_chi2 > 0.0))
+  {
+    std::ostringstream error;
+    error << "ekf 'gate_chi2' must be finite and > 0, got " << gate_chi2;
+    return error.str();
+  }
+  return {};
+}
+
+const char* toString(CorrectionStatus status)
+{
+  switch (status)
+  {
+    case CorrectionStatus::Accepted:
+      return "accepted";
+    case CorrectionStatus::Gated:
+      return "gated";
+    case CorrectionStatus::Rejected:
+      return "rejected";
+  }
+  return "unknown";
+}
+
+EkfLocalizer::EkfLocalizer(const EkfParams& params) : params_(params) {}
+
+std::string EkfLocalizer::initialize(const Pose2D& pose, const Eigen::Matrix3d& covariance)
+{
+  if (!(std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.theta)))
+  {
+    return "ekf initialize: 'pose' must be finite";
+  }
+  if (!isSymmetricPositiveDefinite(covariance))
+  {
+    return "ekf initialize: 'covariance' must be finite, symmetric and positive definite";
+  }
+  mean_ << pose.x, pose.y, wrapAngle(pose.theta);
+  covariance_ = covariance;
+  initialized_ = true;
+  return {};
+}
+
+std::string EkfLocalizer::predict(const Velocity2D& velocity, double dt)
+{
+  if (!initialized_)
+  {
+    return "ekf predict: filter not initialized";
+  }
+  if (!std::isfinite(velocity.linear) || !std::isfinite(velocity.angular))
+  {
+    return "ekf predict: control 'velocity' must be finite";
+  }
+  if (!(std::isfinite(dt) && dt >= 0.0))
+  {
+    return "ekf predict: 'dt' must be finite and >= 0";
+  }
+  if (dt == 0.0)
+  {
+    return {};
+  }
+  const Pose2D prior = pose();
+  const Eigen::Matrix3d a = unicycle::stateJacobian(prior, velocity, dt);               // eq. 12, corrected sign
+  const Eigen::Matrix<double, 3, 2> g = unicycle::noiseJacobian(prior, dt);             // DESIGN.md: 3x2 G
+  const Eigen::Matrix2d q = unicycle::noiseCovariance(params_.motion_noise, velocity);  // eq. 4
+  const Pose2D predicted = unicycle::propagate(prior, velocity, dt);  // eq. 3: f(mu, u, 0), not A mu + B u
+  mean_ << predicted.x, predicted.y, predicted.theta;
+  covariance_ = a * covariance_ * a.transpose() + g * q * g.transpose();  // eq. 14
+  covariance_ = 0.5 * (covariance_ + covariance_.transpose());
+  return {};
+}
+
+CorrectionResult EkfLocalizer::correct(const MarkerObservation& observation, const Eigen::Vector2d& landmark)
+{
+  CorrectionResult result;
+  if (!initialized_)
+  {
+    result.reason = "ekf correct: filter not initialized";
+    return result;
+  }
+  if (!std::isfinite(observation.range_m) || !std::isfinite(observation.bearing_rad))
+  {
+    result.reason = "ekf correct: observation of marker " + std::to_string(observation.id) +
+                    ": 'range_m' and 'bearing_rad' must be finite";
+    return result;
+  }
+  if (observation.range_m <= 0.0)
+  {
+    result.reason = "ekf correct: observation of marker " + std::to_string(observation.id) + ": 'range_m' must be > 0";
+    return result;
+  }
+  const Eigen::Matrix2d& r = observation.covariance;
+  if (!r.allFinite() || !r.isApprox(r.transpose(), 1e-9) || Eigen::LLT<Eigen::Matrix2d>(r).info() != Eigen::Success)
+  {
+    result.reason = "ekf correct: observation of marker " + std::to_string(observation.id) +
+                    ": 'covariance' must be finite, symmetric and positive definite";
+    return result;
+  }
+  if (!landmark.allFinite())
+  {
+    result.reason = "ekf correct: 'landmark' of marker " + std::to_string(observation.id) + " must be finite";
+    return result;
+  }
+  const Pose2D prior = pose();
+  if (std::hypot(landmark.x() - prior.x, landmark.y() - prior.y) < 1e-6)
+  {
+    result.reason =
+        "ekf correct: estimate coincides with marker " + std::to_string(observation.id) + " (bearing undefined)";
+    return result;
+  }
+
+  const Eigen::Vector2d expected = observation::predict(prior, landmark);  // z-hat, eq. 5
+  Eigen::Vector2d innovation(observation.range_m - expected(0), wrapAngle(observation.bearing_rad - expected(1)));
+  const Eigen::Matrix<double, 2, 3> h = observation::jacobian(prior, landmark);
+  const Eigen::Matrix2d s = h * covariance_ * h.transpose() + r;  // innovation covariance of eq. 17
+  const Eigen::LLT<Eigen::Matrix2d> s_llt(s);
+  result.mahalanobis_sq = innovation.dot(s_llt.solve(innovation));
+  if (!(result.mahalanobis_sq <= params_.gate_chi2))
+  {
+    result.status = CorrectionStatus::Gated;
+    std::ostringstream reason;
+    reason << "marker " << observation.id << " gated out: Mahalanobis^2 " << result.mahalanobis_sq << " > "
+           << params_.gate_chi2;
+    result.reason = reason.str();
+    return result;
+  }
+  // eq. 17: K = Sigma H^T S^-1 (S symmetric, so K^T = S^-1 H Sigma).
+  const Eigen::Matrix<double, 3, 2> k = s_llt.solve(h * covariance_).transpose();
+  mean_ += k * innovation;  // eq. 15
+  mean_(2) = wrapAngle(mean_(2));
+  // eq. 16 in Joseph form, (I-KH) Sigma (I-KH)^T + K R K^T: stays symmetric positive definite under rounding.
+  const Eigen::Matrix3d i_kh = Eigen::Matrix3d::Identity() - k * h;
+  covariance_ = i_kh * covariance_ * i_kh.transpose() + k * r * k.transpose();
+  covariance_ = 0.5 * (covariance_ + covariance_.transpose());
+  result.status = CorrectionStatus::Accepted;
+  return result;
+}
+
+}  // namespace uav_mdp_nav
