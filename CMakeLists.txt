@@ -132,3 +132,10 @@ endif()
 
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(DIRECTORY launch config maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---------------------------------------------------------------- localization (marker map, camera, detector, EKF)
+if(CATKIN_ENABLE_TESTING)
+  uav_add_unit_test(test_observation_model test/unit/test_observation_model.cpp)
+  uav_add_unit_test(test_marker_map test/unit/test_marker_map.cpp)
+  uav_add_unit_test(test_aruco_detection test/unit/test_aruco_detection.cpp)
+endif()

@@ -22,11 +22,17 @@ std::string ArucoDetectorParams::validate() const
     return error;
   }
   std::ostringstream message;
+  if (!(std::isfinite(max_range_m) && max_range_m > 0.0))
+  {
+    message << "detector 'max_range_m' must be finite and > 0, got " << max_range_m;
+    return message.str();
+  }
   if (threshold_window_min_px < 3 || threshold_window_max_px < threshold_window_min_px || threshold_window_step_px <= 0)
   {
     message << "detector threshold windows must satisfy 3 <= 'threshold_window_min_px' <= 'threshold_window_max_px' "
-               "and 'threshold_window_step_px' > 0, got "
-            << threshold_window_min_px << ", " << threshold_window_max_px << ", " << threshold_window_step_px;
+               "and 'threshold_window_step_px' > 0, and 'corner_refinement_window_px' >= 1, got "
+            << threshold_window_min_px << ", " << threshold_window_max_px << ", " << threshold_window_step_px << ", "
+            << corner_refinement_window_px;
   }
   return message.str();
 }
@@ -46,6 +52,7 @@ ArucoDetector::ArucoDetector(const ArucoDetectorParams& params, const MarkerMap&
   detector_parameters_->adaptiveThreshWinSizeStep = params_.threshold_window_step_px;
   detector_parameters_->cornerRefinementMethod =
       params_.subpixel_corners ? cv::aruco::CORNER_REFINE_SUBPIX : cv::aruco::CORNER_REFINE_NONE;
+  detector_parameters_->cornerRefinementWinSize = params_.corner_refinement_window_px;
 }
 
 MarkerDetections ArucoDetector::detect(const cv::Mat& grey) const
@@ -71,20 +78,26 @@ MarkerDetections ArucoDetector::detect(const cv::Mat& grey) const
       detections.unknown_ids.push_back(ids[i]);
       continue;
     }
-    // Object points in the order solvePnP's IPPE_SQUARE requires (the ArUco corner order): x right, y up.
-    const float half = static_cast<float>(0.5 * marker->size_m);
-    const std::vector<cv::Point3f> object = {
-        {-half, half, 0.f}, {half, half, 0.f}, {half, -half, 0.f}, {-half, -half, 0.f}};
-    cv::Vec3d rvec, tvec;
-    if (!cv::solvePnP(object, corners[i], camera_matrix_, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_IPPE_SQUARE))
+    // Per marker, since sizes may differ. (solvePnP's IPPE_SQUARE on OpenCV 4.6 returned a zero rotation here.)
+    std::vector<cv::Vec3d> rvecs, tvecs;
+    cv::aruco::estimatePoseSingleMarkers(std::vector<std::vector<cv::Point2f>>{corners[i]},
+                                         static_cast<float>(marker->size_m), camera_matrix_, cv::noArray(), rvecs,
+                                         tvecs);
+    if (tvecs.size() != 1 || !(tvecs[0][2] > 0.0))
     {
       continue;
     }
+    const cv::Vec3d& rvec = rvecs[0];
+    const cv::Vec3d& tvec = tvecs[0];
     // Camera frame: x right, y down, z forward. Horizontal range and counter-clockwise bearing (eq. 5).
     MarkerObservation observation;
     observation.id = ids[i];
     observation.range_m = std::hypot(tvec[0], tvec[2]);
     observation.bearing_rad = std::atan2(-tvec[0], tvec[2]);
+    if (observation.range_m > params_.max_range_m)
+    {
+      continue;
+    }
     // Incidence: the marker's normal (its z axis, pointing out of the face) against the line of sight back to
     // the camera, both projected on the horizontal plane.
     cv::Matx33d rotation;

@@ -15,7 +15,9 @@ namespace uav_mdp_nav
 {
 namespace
 {
-constexpr int kCellPx = 16;         // bitmap pixels per marker cell: sharp enough at 0.5 m, cheap to warp
+// Bitmaps at 1, 2, 4, ... 32 px per marker cell (a mipmap). Each marker is warped from the largest one not bigger
+// than its image, so the warp only magnifies: bilinear minification aliases the edges and biases the range by cm.
+constexpr int kMipLevels = 6;
 constexpr int kQuietZoneCells = 1;  // white border around the black square, in cells
 constexpr double kNearPlaneM = 0.05;
 
@@ -76,15 +78,22 @@ CameraRenderer::CameraRenderer(const CameraRendererParams& params, const MarkerM
   const cv::Ptr<cv::aruco::Dictionary> dictionary = cv::aruco::getPredefinedDictionary(markers_.dictionaryId());
   const int marker_cells = dictionary->markerSize + 2;  // data bits plus the one-cell black border
   quiet_zone_scale_ = static_cast<double>(marker_cells + 2 * kQuietZoneCells) / marker_cells;
-  const int border_px = kQuietZoneCells * kCellPx;
+  bordered_cells_ = marker_cells + 2 * kQuietZoneCells;
   for (const MarkerPose& marker : markers_.markers())
   {
-    cv::Mat black_square;
-    cv::aruco::drawMarker(dictionary, marker.id, marker_cells * kCellPx, black_square, 1);
-    cv::Mat bitmap;
-    cv::copyMakeBorder(black_square, bitmap, border_px, border_px, border_px, border_px, cv::BORDER_CONSTANT,
-                       cv::Scalar(255));
-    bitmaps_.push_back(bitmap);
+    std::vector<cv::Mat> levels;
+    for (int level = 0; level < kMipLevels; ++level)
+    {
+      const int cell_px = 1 << level;
+      cv::Mat black_square;
+      cv::aruco::drawMarker(dictionary, marker.id, marker_cells * cell_px, black_square, 1);
+      cv::Mat bitmap;
+      const int border_px = kQuietZoneCells * cell_px;
+      cv::copyMakeBorder(black_square, bitmap, border_px, border_px, border_px, border_px, cv::BORDER_CONSTANT,
+                         cv::Scalar(255));
+      levels.push_back(bitmap);
+    }
+    bitmaps_.push_back(levels);
   }
 }
 
@@ -157,7 +166,17 @@ cv::Mat CameraRenderer::render(const Pose2D& pose, std::vector<int>* visible_ids
             [](const Candidate& a, const Candidate& b) { return a.depth_m > b.depth_m; });
   for (const Candidate& c : candidates)
   {
-    const cv::Mat& bitmap = bitmaps_[c.index];
+    double longest_side_px = 0.0;
+    for (int k = 0; k < 4; ++k)
+    {
+      longest_side_px = std::max(longest_side_px, cv::norm(c.corners[(k + 1) % 4] - c.corners[k]));
+    }
+    int level = 0;
+    while (level + 1 < kMipLevels && (2 << level) * bordered_cells_ <= longest_side_px)
+    {
+      ++level;
+    }
+    const cv::Mat& bitmap = bitmaps_[c.index][level];
     const float edge = static_cast<float>(bitmap.cols) - 0.5f;  // outer edges of the bitmap's edge pixels
     const cv::Point2f source[4] = {{-0.5f, -0.5f}, {edge, -0.5f}, {edge, edge}, {-0.5f, edge}};
     const cv::Rect bounds = cv::boundingRect(std::vector<cv::Point2f>(c.corners.begin(), c.corners.end()));

@@ -19,10 +19,16 @@ struct ArucoDetectorParams
   ObservationNoiseParams noise;  ///< eq. 6 covariance attached to each observation
   /// Adaptive-threshold window sizes (px, odd, >= 3): fewer windows is faster; the defaults find markers from
   /// about 12 px to 200 px side.
-  int threshold_window_min_px = 7;
-  int threshold_window_max_px = 27;
-  int threshold_window_step_px = 20;
+  int threshold_window_min_px = 5;
+  int threshold_window_max_px = 25;
+  int threshold_window_step_px = 10;
   bool subpixel_corners = true;  ///< cornerRefinementMethod SUBPIX: needed for cm-level range beyond ~2 m
+  /// Half-size of the sub-pixel corner search window, px: small, so it cannot reach the marker's inner corners on
+  /// small (distant) markers.
+  int corner_refinement_window_px = 3;
+  /// Markers estimated farther than this are dropped: the range error grows with range squared (a fixed sub-pixel
+  /// corner bias), beyond what eq. 6's linear model describes (docs/localization_notes.md).
+  double max_range_m = 4.0;
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
@@ -35,7 +41,7 @@ struct MarkerDetections
   std::vector<int> unknown_ids;                 ///< detected ids the map does not know (the caller reports them)
 };
 
-/// ArUco detection (Garrido-Jurado et al. 2014, OpenCV's cv::aruco) and per-marker pose by IPPE on the square,
+/// ArUco detection (Garrido-Jurado et al. 2014, OpenCV's cv::aruco) and per-marker pose (estimatePoseSingleMarkers),
 /// turned into the range/bearing observation of eq. 5 (corrected bearing sign, DESIGN.md) with the covariance of
 /// eq. 6.
 class ArucoDetector

@@ -52,8 +52,9 @@ private:
   CameraRendererParams params_;
   const MarkerMap& markers_;
   LineOfSightFn line_of_sight_;
-  std::vector<cv::Mat> bitmaps_;   // per marker (map order), with the quiet zone
-  double quiet_zone_scale_ = 1.0;  // bordered side / marker side
+  std::vector<std::vector<cv::Mat>> bitmaps_;  // per marker (map order): mipmap levels, with the quiet zone
+  int bordered_cells_ = 8;                     // cells across a bitmap, quiet zone included
+  double quiet_zone_scale_ = 1.0;              // bordered side / marker side
   cv::RNG rng_;
 };
 

@@ -1,0 +1,242 @@
+// Detection on rendered frames at known poses: the renderer and the detector checked against each other and
+// against the geometry of eq. 5.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "uav_mdp_nav/core/angles.h"
+#include "uav_mdp_nav/core/aruco_detector.h"
+#include "uav_mdp_nav/core/camera_renderer.h"
+#include "uav_mdp_nav/core/observation_model.h"
+
+namespace
+{
+using namespace uav_mdp_nav;
+
+constexpr double kDeg = M_PI / 180.0;
+
+/// One marker at the origin on a wall x = 0, facing +x.
+MarkerMap singleMarker(int id = 7, double size_m = 0.2)
+{
+  return MarkerMap("DICT_4X4_50", {{id, 0.0, 0.0, 0.0, size_m, {}}});
+}
+
+/// A drone at distance_m from the marker at the origin, viewing_angle_rad off its normal, looking at it with
+/// the marker bearing_rad off the optical axis.
+Pose2D viewpoint(double distance_m, double viewing_angle_rad, double bearing_rad = 0.0)
+{
+  const double x = distance_m * std::cos(viewing_angle_rad);
+  const double y = distance_m * std::sin(viewing_angle_rad);
+  return {x, y, wrapAngle(std::atan2(-y, -x) - bearing_rad)};
+}
+
+CameraRendererParams realisticRendering()
+{
+  CameraRendererParams params;
+  params.blur_sigma_px = 0.5;
+  params.pixel_noise_std = 2.0;
+  params.seed = 11;
+  return params;
+}
+
+struct ViewError
+{
+  int frames = 0;
+  int detected = 0;
+  double max_range_error_m = 0.0;
+  double max_bearing_error_rad = 0.0;
+  double sum_range_error_m = 0.0;
+  double sum_bearing_error_rad = 0.0;
+};
+
+ViewError measure(CameraRenderer& renderer, const ArucoDetector& detector, const Pose2D& pose,
+                  const Eigen::Vector2d& landmark, int frames)
+{
+  ViewError error;
+  const Eigen::Vector2d truth = observation::predict(pose, landmark);
+  for (int f = 0; f < frames; ++f)
+  {
+    const MarkerDetections detections = detector.detect(renderer.render(pose));
+    ++error.frames;
+    if (detections.observations.size() != 1)
+    {
+      continue;
+    }
+    ++error.detected;
+    const double range_error = std::abs(detections.observations[0].range_m - truth(0));
+    const double bearing_error = std::abs(wrapAngle(detections.observations[0].bearing_rad - truth(1)));
+    error.max_range_error_m = std::max(error.max_range_error_m, range_error);
+    error.max_bearing_error_rad = std::max(error.max_bearing_error_rad, bearing_error);
+    error.sum_range_error_m += range_error;
+    error.sum_bearing_error_rad += bearing_error;
+  }
+  return error;
+}
+}  // namespace
+
+TEST(ArucoDetection, FrontalViewsBetweenOneAndThreeMetres)
+{
+  const MarkerMap map = singleMarker();
+  CameraRenderer renderer(realisticRendering(), map);
+  const ArucoDetector detector(ArucoDetectorParams{}, map);
+  for (double distance = 1.0; distance <= 3.0 + 1e-9; distance += 0.25)
+  {
+    for (double bearing_deg : {-20.0, 0.0, 20.0})
+    {
+      const Pose2D pose = viewpoint(distance, 0.0, bearing_deg * kDeg);
+      const ViewError error = measure(renderer, detector, pose, {0.0, 0.0}, 5);
+      EXPECT_EQ(error.detected, error.frames) << distance << " m, bearing " << bearing_deg;
+      EXPECT_LT(error.max_range_error_m, 0.03) << distance << " m, bearing " << bearing_deg;
+      EXPECT_LT(error.max_bearing_error_rad, 1.0 * kDeg) << distance << " m, bearing " << bearing_deg;
+    }
+  }
+}
+
+TEST(ArucoDetection, IncidenceAngleIsMeasured)
+{
+  const MarkerMap map = singleMarker();
+  CameraRenderer renderer(CameraRendererParams{}, map);
+  const ArucoDetector detector(ArucoDetectorParams{}, map);
+  for (double angle_deg : {0.0, 30.0, 50.0})
+  {
+    const MarkerDetections d = detector.detect(renderer.render(viewpoint(1.5, angle_deg * kDeg)));
+    ASSERT_EQ(d.observations.size(), 1u) << angle_deg;
+    EXPECT_NEAR(d.observations[0].incidence_rad, angle_deg * kDeg, 5.0 * kDeg) << angle_deg;
+    // eq. 6 covariance comes with the observation.
+    const Eigen::Matrix2d expected = observation::noiseCovariance(detector.params().noise, d.observations[0].range_m,
+                                                                  d.observations[0].incidence_rad);
+    EXPECT_TRUE(d.observations[0].covariance.isApprox(expected));
+  }
+}
+
+TEST(ArucoDetection, SweepDistanceAndViewingAngle)
+{
+  // The error table of docs/localization_notes.md: mean (max) errors over 3 bearings x 4 noisy frames.
+  const MarkerMap map = singleMarker();
+  CameraRenderer renderer(realisticRendering(), map);
+  ArucoDetectorParams params;
+  params.max_range_m = 10.0;  // measure beyond the default cut-off too
+  const ArucoDetector detector(params, map);
+  std::printf("| distance m | angle deg | detected | range err mean (max) cm | bearing err mean (max) deg |\n");
+  std::printf("|---|---|---|---|---|\n");
+  for (double distance : {0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0})
+  {
+    for (double angle_deg : {0.0, 20.0, 40.0, 60.0, 70.0})
+    {
+      ViewError total;
+      for (double bearing_deg : {-15.0, 0.0, 15.0})
+      {
+        const ViewError e =
+            measure(renderer, detector, viewpoint(distance, angle_deg * kDeg, bearing_deg * kDeg), {0.0, 0.0}, 4);
+        total.frames += e.frames;
+        total.detected += e.detected;
+        total.sum_range_error_m += e.sum_range_error_m;
+        total.sum_bearing_error_rad += e.sum_bearing_error_rad;
+        total.max_range_error_m = std::max(total.max_range_error_m, e.max_range_error_m);
+        total.max_bearing_error_rad = std::max(total.max_bearing_error_rad, e.max_bearing_error_rad);
+      }
+      const int n = std::max(total.detected, 1);
+      std::printf("| %.1f | %.0f | %d/%d | %.2f (%.2f) | %.2f (%.2f) |\n", distance, angle_deg, total.detected,
+                  total.frames, 100 * total.sum_range_error_m / n, 100 * total.max_range_error_m,
+                  total.sum_bearing_error_rad / n / kDeg, total.max_bearing_error_rad / kDeg);
+      if (distance <= 3.0 && angle_deg <= 60.0)
+      {
+        EXPECT_EQ(total.detected, total.frames) << distance << " m at " << angle_deg << " deg";
+      }
+      // Range error grows with distance squared (a fixed sub-pixel corner bias on a shrinking square).
+      if (total.detected > 0 && (distance <= 2.0 || (distance <= 3.0 && angle_deg <= 20.0)))
+      {
+        EXPECT_LT(total.max_range_error_m, 0.05) << distance << " m at " << angle_deg << " deg";
+        EXPECT_LT(total.max_bearing_error_rad, 1.0 * kDeg) << distance << " m at " << angle_deg << " deg";
+      }
+    }
+  }
+}
+
+TEST(CameraRenderer, DrawsOnlyMarkersInFrontFacingAndInsideTheImage)
+{
+  const MarkerMap map("DICT_4X4_50", {{1, 0.0, 0.0, 0.0, 0.2, {}},        // wall x = 0, facing +x
+                                      {2, 2.0, 3.0, -M_PI / 2, 0.2, {}},  // facing -y
+                                      {3, 4.0, 0.0, M_PI, 0.2, {}}});     // facing -x
+  CameraRenderer renderer(CameraRendererParams{}, map);
+  std::vector<int> visible;
+  renderer.render({2.0, 0.0, M_PI}, &visible);  // looking at marker 1; marker 3 behind; marker 2 out of view
+  EXPECT_EQ(visible, std::vector<int>({1}));
+  renderer.render({2.0, 0.0, 0.0}, &visible);  // looking at marker 3
+  EXPECT_EQ(visible, std::vector<int>({3}));
+  renderer.render({0.5, 1.0, -0.05}, &visible);  // marker 3 at ~76 deg incidence... beyond the image, none
+  EXPECT_TRUE(std::find(visible.begin(), visible.end(), 1) == visible.end());
+  // From behind marker 1 (x < 0, looking +x): its back is not drawn.
+  renderer.render({-2.0, 0.0, 0.0}, &visible);
+  EXPECT_TRUE(std::find(visible.begin(), visible.end(), 1) == visible.end());
+  EXPECT_TRUE(std::find(visible.begin(), visible.end(), 3) != visible.end());
+}
+
+TEST(CameraRenderer, IncidenceBeyondLimitIsNotDrawn)
+{
+  const MarkerMap map = singleMarker();
+  CameraRenderer renderer(CameraRendererParams{}, map);
+  std::vector<int> visible;
+  renderer.render(viewpoint(2.0, 70.0 * kDeg), &visible);
+  EXPECT_EQ(visible.size(), 1u);
+  renderer.render(viewpoint(2.0, 84.0 * kDeg), &visible);
+  EXPECT_TRUE(visible.empty());
+}
+
+TEST(CameraRenderer, LineOfSightHidesMarkersBehindWalls)
+{
+  const MarkerMap map = singleMarker();
+  int calls = 0;
+  // A wall along x = 1 between y = -1 and 1.
+  CameraRenderer renderer(CameraRendererParams{}, map,
+                          [&calls](double x0, double, double x1, double)
+                          {
+                            ++calls;
+                            return !((x0 - 1.0) * (x1 - 1.0) < 0.0);
+                          });
+  std::vector<int> visible;
+  renderer.render(viewpoint(2.0, 0.0), &visible);
+  EXPECT_TRUE(visible.empty());
+  EXPECT_TRUE(
+      ArucoDetector(ArucoDetectorParams{}, map).detect(renderer.render(viewpoint(2.0, 0.0))).observations.empty());
+  renderer.render(viewpoint(0.8, 0.0), &visible);
+  EXPECT_EQ(visible.size(), 1u);
+  EXPECT_GT(calls, 0);
+}
+
+TEST(CameraRenderer, SeededNoiseIsReproducible)
+{
+  const MarkerMap map = singleMarker();
+  CameraRenderer a(realisticRendering(), map), b(realisticRendering(), map);
+  const cv::Mat fa = a.render(viewpoint(1.5, 0.2));
+  const cv::Mat fb = b.render(viewpoint(1.5, 0.2));
+  EXPECT_EQ(cv::norm(fa, fb, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(fa, a.render(viewpoint(1.5, 0.2)), cv::NORM_INF), 0.0);  // fresh noise each frame
+}
+
+TEST(ArucoDetection, UnknownIdsAreReturnedSeparately)
+{
+  const MarkerMap world("DICT_4X4_50", {{5, 0.0, 0.3, 0.0, 0.2, {}}, {9, 0.0, -0.3, 0.0, 0.2, {}}});
+  const MarkerMap known("DICT_4X4_50", {{5, 0.0, 0.3, 0.0, 0.2, {}}});
+  CameraRenderer renderer(CameraRendererParams{}, world);
+  const ArucoDetector detector(ArucoDetectorParams{}, known);
+  const MarkerDetections d = detector.detect(renderer.render(viewpoint(1.5, 0.0)));
+  ASSERT_EQ(d.observations.size(), 1u);
+  EXPECT_EQ(d.observations[0].id, 5);
+  EXPECT_EQ(d.unknown_ids, std::vector<int>({9}));
+}
+
+TEST(ArucoDetection, RejectsWrongImages)
+{
+  const MarkerMap map = singleMarker();
+  const ArucoDetector detector(ArucoDetectorParams{}, map);
+  EXPECT_THROW(detector.detect(cv::Mat(100, 100, CV_8UC1, cv::Scalar(0))), std::invalid_argument);
+  EXPECT_THROW(detector.detect(cv::Mat(480, 640, CV_8UC3, cv::Scalar(0))), std::invalid_argument);
+  EXPECT_TRUE(detector.detect(cv::Mat(480, 640, CV_8UC1, cv::Scalar(128))).observations.empty());
+  ArucoDetectorParams bad;
+  bad.camera.fx_px = std::nan("");
+  EXPECT_THROW(ArucoDetector(bad, map), std::invalid_argument);
+}
