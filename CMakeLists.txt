@@ -52,6 +52,7 @@ set(UAV_CORE_SOURCES
   src/core/pinhole_camera.cpp
   src/core/camera_renderer.cpp
   src/core/aruco_detector.cpp
+  src/core/localization_flight.cpp
 )
 add_library(uav_mdp_nav_core ${UAV_CORE_SOURCES})
 target_include_directories(uav_mdp_nav_core PUBLIC
@@ -138,4 +139,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_observation_model test/unit/test_observation_model.cpp)
   uav_add_unit_test(test_marker_map test/unit/test_marker_map.cpp)
   uav_add_unit_test(test_aruco_detection test/unit/test_aruco_detection.cpp)
+endif()
+if(CATKIN_ENABLE_TESTING)
+  uav_add_unit_test(test_ekf test/unit/test_ekf.cpp)
 endif()

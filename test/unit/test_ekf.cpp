@@ -1,0 +1,347 @@
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "uav_mdp_nav/core/angles.h"
+#include "uav_mdp_nav/core/ekf.h"
+#include "uav_mdp_nav/core/localization_flight.h"
+#include "uav_mdp_nav/core/marker_map.h"
+#include "uav_mdp_nav/core/random.h"
+
+namespace
+{
+using namespace uav_mdp_nav;
+
+const double kNan = std::numeric_limits<double>::quiet_NaN();
+
+/// Chi-square quantile by the Wilson-Hilferty approximation (accurate to <1% for k >= 30).
+double chiSquareQuantile(double dof, double standard_normal_quantile)
+{
+  const double a = 2.0 / (9.0 * dof);
+  return dof * std::pow(1.0 - a + standard_normal_quantile * std::sqrt(a), 3);
+}
+
+/// eq. 3 with explicit noise, to differentiate numerically.
+Eigen::Vector3d eq3(const Eigen::Vector3d& x, const Velocity2D& u, const Eigen::Vector2d& n, double dt)
+{
+  const double distance = u.linear * dt + n(0) * std::sqrt(dt);
+  return {x(0) + distance * std::cos(x(2)), x(1) + distance * std::sin(x(2)),
+          x(2) + u.angular * dt + n(1) * std::sqrt(dt)};
+}
+
+/// Observations of eq. 5-6 of every marker within 4 m in a 62-degree field of view.
+std::vector<MarkerObservation> observe(const Pose2D& truth, const MarkerMap& map, const ObservationNoiseParams& noise,
+                                       RandomSource& rng)
+{
+  std::vector<MarkerObservation> out;
+  for (const MarkerPose& m : map.markers())
+  {
+    const Eigen::Vector2d z = observation::predict(truth, {m.x, m.y});
+    const double incidence = observation::incidenceAngle(m.x, m.y, m.yaw, truth.x, truth.y);
+    if (z(0) > 4.0 || std::abs(z(1)) > 0.54 || incidence > 1.39)
+    {
+      continue;
+    }
+    MarkerObservation o;
+    o.id = m.id;
+    o.incidence_rad = incidence;
+    o.covariance = observation::noiseCovariance(noise, z(0), incidence);
+    o.range_m = z(0) + rng.standardNormal() * std::sqrt(o.covariance(0, 0));
+    o.bearing_rad = wrapAngle(z(1) + rng.standardNormal() * std::sqrt(o.covariance(1, 1)));
+    out.push_back(o);
+  }
+  return out;
+}
+
+MarkerMap paperRoom()
+{
+  return MarkerMap::loadYaml(std::string(UAV_SOURCE_DIR) + "/maps/paper_room_markers.yaml");
+}
+
+double nees(const EkfLocalizer& ekf, const Pose2D& truth)
+{
+  const Eigen::Vector3d e(ekf.mean()(0) - truth.x, ekf.mean()(1) - truth.y, wrapAngle(ekf.mean()(2) - truth.theta));
+  return e.dot(ekf.covariance().ldlt().solve(e));
+}
+
+/// A slow loop in the middle of the room: V = 0.3 m/s, w alternating.
+Velocity2D loopCommand(double time_s)
+{
+  return {0.3, 0.3 * std::sin(0.2 * time_s)};
+}
+}  // namespace
+
+TEST(Ekf, PredictionUsesNonlinearModelAndCorrectedJacobians)
+{
+  EkfParams params;
+  EkfLocalizer ekf(params);
+  Eigen::Matrix3d sigma;
+  sigma << 0.04, 0.01, 0.002, 0.01, 0.09, -0.003, 0.002, -0.003, 0.02;
+  const Pose2D start{1.0, 2.0, 2.5};
+  ASSERT_EQ(ekf.initialize(start, sigma), "");
+  const Velocity2D u{0.35, -0.4};
+  const double dt = 0.1;
+  ASSERT_EQ(ekf.predict(u, dt), "");
+
+  // Numeric A and G of eq. 3 by central differences.
+  const Eigen::Vector3d x0(start.x, start.y, start.theta);
+  Eigen::Matrix3d a;
+  Eigen::Matrix<double, 3, 2> g;
+  constexpr double kStep = 1e-6;
+  for (int j = 0; j < 3; ++j)
+  {
+    Eigen::Vector3d step = Eigen::Vector3d::Zero();
+    step(j) = kStep;
+    a.col(j) =
+        (eq3(x0 + step, u, Eigen::Vector2d::Zero(), dt) - eq3(x0 - step, u, Eigen::Vector2d::Zero(), dt)) / (2 * kStep);
+  }
+  for (int j = 0; j < 2; ++j)
+  {
+    Eigen::Vector2d step = Eigen::Vector2d::Zero();
+    step(j) = kStep;
+    g.col(j) = (eq3(x0, u, step, dt) - eq3(x0, u, -step, dt)) / (2 * kStep);
+  }
+  EXPECT_LT((a - unicycle::stateJacobian(start, u, dt)).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_LT((g - unicycle::noiseJacobian(start, dt)).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_LT(a(0, 2), 0.0) << "dx'/dtheta = -V dt sin(theta) < 0 at theta = 2.5 (the paper drops the sign)";
+
+  const Eigen::Matrix3d expected =
+      a * sigma * a.transpose() + g * unicycle::noiseCovariance(params.motion_noise, u) * g.transpose();  // eq. 14
+  EXPECT_LT((ekf.covariance() - expected).cwiseAbs().maxCoeff(), 1e-10);
+  const Pose2D mean = unicycle::propagate(start, u, dt);  // eq. 3, f(mu, u, 0)
+  EXPECT_DOUBLE_EQ(ekf.pose().x, mean.x);
+  EXPECT_DOUBLE_EQ(ekf.pose().y, mean.y);
+  EXPECT_DOUBLE_EQ(ekf.pose().theta, mean.theta);
+}
+
+TEST(Ekf, CorrectionIsJosephFormAndSymmetric)
+{
+  EkfLocalizer ekf(EkfParams{});
+  ASSERT_EQ(ekf.initialize({1.0, 1.0, 0.2}, Eigen::Vector3d(0.04, 0.04, 0.01).asDiagonal()), "");
+  const Eigen::Vector2d landmark(3.0, 1.5);
+  MarkerObservation o;
+  o.id = 1;
+  const Eigen::Vector2d z = observation::predict({1.05, 0.97, 0.18}, landmark);
+  o.range_m = z(0);
+  o.bearing_rad = z(1);
+  o.covariance = Eigen::Vector2d(0.02 * 0.02, 0.01 * 0.01).asDiagonal();
+  const Eigen::Matrix3d prior = ekf.covariance();
+  const Eigen::Matrix<double, 2, 3> h = observation::jacobian(ekf.pose(), landmark);
+  const CorrectionResult result = ekf.correct(o, landmark);
+  ASSERT_EQ(result.status, CorrectionStatus::Accepted) << result.reason;
+  const Eigen::Matrix2d s = h * prior * h.transpose() + o.covariance;
+  const Eigen::Matrix<double, 3, 2> k = prior * h.transpose() * s.inverse();       // eq. 17
+  const Eigen::Matrix3d expected = (Eigen::Matrix3d::Identity() - k * h) * prior;  // eq. 16 (equal in exact math)
+  EXPECT_LT((ekf.covariance() - expected).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(ekf.covariance(), ekf.covariance().transpose());
+  EXPECT_LT(ekf.covariance().trace(), prior.trace());
+}
+
+TEST(Ekf, InnovationAngleIsWrapped)
+{
+  // Marker straight behind: predicted bearing near +pi, measured near -pi; the innovation is small, not 2 pi.
+  EkfLocalizer ekf(EkfParams{});
+  ASSERT_EQ(ekf.initialize({0.0, 0.0, 0.0}, Eigen::Vector3d(0.01, 0.01, 0.01).asDiagonal()), "");
+  MarkerObservation o;
+  o.range_m = 2.0;
+  o.bearing_rad = -M_PI + 0.001;
+  o.covariance = Eigen::Vector2d(0.01, 0.0004).asDiagonal();
+  const CorrectionResult result = ekf.correct(o, {-2.0, 0.001});
+  EXPECT_EQ(result.status, CorrectionStatus::Accepted) << result.reason;
+  EXPECT_LT(result.mahalanobis_sq, 1.0);
+}
+
+TEST(Ekf, NeesInsideChiSquareBandOverSeededRunsWithEq5And6Observations)
+{
+  const MarkerMap map = paperRoom();
+  EkfParams params;
+  ObservationNoiseParams observation_noise;
+  const NoisyUnicycle truth_model(params.motion_noise);  // the truth flies the model the EKF assumes
+  constexpr int kRuns = 60;
+  constexpr double kDt = 0.05;
+  const std::vector<double> checkpoints_s = {5.0, 10.0, 20.0, 30.0};
+  std::vector<double> nees_sum(checkpoints_s.size(), 0.0);
+  const Eigen::Matrix3d initial_cov = Eigen::Vector3d(0.05 * 0.05, 0.05 * 0.05, 0.03 * 0.03).asDiagonal();
+  for (int run = 0; run < kRuns; ++run)
+  {
+    RandomSource rng(RandomSource::streamSeed(2024, run));
+    // The initial estimate error is drawn from the initial covariance, so NEES is chi-square from the start.
+    const Pose2D estimate{3.0, 2.0, 0.5};
+    const Eigen::Vector3d offset =
+        initial_cov.llt().matrixL() * Eigen::Vector3d(rng.standardNormal(), rng.standardNormal(), rng.standardNormal());
+    Pose2D truth{estimate.x + offset(0), estimate.y + offset(1), estimate.theta + offset(2)};
+    EkfLocalizer ekf(params);
+    ASSERT_EQ(ekf.initialize(estimate, initial_cov), "");
+    std::size_t next = 0;
+    for (int step = 1; next < checkpoints_s.size(); ++step)
+    {
+      const double time_s = step * kDt;
+      const Velocity2D command = loopCommand(time_s);
+      truth = truth_model.step(truth, command, kDt, rng);
+      ASSERT_EQ(ekf.predict(command, kDt), "");
+      if (step % 2 == 0)
+      {
+        for (const MarkerObservation& o : observe(truth, map, observation_noise, rng))
+        {
+          const MarkerPose* m = map.find(o.id);
+          ekf.correct(o, {m->x, m->y});
+        }
+      }
+      if (std::abs(time_s - checkpoints_s[next]) < 1e-9)
+      {
+        nees_sum[next++] += nees(ekf, truth);
+      }
+    }
+  }
+  // Mean NEES of kRuns runs: kRuns * mean ~ chi-square(3 kRuns); 95% two-sided band.
+  const double low = chiSquareQuantile(3.0 * kRuns, -1.959964) / kRuns;
+  const double high = chiSquareQuantile(3.0 * kRuns, 1.959964) / kRuns;
+  for (std::size_t i = 0; i < checkpoints_s.size(); ++i)
+  {
+    const double mean = nees_sum[i] / kRuns;
+    EXPECT_GT(mean, low) << "t = " << checkpoints_s[i] << " s";
+    EXPECT_LT(mean, high) << "t = " << checkpoints_s[i] << " s";
+  }
+}
+
+TEST(Ekf, TenSecondsBlindThenMarkersReturn)
+{
+  const MarkerMap map = paperRoom();
+  EkfParams params;
+  const ObservationNoiseParams observation_noise;
+  const NoisyUnicycle truth_model(params.motion_noise);
+  RandomSource rng(99);
+  Pose2D truth{3.0, 4.0, 0.0};
+  EkfLocalizer ekf(params);
+  ASSERT_EQ(ekf.initialize(truth, Eigen::Vector3d(1e-4, 1e-4, 1e-4).asDiagonal()), "");
+  constexpr double kDt = 0.05;
+  int step = 0;
+  double previous_trace = ekf.covariance().trace();
+  double previous_det = ekf.covariance().determinant();
+  for (; step < 200; ++step)  // 10 s without any marker
+  {
+    const Velocity2D command = loopCommand(step * kDt);
+    truth = truth_model.step(truth, command, kDt, rng);
+    ASSERT_EQ(ekf.predict(command, kDt), "");
+    ASSERT_TRUE(ekf.covariance().allFinite());
+    ASSERT_TRUE(ekf.mean().allFinite());
+    EXPECT_GT(ekf.covariance().trace(), previous_trace) << "step " << step;
+    EXPECT_GT(ekf.covariance().determinant(), previous_det) << "step " << step;
+    previous_trace = ekf.covariance().trace();
+    previous_det = ekf.covariance().determinant();
+  }
+  const double blind_trace = ekf.covariance().trace();
+  EXPECT_GT(blind_trace, 100 * 3e-4);
+
+  // Markers return: within 2 s the error is inside the 3-sigma bound and the covariance has shrunk.
+  bool inside = false;
+  for (int k = 0; k < 40; ++k, ++step)
+  {
+    const Velocity2D command = loopCommand(step * kDt);
+    truth = truth_model.step(truth, command, kDt, rng);
+    ekf.predict(command, kDt);
+    for (const MarkerObservation& o : observe(truth, map, observation_noise, rng))
+    {
+      const MarkerPose* m = map.find(o.id);
+      ekf.correct(o, {m->x, m->y});
+    }
+  }
+  const Eigen::Matrix3d& sigma = ekf.covariance();
+  inside = std::abs(ekf.mean()(0) - truth.x) < 3 * std::sqrt(sigma(0, 0)) &&
+           std::abs(ekf.mean()(1) - truth.y) < 3 * std::sqrt(sigma(1, 1)) &&
+           std::abs(wrapAngle(ekf.mean()(2) - truth.theta)) < 3 * std::sqrt(sigma(2, 2));
+  EXPECT_TRUE(inside) << "error " << (ekf.mean() - Eigen::Vector3d(truth.x, truth.y, truth.theta)).transpose()
+                      << " sigma " << sigma.diagonal().cwiseSqrt().transpose();
+  EXPECT_LT(sigma.trace(), blind_trace / 10);
+}
+
+TEST(Ekf, MarkerReportedAtWrongPlaceIsGatedOut)
+{
+  const ObservationNoiseParams noise;
+  EkfLocalizer ekf(EkfParams{});
+  const Pose2D truth{2.0, 3.0, 0.0};
+  ASSERT_EQ(ekf.initialize(truth, Eigen::Vector3d(0.05 * 0.05, 0.05 * 0.05, 0.02 * 0.02).asDiagonal()), "");
+  const Eigen::Vector2d real_marker(5.0, 3.3);
+  const Eigen::Vector2d z = observation::predict(truth, real_marker);
+  MarkerObservation o;
+  o.id = 4;
+  o.range_m = z(0);
+  o.bearing_rad = z(1);
+  o.covariance = observation::noiseCovariance(noise, z(0), 0.0);
+  for (const Eigen::Vector2d& bias : {Eigen::Vector2d(1.0, 0.0), Eigen::Vector2d(0.0, 1.0), Eigen::Vector2d(-0.7, 0.7)})
+  {
+    const CorrectionResult result = ekf.correct(o, real_marker + bias);  // the map puts it 1 m away
+    EXPECT_EQ(result.status, CorrectionStatus::Gated) << bias.transpose();
+    EXPECT_GT(result.mahalanobis_sq, 9.21);
+    EXPECT_NE(result.reason.find("marker 4"), std::string::npos);
+  }
+  EXPECT_DOUBLE_EQ(ekf.pose().x, truth.x);  // untouched
+  EXPECT_EQ(ekf.correct(o, real_marker).status, CorrectionStatus::Accepted);
+}
+
+TEST(Ekf, BadInputIsRejectedWithAReason)
+{
+  EkfLocalizer ekf(EkfParams{});
+  MarkerObservation o;
+  o.range_m = 1.0;
+  EXPECT_EQ(ekf.correct(o, {1.0, 0.0}).status, CorrectionStatus::Rejected);  // not initialized
+  EXPECT_NE(ekf.predict({0.1, 0.0}, 0.1).find("not initialized"), std::string::npos);
+  EXPECT_NE(ekf.initialize({kNan, 0.0, 0.0}, Eigen::Matrix3d::Identity()).find("pose"), std::string::npos);
+  Eigen::Matrix3d not_pd = Eigen::Matrix3d::Identity();
+  not_pd(2, 2) = -1.0;
+  EXPECT_NE(ekf.initialize({0.0, 0.0, 0.0}, not_pd).find("covariance"), std::string::npos);
+  EXPECT_FALSE(ekf.initialized());
+  ASSERT_EQ(ekf.initialize({0.0, 0.0, 0.0}, Eigen::Matrix3d::Identity() * 0.01), "");
+  const Eigen::Vector3d mean = ekf.mean();
+  const Eigen::Matrix3d cov = ekf.covariance();
+
+  EXPECT_NE(ekf.predict({kNan, 0.0}, 0.1).find("velocity"), std::string::npos);
+  EXPECT_NE(ekf.predict({0.1, std::numeric_limits<double>::infinity()}, 0.1).find("velocity"), std::string::npos);
+  EXPECT_NE(ekf.predict({0.1, 0.0}, kNan).find("dt"), std::string::npos);
+  EXPECT_NE(ekf.predict({0.1, 0.0}, -0.1).find("dt"), std::string::npos);
+
+  o.id = 12;
+  o.covariance = Eigen::Matrix2d::Identity() * 0.01;
+  o.range_m = kNan;
+  CorrectionResult r = ekf.correct(o, {1.0, 0.0});
+  EXPECT_EQ(r.status, CorrectionStatus::Rejected);
+  EXPECT_NE(r.reason.find("range_m"), std::string::npos);
+  EXPECT_NE(r.reason.find("marker 12"), std::string::npos);
+  o.range_m = 1.0;
+  o.bearing_rad = kNan;
+  EXPECT_NE(ekf.correct(o, {1.0, 0.0}).reason.find("bearing_rad"), std::string::npos);
+  o.bearing_rad = 0.0;
+  o.covariance(1, 1) = kNan;
+  EXPECT_NE(ekf.correct(o, {1.0, 0.0}).reason.find("covariance"), std::string::npos);
+  o.covariance = Eigen::Matrix2d::Identity() * 0.01;
+  EXPECT_NE(ekf.correct(o, {kNan, 0.0}).reason.find("landmark"), std::string::npos);
+  o.range_m = -1.0;
+  EXPECT_NE(ekf.correct(o, {1.0, 0.0}).reason.find("range_m"), std::string::npos);
+  EXPECT_EQ(ekf.mean(), mean);
+  EXPECT_EQ(ekf.covariance(), cov);
+
+  EkfParams bad;
+  bad.gate_chi2 = -1.0;
+  EXPECT_NE(bad.validate().find("gate_chi2"), std::string::npos);
+}
+
+TEST(LocalizationFlight, ScriptedFlightInPaperRoomWithRenderedDetector)
+{
+  const MarkerMap map = paperRoom();
+  LocalizationFlightConfig config;
+  config.simulator.initial_pose = {1.0, 1.0, 0.0};
+  config.waypoints = {{5.0, 1.0, 1.57}, {5.0, 7.0, 3.14}, {1.0, 7.0, -1.57}, {1.0, 1.0, 0.0}};
+  config.renderer.blur_sigma_px = 0.5;
+  config.renderer.pixel_noise_std = 2.0;
+  const LocalizationFlightStats stats = runLocalizationFlight(config, map, 5);
+  EXPECT_EQ(stats.waypoints_reached, 4);
+  EXPECT_GT(stats.frames, 300);
+  EXPECT_LT(stats.rmsePosition(), 0.10);
+  EXPECT_LT(stats.rmseHeading(), 0.05);
+  EXPECT_GT(stats.detectionRate(), 0.8);
+  EXPECT_GT(stats.corrections_accepted, 500);
+  EXPECT_TRUE(stats.unknown_ids.empty());
+}
