@@ -11,8 +11,8 @@ namespace uav_mdp_nav
 /// Parameters of the observation noise of eq. 6: std = eta_d * range + eta_phi * |incidence| + sigma.
 struct ObservationNoiseParams
 {
-  double eta_range_per_m = 0.005;      ///< eta_rd: range std per metre of range (unitless)
-  double eta_range_per_rad = 0.01;     ///< eta_r-phi: range std per radian of incidence, m/rad
+  double eta_range_per_m = 0.02;       ///< eta_rd: range std per metre of range (unitless)
+  double eta_range_per_rad = 0.03;     ///< eta_r-phi: range std per radian of incidence, m/rad
   double sigma_range_m = 0.01;         ///< sigma_b^r: base range std, m
   double eta_bearing_per_m = 0.001;    ///< eta_theta-d: bearing std per metre of range, rad/m
   double eta_bearing_per_rad = 0.002;  ///< eta_theta-phi: bearing std per radian of incidence (unitless)

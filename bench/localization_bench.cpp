@@ -1,0 +1,107 @@
+// Localization costs per call: rendering a 640x480 frame, detecting 2-4 markers in it (median and p99 from a timing
+// loop, reported as counters), and EKF predict / correct.
+#include <chrono>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "uav_mdp_nav/core/aruco_detector.h"
+#include "uav_mdp_nav/core/camera_renderer.h"
+#include "uav_mdp_nav/core/ekf.h"
+#include "uav_mdp_nav/core/localization_flight.h"
+
+namespace
+{
+using namespace uav_mdp_nav;
+
+/// Four markers on the wall x = 0 facing +x, 0.35 m apart; the drone looks at them from range_m.
+MarkerMap wallOfMarkers(int count)
+{
+  std::vector<MarkerPose> markers;
+  for (int i = 0; i < count; ++i)
+  {
+    markers.push_back({i, 0.0, 0.35 * (i - 0.5 * (count - 1)), 0.0, 0.2, {}});
+  }
+  return MarkerMap("DICT_4X4_50", markers);
+}
+
+CameraRendererParams noisyCamera()
+{
+  CameraRendererParams params;
+  params.blur_sigma_px = 0.5;
+  params.pixel_noise_std = 2.0;
+  return params;
+}
+
+void BM_RenderFrame(benchmark::State& state)
+{
+  const MarkerMap map = wallOfMarkers(static_cast<int>(state.range(0)));
+  CameraRenderer renderer(noisyCamera(), map);
+  double x = 2.0;
+  for (auto _ : state)
+  {
+    x = x > 2.5 ? 2.0 : x + 0.01;  // move, so nothing is cached
+    benchmark::DoNotOptimize(renderer.render({x, 0.05, M_PI}).data);
+  }
+}
+BENCHMARK(BM_RenderFrame)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
+
+void BM_DetectFrame(benchmark::State& state)
+{
+  const MarkerMap map = wallOfMarkers(static_cast<int>(state.range(0)));
+  CameraRenderer renderer(noisyCamera(), map);
+  const ArucoDetector detector(ArucoDetectorParams{}, map);
+  std::vector<cv::Mat> frames;
+  for (int i = 0; i < 32; ++i)
+  {
+    frames.push_back(renderer.render({1.2 + 0.06 * i, 0.1 * std::sin(i), M_PI + 0.05 * std::cos(i)}));
+  }
+  std::vector<double> ms;
+  long detected = 0;
+  std::size_t i = 0;
+  for (auto _ : state)
+  {
+    const auto start = std::chrono::steady_clock::now();
+    const MarkerDetections d = detector.detect(frames[i++ % frames.size()]);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    detected += static_cast<long>(d.observations.size());
+  }
+  state.counters["median_ms"] = percentile(ms, 50.0);
+  state.counters["p99_ms"] = percentile(ms, 99.0);
+  state.counters["markers_per_frame"] = static_cast<double>(detected) / state.iterations();
+}
+BENCHMARK(BM_DetectFrame)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void BM_EkfPredict(benchmark::State& state)
+{
+  EkfLocalizer ekf(EkfParams{});
+  ekf.initialize({1.0, 1.0, 0.3}, Eigen::Matrix3d::Identity() * 0.01);
+  for (auto _ : state)
+  {
+    benchmark::DoNotOptimize(ekf.predict({0.3, 0.1}, 0.05));
+  }
+  benchmark::DoNotOptimize(ekf.mean());
+}
+BENCHMARK(BM_EkfPredict);
+
+void BM_EkfCorrect(benchmark::State& state)
+{
+  EkfLocalizer ekf(EkfParams{});
+  MarkerObservation o;
+  o.id = 1;
+  o.range_m = 2.0;
+  o.bearing_rad = 0.1;
+  o.covariance = observation::noiseCovariance(ObservationNoiseParams{}, 2.0, 0.2);
+  const Eigen::Vector2d landmark(3.0 * std::cos(0.1), 3.0 * std::sin(0.1));
+  for (auto _ : state)
+  {
+    state.PauseTiming();
+    ekf.initialize({1.0, 0.0, 0.0}, Eigen::Matrix3d::Identity() * 0.01);
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(ekf.correct(o, landmark));
+  }
+}
+BENCHMARK(BM_EkfCorrect);
+}  // namespace
+
+BENCHMARK_MAIN();
