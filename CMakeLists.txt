@@ -54,6 +54,13 @@ set(UAV_CORE_SOURCES
   src/core/footprint_collision.cpp
   src/core/roadmap.cpp
   src/core/prm_builder.cpp
+  src/core/marker_map.cpp
+  src/core/observation_model.cpp
+  src/core/ekf.cpp
+  src/core/pinhole_camera.cpp
+  src/core/camera_renderer.cpp
+  src/core/aruco_detector.cpp
+  src/core/localization_flight.cpp
 )
 add_library(uav_mdp_nav_core ${UAV_CORE_SOURCES})
 target_include_directories(uav_mdp_nav_core PUBLIC
@@ -94,6 +101,7 @@ endfunction()
 
 uav_add_tool(controller_compare src/tools/controller_compare.cpp)
 uav_add_tool(roadmap_tool src/tools/roadmap_tool.cpp)
+uav_add_tool(localization_eval src/tools/localization_eval.cpp)
 
 # ---------------------------------------------------------------- benchmarks (Google Benchmark)
 find_package(benchmark QUIET)
@@ -107,6 +115,7 @@ if(benchmark_FOUND)
   endfunction()
   uav_add_benchmark(bench_closed_loop bench/closed_loop_bench.cpp)
   uav_add_benchmark(bench_roadmap bench/roadmap_bench.cpp)
+  uav_add_benchmark(bench_localization bench/localization_bench.cpp)
 else()
   message(WARNING "Google Benchmark not found (libbenchmark-dev): benchmarks are not built")
 endif()
@@ -129,6 +138,10 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_footprint_collision test/unit/test_footprint_collision.cpp)
   uav_add_unit_test(test_roadmap test/unit/test_roadmap.cpp)
   uav_add_unit_test(test_prm_builder test/unit/test_prm_builder.cpp)
+  uav_add_unit_test(test_observation_model test/unit/test_observation_model.cpp)
+  uav_add_unit_test(test_marker_map test/unit/test_marker_map.cpp)
+  uav_add_unit_test(test_aruco_detection test/unit/test_aruco_detection.cpp)
+  uav_add_unit_test(test_ekf test/unit/test_ekf.cpp)
   # The command-line tools, run as a user would (exit codes, JSON, files).
   uav_add_unit_test(test_tools test/unit/test_tools.cpp)
   target_link_libraries(test_tools nlohmann_json::nlohmann_json)
