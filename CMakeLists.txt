@@ -46,6 +46,14 @@ set(UAV_CORE_SOURCES
   src/core/switching_controller.cpp
   src/core/closed_loop.cpp
   src/core/unicycle_simulator.cpp
+  src/core/transition_graph.cpp
+  src/core/mdp_model.cpp
+  src/core/policy_iteration.cpp
+  src/core/value_iteration.cpp
+  src/core/policy_path.cpp
+  src/core/astar.cpp
+  src/core/mdp_json.cpp
+  src/core/random_geometric_graph.cpp
 )
 add_library(uav_mdp_nav_core ${UAV_CORE_SOURCES})
 target_include_directories(uav_mdp_nav_core PUBLIC
@@ -54,6 +62,7 @@ target_include_directories(uav_mdp_nav_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS}
 target_link_libraries(uav_mdp_nav_core PUBLIC ${OpenCV_LIBS} ${OMPL_LIBRARIES} fcl yaml-cpp TBB::tbb)
 target_compile_options(uav_mdp_nav_core PRIVATE ${UAV_WARNINGS})
 set_target_properties(uav_mdp_nav_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(uav_mdp_nav_core PUBLIC nlohmann_json::nlohmann_json)
 
 # ---------------------------------------------------------------- ROS glue (conversions, parameter loading)
 add_library(uav_mdp_nav_ros src/ros/conversions.cpp src/ros/param_loading.cpp)

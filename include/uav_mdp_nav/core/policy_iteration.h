@@ -1,0 +1,39 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "uav_mdp_nav/core/mdp_model.h"
+
+namespace uav_mdp_nav
+{
+/// How policy iteration evaluates a policy (measured in bench/mdp_bench.cpp, figures in docs/mdp_notes.md).
+enum class PolicyEvaluationMethod
+{
+  GaussSeidel,  ///< sweeps in successors-first order to a tolerance (default: the faster on our graphs)
+  SparseLu,     ///< a direct solve of (I - gamma P_pi) v = r_pi with Eigen::SparseLU
+};
+
+/// Settings of policy iteration.
+struct PolicyIterationOptions
+{
+  PolicyEvaluationMethod evaluation = PolicyEvaluationMethod::GaussSeidel;
+  double gauss_seidel_tolerance = 1e-13;  ///< stop sweeping once no value changes by more than this
+  int max_gauss_seidel_sweeps = 100000;   ///< guard for slowly contracting cycles
+  int max_improvements = 10000;           ///< guard on the outer loop
+  /// Empty when valid, otherwise a message naming the bad field and its value.
+  std::string validate() const;
+};
+
+/// V of a fixed policy (eq. 1 without the max). With gamma = 1 a policy that circles hops of p = 1 forever never
+/// reaches a terminal state: such a cycle is worth 0 if its rewards are all 0, else +-infinity, and the states
+/// that lead into it inherit that; those values are set directly, not solved for, so no singular system is
+/// formed. Throws std::invalid_argument if `policy` names a hop the model does not have.
+std::vector<double> evaluatePolicy(const MdpModel& model, const Policy& policy, const PolicyIterationOptions& options);
+
+/// Policy iteration (Sec. II-A, eqs. 1-2) from the most-probable-path tree, a proper policy. A state switches
+/// action only when another one is better by more than 1e-12 (then the lowest next state wins), so the result is
+/// deterministic and the loop ends.
+MdpSolution solvePolicyIteration(const MdpModel& model, const PolicyIterationOptions& options = {});
+
+}  // namespace uav_mdp_nav

@@ -1,0 +1,45 @@
+#pragma once
+
+#include <vector>
+
+#include "uav_mdp_nav/core/mdp_model.h"
+#include "uav_mdp_nav/core/transition_graph.h"
+
+namespace uav_mdp_nav
+{
+/// Why following a policy stopped.
+enum class PathEnd
+{
+  ReachedGoal,    ///< the last state is the goal
+  NoAction,       ///< the policy has no action (-1) at the last state
+  RepeatedState,  ///< the next state is already on the path: the policy loops
+};
+const char* toString(PathEnd end);
+
+/// A path of states and how it ended.
+struct PolicyPath
+{
+  std::vector<int> states;  ///< from the start; with RepeatedState the repeated state is not appended again
+  PathEnd end = PathEnd::NoAction;
+};
+
+/// Follows `policy` from `start` assuming every hop succeeds. Throws std::invalid_argument if start or goal are
+/// not states of the policy.
+PolicyPath followPolicy(const Policy& policy, int start, int goal);
+
+/// Product of p over the path's hops (1 for a single state). Throws std::invalid_argument naming a missing hop.
+double pathSuccessProbability(const TransitionGraph& graph, const std::vector<int>& path);
+
+/// Sum of nominal times over the path's hops, s. Throws std::invalid_argument naming a missing hop.
+double pathNominalTime(const TransitionGraph& graph, const std::vector<int>& path);
+
+/// The expected discounted reward of flying `path` under the model's rewards, a failed hop ending the flight
+/// (eq. 1 along one fixed path): sum over hops k of gamma^k * P(first k hops succeed) * p_k * R_k.
+double pathExpectedValue(const MdpModel& model, const std::vector<int>& path);
+
+/// The expected nominal time flown before the flight ends (at the goal or in a failed hop, whose time is not
+/// counted, as R2 pays on success only): sum over hops k of P(hops 0..k succeed) * T_k. R2 trades this against
+/// the success probability.
+double pathExpectedSuccessfulTime(const TransitionGraph& graph, const std::vector<int>& path);
+
+}  // namespace uav_mdp_nav
