@@ -121,6 +121,8 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_unicycle_model test/unit/test_unicycle_model.cpp)
   uav_add_unit_test(test_switching_controller test/unit/test_switching_controller.cpp)
   uav_add_unit_test(test_core_is_ros_free test/unit/test_core_is_ros_free.cpp)
+  uav_add_unit_test(test_mdp_solver test/unit/test_mdp_solver.cpp)
+  uav_add_unit_test(test_astar test/unit/test_astar.cpp)
 
   # ROS glue tests (no master needed either).
   catkin_add_gtest(test_ros_conversions test/unit/test_ros_conversions.cpp)
