@@ -142,6 +142,18 @@ BENCHMARK(BM_Astar)
     ->ArgsProduct({{1000, 10000}, {0, 1}})
     ->Unit(benchmark::kMicrosecond);
 
+// The full validate() every planner call starts with (A*'s fixed cost per query). Args: states.
+void BM_ValidateGraph(benchmark::State& state)
+{
+  const GeometricGraph& geometric = roadmap(static_cast<int>(state.range(0)));
+  for (auto _ : state)
+  {
+    benchmark::DoNotOptimize(geometric.graph.validate());
+  }
+  addGraphCounters(state, geometric.graph);
+}
+BENCHMARK(BM_ValidateGraph)->ArgNames({"states"})->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
-#include <unordered_set>
+#include <vector>
 
 namespace uav_mdp_nav
 {
@@ -32,40 +32,45 @@ std::string TransitionGraph::validate() const
     error << "transition graph has " << out_edges.size() << " adjacency lists for 'num_states' = " << num_states;
     return error.str();
   }
-  std::unordered_set<int> targets;
+  // last_source[t] = the last state seen with a hop to t: finds duplicates in O(edges), no hashing (planners
+  // validate on every call).
+  std::vector<int> last_source(num_states, -1);
   for (int from = 0; from < num_states; ++from)
   {
-    targets.clear();
     for (const TransitionEdge& edge : out_edges[from])
     {
-      error << "edge (" << from << " -> " << edge.to << "): ";
+      auto edgeError = [&]() -> std::ostringstream&
+      {
+        error << "edge (" << from << " -> " << edge.to << "): ";
+        return error;
+      };
       if (edge.to < 0 || edge.to >= num_states)
       {
-        error << "'to' state " << edge.to << " is not in [0, " << num_states << ")";
+        edgeError() << "'to' state " << edge.to << " is not in [0, " << num_states << ")";
         return error.str();
       }
       if (edge.to == from)
       {
-        error << "self-loop (a hop must go to a neighbour)";
+        edgeError() << "self-loop (a hop must go to a neighbour)";
         return error.str();
       }
-      if (!targets.insert(edge.to).second)
+      if (last_source[edge.to] == from)
       {
-        error << "duplicate hop (each neighbour is one action)";
+        edgeError() << "duplicate hop (each neighbour is one action)";
         return error.str();
       }
+      last_source[edge.to] = from;
       // Written so that NaN fails too.
       if (!(edge.success_probability >= 0.0 && edge.success_probability <= 1.0))
       {
-        error << "'success_probability' must be in [0, 1], got " << edge.success_probability;
+        edgeError() << "'success_probability' must be in [0, 1], got " << edge.success_probability;
         return error.str();
       }
       if (!(std::isfinite(edge.nominal_time_s) && edge.nominal_time_s > 0.0))
       {
-        error << "'nominal_time_s' must be finite and > 0, got " << edge.nominal_time_s;
+        edgeError() << "'nominal_time_s' must be finite and > 0, got " << edge.nominal_time_s;
         return error.str();
       }
-      error.str("");
     }
   }
   return "";

@@ -176,6 +176,8 @@ TEST(MdpSolver, R1ValueIsTheBruteForceBestPathProbabilityOnRandomGraphs)
   EXPECT_GT(reachable_starts, 500);
   EXPECT_GT(unreachable_starts, 50);
   EXPECT_GT(unique_decisions, 300);
+  std::cout << kRandomGraphs << " graphs: " << reachable_starts << " start states reach the goal, "
+            << unreachable_starts << " cannot; " << unique_decisions << " decisions with a unique optimum\n";
 }
 
 TEST(MdpSolver, R1WithDiscountMatchesBruteForceOverDiscountedPaths)
@@ -287,7 +289,7 @@ TEST(MdpSolver, R2TradesSuccessForExpectedTimeOnRandomGraphs)
   // user sees; it usually falls too, but not always (see R2CanPickALongerNominalPath), so it is only counted.
   RandomSource rng(4242);
   const double time_weight = 0.5;
-  int differing = 0, nominal_time_not_longer = 0, positive_value = 0, crash_loops = 0;
+  int starts = 0, differing = 0, nominal_time_not_longer = 0, positive_value = 0, crash_loops = 0;
   for (int trial = 0; trial < kRandomGraphs; ++trial)
   {
     const TransitionGraph graph = randomSmallGraph(rng);
@@ -301,6 +303,7 @@ TEST(MdpSolver, R2TradesSuccessForExpectedTimeOnRandomGraphs)
     for (int start = 0; start < goal; ++start)
     {
       SCOPED_TRACE("trial " + std::to_string(trial) + " start " + std::to_string(start));
+      ++starts;
       EXPECT_NEAR(r2_value_iteration.value[start], r2.value[start], 1e-6);
       EXPECT_NEAR(r2_lu.value[start], r2.value[start], 1e-9);
       const PolicyPath r2_path = followPolicy(r2.policy, start, goal);
@@ -341,9 +344,9 @@ TEST(MdpSolver, R2TradesSuccessForExpectedTimeOnRandomGraphs)
   EXPECT_GT(positive_value, 500);
   // Recorded in docs/mdp_notes.md: the nominal time is not longer in the large majority of differing cases.
   EXPECT_GT(nominal_time_not_longer, differing * 8 / 10);
-  std::cout << "R2 differs from R1 on " << differing << " start states; nominal time not longer on "
-            << nominal_time_not_longer << "; V2 > 0 on " << positive_value << "; V2 <= 0 and looping on " << crash_loops
-            << "\n";
+  std::cout << starts << " start states. R2 differs from R1 on " << differing
+            << " start states; nominal time not longer on " << nominal_time_not_longer << "; V2 > 0 on "
+            << positive_value << "; V2 <= 0 and looping on " << crash_loops << "\n";
 }
 
 TEST(MdpSolver, R2CanPickALongerNominalPath)
