@@ -1,7 +1,6 @@
 #include "uav_mdp_nav/core/astar.h"
 
 #include <algorithm>
-#include <cmath>
 #include <limits>
 #include <queue>
 #include <sstream>

@@ -193,7 +193,8 @@ std::vector<int> successorsFirstOrder(const PolicyChain& chain, std::vector<char
   return order;
 }
 
-void solveGaussSeidel(const PolicyChain& chain, const std::vector<int>& order, const PolicyIterationOptions& options,
+/// Returns false if the sweep guard stopped it before the tolerance was met.
+bool solveGaussSeidel(const PolicyChain& chain, const std::vector<int>& order, const PolicyIterationOptions& options,
                       std::vector<double>& value)
 {
   for (int sweep = 0; sweep < options.max_gauss_seidel_sweeps; ++sweep)
@@ -208,9 +209,10 @@ void solveGaussSeidel(const PolicyChain& chain, const std::vector<int>& order, c
     }
     if (largest_change <= options.gauss_seidel_tolerance)
     {
-      return;
+      return true;
     }
   }
+  return false;
 }
 
 void solveSparseLu(const PolicyChain& chain, const std::vector<int>& unknowns, const std::vector<char>& fixed,
@@ -286,9 +288,11 @@ std::vector<double> evaluatePolicy(const MdpModel& model, const Policy& policy, 
   {
     solveSparseLu(chain, order, fixed, value);
   }
-  else
+  else if (!solveGaussSeidel(chain, order, options, value))
   {
-    solveGaussSeidel(chain, order, options, value);
+    // A cycle with a product of gamma * p close to 1 contracts too slowly: finish exactly rather than return
+    // values off by more than the tolerance.
+    solveSparseLu(chain, order, fixed, value);
   }
   return value;
 }

@@ -485,6 +485,27 @@ TEST(MdpSolver, ImproperPoliciesAreEvaluatedWithoutSingularSolves)
   EXPECT_THROW(evaluatePolicy(MdpModel(graph, 3, r1Params()), Policy{2, 0, 0, -1}, {}), std::invalid_argument);
 }
 
+TEST(MdpSolver, GaussSeidelFallsBackToTheDirectSolveOnSlowCycles)
+{
+  // A policy circling 0 <-> 1 on hops of p = 1 - 1e-7, leaving to the goal 2 from 1 never: Gauss-Seidel
+  // contracts by 1 - 2e-7 per sweep, far too slowly for its guard, and must still return the exact value.
+  TransitionGraph graph(3);
+  graph.addEdge(0, 1, 1.0 - 1e-7, 1.0);
+  graph.addEdge(1, 0, 1.0 - 1e-7, 1.0);
+  graph.addEdge(1, 2, 0.5, 1.0);
+  const MdpModel model(graph, 2, r2Params(0.5));
+  const Policy circling{1, 0, -1};
+  PolicyIterationOptions options = evaluation(PolicyEvaluationMethod::GaussSeidel);
+  options.max_gauss_seidel_sweeps = 50;
+  const std::vector<double> gauss_seidel = evaluatePolicy(model, circling, options);
+  const std::vector<double> lu = evaluatePolicy(model, circling, evaluation(PolicyEvaluationMethod::SparseLu));
+  const double p = 1.0 - 1e-7, r = -0.5;                   // every hop costs 0.5 * 1 / 1
+  const double exact = p * r * (1.0 + p) / (1.0 - p * p);  // v0 = p (r + p (r + v0))
+  EXPECT_NEAR(lu[0], exact, 1e-9 * std::abs(exact));
+  EXPECT_NEAR(gauss_seidel[0], exact, 1e-9 * std::abs(exact));
+  EXPECT_LT(exact, -1e6);  // about -2.5e6: many laps before a failure ends it
+}
+
 TEST(MdpSolver, ZeroProbabilityHopsAreWorthNothing)
 {
   TransitionGraph graph(3);

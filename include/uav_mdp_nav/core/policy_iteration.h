@@ -10,7 +10,8 @@ namespace uav_mdp_nav
 /// How policy iteration evaluates a policy (measured in bench/mdp_bench.cpp, figures in docs/mdp_notes.md).
 enum class PolicyEvaluationMethod
 {
-  GaussSeidel,  ///< sweeps in successors-first order to a tolerance (default: the faster on our graphs)
+  GaussSeidel,  ///< sweeps in successors-first order to a tolerance (default: the faster on our graphs); if the
+                ///< sweep guard is reached first (a slowly contracting cycle) it finishes with the direct solve
   SparseLu,     ///< a direct solve of (I - gamma P_pi) v = r_pi with Eigen::SparseLU
 };
 
