@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "graph_test_support.h"
 #include "uav_mdp_nav/core/astar.h"
 #include "uav_mdp_nav/core/policy_path.h"
 #include "uav_mdp_nav/core/random.h"
@@ -19,46 +20,21 @@ using namespace uav_mdp_nav;
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-TransitionGraph randomSmallGraph(RandomSource& rng)
-{
-  const int n = 4 + static_cast<int>(rng.uniform01() * 5.0);
-  TransitionGraph graph(n);
-  for (int from = 0; from < n; ++from)
-  {
-    for (int to = 0; to < n; ++to)
-    {
-      if (from != to && rng.uniform01() < 0.4)
-      {
-        graph.addEdge(from, to, rng.uniform01() < 0.2 ? 0.0 : rng.uniform01(), 0.5 + 9.5 * rng.uniform01());
-      }
-    }
-  }
-  return graph;
-}
-
-/// The least sum of nominal times over all simple paths start -> goal, by enumeration (infinity if none).
+/// The least sum of nominal times over all simple paths start -> goal (infinity if none).
 double bruteForceShortestTime(const TransitionGraph& graph, int start, int goal)
 {
-  std::vector<char> on_path(graph.num_states, 0);
-  std::function<double(int)> best_from = [&](int state) -> double
-  {
-    if (state == goal)
-    {
-      return 0.0;
-    }
-    on_path[state] = 1;
-    double best = kInfinity;
-    for (const TransitionEdge& edge : graph.out_edges[state])
-    {
-      if (!on_path[edge.to])
-      {
-        best = std::min(best, edge.nominal_time_s + best_from(edge.to));
-      }
-    }
-    on_path[state] = 0;
-    return best;
-  };
-  return best_from(start);
+  double best = kInfinity;
+  test::forEachSimplePath(graph, start, goal,
+                          [&](const std::vector<const TransitionEdge*>& hops)
+                          {
+                            double time_s = 0.0;
+                            for (const TransitionEdge* hop : hops)
+                            {
+                              time_s += hop->nominal_time_s;
+                            }
+                            best = std::min(best, time_s);
+                          });
+  return best;
 }
 
 /// The exact remaining time of every state to `goal` (Dijkstra on reversed hops, O(N^2), for small graphs).
@@ -98,7 +74,7 @@ TEST(Astar, ReturnsTheBruteForceShortestTimeOnRandomGraphs)
   int found = 0, not_found = 0;
   for (int trial = 0; trial < 300; ++trial)
   {
-    const TransitionGraph graph = randomSmallGraph(rng);
+    const TransitionGraph graph = test::randomSmallGraph(rng);
     const int goal = graph.num_states - 1;
     const std::vector<double> exact = exactTimeToGoal(graph, goal);
     // Admissible but not consistent: a random fraction of the true remaining time per state.
@@ -208,31 +184,20 @@ TEST(Astar, TrivialAndUnreachableQueries)
   EXPECT_TRUE(none.path.empty());
 }
 
-void expectInvalid(const std::function<void()>& action, const std::string& fragment)
-{
-  try
-  {
-    action();
-    ADD_FAILURE() << "no exception; expected one naming '" << fragment << "'";
-  }
-  catch (const std::invalid_argument& error)
-  {
-    EXPECT_NE(std::string(error.what()).find(fragment), std::string::npos) << error.what();
-  }
-}
-
 TEST(Astar, BadInputIsRejectedByName)
 {
   TransitionGraph graph(3);
   graph.addEdge(0, 1, 0.5, 1.0);
   graph.addEdge(1, 2, 0.5, 1.0);
-  expectInvalid([&] { astarShortestTime(graph, 3, 2); }, "'start' state 3");
-  expectInvalid([&] { astarShortestTime(graph, 0, -1); }, "'goal' state -1");
-  expectInvalid([&] { astarShortestTime(graph, 0, 2, [](int) { return -1.0; }); }, "heuristic at state 0");
-  expectInvalid([&] { astarShortestTime(graph, 0, 2, [](int s) { return s == 1 ? std::nan("") : 0.0; }); },
-                "heuristic at state 1");
+  test::expectInvalidArgument([&] { astarShortestTime(graph, 3, 2); }, "'start' state 3");
+  test::expectInvalidArgument([&] { astarShortestTime(graph, 0, -1); }, "'goal' state -1");
+  test::expectInvalidArgument([&] { astarShortestTime(graph, 0, 2, [](int) { return -1.0; }); },
+                              "heuristic at state 0");
+  test::expectInvalidArgument([&]
+                              { astarShortestTime(graph, 0, 2, [](int s) { return s == 1 ? std::nan("") : 0.0; }); },
+                              "heuristic at state 1");
   graph.out_edges[1][0].nominal_time_s = -2.0;
-  expectInvalid([&] { astarShortestTime(graph, 0, 2); }, "edge (1 -> 2): 'nominal_time_s'");
+  test::expectInvalidArgument([&] { astarShortestTime(graph, 0, 2); }, "edge (1 -> 2): 'nominal_time_s'");
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "graph_test_support.h"
 #include "uav_mdp_nav/core/astar.h"
 #include "uav_mdp_nav/core/mdp_json.h"
 #include "uav_mdp_nav/core/mdp_model.h"
@@ -25,51 +26,21 @@ using namespace uav_mdp_nav;
 
 constexpr int kRandomGraphs = 300;
 
-/// A random small graph: 4-8 states, each ordered pair linked with probability 0.45; p is 0 or 1 a fifth of the
-/// time each, otherwise uniform; times uniform in [0.5, 10] s.
-TransitionGraph randomSmallGraph(RandomSource& rng)
-{
-  const int n = 4 + static_cast<int>(rng.uniform01() * 5.0);
-  TransitionGraph graph(n);
-  for (int from = 0; from < n; ++from)
-  {
-    for (int to = 0; to < n; ++to)
-    {
-      if (from == to || rng.uniform01() > 0.45)
-      {
-        continue;
-      }
-      const double kind = rng.uniform01();
-      const double p = kind < 0.2 ? 0.0 : (kind < 0.4 ? 1.0 : rng.uniform01());
-      graph.addEdge(from, to, p, 0.5 + 9.5 * rng.uniform01());
-    }
-  }
-  return graph;
-}
-
-/// The largest product of p over all simple paths start -> goal, by enumerating them (0 if none).
+/// The largest product of p over all simple paths start -> goal (0 if none).
 double bruteForceBestProbability(const TransitionGraph& graph, int start, int goal)
 {
-  std::vector<char> on_path(graph.num_states, 0);
-  std::function<double(int)> best_from = [&](int state) -> double
-  {
-    if (state == goal)
-    {
-      return 1.0;
-    }
-    on_path[state] = 1;
-    double best = 0.0;
-    for (const TransitionEdge& edge : graph.out_edges[state])
-    {
-      if (!on_path[edge.to])
-      {
-        best = std::max(best, edge.success_probability * best_from(edge.to));
-      }
-    }
-    on_path[state] = 0;
-    return best;
-  };
-  return best_from(start);
+  double best = 0.0;
+  test::forEachSimplePath(graph, start, goal,
+                          [&](const std::vector<const TransitionEdge*>& hops)
+                          {
+                            double product = 1.0;
+                            for (const TransitionEdge* hop : hops)
+                            {
+                              product *= hop->success_probability;
+                            }
+                            best = std::max(best, product);
+                          });
+  return best;
 }
 
 MdpParams r1Params(double discount = 1.0)
@@ -124,7 +95,7 @@ TEST(MdpSolver, R1ValueIsTheBruteForceBestPathProbabilityOnRandomGraphs)
   int reachable_starts = 0, unreachable_starts = 0, unique_decisions = 0;
   for (int trial = 0; trial < kRandomGraphs; ++trial)
   {
-    const TransitionGraph graph = randomSmallGraph(rng);
+    const TransitionGraph graph = test::randomSmallGraph(rng);
     const int goal = graph.num_states - 1;
     const MdpModel model(graph, goal, r1Params());
     const MdpSolution lu = solvePolicyIteration(model, evaluation(PolicyEvaluationMethod::SparseLu));
@@ -187,33 +158,24 @@ TEST(MdpSolver, R1WithDiscountMatchesBruteForceOverDiscountedPaths)
   const double discount = 0.9;
   for (int trial = 0; trial < 100; ++trial)
   {
-    const TransitionGraph graph = randomSmallGraph(rng);
+    const TransitionGraph graph = test::randomSmallGraph(rng);
     const int goal = 0;
     const MdpModel model(graph, goal, r1Params(discount));
     const MdpSolution lu = solvePolicyIteration(model, evaluation(PolicyEvaluationMethod::SparseLu));
     const MdpSolution value_iteration = solveValueIteration(model);
-    std::vector<char> on_path(graph.num_states, 0);
-    std::function<double(int)> best_from = [&](int state) -> double
-    {
-      if (state == goal)
-      {
-        return 1.0 / discount;  // undoes the discount of the arriving hop
-      }
-      on_path[state] = 1;
-      double best = 0.0;
-      for (const TransitionEdge& edge : graph.out_edges[state])
-      {
-        if (!on_path[edge.to])
-        {
-          best = std::max(best, discount * edge.success_probability * best_from(edge.to));
-        }
-      }
-      on_path[state] = 0;
-      return best;
-    };
     for (int start = 1; start < graph.num_states; ++start)
     {
-      const double brute_force = best_from(start);
+      double brute_force = 0.0;
+      test::forEachSimplePath(graph, start, goal,
+                              [&](const std::vector<const TransitionEdge*>& hops)
+                              {
+                                double value = 1.0;  // gamma^(hops - 1) * prod p: paid on the last hop
+                                for (std::size_t k = 0; k < hops.size(); ++k)
+                                {
+                                  value *= hops[k]->success_probability * (k > 0 ? discount : 1.0);
+                                }
+                                brute_force = std::max(brute_force, value);
+                              });
       EXPECT_NEAR(lu.value[start], brute_force, 1e-9) << "trial " << trial << " start " << start;
       EXPECT_NEAR(value_iteration.value[start], brute_force, 1e-6);
     }
@@ -292,7 +254,7 @@ TEST(MdpSolver, R2TradesSuccessForExpectedTimeOnRandomGraphs)
   int starts = 0, differing = 0, nominal_time_not_longer = 0, positive_value = 0, crash_loops = 0;
   for (int trial = 0; trial < kRandomGraphs; ++trial)
   {
-    const TransitionGraph graph = randomSmallGraph(rng);
+    const TransitionGraph graph = test::randomSmallGraph(rng);
     const int goal = graph.num_states - 1;
     const MdpModel r1_model(graph, goal, r1Params());
     const MdpModel r2_model(graph, goal, r2Params(time_weight));
@@ -570,19 +532,6 @@ TEST(MdpJson, ExportsTheCompleteModel)
 
 // ------------------------------------------------------------------------------------------------ bad input
 
-void expectInvalid(const std::function<void()>& action, const std::string& fragment)
-{
-  try
-  {
-    action();
-    ADD_FAILURE() << "no exception; expected one naming '" << fragment << "'";
-  }
-  catch (const std::invalid_argument& error)
-  {
-    EXPECT_NE(std::string(error.what()).find(fragment), std::string::npos) << error.what();
-  }
-}
-
 TEST(MdpBadInput, TheExceptionNamesTheEdgeAndField)
 {
   struct Case
@@ -613,22 +562,22 @@ TEST(MdpBadInput, TheExceptionNamesTheEdgeAndField)
     for (const std::string& fragment : c.fragments)
     {
       EXPECT_NE(graph.validate().find(fragment), std::string::npos) << graph.validate();
-      expectInvalid([&] { MdpModel(graph, 0, r1Params()); }, fragment);
-      expectInvalid([&] { astarShortestTime(graph, 0, 2); }, fragment);
+      test::expectInvalidArgument([&] { MdpModel(graph, 0, r1Params()); }, fragment);
+      test::expectInvalidArgument([&] { astarShortestTime(graph, 0, 2); }, fragment);
     }
   }
   TransitionGraph duplicate(3);
   duplicate.addEdge(0, 1, 0.9, 1.0);
   duplicate.addEdge(0, 1, 0.8, 1.0);
-  expectInvalid([&] { duplicate.throwIfInvalid(); }, "edge (0 -> 1): duplicate");
+  test::expectInvalidArgument([&] { duplicate.throwIfInvalid(); }, "edge (0 -> 1): duplicate");
 
   TransitionGraph graph(3);
-  expectInvalid([&] { graph.addEdge(3, 0, 0.5, 1.0); }, "edge (3 -> 0): 'from' state 3");
-  expectInvalid([&] { graph.addEdge(-2, 0, 0.5, 1.0); }, "'from' state -2");
+  test::expectInvalidArgument([&] { graph.addEdge(3, 0, 0.5, 1.0); }, "edge (3 -> 0): 'from' state 3");
+  test::expectInvalidArgument([&] { graph.addEdge(-2, 0, 0.5, 1.0); }, "'from' state -2");
   graph.addEdge(0, 1, 0.9, 1.0);
   EXPECT_EQ(graph.validate(), "");
-  expectInvalid([&] { MdpModel(graph, 3, r1Params()); }, "'goal' state 3");
-  expectInvalid([&] { MdpModel(graph, -1, r1Params()); }, "'goal' state -1");
+  test::expectInvalidArgument([&] { MdpModel(graph, 3, r1Params()); }, "'goal' state 3");
+  test::expectInvalidArgument([&] { MdpModel(graph, -1, r1Params()); }, "'goal' state -1");
 
   TransitionGraph mismatched(3);
   mismatched.out_edges.pop_back();
@@ -640,21 +589,21 @@ TEST(MdpBadInput, ParametersAreValidated)
   const TransitionGraph graph = tableOneGraph();
   for (double discount : {0.0, -0.5, 1.5, std::numeric_limits<double>::quiet_NaN()})
   {
-    expectInvalid([&] { MdpModel(graph, 3, r1Params(discount)); }, "discount");
+    test::expectInvalidArgument([&] { MdpModel(graph, 3, r1Params(discount)); }, "discount");
   }
   for (double weight : {-0.1, std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()})
   {
-    expectInvalid([&] { MdpModel(graph, 3, r2Params(weight)); }, "time_weight");
+    test::expectInvalidArgument([&] { MdpModel(graph, 3, r2Params(weight)); }, "time_weight");
   }
   const MdpModel model(graph, 3, r1Params());
   PolicyIterationOptions policy_options;
   policy_options.gauss_seidel_tolerance = 0.0;
-  expectInvalid([&] { solvePolicyIteration(model, policy_options); }, "gauss_seidel_tolerance");
+  test::expectInvalidArgument([&] { solvePolicyIteration(model, policy_options); }, "gauss_seidel_tolerance");
   ValueIterationOptions value_options;
   value_options.max_sweeps = 0;
-  expectInvalid([&] { solveValueIteration(model, value_options); }, "max_sweeps");
-  expectInvalid([&] { followPolicy(Policy(5, -1), 5, 3); }, "'start' state 5");
-  expectInvalid([&] { pathSuccessProbability(graph, {0, 3}); }, "(0 -> 3)");
+  test::expectInvalidArgument([&] { solveValueIteration(model, value_options); }, "max_sweeps");
+  test::expectInvalidArgument([&] { followPolicy(Policy(5, -1), 5, 3); }, "'start' state 5");
+  test::expectInvalidArgument([&] { pathSuccessProbability(graph, {0, 3}); }, "(0 -> 3)");
 }
 
 }  // namespace
