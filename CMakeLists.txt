@@ -61,6 +61,14 @@ set(UAV_CORE_SOURCES
   src/core/camera_renderer.cpp
   src/core/aruco_detector.cpp
   src/core/localization_flight.cpp
+  src/core/transition_graph.cpp
+  src/core/mdp_model.cpp
+  src/core/policy_iteration.cpp
+  src/core/value_iteration.cpp
+  src/core/policy_path.cpp
+  src/core/astar.cpp
+  src/core/mdp_json.cpp
+  src/core/random_geometric_graph.cpp
 )
 add_library(uav_mdp_nav_core ${UAV_CORE_SOURCES})
 target_include_directories(uav_mdp_nav_core PUBLIC
@@ -69,6 +77,7 @@ target_include_directories(uav_mdp_nav_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS}
 target_link_libraries(uav_mdp_nav_core PUBLIC ${OpenCV_LIBS} ${OMPL_LIBRARIES} fcl yaml-cpp TBB::tbb)
 target_compile_options(uav_mdp_nav_core PRIVATE ${UAV_WARNINGS})
 set_target_properties(uav_mdp_nav_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(uav_mdp_nav_core PUBLIC nlohmann_json::nlohmann_json)
 
 # ---------------------------------------------------------------- ROS glue (conversions, parameter loading)
 add_library(uav_mdp_nav_ros src/ros/conversions.cpp src/ros/param_loading.cpp src/ros/map_conversions.cpp)
@@ -116,6 +125,7 @@ if(benchmark_FOUND)
   uav_add_benchmark(bench_closed_loop bench/closed_loop_bench.cpp)
   uav_add_benchmark(bench_roadmap bench/roadmap_bench.cpp)
   uav_add_benchmark(bench_localization bench/localization_bench.cpp)
+  uav_add_benchmark(bench_mdp bench/mdp_bench.cpp)
 else()
   message(WARNING "Google Benchmark not found (libbenchmark-dev): benchmarks are not built")
 endif()
@@ -147,6 +157,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_tools nlohmann_json::nlohmann_json)
   target_compile_definitions(test_tools PRIVATE UAV_TOOL_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
   add_dependencies(test_tools controller_compare roadmap_tool)
+  uav_add_unit_test(test_mdp_solver test/unit/test_mdp_solver.cpp)
+  uav_add_unit_test(test_astar test/unit/test_astar.cpp)
 
   # ROS glue tests (no master needed either).
   catkin_add_gtest(test_ros_conversions test/unit/test_ros_conversions.cpp)
