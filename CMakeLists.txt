@@ -152,6 +152,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_marker_map test/unit/test_marker_map.cpp)
   uav_add_unit_test(test_aruco_detection test/unit/test_aruco_detection.cpp)
   uav_add_unit_test(test_ekf test/unit/test_ekf.cpp)
+  uav_add_unit_test(test_shipped_files test/unit/test_shipped_files.cpp)
   # The command-line tools, run as a user would (exit codes, JSON, files).
   uav_add_unit_test(test_tools test/unit/test_tools.cpp)
   target_link_libraries(test_tools nlohmann_json::nlohmann_json)
