@@ -36,14 +36,19 @@ def main():
     # passing rostest's cases are counted once.
     for path in sorted(glob.glob(os.path.join(results_dir, "**", "*.xml"), recursive=True)):
         base = os.path.basename(path)
+        file_passed = file_failed = 0
         for name, is_failed, message in cases_of(path):
             if base.startswith("rostest-") and not is_failed:
                 continue
             if is_failed:
-                failed += 1
+                file_failed += 1
                 print("FAILED %s (%s): %s" % (name, base, message))
             else:
-                passed += 1
+                file_passed += 1
+        if file_passed + file_failed:
+            print("  %-48s %3d passed, %d failed" % (os.path.splitext(base)[0], file_passed, file_failed))
+        passed += file_passed
+        failed += file_failed
     if passed + failed == 0:
         print("no test results found in %s" % results_dir)
         failed = 1

@@ -17,6 +17,5 @@ export ROS_LOG_DIR=$ws/log/ros ROS_HOME=$ws/log/ros_home
 colcon test --event-handlers console_direct+ --return-code-on-test-failure \
   --ctest-args --output-on-failure > "$ws/log/test_output.txt" 2>&1
 colcon_status=$?
-grep -E "^\[ *(RUN|OK|FAILED|PASSED) *\]|^\[ROSUNIT\]|^\[ROSTEST\]|Ran [0-9]+ test|FAILURE|ERROR:|SUMMARY|passed|failed" \
-  "$ws/log/test_output.txt" | grep -v "^\[ RUN" | tail -n 200
+echo "run_tests: full log in $ws/log/test_output.txt"
 /usr/bin/python3 "$here/scripts/count_test_results.py" "$results" "$colcon_status"

@@ -47,11 +47,12 @@ TEST(MarkerMap, LoadsTheShippedPaperRoomLayout)
   ASSERT_GE(map.markers().size(), 16u);
   for (const MarkerPose& m : map.markers())
   {
-    // On a wall of the 6 m x 8 m room, facing inward.
-    const bool on_wall = m.x == 0.0 || m.x == 6.0 || m.y == 0.0 || m.y == 8.0;
+    // On an inner wall face of the 6 m x 8 m room (x in [-0.9, 4.9], y in [-0.9, 6.9]), facing inward. That the
+    // faces agree with the occupancy map is test_shipped_files' job.
+    const bool on_wall = m.x == -0.9 || m.x == 4.9 || m.y == -0.9 || m.y == 6.9;
     EXPECT_TRUE(on_wall) << "marker " << m.id;
-    const double inward_x = m.x == 0.0 ? 1.0 : (m.x == 6.0 ? -1.0 : 0.0);
-    const double inward_y = m.y == 0.0 ? 1.0 : (m.y == 8.0 ? -1.0 : 0.0);
+    const double inward_x = m.x == -0.9 ? 1.0 : (m.x == 4.9 ? -1.0 : 0.0);
+    const double inward_y = m.y == -0.9 ? 1.0 : (m.y == 6.9 ? -1.0 : 0.0);
     EXPECT_GT(std::cos(m.yaw) * inward_x + std::sin(m.yaw) * inward_y, 0.99) << "marker " << m.id;
     EXPECT_GE(m.size_m, 0.15);
     EXPECT_LE(m.size_m, 0.2);
