@@ -16,6 +16,7 @@
 #include "uav_mdp_nav/core/prm_builder.h"
 #include "uav_mdp_nav/core/roadmap.h"
 #include "uav_mdp_nav/ros/map_conversions.h"
+#include "uav_mdp_nav/ros/node_main.h"
 #include "uav_mdp_nav/ros/param_loading.h"
 
 namespace uav_mdp_nav
@@ -144,17 +145,5 @@ private:
 
 int main(int argc, char** argv)
 {
-  ros::init(argc, argv, "roadmap_builder");
-  ros::NodeHandle nh, pnh("~");  // outlive the node: the last handle going away shuts ROS down, and the log with it
-  try
-  {
-    uav_mdp_nav::RoadmapBuilderNode node(nh, pnh);
-    ros::spin();
-  }
-  catch (const std::exception& e)  // ParamError, MapLoadError, RoadmapError: each names the file and field
-  {
-    ROS_FATAL("roadmap_builder: %s", e.what());
-    return 1;
-  }
-  return 0;
+  return uav_mdp_nav::runNode<uav_mdp_nav::RoadmapBuilderNode>(argc, argv, "roadmap_builder");
 }

@@ -19,6 +19,7 @@
 #include "uav_mdp_nav/ControllerStatus.h"
 #include "uav_mdp_nav/core/switching_controller.h"
 #include "uav_mdp_nav/ros/conversions.h"
+#include "uav_mdp_nav/ros/node_main.h"
 #include "uav_mdp_nav/ros/param_loading.h"
 
 namespace uav_mdp_nav
@@ -249,18 +250,5 @@ private:
 
 int main(int argc, char** argv)
 {
-  ros::init(argc, argv, "switching_controller");
-  // Handles that outlive the node: the last handle going away shuts ROS down, and the fatal log with it.
-  ros::NodeHandle nh, pnh("~");
-  try
-  {
-    uav_mdp_nav::SwitchingControllerNode node(nh, pnh);
-    ros::spin();
-  }
-  catch (const uav_mdp_nav::ParamError& e)
-  {
-    ROS_FATAL("switching_controller: %s", e.what());
-    return 1;
-  }
-  return 0;
+  return uav_mdp_nav::runNode<uav_mdp_nav::SwitchingControllerNode>(argc, argv, "switching_controller");
 }
