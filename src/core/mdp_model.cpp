@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "uav_mdp_nav/core/field_check.h"
+
 namespace uav_mdp_nav
 {
 namespace core
@@ -29,16 +31,10 @@ const char* toString(RewardKind kind)
 
 std::string MdpParams::validate() const
 {
-  std::ostringstream error;
-  if (!(discount > 0.0 && discount <= 1.0))
-  {
-    error << "mdp 'discount' must be in (0, 1], got " << discount;
-  }
-  else if (!(std::isfinite(time_weight) && time_weight >= 0.0))
-  {
-    error << "mdp 'time_weight' must be finite and >= 0, got " << time_weight;
-  }
-  return error.str();
+  return FieldCheck("mdp")
+      .inRange("discount", discount, 0.0, 1.0, /*low_open=*/true)
+      .nonNegative("time_weight", time_weight)
+      .error();
 }
 
 MdpModel::MdpModel(const TransitionGraph& graph, int goal, const MdpParams& params)

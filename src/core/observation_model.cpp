@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "uav_mdp_nav/core/angles.h"
+#include "uav_mdp_nav/core/field_check.h"
 
 namespace uav_mdp_nav
 {
@@ -12,27 +13,15 @@ namespace core
 {
 std::string ObservationNoiseParams::validate() const
 {
-  const std::pair<const char*, double> fields[] = {{"eta_range_per_m", eta_range_per_m},
-                                                   {"eta_range_per_rad", eta_range_per_rad},
-                                                   {"sigma_range_m", sigma_range_m},
-                                                   {"eta_bearing_per_m", eta_bearing_per_m},
-                                                   {"eta_bearing_per_rad", eta_bearing_per_rad},
-                                                   {"sigma_bearing_rad", sigma_bearing_rad}};
-  for (const auto& [name, value] : fields)
-  {
-    if (!(std::isfinite(value) && value >= 0.0))
-    {
-      std::ostringstream error;
-      error << "observation noise parameter '" << name << "' must be finite and >= 0, got " << value;
-      return error.str();
-    }
-  }
-  // A zero base std would make R singular for a marker seen head-on at zero range.
-  if (sigma_range_m <= 0.0 || sigma_bearing_rad <= 0.0)
-  {
-    return "observation noise parameters 'sigma_range_m' and 'sigma_bearing_rad' must be > 0";
-  }
-  return {};
+  // Base stds must be > 0: a zero one would make R singular for a marker seen head-on at zero range.
+  return FieldCheck("observation noise parameter")
+      .nonNegative("eta_range_per_m", eta_range_per_m)
+      .nonNegative("eta_range_per_rad", eta_range_per_rad)
+      .positive("sigma_range_m", sigma_range_m)
+      .nonNegative("eta_bearing_per_m", eta_bearing_per_m)
+      .nonNegative("eta_bearing_per_rad", eta_bearing_per_rad)
+      .positive("sigma_bearing_rad", sigma_bearing_rad)
+      .error();
 }
 
 namespace observation

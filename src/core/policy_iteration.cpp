@@ -9,6 +9,8 @@
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
 
+#include "uav_mdp_nav/core/field_check.h"
+
 namespace uav_mdp_nav
 {
 namespace core
@@ -264,20 +266,11 @@ void solveSparseLu(const PolicyChain& chain, const std::vector<int>& unknowns, c
 
 std::string PolicyIterationOptions::validate() const
 {
-  std::ostringstream error;
-  if (!(gauss_seidel_tolerance > 0.0 && std::isfinite(gauss_seidel_tolerance)))
-  {
-    error << "policy iteration 'gauss_seidel_tolerance' must be finite and > 0, got " << gauss_seidel_tolerance;
-  }
-  else if (max_gauss_seidel_sweeps < 1)
-  {
-    error << "policy iteration 'max_gauss_seidel_sweeps' must be >= 1, got " << max_gauss_seidel_sweeps;
-  }
-  else if (max_improvements < 1)
-  {
-    error << "policy iteration 'max_improvements' must be >= 1, got " << max_improvements;
-  }
-  return error.str();
+  return FieldCheck("policy iteration")
+      .positive("gauss_seidel_tolerance", gauss_seidel_tolerance)
+      .atLeast("max_gauss_seidel_sweeps", max_gauss_seidel_sweeps, 1)
+      .atLeast("max_improvements", max_improvements, 1)
+      .error();
 }
 
 std::vector<double> evaluatePolicy(const MdpModel& model, const Policy& policy, const PolicyIterationOptions& options)

@@ -2,46 +2,31 @@
 
 #include <sstream>
 
+#include "uav_mdp_nav/core/field_check.h"
+
 namespace uav_mdp_nav
 {
 namespace core
 {
 std::string ControllerParams::validate() const
 {
-  const std::pair<const char*, double> positive_fields[] = {
-      {"kp1", kp1},
-      {"kp2", kp2},
-      {"kd1", kd1},
-      {"kd2", kd2},
-      {"min_compensator_speed_mps", min_compensator_speed_mps},
-      {"heading_gain_radps", heading_gain_radps},
-      {"heading_shape", heading_shape},
-      {"switch_radius_m", switch_radius_m},
-      {"approach_radius_m", approach_radius_m},
-      {"heading_tolerance_rad", heading_tolerance_rad},
-      {"max_linear_speed_mps", max_linear_speed_mps},
-      {"max_angular_speed_radps", max_angular_speed_radps},
-  };
-  std::ostringstream error;
-  for (const auto& [name, value] : positive_fields)
-  {
-    if (!(std::isfinite(value) && value > 0.0))
-    {
-      error << "controller parameter '" << name << "' must be finite and > 0, got " << value;
-      return error.str();
-    }
-  }
-  if (approach_radius_m > switch_radius_m)
-  {
-    error << "controller parameter 'approach_radius_m' (" << approach_radius_m
-          << ") must not exceed 'switch_radius_m' (" << switch_radius_m << ")";
-  }
-  else if (min_compensator_speed_mps >= max_linear_speed_mps)
-  {
-    error << "controller parameter 'min_compensator_speed_mps' (" << min_compensator_speed_mps
-          << ") must be below 'max_linear_speed_mps' (" << max_linear_speed_mps << ")";
-  }
-  return error.str();
+  return FieldCheck("controller parameter")
+      .positive("kp1", kp1)
+      .positive("kp2", kp2)
+      .positive("kd1", kd1)
+      .positive("kd2", kd2)
+      .positive("min_compensator_speed_mps", min_compensator_speed_mps)
+      .positive("heading_gain_radps", heading_gain_radps)
+      .positive("heading_shape", heading_shape)
+      .positive("switch_radius_m", switch_radius_m)
+      .positive("approach_radius_m", approach_radius_m)
+      .positive("heading_tolerance_rad", heading_tolerance_rad)
+      .positive("max_linear_speed_mps", max_linear_speed_mps)
+      .positive("max_angular_speed_radps", max_angular_speed_radps)
+      .require(approach_radius_m <= switch_radius_m, "'approach_radius_m' must not exceed 'switch_radius_m'")
+      .require(min_compensator_speed_mps < max_linear_speed_mps,
+               "'min_compensator_speed_mps' must be below 'max_linear_speed_mps'")
+      .error();
 }
 
 const char* toString(ControlMode mode)

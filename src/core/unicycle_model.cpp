@@ -1,33 +1,19 @@
 #include "uav_mdp_nav/core/unicycle_model.h"
 
-#include <sstream>
+#include "uav_mdp_nav/core/field_check.h"
 
 namespace uav_mdp_nav
 {
 namespace core
 {
-namespace
-{
-bool isNonNegativeFinite(double value)
-{
-  return std::isfinite(value) && value >= 0.0;
-}
-}  // namespace
-
 std::string MotionNoiseParams::validate() const
 {
-  std::ostringstream error;
-  const std::pair<const char*, double> fields[] = {
-      {"eta_v", eta_v}, {"eta_w", eta_w}, {"sigma_v", sigma_v}, {"sigma_w", sigma_w}};
-  for (const auto& [name, value] : fields)
-  {
-    if (!isNonNegativeFinite(value))
-    {
-      error << "motion noise parameter '" << name << "' must be finite and >= 0, got " << value;
-      return error.str();
-    }
-  }
-  return {};
+  return FieldCheck("motion noise parameter")
+      .nonNegative("eta_v", eta_v)
+      .nonNegative("eta_w", eta_w)
+      .nonNegative("sigma_v", sigma_v)
+      .nonNegative("sigma_w", sigma_w)
+      .error();
 }
 
 bool parseNoiseMode(const std::string& text, NoiseMode* mode)

@@ -3,39 +3,22 @@
 #include <cmath>
 #include <sstream>
 
+#include "uav_mdp_nav/core/field_check.h"
+
 namespace uav_mdp_nav
 {
 namespace core
 {
 std::string SimulatorParams::validate() const
 {
-  std::ostringstream error;
-  if (!(std::isfinite(initial_pose.x) && std::isfinite(initial_pose.y) && std::isfinite(initial_pose.theta)))
-  {
-    error << "simulator 'initial_pose' must be finite, got (" << initial_pose.x << ", " << initial_pose.y << ", "
-          << initial_pose.theta << ")";
-    return error.str();
-  }
-  const std::string noise_error = noise.validate();
-  if (!noise_error.empty())
-  {
-    return noise_error;
-  }
-  const std::pair<const char*, double> non_negative[] = {{"reading_noise_linear_mps", reading_noise_linear_mps},
-                                                         {"reading_noise_angular_radps", reading_noise_angular_radps}};
-  for (const auto& [name, value] : non_negative)
-  {
-    if (!(std::isfinite(value) && value >= 0.0))
-    {
-      error << "simulator '" << name << "' must be finite and >= 0, got " << value;
-      return error.str();
-    }
-  }
-  if (!(std::isfinite(command_timeout_s) && command_timeout_s > 0.0))
-  {
-    error << "simulator 'command_timeout_s' must be finite and > 0, got " << command_timeout_s;
-  }
-  return error.str();
+  return FieldCheck("simulator")
+      .require(std::isfinite(initial_pose.x) && std::isfinite(initial_pose.y) && std::isfinite(initial_pose.theta),
+               "'initial_pose' must be finite")
+      .include(noise.validate())
+      .nonNegative("reading_noise_linear_mps", reading_noise_linear_mps)
+      .nonNegative("reading_noise_angular_radps", reading_noise_angular_radps)
+      .positive("command_timeout_s", command_timeout_s)
+      .error();
 }
 
 UnicycleSimulator::UnicycleSimulator(const SimulatorParams& params)

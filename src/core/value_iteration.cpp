@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "uav_mdp_nav/core/field_check.h"
+
 namespace uav_mdp_nav
 {
 namespace core
@@ -97,16 +99,7 @@ Policy greedyProperPolicy(const MdpModel& model, const std::vector<double>& valu
 
 std::string ValueIterationOptions::validate() const
 {
-  std::ostringstream error;
-  if (!(tolerance > 0.0 && std::isfinite(tolerance)))
-  {
-    error << "value iteration 'tolerance' must be finite and > 0, got " << tolerance;
-  }
-  else if (max_sweeps < 1)
-  {
-    error << "value iteration 'max_sweeps' must be >= 1, got " << max_sweeps;
-  }
-  return error.str();
+  return FieldCheck("value iteration").positive("tolerance", tolerance).atLeast("max_sweeps", max_sweeps, 1).error();
 }
 
 MdpSolution solveValueIteration(const MdpModel& model, const ValueIterationOptions& options)
