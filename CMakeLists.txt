@@ -54,6 +54,7 @@ set(UAV_CORE_SOURCES
   src/core/footprint_collision.cpp
   src/core/roadmap.cpp
   src/core/prm_builder.cpp
+  src/core/policy_follower.cpp
   src/core/marker_map.cpp
   src/core/observation_model.cpp
   src/core/ekf.cpp
@@ -153,6 +154,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_aruco_detection test/unit/test_aruco_detection.cpp)
   uav_add_unit_test(test_ekf test/unit/test_ekf.cpp)
   uav_add_unit_test(test_shipped_files test/unit/test_shipped_files.cpp)
+  uav_add_unit_test(test_policy_follower test/unit/test_policy_follower.cpp)
   # The command-line tools, run as a user would (exit codes, JSON, files).
   uav_add_unit_test(test_tools test/unit/test_tools.cpp)
   target_link_libraries(test_tools nlohmann_json::nlohmann_json)
