@@ -41,6 +41,11 @@ catkin_package(
   CATKIN_DEPENDS message_runtime ${ROS_COMPONENTS}
   DEPENDS EIGEN3 OpenCV
 )
+# The generated Python messages live here. catkin's cached environment (used to run the tests) lists the directory
+# only if it exists at configure time, which on a first build it does not: rostests could not import
+# uav_mdp_nav.msg on a fresh clone. Create it and refresh the cache, as catkin_python_setup() does.
+file(MAKE_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_PYTHON_DESTINATION})
+safe_execute_process(COMMAND ${GENERATE_ENVIRONMENT_CACHE_COMMAND})
 
 # ---------------------------------------------------------------- ROS-free core library
 # No catkin include directories or libraries here: the core must build without ROS (STYLE.md 1).
