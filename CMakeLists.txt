@@ -69,6 +69,9 @@ set(UAV_CORE_SOURCES
   src/core/astar.cpp
   src/core/mdp_json.cpp
   src/core/random_geometric_graph.cpp
+  src/core/line_of_sight.cpp
+  src/core/ideal_observations.cpp
+  src/core/timed_ekf.cpp
 )
 add_library(uav_mdp_nav_core ${UAV_CORE_SOURCES})
 target_include_directories(uav_mdp_nav_core PUBLIC
@@ -159,6 +162,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_tools controller_compare roadmap_tool)
   uav_add_unit_test(test_mdp_solver test/unit/test_mdp_solver.cpp)
   uav_add_unit_test(test_astar test/unit/test_astar.cpp)
+  uav_add_unit_test(test_line_of_sight test/unit/test_line_of_sight.cpp)
+  uav_add_unit_test(test_timed_ekf test/unit/test_timed_ekf.cpp)
 
   # ROS glue tests (no master needed either).
   catkin_add_gtest(test_ros_conversions test/unit/test_ros_conversions.cpp)

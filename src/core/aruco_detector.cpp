@@ -29,7 +29,8 @@ std::string ArucoDetectorParams::validate() const
     message << "detector 'max_range_m' must be finite and > 0, got " << max_range_m;
     return message.str();
   }
-  if (threshold_window_min_px < 3 || threshold_window_max_px < threshold_window_min_px || threshold_window_step_px <= 0)
+  if (threshold_window_min_px < 3 || threshold_window_max_px < threshold_window_min_px ||
+      threshold_window_step_px <= 0 || corner_refinement_window_px < 1)
   {
     message << "detector threshold windows must satisfy 3 <= 'threshold_window_min_px' <= 'threshold_window_max_px' "
                "and 'threshold_window_step_px' > 0, and 'corner_refinement_window_px' >= 1, got "

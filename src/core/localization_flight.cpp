@@ -8,40 +8,12 @@
 #include <Eigen/Dense>
 
 #include "uav_mdp_nav/core/angles.h"
+#include "uav_mdp_nav/core/ideal_observations.h"
 
 namespace uav_mdp_nav
 {
 namespace core
 {
-namespace
-{
-/// Observations of eq. 5-6 sampled around the truth, for markers the camera could see.
-std::vector<MarkerObservation> idealObservations(const Pose2D& truth, const MarkerMap& markers,
-                                                 const ArucoDetectorParams& detector,
-                                                 const CameraRendererParams& renderer, RandomSource& rng)
-{
-  const double half_fov = std::atan2(0.5 * detector.camera.width_px, detector.camera.fx_px);
-  std::vector<MarkerObservation> observations;
-  for (const MarkerPose& m : markers.markers())
-  {
-    const Eigen::Vector2d z = observation::predict(truth, {m.x, m.y});
-    const double incidence = observation::incidenceAngle(m.x, m.y, m.yaw, truth.x, truth.y);
-    if (std::abs(z(1)) > half_fov || z(0) > detector.max_range_m || incidence > renderer.max_incidence_rad)
-    {
-      continue;
-    }
-    MarkerObservation o;
-    o.id = m.id;
-    o.incidence_rad = incidence;
-    o.covariance = observation::noiseCovariance(detector.noise, z(0), incidence);
-    o.range_m = z(0) + rng.standardNormal() * std::sqrt(o.covariance(0, 0));
-    o.bearing_rad = wrapAngle(z(1) + rng.standardNormal() * std::sqrt(o.covariance(1, 1)));
-    observations.push_back(o);
-  }
-  return observations;
-}
-}  // namespace
-
 void LocalizationFlightStats::merge(const LocalizationFlightStats& other)
 {
   samples += other.samples;
@@ -152,8 +124,8 @@ LocalizationFlightStats runLocalizationFlight(const LocalizationFlightConfig& co
         std::vector<MarkerObservation> observations;
         if (config.ideal_observations)
         {
-          observations =
-              idealObservations(simulator.pose(), markers, config.detector, config.renderer, observation_rng);
+          observations = sampleIdealObservations(simulator.pose(), markers, config.detector, config.renderer,
+                                                 observation_rng, line_of_sight);
         }
         else
         {

@@ -1,0 +1,87 @@
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "uav_mdp_nav/core/ekf.h"
+
+namespace uav_mdp_nav
+{
+namespace core
+{
+/// Settings of the time-keeping around the EKF.
+struct TimedEkfParams
+{
+  EkfParams ekf;
+  /// An input stamped earlier than the filter's time by more than this is stale and dropped (s, >= 0). Up to it, an
+  /// observation is fused at the filter's time: the pose moves at most 0.4 m/s x tolerance meanwhile.
+  double stale_tolerance_s = 0.1;
+  /// Longer predictions are split into steps of at most this (s, > 0): eq. 13-14 linearize over one step.
+  double max_prediction_step_s = 0.05;
+
+  /// Empty when valid, otherwise a message naming the bad field.
+  std::string validate() const;
+};
+
+/// Outcome of a stamped correction.
+struct TimedCorrectionResult
+{
+  bool stale = false;           ///< older than the filter by more than stale_tolerance_s: dropped, not offered
+  CorrectionResult correction;  ///< the EKF's verdict (Rejected with the reason when stale)
+};
+
+/// The EKF of ekf.h driven by stamped inputs that arrive in any order: it keeps the filter's time and the
+/// velocity in effect (zero-order hold), predicts to each input's stamp before using it, and drops inputs that are
+/// older than the filter's time by more than a tolerance. Time is an argument (STYLE.md 2): stamps in seconds.
+class TimedEkf
+{
+public:
+  /// Throws std::invalid_argument when params are invalid.
+  explicit TimedEkf(const TimedEkfParams& params);
+
+  /// Sets the estimate (filter unchanged and reason returned on invalid input, as EkfLocalizer::initialize). With
+  /// no time_s the filter's time is taken from the next stamped input; the held velocity is reset to zero.
+  std::string initialize(const Pose2D& pose, const Eigen::Matrix3d& covariance, std::optional<double> time_s = {});
+
+  /// A velocity reading that averages the motion over the period ending at time_s (the Bebop's optical flow):
+  /// predicts to time_s with it, then holds it. Returns a reason when it was not used (non-finite, stale).
+  std::string addVelocityReading(double time_s, const Velocity2D& velocity);
+
+  /// A command in effect from time_s on: predicts to time_s with the held velocity, then holds the command.
+  /// Returns a reason when it was not used (non-finite, stale).
+  std::string addVelocityCommand(double time_s, const Velocity2D& velocity);
+
+  /// Predicts to time_s under the held velocity (no-op for time_s at or before the filter's time).
+  std::string predictTo(double time_s);
+
+  /// Predicts to the observation's stamp and corrects with it (at the filter's time when slightly older).
+  TimedCorrectionResult correct(double time_s, const MarkerObservation& observation, const Eigen::Vector2d& landmark);
+
+  /// The estimate extrapolated to time_s under the held velocity; this filter is left unchanged.
+  EkfLocalizer extrapolatedTo(double time_s) const;
+
+  bool initialized() const { return ekf_.initialized(); }
+  const EkfLocalizer& filter() const { return ekf_; }
+  /// The filter's time, or none before the first stamped input.
+  std::optional<double> time() const { return time_s_; }
+  /// Stamp of the last accepted correction, or none.
+  std::optional<double> lastCorrectionTime() const { return last_correction_s_; }
+  const Velocity2D& heldVelocity() const { return held_velocity_; }
+  const TimedEkfParams& params() const { return params_; }
+
+private:
+  /// Empty when an input stamped time_s may be used, else why not.
+  std::string checkStamp(double time_s, const char* what) const;
+  static std::string predictFilter(EkfLocalizer& ekf, const Velocity2D& velocity, double dt, double max_step_s);
+
+  TimedEkfParams params_;
+  EkfLocalizer ekf_;
+  std::optional<double> time_s_;
+  std::optional<double> last_correction_s_;
+  Velocity2D held_velocity_;
+};
+
+}  // namespace core
+}  // namespace uav_mdp_nav

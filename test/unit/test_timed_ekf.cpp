@@ -1,0 +1,142 @@
+// The EKF driven by stamped inputs: predict to each stamp, hold the velocity, drop stale inputs.
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "uav_mdp_nav/core/timed_ekf.h"
+#include "uav_mdp_nav/core/unicycle_model.h"
+
+namespace
+{
+using namespace uav_mdp_nav::core;
+
+const Eigen::Matrix3d kInitialCovariance = Eigen::Vector3d(0.01, 0.01, 0.01).asDiagonal();
+
+/// The EKF run step by step over [0, t] under one velocity: the reference for the stamped filter.
+EkfLocalizer reference(const Pose2D& start, const Velocity2D& u, double t, int steps)
+{
+  EkfLocalizer ekf{EkfParams{}};
+  ekf.initialize(start, kInitialCovariance);
+  for (int i = 0; i < steps; ++i)
+  {
+    ekf.predict(u, t / steps);
+  }
+  return ekf;
+}
+
+MarkerObservation observationOf(const Pose2D& truth, const Eigen::Vector2d& landmark)
+{
+  MarkerObservation o;
+  const Eigen::Vector2d z = observation::predict(truth, landmark);
+  o.range_m = z(0);
+  o.bearing_rad = z(1);
+  o.covariance = observation::noiseCovariance(ObservationNoiseParams{}, z(0), 0.0);
+  return o;
+}
+}  // namespace
+
+TEST(TimedEkf, FirstStampStartsTheClockAndReadingsPredictOverTheirPeriod)
+{
+  TimedEkf filter{TimedEkfParams{}};
+  const Pose2D start{1.0, 2.0, 0.3};
+  ASSERT_EQ(filter.initialize(start, kInitialCovariance), "");
+  EXPECT_FALSE(filter.time().has_value());
+  const Velocity2D u{0.3, 0.2};
+  ASSERT_EQ(filter.addVelocityReading(10.0, u), "");  // starts the clock, nothing to predict over
+  EXPECT_DOUBLE_EQ(*filter.time(), 10.0);
+  EXPECT_DOUBLE_EQ(filter.filter().pose().x, start.x);
+  ASSERT_EQ(filter.addVelocityReading(10.25, u), "");
+  ASSERT_EQ(filter.addVelocityReading(10.5, u), "");
+  // Predictions are split into steps of at most max_prediction_step_s (0.05 s): 10 steps over 0.5 s.
+  const EkfLocalizer expected = reference(start, u, 0.5, 10);
+  EXPECT_NEAR(filter.filter().pose().x, expected.pose().x, 1e-12);
+  EXPECT_NEAR(filter.filter().pose().y, expected.pose().y, 1e-12);
+  EXPECT_NEAR(filter.filter().pose().theta, expected.pose().theta, 1e-12);
+  EXPECT_LT((filter.filter().covariance() - expected.covariance()).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(TimedEkf, ReadingDescribesItsOwnPeriodWhileCommandHoldsTheOldOneUntilItsStamp)
+{
+  const Pose2D start{0.0, 0.0, 0.0};
+  TimedEkf by_reading{TimedEkfParams{}}, by_command{TimedEkfParams{}};
+  by_reading.initialize(start, kInitialCovariance, 0.0);
+  by_command.initialize(start, kInitialCovariance, 0.0);
+  ASSERT_EQ(by_reading.addVelocityReading(1.0, {0.4, 0.0}), "");
+  ASSERT_EQ(by_command.addVelocityCommand(1.0, {0.4, 0.0}), "");
+  EXPECT_NEAR(by_reading.filter().pose().x, 0.4, 1e-12) << "the reading covers [0, 1]";
+  EXPECT_NEAR(by_command.filter().pose().x, 0.0, 1e-12) << "before the command the drone was still";
+  EXPECT_NEAR(by_command.extrapolatedTo(2.0).pose().x, 0.4, 1e-12) << "the command holds after its stamp";
+  EXPECT_NEAR(by_command.filter().pose().x, 0.0, 1e-12) << "extrapolation leaves the filter unchanged";
+  EXPECT_DOUBLE_EQ(*by_command.time(), 1.0);
+}
+
+TEST(TimedEkf, ObservationsPredictToTheirStampAndStaleOnesAreDropped)
+{
+  TimedEkfParams params;
+  params.stale_tolerance_s = 0.1;
+  TimedEkf filter(params);
+  const Pose2D start{0.0, 0.0, 0.0};
+  filter.initialize(start, kInitialCovariance, 0.0);
+  ASSERT_EQ(filter.addVelocityCommand(0.0, {0.2, 0.0}), "");
+  const Eigen::Vector2d landmark(3.0, 0.5);
+
+  // An observation at t = 1 s predicts to 1 s first (the drone moved 0.2 m).
+  const TimedCorrectionResult fresh = filter.correct(1.0, observationOf({0.2, 0.0, 0.0}, landmark), landmark);
+  EXPECT_FALSE(fresh.stale);
+  EXPECT_EQ(fresh.correction.status, CorrectionStatus::Accepted) << fresh.correction.reason;
+  EXPECT_DOUBLE_EQ(*filter.time(), 1.0);
+  EXPECT_NEAR(filter.filter().pose().x, 0.2, 1e-3);
+  EXPECT_DOUBLE_EQ(*filter.lastCorrectionTime(), 1.0);
+
+  // Slightly older than the filter (within the tolerance): fused at the filter's time.
+  const TimedCorrectionResult late = filter.correct(0.95, observationOf({0.19, 0.0, 0.0}, landmark), landmark);
+  EXPECT_FALSE(late.stale);
+  EXPECT_EQ(late.correction.status, CorrectionStatus::Accepted);
+  EXPECT_DOUBLE_EQ(*filter.time(), 1.0);
+  EXPECT_DOUBLE_EQ(*filter.lastCorrectionTime(), 1.0) << "the last correction time does not go back";
+
+  // Older by more than the tolerance: stale, the estimate untouched.
+  const Eigen::Vector3d before = filter.filter().mean();
+  const TimedCorrectionResult stale = filter.correct(0.8, observationOf({5.0, 5.0, 0.0}, landmark), landmark);
+  EXPECT_TRUE(stale.stale);
+  EXPECT_EQ(stale.correction.status, CorrectionStatus::Rejected);
+  EXPECT_NE(stale.correction.reason.find("stale"), std::string::npos);
+  EXPECT_EQ(filter.filter().mean(), before);
+  EXPECT_NE(filter.addVelocityReading(0.5, {1.0, 1.0}).find("stale"), std::string::npos);
+  EXPECT_DOUBLE_EQ(filter.heldVelocity().linear, 0.2) << "a stale reading is not held";
+}
+
+TEST(TimedEkf, NonFiniteInputIsRejectedNamingTheFieldAndChangesNothing)
+{
+  TimedEkf filter{TimedEkfParams{}};
+  filter.initialize({1.0, 1.0, 0.0}, kInitialCovariance, 0.0);
+  ASSERT_EQ(filter.addVelocityReading(0.25, {0.1, 0.0}), "");
+  const Eigen::Vector3d mean = filter.filter().mean();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(filter.addVelocityReading(0.5, {nan, 0.0}).find("'linear'"), std::string::npos);
+  EXPECT_NE(filter.addVelocityCommand(0.5, {0.0, INFINITY}).find("'angular'"), std::string::npos);
+  EXPECT_NE(filter.addVelocityReading(nan, {0.1, 0.0}), "");
+  MarkerObservation bad = observationOf({1.0, 1.0, 0.0}, {3.0, 1.0});
+  bad.range_m = nan;
+  const TimedCorrectionResult result = filter.correct(0.5, bad, {3.0, 1.0});
+  EXPECT_EQ(result.correction.status, CorrectionStatus::Rejected);
+  EXPECT_FALSE(result.stale);
+  EXPECT_TRUE(filter.filter().mean().allFinite());
+  EXPECT_NEAR(filter.filter().mean()(1), mean(1), 1e-12);
+  EXPECT_DOUBLE_EQ(filter.heldVelocity().linear, 0.1);
+}
+
+TEST(TimedEkf, ValidationNamesTheField)
+{
+  TimedEkfParams params;
+  params.stale_tolerance_s = -1.0;
+  EXPECT_NE(params.validate().find("stale_tolerance_s"), std::string::npos);
+  params = TimedEkfParams{};
+  params.max_prediction_step_s = 0.0;
+  EXPECT_NE(params.validate().find("max_prediction_step_s"), std::string::npos);
+  params = TimedEkfParams{};
+  params.ekf.gate_chi2 = -2.0;
+  EXPECT_NE(params.validate().find("gate_chi2"), std::string::npos);
+  EXPECT_THROW(TimedEkf{params}, std::invalid_argument);
+}
