@@ -31,6 +31,8 @@ set(UAV_MSG_FILES
   Roadmap.msg
   RoadmapEdge.msg
   RoadmapNode.msg
+  MarkerObservation.msg
+  MarkerObservationArray.msg
 )
 add_message_files(FILES ${UAV_MSG_FILES})
 generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs actionlib_msgs)
@@ -84,6 +86,7 @@ target_link_libraries(uav_mdp_nav_core PUBLIC nlohmann_json::nlohmann_json)
 
 # ---------------------------------------------------------------- ROS glue (conversions, parameter loading)
 add_library(uav_mdp_nav_ros src/ros/conversions.cpp src/ros/param_loading.cpp src/ros/map_conversions.cpp)
+target_sources(uav_mdp_nav_ros PRIVATE src/ros/observation_conversions.cpp)
 target_include_directories(uav_mdp_nav_ros PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(uav_mdp_nav_ros PUBLIC uav_mdp_nav_core ${catkin_LIBRARIES})
 target_compile_options(uav_mdp_nav_ros PRIVATE ${UAV_WARNINGS})
@@ -101,6 +104,8 @@ uav_add_node(unicycle_sim src/nodes/unicycle_sim_node.cpp)
 uav_add_node(switching_controller src/nodes/switching_controller_node.cpp)
 uav_add_node(waypoint_follower src/nodes/waypoint_follower_node.cpp)
 uav_add_node(roadmap_builder src/nodes/roadmap_builder_node.cpp)
+uav_add_node(aruco_detector src/nodes/aruco_detector_node.cpp)
+uav_add_node(ekf_localization src/nodes/ekf_localization_node.cpp)
 
 # ---------------------------------------------------------------- command-line tools (ROS-free)
 function(uav_add_tool name)

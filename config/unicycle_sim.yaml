@@ -38,3 +38,51 @@ base_frame: base_link
 # tf child frame of the ground truth (kept apart from base_link, which belongs to the localizer).
 ground_truth_frame: base_link_ground_truth
 publish_ground_truth_tf: true
+
+# Loop report: every this many seconds of wall time the simulator logs how fast sim time really ran against wall
+# time (and the camera's frame count); it warns when below 90% of real_time_factor (s, > 0).
+report_period_s: 30.0
+
+# ---- Front camera (the Bebop2's, looking along the heading). Off unless marker_map_file is set.
+# ArUco marker map (MarkerMap YAML, e.g. $(find uav_mdp_nav)/maps/paper_room_markers.yaml). Empty: no camera.
+marker_map_file: ""
+# map_server YAML of the room; its walls hide markers from the camera (exact grid ray cast). Empty: nothing hides.
+map_file: ""
+# Frame rate in sim time (Hz, > 0). Frames are rendered on their own thread; one still pending when the next is due
+# is dropped (and counted in the loop report), the integration loop never waits for it.
+camera_rate_hz: 30.0
+# true: publish camera/image_raw (mono8) + camera/camera_info, for aruco_detector. Rendering is skipped while nobody
+# subscribes.
+publish_images: true
+# true (with publish_images false): publish markers/observations directly, sampled from eq. 5-6 with the eq. 6 noise
+# below, for fast runs without rendering and detection. Exactly one of the two must be true.
+publish_ideal_observations: false
+# frame_id of the image, camera_info and observations: the camera at the drone's (x, y) and camera_height_m,
+# looking along the heading (no tf is published for it; range and bearing are horizontal).
+camera_frame: camera
+# Image size (px, > 0). 640x480 as in the paper; the Bebop2 driver's default stream is 856x480.
+image_width_px: 640
+image_height_px: 480
+# Pinhole intrinsics (px): focal lengths > 0 (530 px is about 62 degrees horizontal at 640 px), principal point
+# inside the image. camera_info carries them as K and P; distortion is zero.
+fx_px: 530.0
+fy_px: 530.0
+cx_px: 319.5
+cy_px: 239.5
+# Camera height above the floor (m); markers without a z in the marker map hang at this height.
+camera_height_m: 1.0
+# Gaussian blur of each frame (px, >= 0; 0 = none) and additive grey-level noise std (grey levels, >= 0).
+blur_sigma_px: 0.5
+pixel_noise_std: 2.0
+# Markers seen more obliquely than this off their normal are not drawn (rad, about 80 degrees).
+max_incidence_rad: 1.396
+# Ideal observations only (publish_ideal_observations): markers farther than this are not observed (m, > 0), and
+# the eq. 6 noise they are sampled with (std = eta_d * range + eta_phi * |incidence| + sigma; see
+# config/aruco_detector.yaml for the meaning of each).
+max_range_m: 4.0
+eta_range_per_m: 0.02
+eta_range_per_rad: 0.03
+sigma_range_m: 0.01
+eta_bearing_per_m: 0.001
+eta_bearing_per_rad: 0.002
+sigma_bearing_rad: 0.004

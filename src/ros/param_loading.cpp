@@ -65,4 +65,62 @@ MotionNoiseParams loadMotionNoiseParams(const ros::NodeHandle& nh)
   return params;
 }
 
+ObservationNoiseParams loadObservationNoiseParams(const ros::NodeHandle& nh)
+{
+  ObservationNoiseParams params;
+  loadParam(nh, "eta_range_per_m", params.eta_range_per_m);
+  loadParam(nh, "eta_range_per_rad", params.eta_range_per_rad);
+  loadParam(nh, "sigma_range_m", params.sigma_range_m);
+  loadParam(nh, "eta_bearing_per_m", params.eta_bearing_per_m);
+  loadParam(nh, "eta_bearing_per_rad", params.eta_bearing_per_rad);
+  loadParam(nh, "sigma_bearing_rad", params.sigma_bearing_rad);
+  const std::string error = params.validate();
+  if (!error.empty())
+  {
+    throw ParamError(nh.getNamespace() + ": " + error);
+  }
+  return params;
+}
+
+ArucoDetectorParams loadArucoDetectorParams(const ros::NodeHandle& nh, const PinholeCamera& camera)
+{
+  ArucoDetectorParams params;
+  params.camera = camera;
+  params.noise = loadObservationNoiseParams(nh);
+  loadParam(nh, "max_range_m", params.max_range_m);
+  loadParam(nh, "threshold_window_min_px", params.threshold_window_min_px);
+  loadParam(nh, "threshold_window_max_px", params.threshold_window_max_px);
+  loadParam(nh, "threshold_window_step_px", params.threshold_window_step_px);
+  loadParam(nh, "subpixel_corners", params.subpixel_corners);
+  loadParam(nh, "corner_refinement_window_px", params.corner_refinement_window_px);
+  const std::string error = params.validate();
+  if (!error.empty())
+  {
+    throw ParamError(nh.getNamespace() + ": " + error);
+  }
+  return params;
+}
+
+MarkerMap loadMarkerMapParam(const ros::NodeHandle& nh, const std::string& name, bool required)
+{
+  std::string path;
+  loadParam(nh, name, path);
+  if (path.empty())
+  {
+    if (required)
+    {
+      throw ParamError("parameter '" + nh.resolveName(name) + "' is required: the marker map YAML");
+    }
+    return MarkerMap();
+  }
+  try
+  {
+    return MarkerMap::loadYaml(path);
+  }
+  catch (const std::exception& e)
+  {
+    throw ParamError("parameter '" + nh.resolveName(name) + "': " + e.what());
+  }
+}
+
 }  // namespace uav_mdp_nav

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "uav_mdp_nav/ros/conversions.h"
+#include "uav_mdp_nav/ros/observation_conversions.h"
 
 using namespace uav_mdp_nav;
 using namespace uav_mdp_nav::core;
@@ -45,4 +46,34 @@ TEST(Conversions, RejectsNonUnitQuaternion)
   geometry_msgs::Quaternion q;  // all zeros: what an unset orientation looks like
   EXPECT_NE(checkQuaternion(q), "");
   EXPECT_EQ(checkQuaternion(quaternionFromYaw(0.4)), "");
+}
+
+TEST(Conversions, MarkerObservationRoundTripKeepsRowMajorCovariance)
+{
+  core::MarkerObservation o;
+  o.id = 17;
+  o.range_m = 2.5;
+  o.bearing_rad = -0.3;
+  o.incidence_rad = 0.7;
+  o.covariance << 0.01, 0.002, 0.003, 0.0004;  // deliberately asymmetric, to see the order
+  const uav_mdp_nav::MarkerObservation msg = toMsg(o);
+  EXPECT_EQ(msg.id, 17u);
+  EXPECT_DOUBLE_EQ(msg.covariance[1], 0.002);
+  EXPECT_DOUBLE_EQ(msg.covariance[2], 0.003);
+  const core::MarkerObservation back = fromMsg(msg);
+  EXPECT_EQ(back.id, 17);
+  EXPECT_DOUBLE_EQ(back.range_m, 2.5);
+  EXPECT_DOUBLE_EQ(back.bearing_rad, -0.3);
+  EXPECT_DOUBLE_EQ(back.incidence_rad, 0.7);
+  EXPECT_EQ(back.covariance, o.covariance);
+}
+
+TEST(Conversions, NamesTheNonFiniteObservationField)
+{
+  uav_mdp_nav::MarkerObservation msg = toMsg(core::MarkerObservation{});
+  EXPECT_EQ(firstNonFiniteField(msg), "");
+  msg.covariance[3] = NAN;
+  EXPECT_EQ(firstNonFiniteField(msg), "covariance[3]");
+  msg.bearing_rad = INFINITY;
+  EXPECT_EQ(firstNonFiniteField(msg), "bearing_rad");
 }

@@ -7,6 +7,9 @@
 
 #include <ros/node_handle.h>
 
+#include "uav_mdp_nav/core/aruco_detector.h"
+#include "uav_mdp_nav/core/marker_map.h"
+#include "uav_mdp_nav/core/observation_model.h"
 #include "uav_mdp_nav/core/switching_controller.h"
 #include "uav_mdp_nav/core/unicycle_model.h"
 
@@ -41,5 +44,16 @@ core::ControllerParams loadControllerParams(const ros::NodeHandle& nh);
 
 /// Motion noise of eq. 4 (eta_v, eta_w, sigma_v, sigma_w, noise_mode), validated; throws ParamError.
 core::MotionNoiseParams loadMotionNoiseParams(const ros::NodeHandle& nh);
+
+/// Observation noise of eq. 6 (the field names of core::ObservationNoiseParams), validated; throws ParamError.
+core::ObservationNoiseParams loadObservationNoiseParams(const ros::NodeHandle& nh);
+
+/// Detector settings except the camera (max_range_m, threshold windows, corner refinement) and the eq. 6 noise,
+/// validated with the given camera; throws ParamError.
+core::ArucoDetectorParams loadArucoDetectorParams(const ros::NodeHandle& nh, const core::PinholeCamera& camera);
+
+/// Loads the marker map named by the string parameter `name`; throws ParamError naming the parameter when it is
+/// unset (and required), or the file when it cannot be read. Returns an empty map when optional and unset.
+core::MarkerMap loadMarkerMapParam(const ros::NodeHandle& nh, const std::string& name, bool required);
 
 }  // namespace uav_mdp_nav

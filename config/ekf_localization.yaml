@@ -1,0 +1,49 @@
+# ekf_localization: EKF on (x, y, theta) (paper eqs. 13-17, corrected as in README): predicts with the unicycle of
+# eq. 3 and Q of eq. 4, corrects with marker range/bearing (eq. 5) gated by Mahalanobis distance, Joseph form.
+# Every key is optional except marker_map_file; the value shown is the default.
+
+# ArUco marker map (MarkerMap YAML): the landmark positions. Required. Unknown ids are reported once and dropped.
+marker_map_file: ""
+# What drives the prediction: odom (the twist of the 4 Hz velocity readings on odom, each used over the period it
+# averages, then held) or cmd_vel (the commanded velocity, held from its receipt on).
+prediction_source: odom
+
+# Q of eq. 4: std(n_v) = eta_v |V| + sigma_v, std(n_w) = eta_w |w| + sigma_w (unitless, m/s, rad/s; >= 0).
+# With prediction_source odom the readings measure the motion noise, but carry their own (unicycle_sim's
+# reading_noise_*_mps = 0.02 held over 0.25 s, i.e. 0.02 sqrt(0.25) = 0.01 in eq. 3's sqrt(dt) units): the sigmas
+# are hypot(0.01, 0.01) = 0.0141, like localization_eval --prediction odometry.
+eta_v: 0.1
+eta_w: 0.1
+sigma_v: 0.0141
+sigma_w: 0.0141
+# Mahalanobis gate on each innovation: chi-square quantile with 2 dof (> 0; 9.21 = 99%). Larger ones are outliers.
+gate_chi2: 9.21
+# An input stamped earlier than the filter's time by more than this is stale and dropped with a warning (s, >= 0);
+# within it, an observation is fused at the filter's time.
+stale_tolerance_s: 0.1
+# Predictions over longer gaps are split into steps of at most this (s, > 0).
+max_prediction_step_s: 0.05
+
+# Initial belief in map_frame (m, m, rad) and its standard deviations (m, m, rad; > 0). Reset at any time with
+# initialpose (rviz "2D Pose Estimate"; its x, y, yaw covariance is used).
+initial_x: 0.0
+initial_y: 0.0
+initial_theta: 0.0
+initial_sigma_x_m: 0.1
+initial_sigma_y_m: 0.1
+initial_sigma_theta_rad: 0.1
+
+# belief (and tf map -> odom) rate (Hz, > 0): the estimate extrapolated to the current time.
+publish_rate_hz: 20.0
+# Warn when no marker correction was accepted for this long (s, > 0): the covariance only grows meanwhile. The
+# controller's own pose_timeout_s looks at message age, not at this.
+max_prediction_only_s: 5.0
+
+# REP-105 frames. map -> odom = belief o (odom -> base_link)^-1, with odom -> base_link from the odom message.
+map_frame: map
+odom_frame: odom
+base_frame: base_link
+# Publish tf odom -> base_link from each odom message (nothing else does in this stack).
+publish_odom_tf: true
+# Publish tf map -> odom at publish_rate_hz (needs odom messages).
+publish_map_odom_tf: true

@@ -1,0 +1,208 @@
+// aruco_detector: finds the map's ArUco markers in the front camera's images and publishes their range, bearing and
+// incidence with the covariance of eq. 6. Thin node around core ArucoDetector.
+//
+// Subscribes: camera/image_raw (sensor_msgs/Image: mono8, or bgr8/rgb8 converted to grey), camera/camera_info
+//             (sensor_msgs/CameraInfo: the intrinsics K and the image size; images wait for the first one)
+// Publishes:  markers/observations (uav_mdp_nav/MarkerObservationArray, stamped with the image's stamp and frame)
+// Ids the marker map does not know are reported once each and dropped; images that cannot be used (encoding, size,
+// empty) are reported (throttled) and skipped. Parameters: see config/aruco_detector.yaml.
+#include <algorithm>
+#include <chrono>
+#include <optional>
+#include <set>
+#include <vector>
+
+#include <cv_bridge/cv_bridge.h>
+#include <image_transport/image_transport.h>
+#include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/image_encodings.h>
+
+#include "uav_mdp_nav/MarkerObservationArray.h"
+#include "uav_mdp_nav/core/aruco_detector.h"
+#include "uav_mdp_nav/core/localization_flight.h"
+#include "uav_mdp_nav/ros/observation_conversions.h"
+#include "uav_mdp_nav/ros/param_loading.h"
+
+namespace uav_mdp_nav
+{
+using namespace core;  // this file glues the core to ROS
+
+namespace
+{
+/// The pinhole of a CameraInfo (K row-major; distortion is ignored: the simulator renders without it), or why it
+/// cannot be used.
+std::string cameraFromInfo(const sensor_msgs::CameraInfo& info, double height_m, PinholeCamera* camera)
+{
+  camera->width_px = static_cast<int>(info.width);
+  camera->height_px = static_cast<int>(info.height);
+  camera->fx_px = info.K[0];
+  camera->cx_px = info.K[2];
+  camera->fy_px = info.K[4];
+  camera->cy_px = info.K[5];
+  camera->height_m = height_m;
+  return camera->validate();
+}
+
+bool sameCamera(const PinholeCamera& a, const PinholeCamera& b)
+{
+  return a.width_px == b.width_px && a.height_px == b.height_px && a.fx_px == b.fx_px && a.fy_px == b.fy_px &&
+         a.cx_px == b.cx_px && a.cy_px == b.cy_px;
+}
+}  // namespace
+
+class ArucoDetectorNode
+{
+public:
+  ArucoDetectorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh), image_transport_(nh), markers_(loadMarkerMapParam(pnh, "marker_map_file", true))
+  {
+    loadParam(pnh, "camera_height_m", camera_height_m_);
+    // Validated now with a default camera, so a bad value stops the node at start, not at the first camera_info.
+    PinholeCamera placeholder;
+    placeholder.height_m = camera_height_m_;
+    params_ = loadArucoDetectorParams(pnh, placeholder);
+    stats_period_s_ = loadPositiveParam(pnh, "stats_period_s", stats_period_s_);
+
+    observations_pub_ = nh_.advertise<uav_mdp_nav::MarkerObservationArray>("markers/observations", 10);
+    info_sub_ = nh_.subscribe("camera/camera_info", 1, &ArucoDetectorNode::onCameraInfo, this);
+    image_sub_ = image_transport_.subscribe("camera/image_raw", 2, &ArucoDetectorNode::onImage, this);
+    stats_timer_ = nh_.createWallTimer(ros::WallDuration(stats_period_s_), &ArucoDetectorNode::onStatsTimer, this);
+    ROS_INFO("aruco_detector: %zu markers (%s) from %s, max range %.1f m", markers_.markers().size(),
+             markers_.dictionaryName().c_str(), pnh.param<std::string>("marker_map_file", "").c_str(),
+             params_.max_range_m);
+  }
+
+private:
+  void onCameraInfo(const sensor_msgs::CameraInfo::ConstPtr& msg)
+  {
+    PinholeCamera camera;
+    const std::string problem = cameraFromInfo(*msg, camera_height_m_, &camera);
+    if (!problem.empty())
+    {
+      ROS_ERROR_THROTTLE(5.0, "aruco_detector: ignoring camera_info: %s", problem.c_str());
+      return;
+    }
+    if (detector_ && sameCamera(camera, detector_->params().camera))
+    {
+      return;
+    }
+    params_.camera = camera;
+    detector_.emplace(params_, markers_);
+    ROS_INFO("aruco_detector: camera %dx%d, fx %.1f fy %.1f cx %.1f cy %.1f px", camera.width_px, camera.height_px,
+             camera.fx_px, camera.fy_px, camera.cx_px, camera.cy_px);
+  }
+
+  /// Empty when the image can be detected on, else why not.
+  std::string checkImage(const sensor_msgs::Image& msg) const
+  {
+    if (msg.width == 0 || msg.height == 0 || msg.data.empty())
+    {
+      return "empty image";
+    }
+    if (msg.data.size() < static_cast<std::size_t>(msg.step) * msg.height)
+    {
+      return "image data (" + std::to_string(msg.data.size()) + " bytes) shorter than step x height";
+    }
+    namespace enc = sensor_msgs::image_encodings;
+    if (msg.encoding != enc::MONO8 && msg.encoding != enc::BGR8 && msg.encoding != enc::RGB8)
+    {
+      return "unsupported encoding '" + msg.encoding + "' (expected mono8, bgr8 or rgb8)";
+    }
+    const PinholeCamera& camera = detector_->params().camera;
+    if (static_cast<int>(msg.width) != camera.width_px || static_cast<int>(msg.height) != camera.height_px)
+    {
+      return "image is " + std::to_string(msg.width) + "x" + std::to_string(msg.height) + ", camera_info says " +
+             std::to_string(camera.width_px) + "x" + std::to_string(camera.height_px);
+    }
+    return {};
+  }
+
+  void onImage(const sensor_msgs::Image::ConstPtr& msg)
+  {
+    const auto start = std::chrono::steady_clock::now();
+    if (!detector_)
+    {
+      ROS_WARN_ONCE("aruco_detector: no camera_info on %s yet: waiting for the intrinsics, images are skipped",
+                    info_sub_.getTopic().c_str());
+      return;
+    }
+    const std::string problem = checkImage(*msg);
+    if (!problem.empty())
+    {
+      ROS_ERROR_THROTTLE(2.0, "aruco_detector: skipping image: %s", problem.c_str());
+      return;
+    }
+    cv_bridge::CvImageConstPtr grey;
+    try
+    {
+      grey = cv_bridge::toCvShare(msg, sensor_msgs::image_encodings::MONO8);
+    }
+    catch (const cv_bridge::Exception& e)
+    {
+      ROS_ERROR_THROTTLE(2.0, "aruco_detector: skipping image: %s", e.what());
+      return;
+    }
+    const MarkerDetections detections = detector_->detect(grey->image);
+    for (int id : detections.unknown_ids)
+    {
+      if (reported_unknown_ids_.insert(id).second)
+      {
+        ROS_WARN("aruco_detector: detected marker id %d, which the marker map does not have: ignored", id);
+      }
+    }
+    uav_mdp_nav::MarkerObservationArray out;
+    out.header = msg->header;
+    out.observations.reserve(detections.observations.size());
+    for (const core::MarkerObservation& o : detections.observations)
+    {
+      out.observations.push_back(toMsg(o));
+    }
+    observations_pub_.publish(out);
+    frame_ms_.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  }
+
+  void onStatsTimer(const ros::WallTimerEvent&)
+  {
+    if (frame_ms_.empty())
+    {
+      return;
+    }
+    ROS_INFO("aruco_detector: %zu frames in the last %.0f s, processing per frame median %.2f ms, p99 %.2f ms",
+             frame_ms_.size(), stats_period_s_, percentile(frame_ms_, 50.0), percentile(frame_ms_, 99.0));
+    frame_ms_.clear();
+  }
+
+  ros::NodeHandle nh_;
+  image_transport::ImageTransport image_transport_;
+  image_transport::Subscriber image_sub_;
+  ros::Subscriber info_sub_;
+  ros::Publisher observations_pub_;
+  ros::WallTimer stats_timer_;
+
+  const MarkerMap markers_;  // before detector_, which keeps a reference to it
+  ArucoDetectorParams params_;
+  std::optional<ArucoDetector> detector_;
+  double camera_height_m_ = PinholeCamera().height_m;
+  double stats_period_s_ = 30.0;
+  std::set<int> reported_unknown_ids_;
+  std::vector<double> frame_ms_;
+};
+}  // namespace uav_mdp_nav
+
+int main(int argc, char** argv)
+{
+  ros::init(argc, argv, "aruco_detector");
+  ros::NodeHandle nh, pnh("~");
+  try
+  {
+    uav_mdp_nav::ArucoDetectorNode node(nh, pnh);
+    ros::spin();
+  }
+  catch (const uav_mdp_nav::ParamError& e)
+  {
+    ROS_FATAL("aruco_detector: %s", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,352 @@
+// ekf_localization: the EKF of the paper's eqs. 13-17 on the drone's pose, predicting from the 4 Hz velocity
+// readings (or the commands) and correcting with ArUco range/bearing observations. Thin node around core TimedEkf.
+//
+// Subscribes: odom (nav_msgs/Odometry: twist = velocity reading, pose = odom_frame -> base_frame), or cmd_vel
+//             (geometry_msgs/Twist) with prediction_source cmd_vel; markers/observations
+//             (uav_mdp_nav/MarkerObservationArray); initialpose (geometry_msgs/PoseWithCovarianceStamped, rviz
+//             "2D Pose Estimate")
+// Publishes:  belief (geometry_msgs/PoseWithCovarianceStamped in map_frame at publish_rate_hz), tf map_frame ->
+//             odom_frame (REP-105: belief o (odom -> base_link)^-1), and tf odom_frame -> base_frame from the odom
+//             message when publish_odom_tf
+// Inputs with NaN/inf are rejected (throttled error naming the field); the belief goes on predicting. Parameters:
+// see config/ekf_localization.yaml.
+#include <cmath>
+#include <set>
+
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include "uav_mdp_nav/MarkerObservationArray.h"
+#include "uav_mdp_nav/core/pose2d.h"
+#include "uav_mdp_nav/core/timed_ekf.h"
+#include "uav_mdp_nav/core/unicycle_model.h"
+#include "uav_mdp_nav/ros/conversions.h"
+#include "uav_mdp_nav/ros/observation_conversions.h"
+#include "uav_mdp_nav/ros/param_loading.h"
+
+namespace uav_mdp_nav
+{
+using namespace core;  // this file glues the core to ROS
+
+namespace
+{
+/// Index of (x, y, yaw) in the 6x6 (x, y, z, roll, pitch, yaw) covariance of geometry_msgs/PoseWithCovariance.
+constexpr int kPoseCovarianceIndex[3] = {0, 1, 5};
+
+TimedEkfParams loadTimedEkfParams(const ros::NodeHandle& pnh)
+{
+  TimedEkfParams params;
+  params.ekf.motion_noise = loadMotionNoiseParams(pnh);
+  loadParam(pnh, "gate_chi2", params.ekf.gate_chi2);
+  loadParam(pnh, "stale_tolerance_s", params.stale_tolerance_s);
+  loadParam(pnh, "max_prediction_step_s", params.max_prediction_step_s);
+  const std::string error = params.validate();
+  if (!error.empty())
+  {
+    throw ParamError(pnh.getNamespace() + ": " + error);
+  }
+  return params;
+}
+
+geometry_msgs::TransformStamped toTransform(const Pose2D& pose, const ros::Time& stamp, const std::string& parent,
+                                            const std::string& child)
+{
+  geometry_msgs::TransformStamped tf;
+  tf.header.stamp = stamp;
+  tf.header.frame_id = parent;
+  tf.child_frame_id = child;
+  tf.transform.translation.x = pose.x;
+  tf.transform.translation.y = pose.y;
+  tf.transform.rotation = quaternionFromYaw(pose.theta);
+  return tf;
+}
+}  // namespace
+
+class EkfLocalizationNode
+{
+public:
+  EkfLocalizationNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh), markers_(loadMarkerMapParam(pnh, "marker_map_file", true)), filter_(loadTimedEkfParams(pnh))
+  {
+    loadParam(pnh, "prediction_source", prediction_source_);
+    if (prediction_source_ != "odom" && prediction_source_ != "cmd_vel")
+    {
+      throw ParamError("parameter '" + pnh.resolveName("prediction_source") + "' must be 'odom' or 'cmd_vel', got '" +
+                       prediction_source_ + "'");
+    }
+    publish_rate_hz_ = loadPositiveParam(pnh, "publish_rate_hz", publish_rate_hz_);
+    max_prediction_only_s_ = loadPositiveParam(pnh, "max_prediction_only_s", max_prediction_only_s_);
+    loadParam(pnh, "map_frame", map_frame_);
+    loadParam(pnh, "odom_frame", odom_frame_);
+    loadParam(pnh, "base_frame", base_frame_);
+    loadParam(pnh, "publish_odom_tf", publish_odom_tf_);
+    loadParam(pnh, "publish_map_odom_tf", publish_map_odom_tf_);
+
+    Pose2D initial;
+    loadParam(pnh, "initial_x", initial.x);
+    loadParam(pnh, "initial_y", initial.y);
+    loadParam(pnh, "initial_theta", initial.theta);
+    const Eigen::Vector3d sigma(loadPositiveParam(pnh, "initial_sigma_x_m", 0.1),
+                                loadPositiveParam(pnh, "initial_sigma_y_m", 0.1),
+                                loadPositiveParam(pnh, "initial_sigma_theta_rad", 0.1));
+    const std::string error = filter_.initialize(initial, sigma.cwiseProduct(sigma).asDiagonal());
+    if (!error.empty())
+    {
+      throw ParamError(pnh.getNamespace() + ": initial pose: " + error);
+    }
+
+    belief_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("belief", 10);
+    odom_sub_ = nh_.subscribe("odom", 20, &EkfLocalizationNode::onOdometry, this);
+    if (prediction_source_ == "cmd_vel")
+    {
+      cmd_sub_ = nh_.subscribe("cmd_vel", 20, &EkfLocalizationNode::onCommand, this);
+    }
+    observations_sub_ = nh_.subscribe("markers/observations", 20, &EkfLocalizationNode::onObservations, this);
+    initial_pose_sub_ = nh_.subscribe("initialpose", 1, &EkfLocalizationNode::onInitialPose, this);
+    timer_ = nh_.createTimer(ros::Duration(1.0 / publish_rate_hz_), &EkfLocalizationNode::onTimer, this);
+    ROS_INFO("ekf_localization: %zu markers, prediction from %s, start (%.2f, %.2f, %.2f), belief at %.0f Hz",
+             markers_.markers().size(), prediction_source_.c_str(), initial.x, initial.y, initial.theta,
+             publish_rate_hz_);
+  }
+
+private:
+  void onOdometry(const nav_msgs::Odometry::ConstPtr& msg)
+  {
+    std::string bad = firstNonFiniteField(msg->twist.twist);
+    const char* part = "twist.twist.";
+    if (bad.empty())
+    {
+      bad = firstNonFiniteField(msg->pose.pose);
+      part = "pose.pose.";
+    }
+    if (!bad.empty())
+    {
+      ROS_ERROR_THROTTLE(1.0, "ekf_localization: rejected odom with non-finite %s%s", part, bad.c_str());
+      return;
+    }
+    const std::string quaternion_problem = checkQuaternion(msg->pose.pose.orientation);
+    if (!quaternion_problem.empty())
+    {
+      ROS_ERROR_THROTTLE(1.0, "ekf_localization: rejected odom: pose.pose.orientation: %s", quaternion_problem.c_str());
+      return;
+    }
+    const double stamp_s = msg->header.stamp.toSec();
+    odom_pose_ = fromMsg(msg->pose.pose);
+    odom_velocity_ = fromMsg(msg->twist.twist);
+    odom_stamp_s_ = stamp_s;
+    has_odom_ = true;
+    if (publish_odom_tf_)
+    {
+      tf_broadcaster_.sendTransform(toTransform(odom_pose_, msg->header.stamp, odom_frame_, base_frame_));
+    }
+    if (prediction_source_ == "odom")
+    {
+      reportInputProblem("odom", filter_.addVelocityReading(stamp_s, odom_velocity_));
+    }
+  }
+
+  void onCommand(const geometry_msgs::Twist::ConstPtr& msg)
+  {
+    const std::string bad = firstNonFiniteField(*msg);
+    if (!bad.empty())
+    {
+      ROS_ERROR_THROTTLE(1.0, "ekf_localization: rejected cmd_vel with non-finite %s", bad.c_str());
+      return;
+    }
+    // A Twist has no stamp: the command is in effect from its receipt on.
+    reportInputProblem("cmd_vel", filter_.addVelocityCommand(ros::Time::now().toSec(), fromMsg(*msg)));
+  }
+
+  void reportInputProblem(const char* topic, const std::string& problem) const
+  {
+    if (problem.find("stale") != std::string::npos)
+    {
+      ROS_WARN_THROTTLE(2.0, "ekf_localization: dropped %s: %s", topic, problem.c_str());
+    }
+    else if (!problem.empty())
+    {
+      ROS_ERROR_THROTTLE(1.0, "ekf_localization: rejected %s: %s", topic, problem.c_str());
+    }
+  }
+
+  void onObservations(const uav_mdp_nav::MarkerObservationArray::ConstPtr& msg)
+  {
+    const double stamp_s = msg->header.stamp.toSec();
+    for (const uav_mdp_nav::MarkerObservation& o : msg->observations)
+    {
+      const std::string bad = firstNonFiniteField(o);
+      if (!bad.empty())
+      {
+        ROS_ERROR_THROTTLE(1.0, "ekf_localization: rejected observation of marker %u with non-finite %s", o.id,
+                           bad.c_str());
+        continue;
+      }
+      const MarkerPose* marker = markers_.find(static_cast<int>(o.id));
+      if (marker == nullptr)
+      {
+        if (reported_unknown_ids_.insert(o.id).second)
+        {
+          ROS_WARN("ekf_localization: observation of marker id %u, which the marker map does not have: ignored", o.id);
+        }
+        continue;
+      }
+      const TimedCorrectionResult result = filter_.correct(stamp_s, fromMsg(o), {marker->x, marker->y});
+      if (result.stale)
+      {
+        ROS_WARN_THROTTLE(2.0, "ekf_localization: dropped observation of marker %u: %s", o.id,
+                          result.correction.reason.c_str());
+      }
+      else if (result.correction.status == CorrectionStatus::Rejected)
+      {
+        ROS_ERROR_THROTTLE(1.0, "ekf_localization: rejected observation of marker %u: %s", o.id,
+                           result.correction.reason.c_str());
+      }
+      else if (result.correction.status == CorrectionStatus::Gated)
+      {
+        ROS_DEBUG("ekf_localization: gated observation of marker %u (Mahalanobis^2 %.1f)", o.id,
+                  result.correction.mahalanobis_sq);
+      }
+    }
+  }
+
+  void onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg)
+  {
+    std::string problem = firstNonFiniteField(msg->pose.pose);
+    if (!problem.empty())
+    {
+      problem = "non-finite pose.pose." + problem;
+    }
+    else if (!msg->header.frame_id.empty() && msg->header.frame_id != map_frame_)
+    {
+      problem = "frame '" + msg->header.frame_id + "', expected '" + map_frame_ + "'";
+    }
+    else if (!(problem = checkQuaternion(msg->pose.pose.orientation)).empty())
+    {
+      problem = "pose.pose.orientation: " + problem;
+    }
+    Eigen::Matrix3d covariance;
+    for (int row = 0; row < 3; ++row)
+    {
+      for (int col = 0; col < 3; ++col)
+      {
+        covariance(row, col) = msg->pose.covariance[6 * kPoseCovarianceIndex[row] + kPoseCovarianceIndex[col]];
+      }
+    }
+    const Pose2D pose = fromMsg(msg->pose.pose);
+    // The filter's time restarts at the message's stamp (now, when unstamped as rviz may send it).
+    const double stamp_s = msg->header.stamp.isZero() ? ros::Time::now().toSec() : msg->header.stamp.toSec();
+    if (problem.empty())
+    {
+      problem = filter_.initialize(pose, covariance, stamp_s);
+    }
+    if (!problem.empty())
+    {
+      ROS_ERROR("ekf_localization: rejected initialpose: %s", problem.c_str());
+      return;
+    }
+    prediction_only_since_s_ = stamp_s;
+    ROS_INFO("ekf_localization: reset to (%.2f, %.2f, %.2f) from initialpose", pose.x, pose.y, pose.theta);
+  }
+
+  void onTimer(const ros::TimerEvent&)
+  {
+    const ros::Time now = ros::Time::now();
+    if (now.isZero())
+    {
+      return;  // sim time before the first /clock
+    }
+    const double now_s = now.toSec();
+    const EkfLocalizer belief = filter_.extrapolatedTo(now_s);
+    publishBelief(belief, now);
+    if (publish_map_odom_tf_ && has_odom_)
+    {
+      // odom -> base_link at now: the last odom pose dead-reckoned on with its velocity (the odom is at 4 Hz).
+      const Pose2D odom_to_base =
+          unicycle::propagate(odom_pose_, odom_velocity_, std::max(0.0, std::min(now_s - odom_stamp_s_, 1.0)));
+      tf_broadcaster_.sendTransform(
+          toTransform(compose(belief.pose(), inverse(odom_to_base)), now, map_frame_, odom_frame_));
+    }
+    warnWithoutCorrections(now_s);
+  }
+
+  void publishBelief(const EkfLocalizer& belief, const ros::Time& stamp)
+  {
+    geometry_msgs::PoseWithCovarianceStamped msg;
+    msg.header.stamp = stamp;
+    msg.header.frame_id = map_frame_;
+    msg.pose.pose = toMsg(belief.pose());
+    for (int row = 0; row < 3; ++row)
+    {
+      for (int col = 0; col < 3; ++col)
+      {
+        msg.pose.covariance[6 * kPoseCovarianceIndex[row] + kPoseCovarianceIndex[col]] = belief.covariance()(row, col);
+      }
+    }
+    belief_pub_.publish(msg);
+  }
+
+  void warnWithoutCorrections(double now_s)
+  {
+    if (!prediction_only_since_s_)
+    {
+      prediction_only_since_s_ = now_s;
+    }
+    const double since_s = std::max(*prediction_only_since_s_, filter_.lastCorrectionTime().value_or(-1e300));
+    const bool long_without = now_s - since_s > max_prediction_only_s_;
+    if (long_without && !warned_prediction_only_)
+    {
+      ROS_WARN(
+          "ekf_localization: no marker correction for %.1f s (max_prediction_only_s %.1f): prediction only, the "
+          "covariance grows",
+          now_s - since_s, max_prediction_only_s_);
+    }
+    else if (!long_without && warned_prediction_only_)
+    {
+      ROS_INFO("ekf_localization: marker corrections resumed");
+    }
+    warned_prediction_only_ = long_without;
+  }
+
+  ros::NodeHandle nh_;
+  ros::Publisher belief_pub_;
+  ros::Subscriber odom_sub_, cmd_sub_, observations_sub_, initial_pose_sub_;
+  ros::Timer timer_;
+  tf2_ros::TransformBroadcaster tf_broadcaster_;
+
+  const MarkerMap markers_;
+  TimedEkf filter_;
+  std::set<std::uint32_t> reported_unknown_ids_;
+  Pose2D odom_pose_;
+  Velocity2D odom_velocity_;
+  double odom_stamp_s_ = 0.0;
+  bool has_odom_ = false;
+  std::optional<double> prediction_only_since_s_;
+  bool warned_prediction_only_ = false;
+
+  std::string prediction_source_ = "odom";
+  double publish_rate_hz_ = 20.0, max_prediction_only_s_ = 5.0;
+  std::string map_frame_ = "map", odom_frame_ = "odom", base_frame_ = "base_link";
+  bool publish_odom_tf_ = true, publish_map_odom_tf_ = true;
+};
+}  // namespace uav_mdp_nav
+
+int main(int argc, char** argv)
+{
+  ros::init(argc, argv, "ekf_localization");
+  ros::NodeHandle nh, pnh("~");
+  try
+  {
+    uav_mdp_nav::EkfLocalizationNode node(nh, pnh);
+    ros::spin();
+  }
+  catch (const uav_mdp_nav::ParamError& e)
+  {
+    ROS_FATAL("ekf_localization: %s", e.what());
+    return 1;
+  }
+  return 0;
+}
