@@ -180,6 +180,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/controller_sim.test)
   add_rostest(test/rostest/controller_bad_input.test)
   add_rostest(test/rostest/roadmap_builder.test)
+  add_rostest(test/rostest/localization_sim.test)
+  add_rostest(test/rostest/localization_bad_input.test)
 endif()
 
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})

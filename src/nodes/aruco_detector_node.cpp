@@ -21,6 +21,7 @@
 #include "uav_mdp_nav/MarkerObservationArray.h"
 #include "uav_mdp_nav/core/aruco_detector.h"
 #include "uav_mdp_nav/core/localization_flight.h"
+#include "uav_mdp_nav/ros/log_throttle.h"
 #include "uav_mdp_nav/ros/observation_conversions.h"
 #include "uav_mdp_nav/ros/param_loading.h"
 
@@ -80,7 +81,7 @@ private:
     const std::string problem = cameraFromInfo(*msg, camera_height_m_, &camera);
     if (!problem.empty())
     {
-      ROS_ERROR_THROTTLE(5.0, "aruco_detector: ignoring camera_info: %s", problem.c_str());
+      UAV_ERROR_THROTTLE(5.0, "aruco_detector: ignoring camera_info: %s", problem.c_str());
       return;
     }
     if (detector_ && sameCamera(camera, detector_->params().camera))
@@ -130,7 +131,7 @@ private:
     const std::string problem = checkImage(*msg);
     if (!problem.empty())
     {
-      ROS_ERROR_THROTTLE(2.0, "aruco_detector: skipping image: %s", problem.c_str());
+      UAV_ERROR_THROTTLE(2.0, "aruco_detector: skipping image: %s", problem.c_str());
       return;
     }
     cv_bridge::CvImageConstPtr grey;
@@ -140,7 +141,7 @@ private:
     }
     catch (const cv_bridge::Exception& e)
     {
-      ROS_ERROR_THROTTLE(2.0, "aruco_detector: skipping image: %s", e.what());
+      UAV_ERROR_THROTTLE(2.0, "aruco_detector: skipping image: %s", e.what());
       return;
     }
     const MarkerDetections detections = detector_->detect(grey->image);

@@ -25,6 +25,7 @@
 #include "uav_mdp_nav/core/timed_ekf.h"
 #include "uav_mdp_nav/core/unicycle_model.h"
 #include "uav_mdp_nav/ros/conversions.h"
+#include "uav_mdp_nav/ros/log_throttle.h"
 #include "uav_mdp_nav/ros/observation_conversions.h"
 #include "uav_mdp_nav/ros/param_loading.h"
 
@@ -125,13 +126,13 @@ private:
     }
     if (!bad.empty())
     {
-      ROS_ERROR_THROTTLE(1.0, "ekf_localization: rejected odom with non-finite %s%s", part, bad.c_str());
+      UAV_ERROR_THROTTLE(1.0, "ekf_localization: rejected odom with non-finite %s%s", part, bad.c_str());
       return;
     }
     const std::string quaternion_problem = checkQuaternion(msg->pose.pose.orientation);
     if (!quaternion_problem.empty())
     {
-      ROS_ERROR_THROTTLE(1.0, "ekf_localization: rejected odom: pose.pose.orientation: %s", quaternion_problem.c_str());
+      UAV_ERROR_THROTTLE(1.0, "ekf_localization: rejected odom: pose.pose.orientation: %s", quaternion_problem.c_str());
       return;
     }
     const double stamp_s = msg->header.stamp.toSec();
@@ -154,7 +155,7 @@ private:
     const std::string bad = firstNonFiniteField(*msg);
     if (!bad.empty())
     {
-      ROS_ERROR_THROTTLE(1.0, "ekf_localization: rejected cmd_vel with non-finite %s", bad.c_str());
+      UAV_ERROR_THROTTLE(1.0, "ekf_localization: rejected cmd_vel with non-finite %s", bad.c_str());
       return;
     }
     // A Twist has no stamp: the command is in effect from its receipt on.
@@ -165,11 +166,11 @@ private:
   {
     if (problem.find("stale") != std::string::npos)
     {
-      ROS_WARN_THROTTLE(2.0, "ekf_localization: dropped %s: %s", topic, problem.c_str());
+      UAV_WARN_THROTTLE(2.0, "ekf_localization: dropped %s: %s", topic, problem.c_str());
     }
     else if (!problem.empty())
     {
-      ROS_ERROR_THROTTLE(1.0, "ekf_localization: rejected %s: %s", topic, problem.c_str());
+      UAV_ERROR_THROTTLE(1.0, "ekf_localization: rejected %s: %s", topic, problem.c_str());
     }
   }
 
@@ -181,7 +182,7 @@ private:
       const std::string bad = firstNonFiniteField(o);
       if (!bad.empty())
       {
-        ROS_ERROR_THROTTLE(1.0, "ekf_localization: rejected observation of marker %u with non-finite %s", o.id,
+        UAV_ERROR_THROTTLE(1.0, "ekf_localization: rejected observation of marker %u with non-finite %s", o.id,
                            bad.c_str());
         continue;
       }
@@ -197,12 +198,12 @@ private:
       const TimedCorrectionResult result = filter_.correct(stamp_s, fromMsg(o), {marker->x, marker->y});
       if (result.stale)
       {
-        ROS_WARN_THROTTLE(2.0, "ekf_localization: dropped observation of marker %u: %s", o.id,
+        UAV_WARN_THROTTLE(2.0, "ekf_localization: dropped observation of marker %u: %s", o.id,
                           result.correction.reason.c_str());
       }
       else if (result.correction.status == CorrectionStatus::Rejected)
       {
-        ROS_ERROR_THROTTLE(1.0, "ekf_localization: rejected observation of marker %u: %s", o.id,
+        UAV_ERROR_THROTTLE(1.0, "ekf_localization: rejected observation of marker %u: %s", o.id,
                            result.correction.reason.c_str());
       }
       else if (result.correction.status == CorrectionStatus::Gated)

@@ -240,6 +240,11 @@ private:
     loadParam(pnh, "cx_px", camera.cx_px);
     loadParam(pnh, "cy_px", camera.cy_px);
     loadParam(pnh, "camera_height_m", camera.height_m);
+    if (camera.width_px <= 0 || camera.height_px <= 0)
+    {
+      throw ParamError("parameters '" + pnh.resolveName("image_width_px") + "' and '" +
+                       pnh.resolveName("image_height_px") + "' must be > 0");
+    }
     loadParam(pnh, "blur_sigma_px", renderer.blur_sigma_px);
     loadParam(pnh, "pixel_noise_std", renderer.pixel_noise_std);
     loadParam(pnh, "max_incidence_rad", renderer.max_incidence_rad);
