@@ -157,9 +157,14 @@ private:
     ros::WallTime start_wall;
     double start_sim_s;
 
+    double longest_gap_s = 0.0;  // longest wall time between two loop iterations: a stall shows here
+    ros::WallTime last_iteration = start_wall;
+
     void update(double sim_s, double target_factor, double period_s, UnicycleSimNode& node)
     {
       const ros::WallTime now = ros::WallTime::now();
+      longest_gap_s = std::max(longest_gap_s, (now - last_iteration).toSec());
+      last_iteration = now;
       const double wall_s = (now - start_wall).toSec();
       if (wall_s < period_s)
       {
@@ -182,17 +187,25 @@ private:
       if (node.camera_enabled_)
       {
         ROS_INFO(
-            "unicycle_sim: sim/wall factor %.3f (target %.2f); camera frames %ld (%.1f per sim s), dropped %ld "
-            "(camera thread busy), %s per frame median %.2f ms",
-            factor, target_factor, rendered, rendered / std::max(sim_s - start_sim_s, 1e-9), dropped,
-            node.publish_images_ ? "render" : "sampling", core::percentile(render_ms, 50.0));
+            "unicycle_sim: sim/wall factor %.3f (target %.2f), longest loop gap %.1f ms (nominal %.1f); camera "
+            "frames %ld (%.1f per sim s), dropped %ld (camera thread busy), %s per frame median %.2f ms",
+            factor, target_factor, 1000.0 * longest_gap_s, nominalGapMs(node), rendered,
+            rendered / std::max(sim_s - start_sim_s, 1e-9), dropped, node.publish_images_ ? "render" : "sampling",
+            core::percentile(render_ms, 50.0));
       }
       else
       {
-        ROS_INFO("unicycle_sim: sim/wall factor %.3f (target %.2f)", factor, target_factor);
+        ROS_INFO("unicycle_sim: sim/wall factor %.3f (target %.2f), longest loop gap %.1f ms (nominal %.1f)", factor,
+                 target_factor, 1000.0 * longest_gap_s, nominalGapMs(node));
       }
+      longest_gap_s = 0.0;
       start_wall = now;
       start_sim_s = sim_s;
+    }
+
+    static double nominalGapMs(const UnicycleSimNode& node)
+    {
+      return 1000.0 / (node.sim_rate_hz_ * node.real_time_factor_);
     }
   };
 
