@@ -10,7 +10,9 @@
 //             message when publish_odom_tf
 // Inputs with NaN/inf are rejected (throttled error naming the field); the belief goes on predicting. Parameters:
 // see config/ekf_localization.yaml.
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
@@ -37,6 +39,8 @@ namespace
 {
 /// Index of (x, y, yaw) in the 6x6 (x, y, z, roll, pitch, yaw) covariance of geometry_msgs/PoseWithCovariance.
 constexpr int kPoseCovarianceIndex[3] = {0, 1, 5};
+/// The clock going back more than this means time restarted, not that an input is late.
+constexpr double kClockJumpBackS = 1.0;
 
 TimedEkfParams loadTimedEkfParams(const ros::NodeHandle& pnh)
 {
@@ -261,6 +265,15 @@ private:
       return;  // sim time before the first /clock
     }
     const double now_s = now.toSec();
+    if (filter_.time() && now_s < *filter_.time() - kClockJumpBackS)
+    {
+      // Sim time restarted (a bag looped, the simulator restarted): every input would now look stale. Keep the
+      // estimate, restart the filter's clock.
+      ROS_WARN("ekf_localization: time jumped back %.1f s: restarting the filter's clock at %.2f s",
+               *filter_.time() - now_s, now_s);
+      filter_.initialize(filter_.filter().pose(), filter_.filter().covariance(), now_s);
+      prediction_only_since_s_ = now_s;
+    }
     const EkfLocalizer belief = filter_.extrapolatedTo(now_s);
     publishBelief(belief, now);
     if (publish_map_odom_tf_ && has_odom_)

@@ -26,6 +26,15 @@ REACH_TOLERANCE_M = 0.15
 INSIDE_3_SIGMA_SHARE = 0.95
 
 
+def nees(e, c):
+    """e^T C^-1 e for a 3-vector and a symmetric 3x3 matrix (by Cramer's rule: no numpy needed)."""
+    det = (c[0][0] * (c[1][1] * c[2][2] - c[1][2] * c[2][1]) - c[0][1] * (c[1][0] * c[2][2] - c[1][2] * c[2][0]) +
+           c[0][2] * (c[1][0] * c[2][1] - c[1][1] * c[2][0]))
+    inv = [[(c[(j + 1) % 3][(i + 1) % 3] * c[(j + 2) % 3][(i + 2) % 3] -
+             c[(j + 1) % 3][(i + 2) % 3] * c[(j + 2) % 3][(i + 1) % 3]) / det for j in range(3)] for i in range(3)]
+    return sum(e[i] * inv[i][j] * e[j] for i in range(3) for j in range(3))
+
+
 class LocalizationSimTest(unittest.TestCase):
     truth = []  # (t, x, y, theta), in stamp order
     beliefs = []  # PoseWithCovarianceStamped
@@ -113,6 +122,7 @@ class LocalizationSimTest(unittest.TestCase):
         samples = 0
         sum_sq_error = 0.0
         sum_sigma = 0.0
+        sum_nees = 0.0
         for b in beliefs:
             truth = self.truth_at(b.header.stamp.to_sec())
             if truth is None:
@@ -128,12 +138,14 @@ class LocalizationSimTest(unittest.TestCase):
             inside += all(abs(e) <= 3.0 * s for e, s in zip(errors, sigmas))
             sum_sq_error += errors[0] ** 2 + errors[1] ** 2
             sum_sigma += math.hypot(sigmas[0], sigmas[1])
+            sum_nees += nees(errors, [[c[0], c[1], c[5]], [c[6], c[7], c[11]], [c[30], c[31], c[35]]])
         self.assertGreater(samples, 200, "too few beliefs matched with ground truth")
         share = inside / samples
         rmse = math.sqrt(sum_sq_error / samples)
         mean_sigma = sum_sigma / samples
-        rospy.loginfo("belief within 3 sigma: %.3f of %d samples; position rmse %.3f m, mean sigma %.3f m", share,
-                      samples, rmse, mean_sigma)
+        rospy.loginfo("belief within 3 sigma: %.3f of %d samples; position rmse %.3f m, mean sigma %.3f m, "
+                      "mean NEES %.2f (3 for a consistent filter)", share, samples, rmse, mean_sigma,
+                      sum_nees / samples)
         self.assertGreaterEqual(share, INSIDE_3_SIGMA_SHARE, "belief inside 3 sigma in only %.3f of %d samples" %
                                 (share, samples))
         # 3 sigma is easy to meet with a huge covariance: the markers must keep it small, and the error too.
