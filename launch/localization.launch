@@ -10,6 +10,7 @@
   <arg name="camera_rate_hz" default="15.0" doc="camera frames per second of sim time"/>
   <arg name="ideal_observations" default="false" doc="skip rendering + detection: the simulator publishes eq. 5-6
        observations"/>
+  <arg name="prediction_source" default="odom" doc="EKF prediction from the 4 Hz odom readings or from cmd_vel"/>
   <arg name="waypoints" default="$(find uav_mdp_nav)/config/localization_waypoints.yaml"/>
   <arg name="map_file" default="$(find uav_mdp_nav)/maps/paper_room.yaml"/>
   <arg name="marker_map_file" default="$(find uav_mdp_nav)/maps/paper_room_markers.yaml"/>
@@ -39,6 +40,7 @@
   <node pkg="uav_mdp_nav" type="ekf_localization" name="ekf_localization" output="screen">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/ekf_localization.yaml"/>
     <param name="marker_map_file" value="$(arg marker_map_file)"/>
+    <param name="prediction_source" value="$(arg prediction_source)"/>
   </node>
 
   <node pkg="uav_mdp_nav" type="switching_controller" name="switching_controller" output="screen">
