@@ -182,6 +182,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/roadmap_builder.test)
   add_rostest(test/rostest/localization_sim.test)
   add_rostest(test/rostest/localization_bad_input.test)
+  add_rostest(test/rostest/sim_camera.test)
 endif()
 
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
