@@ -183,6 +183,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/localization_sim.test)
   add_rostest(test/rostest/localization_bad_input.test)
   add_rostest(test/rostest/sim_camera.test)
+  add_rostest(test/rostest/sim_ideal_observations.test)
 endif()
 
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})

@@ -1,0 +1,80 @@
+#!/usr/bin/env python3
+"""rostest: with publish_ideal_observations, unicycle_sim publishes markers/observations at the camera rate with the
+markers in view, their range and bearing around the true values within the eq. 6 covariance they carry, and no
+images."""
+import math
+import sys
+import threading
+import unittest
+
+import rospkg
+import rospy
+import rostest
+import yaml
+from nav_msgs.msg import Odometry
+from uav_mdp_nav.msg import MarkerObservationArray
+
+from rostest_helpers import wait_for, wrap, yaw_of
+
+
+class SimIdealObservationsTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("test_sim_ideal_observations")
+        cls.lock = threading.Lock()
+        cls.arrays = []
+        cls.truth = None
+        path = rospkg.RosPack().get_path("uav_mdp_nav") + "/maps/paper_room_markers.yaml"
+        with open(path) as f:
+            cls.markers = {m["id"]: m for m in yaml.safe_load(f)["markers"]}
+        rospy.Subscriber("/markers/observations", MarkerObservationArray, cls.on_observations, queue_size=50)
+        rospy.Subscriber("/ground_truth/odom", Odometry, cls.on_truth)
+        assert wait_for(lambda: len(cls.arrays) >= 30 and cls.truth is not None, 120.0), "too few observations"
+
+    @classmethod
+    def on_observations(cls, msg):
+        with cls.lock:
+            cls.arrays.append(msg)
+
+    @classmethod
+    def on_truth(cls, msg):
+        with cls.lock:
+            cls.truth = msg
+
+    def test_observations_of_the_markers_in_view_within_their_covariance(self):
+        p = self.truth.pose.pose  # the drone hovers: no cmd_vel
+        x, y, theta = p.position.x, p.position.y, yaw_of(p.orientation)
+        with self.lock:
+            arrays = list(self.arrays)
+        seen = set()
+        normalized = []
+        for array in arrays:
+            self.assertEqual(array.header.frame_id, "camera")
+            for o in array.observations:
+                self.assertIn(o.id, self.markers)
+                seen.add(o.id)
+                m = self.markers[o.id]
+                true_range = math.hypot(m["x"] - x, m["y"] - y)
+                true_bearing = wrap(math.atan2(m["y"] - y, m["x"] - x) - theta)
+                normalized.append((o.range_m - true_range) / math.sqrt(o.covariance[0]))
+                normalized.append(wrap(o.bearing_rad - true_bearing) / math.sqrt(o.covariance[3]))
+        self.assertEqual(seen, {20, 21}, "the west wall markers in the field of view")
+        # Hover drift moves the truth a little between samples; the normalized errors must still look like N(0, 1).
+        rms = math.sqrt(sum(v * v for v in normalized) / len(normalized))
+        self.assertLess(rms, 2.0, "normalized error rms %.2f" % rms)
+        self.assertGreater(rms, 0.3, "no noise sampled (rms %.2f)" % rms)
+
+    def test_no_images_in_this_mode(self):
+        topics = [name for name, _ in rospy.get_published_topics()]
+        self.assertIn("/markers/observations", topics)
+        self.assertNotIn("/camera/image_raw", topics)
+
+    def test_published_at_the_camera_rate(self):
+        with self.lock:
+            stamps = [a.header.stamp.to_sec() for a in self.arrays]
+        periods = [b - a for a, b in zip(stamps, stamps[1:])]
+        self.assertGreaterEqual(sum(abs(p - 0.1) < 0.015 for p in periods), 0.9 * len(periods), periods)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("uav_mdp_nav", "sim_ideal_observations", SimIdealObservationsTest, sys.argv)
