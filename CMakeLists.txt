@@ -31,6 +31,8 @@ set(UAV_MSG_FILES
   Roadmap.msg
   RoadmapEdge.msg
   RoadmapNode.msg
+  MarkerObservation.msg
+  MarkerObservationArray.msg
 )
 add_message_files(FILES ${UAV_MSG_FILES})
 generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs actionlib_msgs)
@@ -75,6 +77,9 @@ set(UAV_CORE_SOURCES
   src/core/astar.cpp
   src/core/mdp_json.cpp
   src/core/random_geometric_graph.cpp
+  src/core/line_of_sight.cpp
+  src/core/ideal_observations.cpp
+  src/core/timed_ekf.cpp
 )
 add_library(uav_mdp_nav_core ${UAV_CORE_SOURCES})
 target_include_directories(uav_mdp_nav_core PUBLIC
@@ -87,6 +92,7 @@ target_link_libraries(uav_mdp_nav_core PUBLIC nlohmann_json::nlohmann_json)
 
 # ---------------------------------------------------------------- ROS glue (conversions, parameter loading)
 add_library(uav_mdp_nav_ros src/ros/conversions.cpp src/ros/param_loading.cpp src/ros/map_conversions.cpp)
+target_sources(uav_mdp_nav_ros PRIVATE src/ros/observation_conversions.cpp)
 target_include_directories(uav_mdp_nav_ros PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(uav_mdp_nav_ros PUBLIC uav_mdp_nav_core ${catkin_LIBRARIES})
 target_compile_options(uav_mdp_nav_ros PRIVATE ${UAV_WARNINGS})
@@ -104,6 +110,8 @@ uav_add_node(unicycle_sim src/nodes/unicycle_sim_node.cpp)
 uav_add_node(switching_controller src/nodes/switching_controller_node.cpp)
 uav_add_node(waypoint_follower src/nodes/waypoint_follower_node.cpp)
 uav_add_node(roadmap_builder src/nodes/roadmap_builder_node.cpp)
+uav_add_node(aruco_detector src/nodes/aruco_detector_node.cpp)
+uav_add_node(ekf_localization src/nodes/ekf_localization_node.cpp)
 
 # ---------------------------------------------------------------- command-line tools (ROS-free)
 function(uav_add_tool name)
@@ -167,6 +175,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_tools controller_compare roadmap_tool)
   uav_add_unit_test(test_mdp_solver test/unit/test_mdp_solver.cpp)
   uav_add_unit_test(test_astar test/unit/test_astar.cpp)
+  uav_add_unit_test(test_line_of_sight test/unit/test_line_of_sight.cpp)
+  uav_add_unit_test(test_timed_ekf test/unit/test_timed_ekf.cpp)
 
   # ROS glue tests (no master needed either).
   catkin_add_gtest(test_ros_conversions test/unit/test_ros_conversions.cpp)
@@ -178,6 +188,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/controller_sim.test)
   add_rostest(test/rostest/controller_bad_input.test)
   add_rostest(test/rostest/roadmap_builder.test)
+  add_rostest(test/rostest/localization_sim.test)
+  add_rostest(test/rostest/localization_bad_input.test)
+  add_rostest(test/rostest/sim_camera.test)
+  add_rostest(test/rostest/sim_ideal_observations.test)
 endif()
 
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
