@@ -69,6 +69,10 @@ set(UAV_CORE_SOURCES
   src/core/astar.cpp
   src/core/mdp_json.cpp
   src/core/random_geometric_graph.cpp
+  src/core/roadmap_graph.cpp
+  src/core/planner.cpp
+  src/core/transition_cache.cpp
+  src/core/roadmap_transitions_file.cpp
 )
 add_library(uav_mdp_nav_core ${UAV_CORE_SOURCES})
 target_include_directories(uav_mdp_nav_core PUBLIC
@@ -159,6 +163,9 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_tools controller_compare roadmap_tool)
   uav_add_unit_test(test_mdp_solver test/unit/test_mdp_solver.cpp)
   uav_add_unit_test(test_astar test/unit/test_astar.cpp)
+  uav_add_unit_test(test_estimation_error test/unit/test_estimation_error.cpp)
+  uav_add_unit_test(test_planner test/unit/test_planner.cpp)
+  uav_add_unit_test(test_transition_cache test/unit/test_transition_cache.cpp)
 
   # ROS glue tests (no master needed either).
   catkin_add_gtest(test_ros_conversions test/unit/test_ros_conversions.cpp)

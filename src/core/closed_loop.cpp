@@ -8,6 +8,24 @@ namespace uav_mdp_nav
 {
 namespace core
 {
+std::string EstimationErrorParams::validate() const
+{
+  std::ostringstream error;
+  if (!(std::isfinite(position_std_m) && position_std_m >= 0.0))
+  {
+    error << "estimation error 'position_std_m' must be finite and >= 0, got " << position_std_m;
+  }
+  else if (!(std::isfinite(heading_std_rad) && heading_std_rad >= 0.0))
+  {
+    error << "estimation error 'heading_std_rad' must be finite and >= 0, got " << heading_std_rad;
+  }
+  else if (!(std::isfinite(correlation_time_s) && correlation_time_s > 0.0))
+  {
+    error << "estimation error 'correlation_time_s' must be finite and > 0, got " << correlation_time_s;
+  }
+  return error.str();
+}
+
 std::string ClosedLoopConfig::validate() const
 {
   std::ostringstream error;
@@ -19,7 +37,7 @@ std::string ClosedLoopConfig::validate() const
   {
     error << "closed loop 'max_time_s' must be finite and > 0, got " << max_time_s;
   }
-  return error.str();
+  return error.str().empty() ? estimation_error.validate() : error.str();
 }
 
 ClosedLoopResult flyClosedLoop(const Pose2D& start, const Pose2D& target, const ControllerParams& params,

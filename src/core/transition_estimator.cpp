@@ -43,7 +43,12 @@ std::string TransitionEstimatorParams::validate() const
     return error.str();
   }
   const std::string controller_error = controller.validate();
-  return controller_error.empty() ? noise.validate() : controller_error;
+  if (!controller_error.empty())
+  {
+    return controller_error;
+  }
+  const std::string noise_error = noise.validate();
+  return noise_error.empty() ? estimation_error.validate() : noise_error;
 }
 
 void wilsonInterval(int successes, int n, double z, double* low, double* high)

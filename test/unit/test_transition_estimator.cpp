@@ -39,6 +39,9 @@ TransitionEstimatorParams testParams()
   params.noise.eta_w = 0.2;
   params.noise.sigma_v = 0.05;
   params.noise.sigma_w = 0.05;
+  // These tests isolate eq. 3-4's motion noise; the belief error the planner adds is tested in
+  // test_estimation_error.
+  params.estimation_error = EstimationErrorParams{};
   return params;
 }
 }  // namespace

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "uav_mdp_nav/core/estimation_error.h"
 #include "uav_mdp_nav/core/pose2d.h"
 #include "uav_mdp_nav/core/random.h"
 #include "uav_mdp_nav/core/switching_controller.h"
@@ -26,6 +27,8 @@ struct ClosedLoopConfig
   ControllerKind controller = ControllerKind::Switching;
   double dt_s = 0.05;        ///< control and integration step (zero-order hold)
   double max_time_s = 60.0;  ///< the flight ends here if not arrived
+  /// The controller acts on true pose + this error (the EKF's belief error); off by default. Needs an rng.
+  EstimationErrorParams estimation_error;
   std::string validate() const;
 };
 
@@ -42,7 +45,9 @@ struct ClosedLoopResult
 
 /// Flies controller + unicycle from start to target. The hot loop of the Monte Carlo estimator, so it is a
 /// template: `visit(time_s, true_pose, control_output)` is called after each step, inlined, and returns false to
-/// stop the flight (a collision check, a recorder). `noise` and `rng` may be null for a noise-free flight.
+/// stop the flight (a collision check, a recorder). `noise` and `rng` may be null for a noise-free flight. With
+/// config.estimation_error enabled (and an rng) the controller sees a belief = true pose + a Gauss-Markov error,
+/// while collisions, arrival distance and the visitor use the true pose.
 template <typename Visitor>
 ClosedLoopResult flyClosedLoop(const Pose2D& start, const Pose2D& target, const ControllerParams& params,
                                const ClosedLoopConfig& config, const NoisyUnicycle* noise, RandomSource* rng,
@@ -55,17 +60,24 @@ ClosedLoopResult flyClosedLoop(const Pose2D& start, const Pose2D& target, const 
 
   ClosedLoopResult result;
   Pose2D pose = start;
+  const bool with_belief_error = config.estimation_error.enabled() && rng != nullptr;
+  GaussMarkovPoseError belief_error(config.estimation_error, config.dt_s);
+  if (with_belief_error)
+  {
+    belief_error.start(*rng);
+  }
   const long max_steps = static_cast<long>(config.max_time_s / config.dt_s + 0.5);
   for (long step = 0; step < max_steps; ++step)
   {
+    const Pose2D seen = with_belief_error ? belief_error.belief(pose) : pose;
     ControlOutput out;
     if (config.controller == ControllerKind::Switching)
     {
-      out = switching.update(pose, config.dt_s);
+      out = switching.update(seen, config.dt_s);
     }
     else
     {
-      out.error = targetError(pose, target);
+      out.error = targetError(seen, target);
       out.mode = ControlMode::Dfl;
       if (out.error.position < params.approach_radius_m)  // where the switching controller would hand over
       {
@@ -84,6 +96,10 @@ ClosedLoopResult flyClosedLoop(const Pose2D& start, const Pose2D& target, const 
     }
     pose = (noise != nullptr && rng != nullptr) ? noise->step(pose, out.command, config.dt_s, *rng)
                                                 : unicycle::propagate(pose, out.command, config.dt_s);
+    if (with_belief_error)
+    {
+      belief_error.advance(*rng);
+    }
     result.steps = step + 1;
     if (!visit(result.steps * config.dt_s, pose, out))
     {

@@ -35,6 +35,9 @@ struct TransitionEstimatorParams
   ControllerParams controller;
   MotionNoiseParams noise;
   double dt_s = 0.05;  ///< control and integration step of the rollouts
+  /// The belief error the controller acts on in every rollout (estimation_error.h); on by default for planning,
+  /// all stds 0 = the controller sees the true pose. Drawn from the rollout's own RNG, so still deterministic.
+  EstimationErrorParams estimation_error = planningEstimationError();
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
@@ -108,6 +111,7 @@ HopEstimate estimateHop(const FootprintChecker& checker, const Hop& hop, const T
   ClosedLoopConfig loop;
   loop.dt_s = params.dt_s;
   loop.max_time_s = params.time_limit_factor * estimate.nominal_time_s;
+  loop.estimation_error = params.estimation_error;
   NoisyUnicycle motion(params.noise);
   double time_sum_s = 0.0;
   const int batch = params.adaptive ? params.adaptive_batch : params.samples;

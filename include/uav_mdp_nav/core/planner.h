@@ -1,0 +1,109 @@
+#pragma once
+
+// The planning facade over an estimated roadmap: A* (the paper's baseline), MDP-R1 and MDP-R2 (Sec. II-A, III-A,
+// eqs. 1-2, 10-11 as made exact in docs/mdp_notes.md), answering in roadmap ids.
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "uav_mdp_nav/core/mdp_model.h"
+#include "uav_mdp_nav/core/policy_iteration.h"
+#include "uav_mdp_nav/core/roadmap.h"
+#include "uav_mdp_nav/core/roadmap_graph.h"
+#include "uav_mdp_nav/core/transition_estimator.h"
+
+namespace uav_mdp_nav
+{
+namespace core
+{
+enum class PlanningAlgorithm
+{
+  Astar,  ///< least nominal time, ignoring p (Table I's baseline)
+  MdpR1,  ///< policy iteration with R1: the largest probability of reaching the goal
+  MdpR2,  ///< policy iteration with R2: probability traded against time (time_weight)
+};
+const char* toString(PlanningAlgorithm algorithm);
+/// Parses "astar" / "mdp_r1" / "mdp_r2"; false on anything else.
+bool parsePlanningAlgorithm(const std::string& text, PlanningAlgorithm* algorithm);
+
+/// A request the planner cannot answer: unknown or unreachable start/goal. The message names the id.
+class PlanningError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+struct PlannerParams
+{
+  double time_weight = 0.5;           ///< R2's weight of eq. 11 (MdpParams::time_weight), >= 0
+  double max_linear_speed_mps = 0.4;  ///< A*'s heuristic: Euclidean distance / this (a lower bound on time)
+  PolicyIterationOptions policy_iteration;
+  /// Empty when valid, otherwise a message naming the bad field.
+  std::string validate() const;
+};
+
+/// One answer, in roadmap ids.
+struct PlanResult
+{
+  PlanningAlgorithm algorithm = PlanningAlgorithm::Astar;
+  int start_id = -1;
+  int goal_id = -1;
+  /// False only for R2 when V(start) <= 0: every way to the goal costs more than it earns, so R2's optimum is the
+  /// cheapest way to *fail* (docs/mdp_notes.md, caveat). Then path and policy are empty and `message` says so.
+  bool worth_flying = true;
+  std::string message;
+
+  std::vector<int> path;                  ///< start ... goal
+  std::vector<double> hop_probabilities;  ///< p of each hop of the path
+  double path_success_probability = 0.0;  ///< product of hop_probabilities (1 for start == goal)
+  double path_nominal_time_s = 0.0;       ///< sum of the hops' noise-free times
+  /// The whole policy: for every roadmap state (in roadmap order), the next state or -1 (goal, no way to it).
+  /// A*: the least-time tree to the goal, agreeing with the A* path on its states.
+  std::vector<int> policy_states;
+  std::vector<int> policy_next;
+  /// Per policy state: V(s) for the MDPs; the least nominal time to the goal (s) for A* (+inf where none).
+  std::vector<double> policy_values;
+  double value_at_start = 0.0;  ///< V(start); for A*, the path's nominal time
+  double solve_time_s = 0.0;
+  int iterations = 0;  ///< policy improvements (MDP) or expanded states (A*)
+};
+
+/// Plans on one estimated roadmap. Cheap to query many times: the graph is built once.
+class Planner
+{
+public:
+  /// Throws std::invalid_argument when an estimate is not a roadmap hop or the params are invalid.
+  Planner(const Roadmap& roadmap, const std::vector<HopEstimate>& estimates, const PlannerParams& params = {});
+
+  /// Throws PlanningError naming the id when start or goal is not a state, or the goal cannot be reached (A*: no
+  /// hop path; MDP: no path of hops with p > 0).
+  PlanResult plan(int start_id, int goal_id, PlanningAlgorithm algorithm) const;
+
+  /// The MDP solved for `algorithm` (R1 or R2) and goal, e.g. for mdp_json.h. Throws PlanningError for an
+  /// unknown goal, std::invalid_argument for A* (it has no MDP).
+  MdpModel mdpModel(int goal_id, PlanningAlgorithm algorithm) const;
+
+  const Roadmap& roadmap() const { return roadmap_; }
+  const StateIndex& index() const { return graph_.index; }
+  const TransitionGraph& graph() const { return graph_.graph; }
+  const std::vector<HopEstimate>& estimates() const { return estimates_; }
+  const std::vector<HopEstimate>& unflyableHops() const { return graph_.unflyable_hops; }
+  const PlannerParams& params() const { return params_; }
+
+  /// A*'s heuristic from a roadmap state to the goal, s: Euclidean distance / max_linear_speed_mps.
+  double heuristicTime(int from_id, int goal_id) const;
+
+private:
+  int indexOrThrow(int id, const char* role) const;
+  PlanResult planAstar(int start, int goal) const;
+  PlanResult planMdp(int start, int goal, PlanningAlgorithm algorithm) const;
+  void fillPath(const std::vector<int>& index_path, PlanResult* result) const;
+
+  Roadmap roadmap_;
+  std::vector<HopEstimate> estimates_;
+  PlannerParams params_;
+  RoadmapTransitionGraph graph_;
+};
+
+}  // namespace core
+}  // namespace uav_mdp_nav

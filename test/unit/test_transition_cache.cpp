@@ -1,0 +1,267 @@
+// The transition cache: a stable key (FNV-1a over map, roadmap and every estimator parameter), a different key
+// for any change, reuse after a restart (a new cache object on the same directory), corrupt entries ignored, and
+// the roadmap file with transitions written back.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <string>
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "uav_mdp_nav/core/roadmap_graph.h"
+#include "uav_mdp_nav/core/roadmap_transitions_file.h"
+#include "uav_mdp_nav/core/transition_cache.h"
+
+namespace
+{
+using namespace uav_mdp_nav::core;
+
+const std::string kMaps = std::string(UAV_SOURCE_DIR) + "/maps/";
+
+std::string freshDirectory(const std::string& name)
+{
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("uav_cache_test_" + name + "_" + std::to_string(::getpid()))).string();
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+struct PaperRoom
+{
+  std::string yaml = readFileBytes(kMaps + "paper_room.yaml");
+  OccupancyMap map = OccupancyMap::loadFromYaml(kMaps + "paper_room.yaml");
+  Roadmap roadmap = Roadmap::load(kMaps + "paper_room_roadmap.yaml");
+};
+
+std::vector<HopEstimate> someEstimates(const std::vector<Hop>& hops)
+{
+  std::vector<HopEstimate> estimates;
+  for (std::size_t i = 0; i < hops.size(); ++i)
+  {
+    HopEstimate e;
+    e.from = hops[i].from;
+    e.to = hops[i].to;
+    e.samples = 50;
+    e.successes = static_cast<int>(i % 51);
+    e.collisions = 50 - e.successes;
+    e.probability = e.successes / 50.0;
+    wilsonInterval(e.successes, e.samples, 1.96, &e.ci95_low, &e.ci95_high);
+    e.mean_time_s = e.successes > 0 ? 3.0 + 0.1 * i : std::nan("");
+    e.nominal_time_s = i == 3 ? std::numeric_limits<double>::infinity() : 2.5 + 0.1 * i;
+    estimates.push_back(e);
+  }
+  return estimates;
+}
+}  // namespace
+
+TEST(StableHash, IsFnv1a64)
+{
+  StableHash empty;
+  EXPECT_EQ(empty.value(), 0xcbf29ce484222325ULL);  // the FNV offset basis
+  StableHash a;
+  a.addBytes("a", 1);
+  EXPECT_EQ(a.value(), 0xaf63dc4c8601ec8cULL);  // published FNV-1a 64 test vector
+  StableHash foobar;
+  foobar.addBytes("foobar", 6);
+  EXPECT_EQ(foobar.value(), 0x85944171f73967e8ULL);
+  StableHash split1, split2;
+  split1.addString("ab");
+  split1.addString("c");
+  split2.addString("a");
+  split2.addString("bc");
+  EXPECT_NE(split1.value(), split2.value());
+  StableHash zero, negative_zero;
+  zero.addDouble(0.0);
+  negative_zero.addDouble(-0.0);
+  EXPECT_EQ(zero.value(), negative_zero.value());
+}
+
+TEST(TransitionCacheKey, SameInputsSameKeyWhateverTheEdgeOrderOrThreads)
+{
+  const PaperRoom room;
+  TransitionEstimatorParams params;
+  const std::uint64_t key = transitionCacheKey(room.yaml, room.map, room.roadmap, params, 0.25);
+  EXPECT_EQ(key, transitionCacheKey(room.yaml, room.map, room.roadmap, params, 0.25));
+  params.threads = 1;  // results do not depend on it
+  EXPECT_EQ(key, transitionCacheKey(room.yaml, room.map, room.roadmap, params, 0.25));
+  Roadmap reordered(room.roadmap.frameId());
+  for (auto it = room.roadmap.nodes().rbegin(); it != room.roadmap.nodes().rend(); ++it)
+  {
+    reordered.addNode(it->id, it->x, it->y);
+  }
+  for (auto it = room.roadmap.edges().rbegin(); it != room.roadmap.edges().rend(); ++it)
+  {
+    reordered.addEdge(it->to, it->from, it->length_m);
+  }
+  EXPECT_EQ(key, transitionCacheKey(room.yaml, room.map, reordered, params, 0.25));
+}
+
+TEST(TransitionCacheKey, AnyChangeGivesADifferentKey)
+{
+  const PaperRoom room;
+  const TransitionEstimatorParams base;
+  std::set<std::uint64_t> keys = {transitionCacheKey(room.yaml, room.map, room.roadmap, base, 0.25)};
+  int variants = 1;
+  auto expectNewKey = [&](const std::string& what, const std::function<void(TransitionEstimatorParams&)>& change)
+  {
+    TransitionEstimatorParams params = base;
+    change(params);
+    ++variants;
+    EXPECT_TRUE(keys.insert(transitionCacheKey(room.yaml, room.map, room.roadmap, params, 0.25)).second) << what;
+  };
+  expectNewKey("samples", [](auto& p) { p.samples += 1; });
+  expectNewKey("margin", [](auto& p) { p.margin_m *= 1.5; });
+  expectNewKey("seed", [](auto& p) { p.seed += 1; });
+  expectNewKey("time limit", [](auto& p) { p.time_limit_factor = 3.0; });
+  expectNewKey("dt", [](auto& p) { p.dt_s = 0.02; });
+  expectNewKey("adaptive", [](auto& p) { p.adaptive = true; });
+  expectNewKey("adaptive width", [](auto& p) { p.adaptive = true, p.adaptive_ci_width = 0.1; });
+  expectNewKey("adaptive batch", [](auto& p) { p.adaptive = true, p.adaptive_batch = 10; });
+  expectNewKey("eta_v", [](auto& p) { p.noise.eta_v = 0.2; });
+  expectNewKey("sigma_w", [](auto& p) { p.noise.sigma_w = 0.02; });
+  expectNewKey("noise mode", [](auto& p) { p.noise.mode = NoiseMode::PerRollout; });
+  expectNewKey("kp1", [](auto& p) { p.controller.kp1 = 0.6; });
+  expectNewKey("kd2", [](auto& p) { p.controller.kd2 = 1.5; });
+  expectNewKey("max speed", [](auto& p) { p.controller.max_linear_speed_mps = 0.3; });
+  expectNewKey("switch radius", [](auto& p) { p.controller.switch_radius_m = 0.12; });
+  expectNewKey("position std", [](auto& p) { p.estimation_error.position_std_m = 0.03; });
+  expectNewKey("heading std", [](auto& p) { p.estimation_error.heading_std_rad = 0.01; });
+  expectNewKey("correlation time", [](auto& p) { p.estimation_error.correlation_time_s = 2.0; });
+  ++variants;
+  EXPECT_TRUE(keys.insert(transitionCacheKey(room.yaml, room.map, room.roadmap, base, 0.2)).second) << "radius";
+  Roadmap moved = room.roadmap;
+  moved = Roadmap(room.roadmap.frameId());
+  for (const RoadmapNode& node : room.roadmap.nodes())
+  {
+    moved.addNode(node.id, node.x + (node.id == 12 ? 0.01 : 0.0), node.y);
+  }
+  for (const RoadmapEdge& edge : room.roadmap.edges())
+  {
+    moved.addEdge(edge.from, edge.to, edge.length_m);
+  }
+  ++variants;
+  EXPECT_TRUE(keys.insert(transitionCacheKey(room.yaml, room.map, moved, base, 0.25)).second) << "node moved";
+  OccupancyMap changed = room.map;
+  changed.setValue({30, 30}, 100);
+  ++variants;
+  EXPECT_TRUE(keys.insert(transitionCacheKey(room.yaml, changed, room.roadmap, base, 0.25)).second) << "map cell";
+  ++variants;
+  EXPECT_TRUE(keys.insert(transitionCacheKey(room.yaml + "# edited\n", room.map, room.roadmap, base, 0.25)).second)
+      << "map yaml";
+  EXPECT_EQ(static_cast<int>(keys.size()), variants);
+}
+
+TEST(TransitionCache, StoredEstimatesAreReusedByANewCacheOnTheSameDirectory)
+{
+  const PaperRoom room;
+  const std::vector<Hop> hops = directedHops(room.roadmap);
+  const std::vector<HopEstimate> estimates = someEstimates(hops);
+  const std::string dir = freshDirectory("reuse");
+  const std::uint64_t key = 0x0123456789abcdefULL;
+  std::vector<HopEstimate> loaded;
+  std::string warning;
+  EXPECT_FALSE(TransitionCache(dir).load(key, hops, &loaded, &warning));
+  EXPECT_TRUE(warning.empty());
+  TransitionCache(dir).store(key, estimates);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/transitions_0123456789abcdef.json"));
+
+  ASSERT_TRUE(TransitionCache(dir).load(key, hops, &loaded, &warning)) << warning;
+  ASSERT_EQ(loaded.size(), estimates.size());
+  for (std::size_t i = 0; i < estimates.size(); ++i)
+  {
+    EXPECT_EQ(loaded[i].from, estimates[i].from);
+    EXPECT_EQ(loaded[i].to, estimates[i].to);
+    EXPECT_EQ(loaded[i].successes, estimates[i].successes);
+    EXPECT_EQ(loaded[i].probability, estimates[i].probability);  // doubles round-trip exactly through JSON
+    EXPECT_EQ(loaded[i].ci95_high, estimates[i].ci95_high);
+    EXPECT_TRUE(loaded[i].mean_time_s == estimates[i].mean_time_s ||
+                (std::isnan(loaded[i].mean_time_s) && std::isnan(estimates[i].mean_time_s)));
+    EXPECT_EQ(loaded[i].nominal_time_s, estimates[i].nominal_time_s);
+  }
+  // Matched by hop, not by position: another order of the same hops still loads.
+  std::vector<Hop> reversed(hops.rbegin(), hops.rend());
+  ASSERT_TRUE(TransitionCache(dir).load(key, reversed, &loaded, &warning));
+  EXPECT_EQ(loaded.front().from, estimates.back().from);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(TransitionCache, CorruptOrMismatchedEntriesAreIgnoredWithAWarning)
+{
+  const PaperRoom room;
+  const std::vector<Hop> hops = directedHops(room.roadmap);
+  const std::string dir = freshDirectory("corrupt");
+  const TransitionCache cache(dir);
+  cache.store(1, someEstimates(hops));
+  std::vector<HopEstimate> loaded;
+  std::string warning;
+  std::vector<Hop> fewer(hops.begin(), hops.end() - 1);
+  EXPECT_FALSE(cache.load(1, fewer, &loaded, &warning));
+  EXPECT_NE(warning.find("expected"), std::string::npos) << warning;
+
+  for (const std::string& content : {std::string("{ not json"), std::string("{\"schema\": 3}"), std::string("")})
+  {
+    std::ofstream(cache.pathFor(1)) << content;
+    warning.clear();
+    EXPECT_FALSE(cache.load(1, hops, &loaded, &warning)) << content;
+    EXPECT_NE(warning.find("ignored, recomputing"), std::string::npos) << warning;
+    EXPECT_NE(warning.find(cache.pathFor(1)), std::string::npos) << warning;
+  }
+  // A truncated write of a valid file.
+  cache.store(1, someEstimates(hops));
+  std::string text = readFileBytes(cache.pathFor(1));
+  std::ofstream(cache.pathFor(1)) << text.substr(0, text.size() / 2);
+  warning.clear();
+  EXPECT_FALSE(cache.load(1, hops, &loaded, &warning));
+  EXPECT_FALSE(warning.empty());
+  // An entry whose counts do not add up.
+  std::vector<HopEstimate> inconsistent = someEstimates(hops);
+  inconsistent[5].successes += 1;
+  cache.store(1, inconsistent);
+  EXPECT_FALSE(cache.load(1, hops, &loaded, &warning));
+  EXPECT_NE(warning.find("hops[5]"), std::string::npos) << warning;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(TransitionCache, DefaultDirectoryFollowsRosHome)
+{
+  const char* saved = std::getenv("ROS_HOME");
+  const std::string saved_value = saved != nullptr ? saved : "";
+  setenv("ROS_HOME", "/tmp/some_ros_home", 1);
+  EXPECT_EQ(defaultTransitionCacheDir(), "/tmp/some_ros_home/uav_mdp_nav/transition_cache");
+  unsetenv("ROS_HOME");
+  EXPECT_NE(defaultTransitionCacheDir().find("/.cache/uav_mdp_nav/transition_cache"), std::string::npos);
+  if (saved != nullptr)
+  {
+    setenv("ROS_HOME", saved_value.c_str(), 1);
+  }
+}
+
+TEST(RoadmapTransitionsFile, WrittenBackAndStillARoadmap)
+{
+  const PaperRoom room;
+  const std::vector<HopEstimate> estimates = someEstimates(directedHops(room.roadmap));
+  const std::string path = freshDirectory("file") + ".yaml";
+  saveRoadmapWithTransitions(path, room.roadmap, estimates);
+  const Roadmap again = Roadmap::load(path);
+  EXPECT_EQ(again.nodeCount(), room.roadmap.nodeCount());
+  EXPECT_EQ(again.edgeCount(), room.roadmap.edgeCount());
+  const std::vector<HopEstimate> read = loadRoadmapTransitions(path);
+  ASSERT_EQ(read.size(), estimates.size());
+  for (std::size_t i = 0; i < read.size(); ++i)
+  {
+    EXPECT_EQ(read[i].from, estimates[i].from);
+    EXPECT_EQ(read[i].to, estimates[i].to);
+    EXPECT_EQ(read[i].probability, estimates[i].probability);
+    EXPECT_EQ(read[i].samples, estimates[i].samples);
+    EXPECT_EQ(read[i].ci95_low, estimates[i].ci95_low);
+    EXPECT_EQ(read[i].nominal_time_s, estimates[i].nominal_time_s);
+  }
+  EXPECT_TRUE(std::isinf(read[3].nominal_time_s));
+  EXPECT_TRUE(std::isnan(read[0].mean_time_s));
+  std::filesystem::remove(path);
+  EXPECT_THROW(loadRoadmapTransitions(kMaps + "paper_room_roadmap.yaml"), RoadmapError);
+}
