@@ -73,6 +73,7 @@ set(UAV_CORE_SOURCES
   src/core/planner.cpp
   src/core/transition_cache.cpp
   src/core/roadmap_transitions_file.cpp
+  src/core/roadmap_estimation.cpp
 )
 add_library(uav_mdp_nav_core ${UAV_CORE_SOURCES})
 target_include_directories(uav_mdp_nav_core PUBLIC
@@ -115,6 +116,7 @@ endfunction()
 uav_add_tool(controller_compare src/tools/controller_compare.cpp)
 uav_add_tool(roadmap_tool src/tools/roadmap_tool.cpp)
 uav_add_tool(localization_eval src/tools/localization_eval.cpp)
+uav_add_tool(plan src/tools/plan.cpp)
 
 # ---------------------------------------------------------------- benchmarks (Google Benchmark)
 find_package(benchmark QUIET)

@@ -136,7 +136,9 @@ TEST(RoadmapGraph, EstimatesThatAreNotRoadmapHopsAreRejected)
 TEST(Planner, TableOneAstarShortRiskyR1SafestR2Between)
 {
   const TableOne table;
-  const Planner planner(table.roadmap, table.estimates);
+  PlannerParams params;
+  params.time_weight = 0.5;  // on this small graph; the default 0.1 is set for routes of 5-8 hops
+  const Planner planner(table.roadmap, table.estimates, params);
   const PlanResult astar = planner.plan(10, 50, PlanningAlgorithm::Astar);
   const PlanResult r1 = planner.plan(10, 50, PlanningAlgorithm::MdpR1);
   const PlanResult r2 = planner.plan(10, 50, PlanningAlgorithm::MdpR2);

@@ -1,0 +1,357 @@
+// plan: estimates a roadmap's transition probabilities (Algorithm 1, through the transition cache) and plans from
+// a start to a goal state with A*, MDP-R1 and/or MDP-R2 (Sec. II-A, III-A). JSON on stdout with --json, a short
+// summary otherwise; a progress bar on stderr while estimating; errors on stderr with exit code 2.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "uav_mdp_nav/core/footprint_collision.h"
+#include "uav_mdp_nav/core/mdp_json.h"
+#include "uav_mdp_nav/core/occupancy_map.h"
+#include "uav_mdp_nav/core/planner.h"
+#include "uav_mdp_nav/core/roadmap_estimation.h"
+#include "uav_mdp_nav/core/roadmap_transitions_file.h"
+
+namespace
+{
+using namespace uav_mdp_nav::core;
+
+/// Hops done / total, rollouts per second and ETA on stderr: one line rewritten in place on a terminal, a plain
+/// line every 10 % otherwise (logs, pipes). Called from the estimator's worker threads.
+class ProgressBar
+{
+public:
+  ProgressBar(int samples_per_hop, bool adaptive)
+    : samples_per_hop_(samples_per_hop),
+      adaptive_(adaptive),
+      tty_(isatty(STDERR_FILENO) != 0),
+      start_(std::chrono::steady_clock::now())
+  {
+  }
+
+  void operator()(std::size_t done, std::size_t total)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const int percent = total == 0 ? 100 : static_cast<int>(100 * done / total);
+    const bool finished = done == total;
+    if (tty_)
+    {
+      if (!finished && elapsed_s - last_print_s_ < 0.1)
+      {
+        return;  // ~10 updates a second are enough for the eye
+      }
+    }
+    else if (percent / 10 == last_decile_ && !finished)
+    {
+      return;
+    }
+    last_print_s_ = elapsed_s;
+    last_decile_ = percent / 10;
+    const double rollouts_per_s = elapsed_s > 0 ? done * static_cast<double>(samples_per_hop_) / elapsed_s : 0.0;
+    const double eta_s = done > 0 ? elapsed_s * (total - done) / done : std::numeric_limits<double>::infinity();
+    constexpr int kWidth = 30;
+    const int filled = total == 0 ? kWidth : static_cast<int>(kWidth * done / total);
+    char line[200];
+    std::snprintf(line, sizeof(line), "estimating [%s%s] %3d%% %zu/%zu hops, %s%.0f rollouts/s, ETA %.1f s",
+                  std::string(filled, '#').c_str(), std::string(kWidth - filled, '.').c_str(), percent, done, total,
+                  adaptive_ ? "<= " : "", rollouts_per_s, finished ? 0.0 : eta_s);
+    if (tty_)
+    {
+      std::cerr << "\r" << line << "\033[K" << (finished ? "\n" : "") << std::flush;
+    }
+    else
+    {
+      std::cerr << line << "\n" << std::flush;
+    }
+  }
+
+private:
+  int samples_per_hop_;
+  bool adaptive_;
+  bool tty_;
+  std::chrono::steady_clock::time_point start_;
+  std::mutex mutex_;
+  double last_print_s_ = -1.0;
+  int last_decile_ = -1;
+};
+
+std::string hex16(std::uint64_t value)
+{
+  char text[17];
+  std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(value));
+  return text;
+}
+
+nlohmann::json finiteOrNull(double value)
+{
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
+nlohmann::json resultToJson(const PlanResult& result)
+{
+  nlohmann::json policy = nlohmann::json::object();
+  nlohmann::json values = nlohmann::json::object();
+  for (std::size_t i = 0; i < result.policy_states.size(); ++i)
+  {
+    policy[std::to_string(result.policy_states[i])] = result.policy_next[i];
+    values[std::to_string(result.policy_states[i])] = finiteOrNull(result.policy_values[i]);
+  }
+  return {{"algorithm", toString(result.algorithm)},
+          {"worth_flying", result.worth_flying},
+          {"message", result.message},
+          {"path", result.path},
+          {"edge_probabilities", result.hop_probabilities},
+          {"path_success_probability", result.path_success_probability},
+          {"path_nominal_time_s", result.path_nominal_time_s},
+          {"value_at_start", finiteOrNull(result.value_at_start)},
+          {"policy", policy},
+          {"policy_values", values},
+          {"solve_time_s", result.solve_time_s},
+          {"iterations", result.iterations}};
+}
+
+void printSummary(const PlanResult& result)
+{
+  std::cout << toString(result.algorithm) << ": ";
+  if (!result.worth_flying)
+  {
+    std::cout << result.message << "\n";
+    return;
+  }
+  for (std::size_t k = 0; k < result.path.size(); ++k)
+  {
+    std::cout << (k ? "-" : "") << result.path[k];
+  }
+  std::printf("  success %.4f  nominal %.1f s  (solved in %.3f ms)\n", result.path_success_probability,
+              result.path_nominal_time_s, 1e3 * result.solve_time_s);
+}
+
+/// The estimator's settings from the flags; "none" / "default" / "high" presets for eq. 4's motion noise.
+void applyNoisePreset(const std::string& preset, MotionNoiseParams* noise)
+{
+  if (preset == "none")
+  {
+    noise->eta_v = noise->eta_w = noise->sigma_v = noise->sigma_w = 0.0;
+  }
+  else if (preset == "high")
+  {
+    noise->eta_v = noise->eta_w = 0.2;
+    noise->sigma_v = noise->sigma_w = 0.05;
+  }
+  else if (preset != "default")
+  {
+    throw std::invalid_argument("--noise must be none, default or high, got '" + preset + "'");
+  }
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  CLI::App app{"Estimate a roadmap's transitions (Algorithm 1) and plan with A*, MDP-R1 and MDP-R2."};
+  std::string map_path, roadmap_path, algorithm_name = "all", cache_dir = defaultTransitionCacheDir();
+  std::string export_mdp_path, write_transitions_path, noise_preset = "default", noise_mode = "per_step";
+  int start_id = 0, goal_id = 0;
+  bool no_cache = false, json = false, quiet = false;
+  double footprint_radius_m = kDefaultFootprintRadiusM;
+  TransitionEstimatorParams params;
+  PlannerParams planner_params;
+  app.add_option("--map", map_path, "map_server YAML of the map")->required()->check(CLI::ExistingFile);
+  app.add_option("--roadmap", roadmap_path, "roadmap YAML")->required()->check(CLI::ExistingFile);
+  app.add_option("--start", start_id, "start state id")->required();
+  app.add_option("--goal", goal_id, "goal state id")->required();
+  app.add_option("--algorithm", algorithm_name, "astar, mdp_r1, mdp_r2 or all")->capture_default_str();
+  app.add_option("--samples", params.samples, "rollouts per hop (m of Algorithm 1; the maximum with --adaptive)")
+      ->capture_default_str();
+  app.add_option("--margin", params.margin_m, "r of Algorithm 1: a rollout ending >= r from s' failed, m")
+      ->capture_default_str();
+  app.add_option("--seed", params.seed, "base seed of the rollouts")->capture_default_str();
+  app.add_option("--threads", params.threads, "worker threads (0: every core); results do not depend on it")
+      ->capture_default_str();
+  app.add_option("--dt", params.dt_s, "control and integration step of the rollouts, s")->capture_default_str();
+  app.add_option("--time-limit-factor", params.time_limit_factor, "a rollout may fly this times the nominal time")
+      ->capture_default_str();
+  app.add_option("--time-weight", planner_params.time_weight, "R2's time weight (eq. 11), >= 0")->capture_default_str();
+  app.add_flag("--adaptive", params.adaptive, "stop sampling a hop once its 95% interval is narrower than --ci-width");
+  app.add_option("--ci-width", params.adaptive_ci_width, "adaptive mode: target width of the 95% interval")
+      ->capture_default_str();
+  app.add_option("--noise", noise_preset, "motion noise preset of eq. 4: none, default (eta 0.1, sigma 0.01) or high")
+      ->capture_default_str();
+  auto* eta = app.add_option("--noise-eta", "eta of eq. 4 for both V and w (overrides the preset)");
+  auto* eta_v = app.add_option("--noise-eta-v", "eta_v of eq. 4");
+  auto* eta_w = app.add_option("--noise-eta-w", "eta_w of eq. 4");
+  auto* sigma_v = app.add_option("--noise-sigma-v", "sigma_v of eq. 4, m/s");
+  auto* sigma_w = app.add_option("--noise-sigma-w", "sigma_w of eq. 4, rad/s");
+  app.add_option("--noise-mode", noise_mode, "per_step (eq. 3) or per_rollout (Algorithm 1)")->capture_default_str();
+  app.add_option("--belief-position-std", params.estimation_error.position_std_m,
+                 "estimation-error model: stationary std of the x, y belief error, m (0: off)")
+      ->capture_default_str();
+  app.add_option("--belief-heading-std", params.estimation_error.heading_std_rad,
+                 "estimation-error model: stationary std of the heading belief error, rad (0: off)")
+      ->capture_default_str();
+  app.add_option("--belief-correlation-time", params.estimation_error.correlation_time_s,
+                 "estimation-error model: correlation time of the belief error, s")
+      ->capture_default_str();
+  app.add_option("--footprint-radius", footprint_radius_m, "radius of the disc footprint, m")->capture_default_str();
+  app.add_option("--cache-dir", cache_dir, "transition cache directory")->capture_default_str();
+  app.add_flag("--no-cache", no_cache, "neither read nor write the transition cache");
+  app.add_option("--export-mdp", export_mdp_path, "write the complete MDP (R2, or R1 with --algorithm mdp_r1) as JSON");
+  app.add_option("--write-transitions", write_transitions_path, "write the roadmap with its transition statistics");
+  app.add_flag("--json", json, "print the result as JSON");
+  app.add_flag("--quiet", quiet, "no progress on stderr");
+  CLI11_PARSE(app, argc, argv);
+
+  try
+  {
+    std::vector<PlanningAlgorithm> algorithms;
+    if (algorithm_name == "all")
+    {
+      algorithms = {PlanningAlgorithm::Astar, PlanningAlgorithm::MdpR1, PlanningAlgorithm::MdpR2};
+    }
+    else
+    {
+      PlanningAlgorithm algorithm;
+      if (!parsePlanningAlgorithm(algorithm_name, &algorithm))
+      {
+        throw std::invalid_argument("--algorithm must be astar, mdp_r1, mdp_r2 or all, got '" + algorithm_name + "'");
+      }
+      algorithms = {algorithm};
+    }
+    applyNoisePreset(noise_preset, &params.noise);
+    if (*eta)
+    {
+      params.noise.eta_v = params.noise.eta_w = eta->as<double>();
+    }
+    if (*eta_v)
+    {
+      params.noise.eta_v = eta_v->as<double>();
+    }
+    if (*eta_w)
+    {
+      params.noise.eta_w = eta_w->as<double>();
+    }
+    if (*sigma_v)
+    {
+      params.noise.sigma_v = sigma_v->as<double>();
+    }
+    if (*sigma_w)
+    {
+      params.noise.sigma_w = sigma_w->as<double>();
+    }
+    if (!parseNoiseMode(noise_mode, &params.noise.mode))
+    {
+      throw std::invalid_argument("--noise-mode must be per_step or per_rollout, got '" + noise_mode + "'");
+    }
+    if (!(footprint_radius_m > 0.0))
+    {
+      throw std::invalid_argument("--footprint-radius must be positive");
+    }
+    planner_params.max_linear_speed_mps = params.controller.max_linear_speed_mps;
+    const std::string error = params.validate();
+    if (!error.empty())
+    {
+      throw std::invalid_argument(error);
+    }
+
+    const OccupancyMap map = OccupancyMap::loadFromYaml(map_path);
+    const Roadmap roadmap = Roadmap::load(roadmap_path);
+    for (const auto& [id, role] : {std::pair<int, const char*>{start_id, "--start"}, {goal_id, "--goal"}})
+    {
+      if (!roadmap.hasNode(id))  // before the (possibly long) estimate
+      {
+        throw std::invalid_argument(std::string(role) + ": state " + std::to_string(id) + " is not in the roadmap '" +
+                                    roadmap_path + "'");
+      }
+    }
+    const DistanceFieldChecker checker(map, footprint_radius_m);
+    const TransitionCache cache(cache_dir);
+    ProgressBar progress(params.samples, params.adaptive);
+    const RoadmapEstimate estimate =
+        estimateRoadmap(checker, readFileBytes(map_path), map, roadmap, params, no_cache ? nullptr : &cache,
+                        quiet ? std::function<void(std::size_t, std::size_t)>{} : std::ref(progress));
+    for (const std::string& warning : estimate.warnings)
+    {
+      std::cerr << "plan: warning: " << warning << std::endl;
+    }
+    if (!write_transitions_path.empty())
+    {
+      saveRoadmapWithTransitions(write_transitions_path, roadmap, estimate.estimates);
+    }
+
+    const Planner planner(roadmap, estimate.estimates, planner_params);
+    nlohmann::json report = {
+        {"map", map_path},
+        {"roadmap", roadmap_path},
+        {"start", start_id},
+        {"goal", goal_id},
+        {"estimation_time_s", estimate.estimation_time_s},
+        {"estimation",
+         {{"hops", estimate.estimates.size()},
+          {"unflyable_hops", planner.unflyableHops().size()},
+          {"samples", params.samples},
+          {"adaptive", params.adaptive},
+          {"rollouts", estimate.rollouts},
+          {"rollouts_per_s", estimate.estimation_time_s > 0 ? estimate.rollouts / estimate.estimation_time_s : 0.0},
+          {"seed", params.seed},
+          {"from_cache", estimate.from_cache},
+          {"cache_file", estimate.cache_file},
+          {"cache_key", hex16(estimate.cache_key)},
+          {"estimation_error",
+           {{"position_std_m", params.estimation_error.position_std_m},
+            {"heading_std_rad", params.estimation_error.heading_std_rad},
+            {"correlation_time_s", params.estimation_error.correlation_time_s}}}}},
+        {"results", nlohmann::json::object()}};
+    for (PlanningAlgorithm algorithm : algorithms)
+    {
+      const PlanResult result = planner.plan(start_id, goal_id, algorithm);
+      if (!result.worth_flying)
+      {
+        std::cerr << "plan: " << toString(algorithm) << ": " << result.message << std::endl;
+      }
+      report["results"][toString(algorithm)] = resultToJson(result);
+      if (algorithms.size() == 1)  // one algorithm: its fields at the top level too
+      {
+        report.update(resultToJson(result));
+      }
+      if (!json)
+      {
+        printSummary(result);
+      }
+    }
+    if (!export_mdp_path.empty())
+    {
+      const bool r1 = algorithms.size() == 1 && algorithms[0] == PlanningAlgorithm::MdpR1;
+      std::ofstream out(export_mdp_path);
+      writeMdpJson(planner.mdpModel(goal_id, r1 ? PlanningAlgorithm::MdpR1 : PlanningAlgorithm::MdpR2), out);
+      if (!out)
+      {
+        throw std::runtime_error("cannot write --export-mdp file '" + export_mdp_path + "'");
+      }
+    }
+    if (json)
+    {
+      std::cout << report.dump(2) << std::endl;
+    }
+    else
+    {
+      std::printf("estimate: %zu hops, %s in %.2f s\n", estimate.estimates.size(),
+                  estimate.from_cache ? "from the cache" : "estimated", estimate.estimation_time_s);
+    }
+    return 0;
+  }
+  catch (const std::exception& e)  // bad flags, map or roadmap errors, unknown or unreachable states
+  {
+    std::cerr << "plan: error: " << e.what() << std::endl;
+    return 2;
+  }
+}
