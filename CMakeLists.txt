@@ -31,8 +31,10 @@ set(UAV_MSG_FILES
   Roadmap.msg
   RoadmapEdge.msg
   RoadmapNode.msg
+  Policy.msg
 )
 add_message_files(FILES ${UAV_MSG_FILES})
+add_service_files(FILES Plan.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs actionlib_msgs)
 
 catkin_package(
@@ -90,6 +92,7 @@ target_include_directories(uav_mdp_nav_ros PUBLIC include ${catkin_INCLUDE_DIRS}
 target_link_libraries(uav_mdp_nav_ros PUBLIC uav_mdp_nav_core ${catkin_LIBRARIES})
 target_compile_options(uav_mdp_nav_ros PRIVATE ${UAV_WARNINGS})
 add_dependencies(uav_mdp_nav_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+target_sources(uav_mdp_nav_ros PRIVATE src/ros/plan_conversions.cpp src/ros/planner_params.cpp)
 
 # ---------------------------------------------------------------- nodes
 function(uav_add_node name)
@@ -103,6 +106,7 @@ uav_add_node(unicycle_sim src/nodes/unicycle_sim_node.cpp)
 uav_add_node(switching_controller src/nodes/switching_controller_node.cpp)
 uav_add_node(waypoint_follower src/nodes/waypoint_follower_node.cpp)
 uav_add_node(roadmap_builder src/nodes/roadmap_builder_node.cpp)
+uav_add_node(mdp_planner src/nodes/mdp_planner_node.cpp)
 
 # ---------------------------------------------------------------- command-line tools (ROS-free)
 function(uav_add_tool name)
@@ -179,6 +183,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/controller_sim.test)
   add_rostest(test/rostest/controller_bad_input.test)
   add_rostest(test/rostest/roadmap_builder.test)
+  add_rostest(test/rostest/mdp_planner.test)
 endif()
 
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})

@@ -1,0 +1,56 @@
+# mdp_planner: Monte Carlo transitions (Algorithm 1) over the latest /roadmap, then A* / MDP-R1 / MDP-R2 on request.
+# Every key is optional but map_file; the value shown is the default.
+
+# map_server-format YAML of the map the roadmap lives in: the same file roadmap_builder loads. Read from the file
+# (not /map) because the transition cache key hashes its bytes and the distance field is built from its cells.
+# map_file: $(find uav_mdp_nav)/maps/paper_room.yaml   (set by the launch file)
+
+# Radius of the drone's disc footprint (m). 0 = the footprint_radius_m the roadmap message was checked with.
+footprint_radius_m: 0.0
+
+# --- transition cache: one JSON file per (map bytes, roadmap, every estimator parameter) key
+use_cache: true               # false: estimate every time, neither read nor write the cache
+cache_dir: ""                 # "" = $ROS_HOME/uav_mdp_nav/transition_cache (~/.ros/... when ROS_HOME is unset
+                              #      under roslaunch; ~/.cache/uav_mdp_nav/transition_cache without ROS_HOME)
+
+# --- Algorithm 1
+samples: 200                  # rollouts per directed hop (m of Algorithm 1; the maximum in adaptive mode), >= 1
+margin_m: 0.2                 # r of Algorithm 1 (m): a rollout ending >= r from s' failed, > 0
+seed: 1                       # base seed (>= 0): same seed, map, roadmap and parameters => the same estimate
+threads: 0                    # worker threads, 0 = every core; the estimate does not depend on it
+dt_s: 0.05                    # control and integration step of the rollouts (s), > 0
+time_limit_factor: 2.0        # a rollout may fly this many times the hop's noise-free time, >= 1
+adaptive: false               # true: sample a hop in batches until its 95% Wilson interval is narrower than ...
+adaptive_ci_width: 0.05       # ... this width (0, 1)
+adaptive_batch: 25            # ... drawing this many rollouts per batch, >= 1
+
+# --- estimation-error model: the controller in a rollout acts on true pose + e(t), e a Gauss-Markov (OU)
+# process per axis, as the real controller acts on the EKF's belief (docs/planning_notes.md). 0 stds = off.
+belief_position_std_m: 0.05   # stationary std of the x and y error (m), >= 0; the EKF's RMSE is ~0.036 m
+belief_heading_std_rad: 0.02  # stationary std of the heading error (rad), >= 0; the EKF's RMSE is ~0.008 rad
+belief_correlation_time_s: 1.0  # correlation time of the error (s), > 0
+
+# --- motion noise of eq. 4 in the rollouts: std = eta * |u| + sigma
+eta_v: 0.1                    # proportional part for V (unitless), >= 0
+eta_w: 0.1                    # proportional part for w (unitless), >= 0
+sigma_v: 0.01                 # base std of n_v (m/s), >= 0
+sigma_w: 0.01                 # base std of n_w (rad/s), >= 0
+noise_mode: per_step          # per_step (eq. 3: a draw every step) | per_rollout (Algorithm 1: one per rollout)
+
+# --- the switching controller the rollouts fly (same keys and defaults as config/switching_controller.yaml)
+kp1: 0.5                      # DFL proportional gain along x (1/s^2), > 0
+kp2: 0.5                      # DFL proportional gain along y (1/s^2), > 0
+kd1: 1.4142135623730951       # DFL derivative gain along x (1/s), > 0
+kd2: 1.4142135623730951       # DFL derivative gain along y (1/s), > 0
+min_compensator_speed_mps: 0.02  # floor on |xi|, the DFL compensator state w divides by (m/s), > 0
+heading_gain_radps: 0.5       # K_theta of eq. 9 (rad/s), > 0
+heading_shape: 2.0            # k_theta of eq. 9 (1/rad), > 0
+switch_radius_m: 0.1          # epsilon of eq. 7 (m), > 0
+approach_radius_m: 0.05       # DFL hands over to the heading controller below this (m), in (0, epsilon]
+heading_tolerance_rad: 0.01   # heading error that counts as arrived (rad), > 0
+max_linear_speed_mps: 0.4     # |V| limit (m/s), > 0; also A*'s heuristic speed (distance / this)
+max_angular_speed_radps: 0.5  # |w| limit (rad/s), > 0
+
+# --- the MDP
+time_weight: 0.1              # R2's weight of eq. 11 (>= 0; 0 = R1). Each hop costs up to this, so with 0.5 no
+                              # 5-8 hop route of paper_room is worth flying (the plan request then fails, saying so)

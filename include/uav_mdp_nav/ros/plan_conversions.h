@@ -1,0 +1,36 @@
+#pragma once
+
+// The planner's answers as ROS messages: the Plan service response, the Policy message, the path and the rviz
+// markers of the transition estimate.
+#include <string>
+#include <vector>
+
+#include <nav_msgs/Path.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "uav_mdp_nav/Plan.h"
+#include "uav_mdp_nav/Policy.h"
+#include "uav_mdp_nav/core/planner.h"
+#include "uav_mdp_nav/core/roadmap.h"
+#include "uav_mdp_nav/core/transition_estimator.h"
+
+namespace uav_mdp_nav
+{
+/// Fills a successful response (success = true) from a plan that is worth flying.
+void toResponse(const core::PlanResult& result, uav_mdp_nav::Plan::Response* response);
+
+uav_mdp_nav::Policy toPolicyMsg(const core::PlanResult& result, const std::string& frame_id);
+
+/// The path's states as poses, each facing the next state (the heading the hop manoeuvre arrives with); the last
+/// keeps the heading of the last hop.
+nav_msgs::Path toPathMsg(const core::PlanResult& result, const core::Roadmap& roadmap, const std::string& frame_id);
+
+/// Namespace "hops": a line per directed hop, shifted `offset_m` to its right so both directions show, coloured
+/// by its success probability from red (0) to green (1). Namespace "path" (only with a path): the path as a wide
+/// line strip. Hops between unknown states are skipped.
+visualization_msgs::MarkerArray transitionMarkers(const core::Roadmap& roadmap,
+                                                  const std::vector<core::HopEstimate>& estimates,
+                                                  const std::vector<int>& path, const std::string& frame_id,
+                                                  double offset_m = 0.04);
+
+}  // namespace uav_mdp_nav

@@ -1,0 +1,290 @@
+// mdp_planner: estimates the roadmap's transition probabilities once per roadmap (Algorithm 1, through the
+// transition cache, on a worker thread) and answers plan requests with A*, MDP-R1 or MDP-R2. Thin node around
+// core::estimateRoadmap and core::Planner.
+//
+// Subscribes: roadmap (uav_mdp_nav/Roadmap, latched by roadmap_builder)
+// Publishes (latched): policy (uav_mdp_nav/Policy), plan/path (nav_msgs/Path),
+//                      plan/markers (visualization_msgs/MarkerArray: hops red -> green by p, the path)
+// Service: plan (uav_mdp_nav/Plan)
+// Parameters: config/mdp_planner.yaml. The map comes from the file `map_file` (the one roadmap_builder loads),
+// not from /map: the cache key hashes the file, and the distance field is built from the map's own cells.
+#include <atomic>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "uav_mdp_nav/Plan.h"
+#include "uav_mdp_nav/Policy.h"
+#include "uav_mdp_nav/Roadmap.h"
+#include "uav_mdp_nav/core/footprint_collision.h"
+#include "uav_mdp_nav/core/occupancy_map.h"
+#include "uav_mdp_nav/core/planner.h"
+#include "uav_mdp_nav/core/roadmap_estimation.h"
+#include "uav_mdp_nav/ros/map_conversions.h"
+#include "uav_mdp_nav/ros/param_loading.h"
+#include "uav_mdp_nav/ros/plan_conversions.h"
+#include "uav_mdp_nav/ros/planner_params.h"
+
+namespace uav_mdp_nav
+{
+using namespace core;  // this file glues the core to ROS
+
+class MdpPlannerNode
+{
+public:
+  MdpPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+  {
+    std::string map_file, cache_dir;
+    bool use_cache = true;
+    loadParam(pnh, "map_file", map_file);
+    loadParam(pnh, "cache_dir", cache_dir);
+    loadParam(pnh, "use_cache", use_cache);
+    loadParam(pnh, "footprint_radius_m", footprint_radius_m_);
+    if (map_file.empty())
+    {
+      throw ParamError("parameter '" + pnh.resolveName("map_file") + "' is required (a map_server YAML file)");
+    }
+    if (!(footprint_radius_m_ >= 0.0))
+    {
+      throw ParamError("parameter '" + pnh.resolveName("footprint_radius_m") + "' must be >= 0 (0: the roadmap's)");
+    }
+    estimator_params_ = loadTransitionEstimatorParams(pnh);
+    planner_params_ = loadPlannerParams(pnh, estimator_params_.controller.max_linear_speed_mps);
+    map_yaml_bytes_ = readFileBytes(map_file);
+    map_ = std::make_unique<OccupancyMap>(OccupancyMap::loadFromYaml(map_file));
+    if (use_cache)
+    {
+      cache_ = std::make_unique<TransitionCache>(cache_dir.empty() ? defaultTransitionCacheDir() : cache_dir);
+    }
+    ROS_INFO("mdp_planner: map %s, %d samples per hop, belief error %.3f m / %.3f rad / %.1f s, cache %s",
+             map_file.c_str(), estimator_params_.samples, estimator_params_.estimation_error.position_std_m,
+             estimator_params_.estimation_error.heading_std_rad, estimator_params_.estimation_error.correlation_time_s,
+             cache_ ? cache_->directory().c_str() : "off");
+
+    policy_pub_ = nh.advertise<uav_mdp_nav::Policy>("policy", 1, true);
+    path_pub_ = nh.advertise<nav_msgs::Path>("plan/path", 1, true);
+    markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("plan/markers", 1, true);
+    worker_ = std::thread([this] { estimateLoop(); });
+    roadmap_sub_ = nh.subscribe("roadmap", 1, &MdpPlannerNode::onRoadmap, this);
+    plan_server_ = nh.advertiseService("plan", &MdpPlannerNode::onPlan, this);
+  }
+
+  ~MdpPlannerNode()
+  {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    worker_.join();  // an estimate in progress finishes first (Algorithm 1 has no cancel)
+  }
+
+private:
+  struct Estimated
+  {
+    std::shared_ptr<const Planner> planner;
+    std::string frame_id;
+  };
+
+  void onRoadmap(const uav_mdp_nav::Roadmap::ConstPtr& msg)
+  {
+    try
+    {
+      core::Roadmap roadmap = fromMsg(*msg);
+      roadmap.setFrameId(msg->header.frame_id);
+      const double radius = footprint_radius_m_ > 0.0 ? footprint_radius_m_ : msg->footprint_radius_m;
+      if (!(radius > 0.0))
+      {
+        throw RoadmapError("the roadmap message has no footprint_radius_m and the parameter is 0");
+      }
+      std::lock_guard<std::mutex> lock(mutex_);
+      pending_ = std::make_pair(std::move(roadmap), radius);
+      hops_done_ = 0;
+      hops_total_ = 2 * msg->edges.size();
+    }
+    catch (const std::exception& e)
+    {
+      ROS_ERROR("mdp_planner: roadmap rejected: %s", e.what());
+      return;
+    }
+    wake_.notify_all();
+  }
+
+  /// The worker: estimates the newest roadmap, then makes it the one plan requests use.
+  void estimateLoop()
+  {
+    while (true)
+    {
+      std::pair<core::Roadmap, double> job;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [this] { return stopping_ || pending_.has_value(); });
+        if (stopping_)
+        {
+          return;
+        }
+        job = std::move(*pending_);
+        pending_.reset();
+        estimating_ = true;
+      }
+      try
+      {
+        estimate(job.first, job.second);
+      }
+      catch (const std::exception& e)
+      {
+        ROS_ERROR("mdp_planner: transition estimate failed: %s", e.what());
+      }
+      std::lock_guard<std::mutex> lock(mutex_);
+      estimating_ = false;
+    }
+  }
+
+  void estimate(const core::Roadmap& roadmap, double radius)
+  {
+    ROS_INFO("mdp_planner: estimating %zu directed hops of a roadmap with %zu states (%d samples each)",
+             2 * roadmap.edgeCount(), roadmap.nodeCount(), estimator_params_.samples);
+    const DistanceFieldChecker checker(*map_, radius);
+    std::atomic<int> last_decile{0};
+    const RoadmapEstimate estimate =
+        estimateRoadmap(checker, map_yaml_bytes_, *map_, roadmap, estimator_params_, cache_.get(),
+                        [this, &last_decile](std::size_t done, std::size_t total)
+                        {
+                          hops_done_ = done;
+                          const int decile = static_cast<int>(10 * done / std::max<std::size_t>(total, 1));
+                          int previous = last_decile.load();
+                          while (decile > previous && !last_decile.compare_exchange_weak(previous, decile))
+                          {
+                          }
+                          if (decile > previous && decile < 10)
+                          {
+                            ROS_INFO("mdp_planner: transition estimate %d%% (%zu/%zu hops)", 10 * decile, done, total);
+                          }
+                        });
+    for (const std::string& warning : estimate.warnings)
+    {
+      ROS_WARN("mdp_planner: %s", warning.c_str());
+    }
+    auto planner = std::make_shared<const Planner>(roadmap, estimate.estimates, planner_params_);
+    if (estimate.from_cache)
+    {
+      ROS_INFO("mdp_planner: transition estimate read from the cache %s", estimate.cache_file.c_str());
+    }
+    else
+    {
+      ROS_INFO("mdp_planner: transition estimate done: %ld rollouts in %.2f s%s", estimate.rollouts,
+               estimate.estimation_time_s, cache_ ? (", cached in " + estimate.cache_file).c_str() : "");
+    }
+    if (!planner->unflyableHops().empty())
+    {
+      ROS_WARN("mdp_planner: %zu hops never arrive even without noise and are left out",
+               planner->unflyableHops().size());
+    }
+    markers_pub_.publish(transitionMarkers(roadmap, estimate.estimates, {}, roadmap.frameId()));
+    std::lock_guard<std::mutex> lock(mutex_);
+    ready_ = Estimated{planner, roadmap.frameId()};
+  }
+
+  bool onPlan(uav_mdp_nav::Plan::Request& request, uav_mdp_nav::Plan::Response& response)
+  {
+    response.success = false;
+    Estimated ready;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!ready_.planner || estimating_ || pending_)
+      {
+        const std::size_t total = hops_total_.load();
+        const double percent = total > 0 ? 100.0 * hops_done_.load() / total : 0.0;
+        char text[96];
+        std::snprintf(text, sizeof(text), "transition estimate not ready (%.0f%% done)", percent);
+        response.message = text;
+        return true;
+      }
+      ready = ready_;
+    }
+    PlanningAlgorithm algorithm;
+    if (!parsePlanningAlgorithm(request.algorithm, &algorithm))
+    {
+      response.message = "algorithm: unknown '" + request.algorithm + "' (astar, mdp_r1 or mdp_r2)";
+      return true;
+    }
+    for (const auto& [id, field] :
+         {std::pair<int, const char*>{request.start_state, "start_state"}, {request.goal_state, "goal_state"}})
+    {
+      if (!ready.planner->index().contains(id))
+      {
+        response.message = std::string(field) + ": " + std::to_string(id) + " is not a state of the roadmap";
+        return true;
+      }
+    }
+    try
+    {
+      const PlanResult result = ready.planner->plan(request.start_state, request.goal_state, algorithm);
+      if (!result.worth_flying)
+      {
+        response.message = result.message;
+        response.value = result.value_at_start;
+        return true;
+      }
+      toResponse(result, &response);
+      const ros::Time stamp = ros::Time::now();
+      uav_mdp_nav::Policy policy = toPolicyMsg(result, ready.frame_id);
+      policy.header.stamp = stamp;
+      policy_pub_.publish(policy);
+      nav_msgs::Path path = toPathMsg(result, ready.planner->roadmap(), ready.frame_id);
+      path.header.stamp = stamp;
+      path_pub_.publish(path);
+      markers_pub_.publish(
+          transitionMarkers(ready.planner->roadmap(), ready.planner->estimates(), result.path, ready.frame_id));
+    }
+    catch (const PlanningError& e)  // unreachable goal
+    {
+      response.message = e.what();
+    }
+    return true;
+  }
+
+  double footprint_radius_m_ = 0.0;  // 0: the roadmap message's
+  TransitionEstimatorParams estimator_params_;
+  PlannerParams planner_params_;
+  std::string map_yaml_bytes_;
+  std::unique_ptr<OccupancyMap> map_;
+  std::unique_ptr<TransitionCache> cache_;
+
+  std::mutex mutex_;  // guards pending_, ready_, estimating_, stopping_
+  std::condition_variable wake_;
+  std::optional<std::pair<core::Roadmap, double>> pending_;
+  Estimated ready_;
+  bool estimating_ = false;
+  bool stopping_ = false;
+  std::atomic<std::size_t> hops_done_{0}, hops_total_{0};
+  std::thread worker_;
+
+  ros::Publisher policy_pub_, path_pub_, markers_pub_;
+  ros::Subscriber roadmap_sub_;
+  ros::ServiceServer plan_server_;
+};
+}  // namespace uav_mdp_nav
+
+int main(int argc, char** argv)
+{
+  ros::init(argc, argv, "mdp_planner");
+  ros::NodeHandle nh, pnh("~");  // outlive the node: the last handle going away shuts ROS down, and the log with it
+  try
+  {
+    uav_mdp_nav::MdpPlannerNode node(nh, pnh);
+    ros::spin();
+  }
+  catch (const std::exception& e)  // ParamError, MapLoadError: each names the parameter or file
+  {
+    ROS_FATAL("mdp_planner: %s", e.what());
+    return 1;
+  }
+  return 0;
+}

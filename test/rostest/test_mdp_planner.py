@@ -1,0 +1,132 @@
+#!/usr/bin/env python3
+"""rostest: mdp_planner estimates the shipped paper_room roadmap and answers plan requests for astar, mdp_r1 and
+mdp_r2; /policy and /plan/path are published; bad requests and bad parameters get messages naming the field."""
+import math
+import os
+import sys
+import unittest
+
+import rospkg
+import rospy
+import rostest
+from nav_msgs.msg import Path
+from uav_mdp_nav.msg import Policy
+from uav_mdp_nav.srv import Plan
+from visualization_msgs.msg import MarkerArray
+
+from rostest_helpers import run_node, wait_for
+
+MAPS = os.path.join(rospkg.RosPack().get_path("uav_mdp_nav"), "maps")
+ROADMAP_STATES = 28
+
+
+class MdpPlannerTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("test_mdp_planner")
+        rospy.wait_for_service("/plan", timeout=120)
+        cls.plan = rospy.ServiceProxy("/plan", Plan)
+        cls.first_answer = cls.plan(0, 15, "astar")
+        # Before the estimate is done the service says so; then it answers.
+        ready = wait_for(lambda: "not ready" not in cls.plan(0, 15, "astar").message, 240, poll_s=0.5)
+        assert ready, "the transition estimate never became ready"
+
+    def test_not_ready_message_or_a_plan(self):
+        answer = self.first_answer
+        if not answer.success:
+            self.assertRegex(answer.message, r"transition estimate not ready \(\d+% done\)")
+
+    def check_plan(self, answer, start, goal):
+        self.assertTrue(answer.success, answer.message)
+        self.assertEqual(answer.path[0], start)
+        self.assertEqual(answer.path[-1], goal)
+        self.assertEqual(len(answer.hop_probabilities), len(answer.path) - 1)
+        product = 1.0
+        for p in answer.hop_probabilities:
+            self.assertGreaterEqual(p, 0.0)
+            self.assertLessEqual(p, 1.0)
+            product *= p
+        self.assertAlmostEqual(answer.path_success_probability, product, places=9)
+        self.assertGreater(answer.path_nominal_time_s, 0.0)
+        self.assertEqual(len(answer.policy_states), ROADMAP_STATES)
+        self.assertEqual(len(answer.policy_next), ROADMAP_STATES)
+        policy = dict(zip(answer.policy_states, answer.policy_next))
+        self.assertEqual(policy[goal], -1)
+        for a, b in zip(answer.path, answer.path[1:]):  # the policy agrees with the path
+            self.assertEqual(policy[a], b)
+
+    def test_astar_mdp_r1_and_mdp_r2_answer(self):
+        answers = {}
+        for algorithm in ("astar", "mdp_r1", "mdp_r2"):
+            answers[algorithm] = self.plan(10, 14, algorithm)
+            self.check_plan(answers[algorithm], 10, 14)
+        # R1 maximises the success probability; A* minimises the nominal time.
+        self.assertGreaterEqual(answers["mdp_r1"].path_success_probability,
+                                answers["astar"].path_success_probability - 1e-12)
+        self.assertGreaterEqual(answers["mdp_r1"].path_success_probability,
+                                answers["mdp_r2"].path_success_probability - 1e-12)
+        self.assertLessEqual(answers["astar"].path_nominal_time_s, answers["mdp_r1"].path_nominal_time_s + 1e-9)
+        self.assertAlmostEqual(answers["mdp_r1"].value, answers["mdp_r1"].path_success_probability, places=9)
+
+    def test_policy_and_path_are_published(self):
+        answer = self.plan(0, 15, "mdp_r1")
+        self.check_plan(answer, 0, 15)
+        got = {}
+
+        def keep(name):
+            return lambda msg: got.__setitem__(name, msg)
+
+        subs = [rospy.Subscriber("/policy", Policy, keep("policy")),
+                rospy.Subscriber("/plan/path", Path, keep("path")),
+                rospy.Subscriber("/plan/markers", MarkerArray, keep("markers"))]
+        # Latched; a later answer from another test may arrive first, so wait for this one.
+        self.assertTrue(wait_for(lambda: "policy" in got and got["policy"].goal_state == 15
+                                 and got["policy"].algorithm == "mdp_r1", 30))
+        self.assertTrue(wait_for(lambda: "path" in got and "markers" in got, 30))
+        policy = got["policy"]
+        self.assertEqual(policy.header.frame_id, "map")
+        self.assertEqual(len(policy.states), ROADMAP_STATES)
+        self.assertEqual(len(policy.next_states), ROADMAP_STATES)
+        self.assertEqual(len(policy.values), ROADMAP_STATES)
+        path = got["path"]
+        self.assertEqual(path.header.frame_id, "map")
+        self.assertEqual(len(path.poses), len(answer.path))
+        self.assertAlmostEqual(path.poses[0].pose.position.x, 0.0)
+        self.assertAlmostEqual(path.poses[-1].pose.position.x, 1.0)
+        self.assertAlmostEqual(path.poses[-1].pose.position.y, 4.0)
+        hops = [m for m in got["markers"].markers if m.ns == "hops"][0]
+        self.assertEqual(len(hops.points), 2 * 2 * 42)  # every directed hop of the 42 edges
+        self.assertEqual(len(hops.colors), len(hops.points))
+        for sub in subs:
+            sub.unregister()
+
+    def test_bad_requests_name_the_field(self):
+        answer = self.plan(0, 15, "dijkstra")
+        self.assertFalse(answer.success)
+        self.assertIn("algorithm", answer.message)
+        self.assertIn("dijkstra", answer.message)
+        answer = self.plan(99, 15, "astar")
+        self.assertFalse(answer.success)
+        self.assertIn("start_state", answer.message)
+        self.assertIn("99", answer.message)
+        answer = self.plan(0, -3, "mdp_r2")
+        self.assertFalse(answer.success)
+        self.assertIn("goal_state", answer.message)
+        self.assertIn("-3", answer.message)
+
+    def test_bad_parameters_stop_the_node_naming_them(self):
+        code, output = run_node("mdp_planner", ("map_file", os.path.join(MAPS, "paper_room.yaml")),
+                                ("samples", "0"))
+        self.assertNotEqual(code, 0)
+        self.assertIn("samples", output)
+        code, output = run_node("mdp_planner", ("map_file", "/nonexistent/room.yaml"))
+        self.assertNotEqual(code, 0)
+        self.assertIn("/nonexistent/room.yaml", output)
+        code, output = run_node("mdp_planner", ("map_file", os.path.join(MAPS, "paper_room.yaml")),
+                                ("belief_position_std_m", "-0.1"))
+        self.assertNotEqual(code, 0)
+        self.assertIn("position_std_m", output)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("uav_mdp_nav", "mdp_planner_test", MdpPlannerTest, sys.argv)
