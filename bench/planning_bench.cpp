@@ -1,0 +1,152 @@
+// Planning under motion uncertainty on paper_room: Monte Carlo rollouts per second on the distance field (the
+// inner loop of Algorithm 1, with and without the estimation-error model), the whole roadmap's estimate at 200
+// samples on 1 and 2 threads, and one plan() per algorithm. Figures in docs/planning_notes.md.
+#include <memory>
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "uav_mdp_nav/core/footprint_collision.h"
+#include "uav_mdp_nav/core/occupancy_map.h"
+#include "uav_mdp_nav/core/planner.h"
+#include "uav_mdp_nav/core/roadmap_graph.h"
+#include "uav_mdp_nav/core/transition_estimator.h"
+
+namespace
+{
+using namespace uav_mdp_nav::core;
+
+struct PaperRoom
+{
+  OccupancyMap map = OccupancyMap::loadFromYaml(std::string(UAV_SOURCE_DIR) + "/maps/paper_room.yaml");
+  DistanceFieldChecker field{map};
+  Roadmap roadmap = Roadmap::load(std::string(UAV_SOURCE_DIR) + "/maps/paper_room_roadmap.yaml");
+  std::vector<Hop> hops = directedHops(roadmap);
+};
+
+const PaperRoom& paperRoom()
+{
+  static const PaperRoom room;
+  return room;
+}
+
+/// Rollouts of every hop of paper_room in turn, one core, counted as rollouts and closed-loop steps per second.
+void runRollouts(benchmark::State& state, const EstimationErrorParams& belief_error)
+{
+  const PaperRoom& room = paperRoom();
+  TransitionEstimatorParams params;
+  params.samples = 20;
+  params.estimation_error = belief_error;
+  long rollouts = 0;
+  std::size_t next_hop = 0;
+  for (auto _ : state)
+  {
+    const HopEstimate estimate = estimateHop(room.field, room.hops[next_hop], params);
+    next_hop = (next_hop + 1) % room.hops.size();
+    rollouts += estimate.samples;
+    benchmark::DoNotOptimize(estimate.successes);
+  }
+  state.counters["rollouts_per_s"] = benchmark::Counter(static_cast<double>(rollouts), benchmark::Counter::kIsRate);
+}
+
+/// Closed-loop steps per second of the same rollouts (the belief error makes rollouts longer as well: the
+/// controller chases a belief that keeps moving, so rollouts/s alone overstates the per-step cost).
+void runSteps(benchmark::State& state, const EstimationErrorParams& belief_error)
+{
+  const PaperRoom& room = paperRoom();
+  TransitionEstimatorParams params;
+  ClosedLoopConfig loop;
+  loop.estimation_error = belief_error;
+  NoisyUnicycle motion(params.noise);
+  long steps = 0, rollouts = 0;
+  std::size_t next_hop = 0;
+  for (auto _ : state)
+  {
+    const Hop& hop = room.hops[next_hop];
+    next_hop = (next_hop + 1) % room.hops.size();
+    RandomSource rng(rolloutSeed(1, hop.from, hop.to, static_cast<int>(rollouts)));
+    motion.startRollout(rng);
+    loop.max_time_s = 60.0;
+    const ClosedLoopResult flight = flyClosedLoop(
+        hopStartPose(hop), hopTargetPose(hop), params.controller, loop, &motion, &rng,
+        [&room](double, const Pose2D& pose, const ControlOutput&) { return room.field.isFree(pose.x, pose.y); });
+    steps += flight.steps;
+    ++rollouts;
+    benchmark::DoNotOptimize(flight.final_pose);
+  }
+  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.counters["steps_per_rollout"] = static_cast<double>(steps) / static_cast<double>(rollouts);
+}
+
+void BM_StepsPaperRoomBeliefError(benchmark::State& state)
+{
+  runSteps(state, planningEstimationError());
+}
+void BM_StepsPaperRoomTruePose(benchmark::State& state)
+{
+  runSteps(state, EstimationErrorParams{});
+}
+
+void BM_RolloutsPaperRoomBeliefError(benchmark::State& state)
+{
+  runRollouts(state, planningEstimationError());
+}
+void BM_RolloutsPaperRoomTruePose(benchmark::State& state)
+{
+  runRollouts(state, EstimationErrorParams{});
+}
+
+/// Algorithm 1 over all 84 directed hops at 200 samples; state.range(0) threads. Wall time (UseRealTime).
+void BM_EstimatePaperRoomRoadmap(benchmark::State& state)
+{
+  const PaperRoom& room = paperRoom();
+  TransitionEstimatorParams params;
+  params.samples = 200;
+  params.threads = static_cast<int>(state.range(0));
+  for (auto _ : state)
+  {
+    const auto estimates = estimateTransitions(room.field, room.hops, params);
+    benchmark::DoNotOptimize(estimates.data());
+  }
+  state.counters["rollouts_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations() * room.hops.size() * params.samples), benchmark::Counter::kIsRate);
+}
+
+void runPlan(benchmark::State& state, PlanningAlgorithm algorithm)
+{
+  const PaperRoom& room = paperRoom();
+  static const std::unique_ptr<Planner> planner = [&room]
+  {
+    TransitionEstimatorParams params;
+    params.samples = 200;
+    return std::make_unique<Planner>(room.roadmap, estimateTransitions(room.field, room.hops, params));
+  }();
+  for (auto _ : state)
+  {
+    const PlanResult result = planner->plan(10, 14, algorithm);  // across the central wall
+    benchmark::DoNotOptimize(result.path.data());
+  }
+}
+void BM_PlanAstar(benchmark::State& state)
+{
+  runPlan(state, PlanningAlgorithm::Astar);
+}
+void BM_PlanMdpR1(benchmark::State& state)
+{
+  runPlan(state, PlanningAlgorithm::MdpR1);
+}
+void BM_PlanMdpR2(benchmark::State& state)
+{
+  runPlan(state, PlanningAlgorithm::MdpR2);
+}
+}  // namespace
+
+BENCHMARK(BM_RolloutsPaperRoomBeliefError);
+BENCHMARK(BM_RolloutsPaperRoomTruePose);
+BENCHMARK(BM_StepsPaperRoomBeliefError);
+BENCHMARK(BM_StepsPaperRoomTruePose);
+BENCHMARK(BM_EstimatePaperRoomRoadmap)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlanAstar)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PlanMdpR1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PlanMdpR2)->Unit(benchmark::kMicrosecond);
+BENCHMARK_MAIN();
