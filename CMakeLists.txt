@@ -173,6 +173,10 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_estimation_error test/unit/test_estimation_error.cpp)
   uav_add_unit_test(test_planner test/unit/test_planner.cpp)
   uav_add_unit_test(test_transition_cache test/unit/test_transition_cache.cpp)
+  uav_add_unit_test(test_plan_tool test/unit/test_plan_tool.cpp)
+  target_link_libraries(test_plan_tool nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_plan_tool PRIVATE UAV_TOOL_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
+  add_dependencies(test_plan_tool plan)
 
   # ROS glue tests (no master needed either).
   catkin_add_gtest(test_ros_conversions test/unit/test_ros_conversions.cpp)

@@ -35,7 +35,9 @@ public:
 
 struct PlannerParams
 {
-  double time_weight = 0.5;           ///< R2's weight of eq. 11 (MdpParams::time_weight), >= 0
+  /// R2's weight of eq. 11 (MdpParams::time_weight), >= 0. 0.1, not MdpParams' 0.5: every hop costs up to the
+  /// weight, and with 0.5 no 5-8 hop route of paper_room is worth flying (V2 <= 0 from every start).
+  double time_weight = 0.1;
   double max_linear_speed_mps = 0.4;  ///< A*'s heuristic: Euclidean distance / this (a lower bound on time)
   PolicyIterationOptions policy_iteration;
   /// Empty when valid, otherwise a message naming the bad field.

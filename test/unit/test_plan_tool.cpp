@@ -1,0 +1,151 @@
+// The plan tool as a user runs it: JSON fields, the cache reused by a second run (a restart), --no-cache, a
+// corrupt cache entry recomputed with a warning, --write-transitions, --export-mdp, and errors naming the id.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace
+{
+struct ToolRun
+{
+  int exit_code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+ToolRun runPlan(const std::string& args)
+{
+  const std::string err_file =
+      (std::filesystem::temp_directory_path() / ("plan_err_" + std::to_string(::getpid()))).string();
+  const std::string maps = std::string(UAV_SOURCE_DIR) + "/maps/";
+  const std::string command = std::string(UAV_TOOL_DIR) + "/plan --map " + maps + "paper_room.yaml --roadmap " + maps +
+                              "paper_room_roadmap.yaml --samples 40 --threads 1 " + args + " 2>" + err_file;
+  ToolRun run;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr)
+  {
+    return run;
+  }
+  std::array<char, 4096> buffer;
+  size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+  {
+    run.out.append(buffer.data(), n);
+  }
+  const int status = pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream err(err_file);
+  run.err.assign(std::istreambuf_iterator<char>(err), std::istreambuf_iterator<char>());
+  std::filesystem::remove(err_file);
+  return run;
+}
+
+std::string freshDirectory(const std::string& name)
+{
+  const auto dir = std::filesystem::temp_directory_path() / ("plan_tool_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  return dir.string();
+}
+}  // namespace
+
+TEST(PlanTool, AllAlgorithmsAsJsonAndTheCacheIsReusedAfterARestart)
+{
+  const std::string cache = freshDirectory("cache");
+  const ToolRun first = runPlan("--start 10 --goal 14 --algorithm all --json --cache-dir " + cache);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const nlohmann::json report = nlohmann::json::parse(first.out);
+  EXPECT_FALSE(report["estimation"]["from_cache"].get<bool>());
+  EXPECT_GT(report["estimation_time_s"].get<double>(), 0.0);
+  EXPECT_EQ(report["estimation"]["hops"].get<int>(), 84);
+  EXPECT_NE(first.err.find("84/84 hops"), std::string::npos) << first.err;  // progress, plain lines (not a TTY)
+  for (const char* algorithm : {"astar", "mdp_r1", "mdp_r2"})
+  {
+    const nlohmann::json& result = report["results"][algorithm];
+    ASSERT_TRUE(result.is_object()) << algorithm;
+    const auto path = result["path"].get<std::vector<int>>();
+    ASSERT_GE(path.size(), 2u) << algorithm;
+    EXPECT_EQ(path.front(), 10);
+    EXPECT_EQ(path.back(), 14);
+    EXPECT_EQ(result["edge_probabilities"].size(), path.size() - 1);
+    EXPECT_EQ(result["policy"].size(), 28u);
+    EXPECT_EQ(result["policy"]["14"].get<int>(), -1);
+    EXPECT_GT(result["path_nominal_time_s"].get<double>(), 0.0);
+    EXPECT_TRUE(result.contains("solve_time_s"));
+  }
+  EXPECT_GE(report["results"]["mdp_r1"]["path_success_probability"].get<double>(),
+            report["results"]["astar"]["path_success_probability"].get<double>());
+
+  const ToolRun second = runPlan("--start 10 --goal 14 --algorithm mdp_r1 --json --cache-dir " + cache);
+  ASSERT_EQ(second.exit_code, 0) << second.err;
+  const nlohmann::json again = nlohmann::json::parse(second.out);
+  EXPECT_TRUE(again["estimation"]["from_cache"].get<bool>());
+  EXPECT_EQ(again["path"], report["results"]["mdp_r1"]["path"]);  // one algorithm: fields at the top level
+  EXPECT_EQ(again["path_success_probability"], report["results"]["mdp_r1"]["path_success_probability"]);
+
+  // Another seed is another key; --no-cache neither reads nor writes.
+  const ToolRun other_seed = runPlan("--start 10 --goal 14 --seed 2 --json --cache-dir " + cache);
+  EXPECT_FALSE(nlohmann::json::parse(other_seed.out)["estimation"]["from_cache"].get<bool>());
+  EXPECT_NE(nlohmann::json::parse(other_seed.out)["estimation"]["cache_key"], report["estimation"]["cache_key"]);
+  const ToolRun uncached = runPlan("--start 10 --goal 14 --json --no-cache --cache-dir " + cache);
+  EXPECT_FALSE(nlohmann::json::parse(uncached.out)["estimation"]["from_cache"].get<bool>());
+
+  // A corrupt entry: a warning, then a fresh estimate that replaces it.
+  const std::string file = report["estimation"]["cache_file"].get<std::string>();
+  std::ofstream(file) << "{\"schema\": \"uav_mdp_nav/transition_cache\", \"hops\": [";
+  const ToolRun recovered = runPlan("--start 10 --goal 14 --json --cache-dir " + cache);
+  ASSERT_EQ(recovered.exit_code, 0) << recovered.err;
+  EXPECT_NE(recovered.err.find("warning"), std::string::npos) << recovered.err;
+  EXPECT_NE(recovered.err.find(file), std::string::npos) << recovered.err;
+  EXPECT_FALSE(nlohmann::json::parse(recovered.out)["estimation"]["from_cache"].get<bool>());
+  EXPECT_TRUE(
+      nlohmann::json::parse(runPlan("--start 10 --goal 14 --json --cache-dir " + cache).out)["estimation"]["from_cache"]
+          .get<bool>());
+  std::filesystem::remove_all(cache);
+}
+
+TEST(PlanTool, WritesTransitionsAndTheMdp)
+{
+  const std::string dir = freshDirectory("files");
+  std::filesystem::create_directories(dir);
+  const ToolRun run = runPlan("--start 0 --goal 15 --algorithm mdp_r2 --no-cache --write-transitions " + dir +
+                              "/rm.yaml --export-mdp " + dir + "/mdp.json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  std::ifstream mdp_file(dir + "/mdp.json");
+  const nlohmann::json mdp = nlohmann::json::parse(mdp_file);
+  EXPECT_EQ(mdp["schema"], "uav_mdp_nav/mdp");
+  EXPECT_EQ(mdp["num_states"].get<int>(), 29);  // 28 states + FAIL
+  EXPECT_EQ(mdp["reward"]["name"], "R2_time_penalized");
+  std::ifstream roadmap_file(dir + "/rm.yaml");
+  const std::string text((std::istreambuf_iterator<char>(roadmap_file)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("transitions:"), std::string::npos);
+  EXPECT_NE(text.find("{from: 8, to: 12, probability: "), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(PlanTool, BadRequestsNameTheProblem)
+{
+  ToolRun run = runPlan("--start 99 --goal 15 --no-cache");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--start: state 99 is not in the roadmap"), std::string::npos) << run.err;
+  run = runPlan("--start 0 --goal 15 --algorithm dijkstra --no-cache");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--algorithm"), std::string::npos) << run.err;
+  run = runPlan("--start 0 --goal 15 --belief-position-std -1 --no-cache");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("position_std_m"), std::string::npos) << run.err;
+  // R2 with a time weight no route pays for: said clearly, no looping policy.
+  run = runPlan("--start 0 --goal 24 --algorithm mdp_r2 --time-weight 2 --json --no-cache");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json report = nlohmann::json::parse(run.out);
+  EXPECT_FALSE(report["worth_flying"].get<bool>());
+  EXPECT_TRUE(report["path"].empty());
+  EXPECT_NE(report["message"].get<std::string>().find("no plan worth flying"), std::string::npos);
+}
