@@ -182,6 +182,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_ros_conversions test/unit/test_ros_conversions.cpp)
   target_link_libraries(test_ros_conversions uav_mdp_nav_ros ${GTEST_MAIN_LIBRARIES})
   target_compile_options(test_ros_conversions PRIVATE ${UAV_WARNINGS})
+  catkin_add_gtest(test_plan_conversions test/unit/test_plan_conversions.cpp)
+  target_link_libraries(test_plan_conversions uav_mdp_nav_ros ${GTEST_MAIN_LIBRARIES})
+  target_compile_options(test_plan_conversions PRIVATE ${UAV_WARNINGS})
 
   # Node contract and closed-loop tests with a real roscore.
   find_package(rostest REQUIRED)

@@ -1,0 +1,114 @@
+// The planner's ROS conversions (no master): service response, Policy message, path poses facing the next state,
+// and hop markers coloured by success probability, shifted so both directions show.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "uav_mdp_nav/ros/plan_conversions.h"
+
+namespace
+{
+using namespace uav_mdp_nav;
+
+core::Roadmap threeStates()
+{
+  core::Roadmap roadmap;
+  roadmap.addNode(4, 0.0, 0.0);
+  roadmap.addNode(7, 2.0, 0.0);
+  roadmap.addNode(9, 2.0, 2.0);
+  roadmap.addEdge(4, 7);
+  roadmap.addEdge(7, 9);
+  return roadmap;
+}
+
+core::PlanResult pathFourSevenNine()
+{
+  core::PlanResult result;
+  result.algorithm = core::PlanningAlgorithm::MdpR1;
+  result.start_id = 4;
+  result.goal_id = 9;
+  result.path = {4, 7, 9};
+  result.hop_probabilities = {0.9, 0.5};
+  result.path_success_probability = 0.45;
+  result.path_nominal_time_s = 12.5;
+  result.policy_states = {4, 7, 9};
+  result.policy_next = {7, 9, -1};
+  result.policy_values = {0.45, 0.5, 0.0};
+  result.value_at_start = 0.45;
+  return result;
+}
+
+core::HopEstimate hop(int from, int to, double p)
+{
+  core::HopEstimate e;
+  e.from = from;
+  e.to = to;
+  e.probability = p;
+  return e;
+}
+
+double yawOf(const geometry_msgs::Quaternion& q)
+{
+  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+}
+}  // namespace
+
+TEST(PlanConversions, ResponseAndPolicyCarryTheWholePlan)
+{
+  const core::PlanResult result = pathFourSevenNine();
+  uav_mdp_nav::Plan::Response response;
+  toResponse(result, &response);
+  EXPECT_TRUE(response.success);
+  EXPECT_EQ(response.path, (std::vector<int>{4, 7, 9}));
+  EXPECT_EQ(response.hop_probabilities, (std::vector<double>{0.9, 0.5}));
+  EXPECT_EQ(response.path_success_probability, 0.45);
+  EXPECT_EQ(response.path_nominal_time_s, 12.5);
+  EXPECT_EQ(response.policy_next, (std::vector<int>{7, 9, -1}));
+  EXPECT_EQ(response.value, 0.45);
+
+  const uav_mdp_nav::Policy policy = toPolicyMsg(result, "map");
+  EXPECT_EQ(policy.header.frame_id, "map");
+  EXPECT_EQ(policy.algorithm, "mdp_r1");
+  EXPECT_EQ(policy.start_state, 4);
+  EXPECT_EQ(policy.goal_state, 9);
+  EXPECT_EQ(policy.states, (std::vector<int>{4, 7, 9}));
+  EXPECT_EQ(policy.next_states, (std::vector<int>{7, 9, -1}));
+  EXPECT_EQ(policy.values.size(), 3u);
+}
+
+TEST(PlanConversions, PathPosesFaceTheNextState)
+{
+  const nav_msgs::Path path = toPathMsg(pathFourSevenNine(), threeStates(), "map");
+  ASSERT_EQ(path.poses.size(), 3u);
+  EXPECT_EQ(path.header.frame_id, "map");
+  EXPECT_DOUBLE_EQ(path.poses[1].pose.position.x, 2.0);
+  EXPECT_NEAR(yawOf(path.poses[0].pose.orientation), 0.0, 1e-12);
+  EXPECT_NEAR(yawOf(path.poses[1].pose.orientation), M_PI / 2, 1e-12);
+  EXPECT_NEAR(yawOf(path.poses[2].pose.orientation), M_PI / 2, 1e-12);  // the last hop's heading
+}
+
+TEST(PlanConversions, HopsRedToGreenShiftedToTheirRightAndThePathHighlighted)
+{
+  const std::vector<core::HopEstimate> estimates = {hop(4, 7, 1.0), hop(7, 4, 0.0), hop(7, 9, 0.25), hop(9, 7, 0.75),
+                                                    hop(4, 99, 1.0)};  // 99: unknown, skipped
+  const visualization_msgs::MarkerArray markers = transitionMarkers(threeStates(), estimates, {4, 7, 9}, "map", 0.04);
+  ASSERT_EQ(markers.markers.size(), 2u);
+  const visualization_msgs::Marker& hops = markers.markers[0];
+  EXPECT_EQ(hops.ns, "hops");
+  ASSERT_EQ(hops.points.size(), 8u);
+  ASSERT_EQ(hops.colors.size(), 8u);
+  EXPECT_FLOAT_EQ(hops.colors[0].g, 1.0f);  // p = 1: green
+  EXPECT_FLOAT_EQ(hops.colors[0].r, 0.0f);
+  EXPECT_FLOAT_EQ(hops.colors[2].r, 1.0f);  // p = 0: red
+  EXPECT_FLOAT_EQ(hops.colors[4].r, 0.75f);
+  EXPECT_FLOAT_EQ(hops.colors[4].g, 0.25f);
+  // 4 -> 7 flies +x, so its right is -y; 7 -> 4 is shifted to +y: the two directions do not overlap.
+  EXPECT_NEAR(hops.points[0].y, -0.04, 1e-12);
+  EXPECT_NEAR(hops.points[2].y, 0.04, 1e-12);
+  const visualization_msgs::Marker& path = markers.markers[1];
+  EXPECT_EQ(path.ns, "path");
+  EXPECT_EQ(path.action, visualization_msgs::Marker::ADD);
+  EXPECT_EQ(path.points.size(), 3u);
+  EXPECT_EQ(transitionMarkers(threeStates(), estimates, {}, "map").markers[1].action,
+            visualization_msgs::Marker::DELETE);
+}
