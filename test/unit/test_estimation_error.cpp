@@ -109,6 +109,16 @@ TEST(EstimationError, TheControllerActsOnTheBeliefAndCollisionsOnTheTruth)
   };
   EXPECT_LT(maxGapBetweenSeenAndTrue(EstimationErrorParams{}), 1e-12);  // off: the true pose, as before
   EXPECT_GT(maxGapBetweenSeenAndTrue(errorParams(0.05, 0.02, 1.0)), 0.02);
+
+  // The result reports the truth: the final error is that of the true pose, even though the controller stopped
+  // on its belief.
+  config.estimation_error = errorParams(0.05, 0.02, 1.0);
+  RandomSource rng(5);
+  motion.startRollout(rng);
+  const ClosedLoopResult flight = flyClosedLoop(start, target, ControllerParams{}, config, &motion, &rng);
+  ASSERT_TRUE(flight.arrived);
+  EXPECT_NEAR(flight.final_error.position, std::hypot(flight.final_pose.x - target.x, flight.final_pose.y - target.y),
+              1e-12);
 }
 
 TEST(EstimationError, SameSeedSameRolloutsAndZeroStdIsTheOldModel)

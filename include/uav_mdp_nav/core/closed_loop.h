@@ -36,7 +36,7 @@ struct ClosedLoopConfig
 struct ClosedLoopResult
 {
   Pose2D final_pose;
-  TargetError final_error;
+  TargetError final_error;  ///< of the true final pose (not the belief, with an estimation error)
   double time_s = 0.0;
   long steps = 0;
   bool arrived = false;
@@ -91,7 +91,7 @@ ClosedLoopResult flyClosedLoop(const Pose2D& start, const Pose2D& target, const 
     if (out.mode == ControlMode::Arrived)
     {
       result.arrived = true;
-      result.final_error = out.error;
+      result.final_error = with_belief_error ? targetError(pose, target) : out.error;  // the truth, not the belief
       break;
     }
     pose = (noise != nullptr && rng != nullptr) ? noise->step(pose, out.command, config.dt_s, *rng)
