@@ -1,0 +1,20 @@
+<!-- Planning under motion uncertainty on a map: roadmap_builder publishes the map and roadmap, mdp_planner
+     estimates the transitions (Algorithm 1, cached) and serves `plan`:
+       rosservice call /plan "{start_state: 10, goal_state: 14, algorithm: mdp_r2}"
+     then look at /plan/markers and /plan/path in rviz (fixed frame `map`). -->
+<launch>
+  <arg name="map" default="$(find uav_mdp_nav)/maps/paper_room.yaml" doc="map_server YAML"/>
+  <arg name="roadmap" default="$(find uav_mdp_nav)/maps/paper_room_roadmap.yaml" doc="roadmap YAML ('' = build a PRM)"/>
+  <arg name="samples" default="200" doc="rollouts per directed hop"/>
+
+  <node pkg="uav_mdp_nav" type="roadmap_builder" name="roadmap_builder" output="screen">
+    <rosparam command="load" file="$(find uav_mdp_nav)/config/roadmap_builder.yaml"/>
+    <param name="map_file" value="$(arg map)"/>
+    <param name="roadmap_file" value="$(arg roadmap)"/>
+  </node>
+  <node pkg="uav_mdp_nav" type="mdp_planner" name="mdp_planner" output="screen">
+    <rosparam command="load" file="$(find uav_mdp_nav)/config/mdp_planner.yaml"/>
+    <param name="map_file" value="$(arg map)"/>
+    <param name="samples" value="$(arg samples)"/>
+  </node>
+</launch>
