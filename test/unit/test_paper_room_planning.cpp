@@ -1,6 +1,6 @@
 // End to end on the shipped paper_room map and roadmap: Algorithm 1 on the distance field, then the Planner.
 // Without the estimation-error model every hop is certain (the modelling issue of docs/planning_notes.md); with a
-// pessimistic belief error the three wall crossings are graded and Table I's ordering appears.
+// pessimistic belief error the wall crossings are graded and the MDPs avoid the risky one.
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -49,7 +49,10 @@ TEST(PaperRoomPlanning, WithoutTheBeliefErrorEveryHopIsCertain)
   }
 }
 
-TEST(PaperRoomPlanning, PessimisticBeliefErrorGradesTheCrossingsAndGivesTableOne)
+// With the pessimistic belief error of Table I the west gap is clearly riskier than the middle one, A* takes it
+// and R1 does not. Which route R2 takes is close to its decision boundary on some pairs (docs/planning_notes.md),
+// so only what holds whatever it picks is asserted: R1 >= R2 >= A* in success, A* <= R2 <= R1 in time.
+TEST(PaperRoomPlanning, PessimisticBeliefErrorGradesTheCrossingsAndTheMdpsAvoidTheWestGap)
 {
   const PaperRoom room;
   TransitionEstimatorParams params;
@@ -65,16 +68,20 @@ TEST(PaperRoomPlanning, PessimisticBeliefErrorGradesTheCrossingsAndGivesTableOne
   EXPECT_LE(middle.probability, east.probability);
 
   const Planner planner(room.roadmap, estimates);  // time_weight 0.1
-  const PlanResult astar = planner.plan(10, 14, PlanningAlgorithm::Astar);
-  const PlanResult r1 = planner.plan(10, 14, PlanningAlgorithm::MdpR1);
-  const PlanResult r2 = planner.plan(10, 14, PlanningAlgorithm::MdpR2);
   auto crosses = [](const PlanResult& result, int state)
   { return std::find(result.path.begin(), result.path.end(), state) != result.path.end(); };
-  EXPECT_TRUE(crosses(astar, 12));  // A*: the short way, through the west gap
-  EXPECT_TRUE(crosses(r1, 13));     // R1: the safest, the east passage
-  EXPECT_TRUE(crosses(r2, 27));     // R2: between, the middle gap
-  EXPECT_LT(astar.path_success_probability, r2.path_success_probability);
-  EXPECT_LT(r2.path_success_probability, r1.path_success_probability);
-  EXPECT_LT(astar.path_nominal_time_s, r2.path_nominal_time_s);
-  EXPECT_LT(r2.path_nominal_time_s, r1.path_nominal_time_s);
+  for (const auto& [start, goal] : {std::pair<int, int>{10, 14}, {8, 19}})
+  {
+    const PlanResult astar = planner.plan(start, goal, PlanningAlgorithm::Astar);
+    const PlanResult r1 = planner.plan(start, goal, PlanningAlgorithm::MdpR1);
+    const PlanResult r2 = planner.plan(start, goal, PlanningAlgorithm::MdpR2);
+    const std::string pair = std::to_string(start) + " -> " + std::to_string(goal);
+    EXPECT_TRUE(crosses(astar, 12)) << pair;  // A*: the short way, through the west gap
+    EXPECT_FALSE(crosses(r1, 12)) << pair;    // R1: the middle gap or the east passage (within the MC error)
+    EXPECT_GT(r1.path_success_probability, astar.path_success_probability + 0.05) << pair;
+    EXPECT_GE(r2.path_success_probability, astar.path_success_probability) << pair;
+    EXPECT_LE(r2.path_success_probability, r1.path_success_probability + 1e-12) << pair;
+    EXPECT_LE(astar.path_nominal_time_s, r2.path_nominal_time_s + 1e-9) << pair;
+    EXPECT_LE(r2.path_nominal_time_s, r1.path_nominal_time_s + 1e-9) << pair;
+  }
 }
