@@ -53,19 +53,21 @@ ClosedLoopResult flyClosedLoop(const Pose2D& start, const Pose2D& target, const 
                                const ClosedLoopConfig& config, const NoisyUnicycle* noise, RandomSource* rng,
                                Visitor&& visit)
 {
-  SwitchingController switching(params);
-  DflController dfl(params);
-  switching.setTarget(target, start);
-  dfl.reset(start, target);
-
-  ClosedLoopResult result;
-  Pose2D pose = start;
   const bool with_belief_error = config.estimation_error.enabled() && rng != nullptr;
   GaussMarkovPoseError belief_error(config.estimation_error, config.dt_s);
   if (with_belief_error)
   {
     belief_error.start(*rng);
   }
+  // The controller starts from what it sees, like every later step.
+  const Pose2D seen_start = with_belief_error ? belief_error.belief(start) : start;
+  SwitchingController switching(params);
+  DflController dfl(params);
+  switching.setTarget(target, seen_start);
+  dfl.reset(seen_start, target);
+
+  ClosedLoopResult result;
+  Pose2D pose = start;
   const long max_steps = static_cast<long>(config.max_time_s / config.dt_s + 0.5);
   for (long step = 0; step < max_steps; ++step)
   {
