@@ -33,8 +33,10 @@ set(UAV_MSG_FILES
   RoadmapNode.msg
   MarkerObservation.msg
   MarkerObservationArray.msg
+  Policy.msg
 )
 add_message_files(FILES ${UAV_MSG_FILES})
+add_service_files(FILES Plan.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs actionlib_msgs)
 
 catkin_package(
@@ -80,6 +82,11 @@ set(UAV_CORE_SOURCES
   src/core/line_of_sight.cpp
   src/core/ideal_observations.cpp
   src/core/timed_ekf.cpp
+  src/core/roadmap_graph.cpp
+  src/core/planner.cpp
+  src/core/transition_cache.cpp
+  src/core/roadmap_transitions_file.cpp
+  src/core/roadmap_estimation.cpp
 )
 add_library(uav_mdp_nav_core ${UAV_CORE_SOURCES})
 target_include_directories(uav_mdp_nav_core PUBLIC
@@ -87,12 +94,18 @@ target_include_directories(uav_mdp_nav_core PUBLIC
 target_include_directories(uav_mdp_nav_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS} ${Boost_INCLUDE_DIRS})
 target_link_libraries(uav_mdp_nav_core PUBLIC ${OpenCV_LIBS} ${OMPL_LIBRARIES} fcl yaml-cpp TBB::tbb)
 target_compile_options(uav_mdp_nav_core PRIVATE ${UAV_WARNINGS})
-set_target_properties(uav_mdp_nav_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(uav_mdp_nav_core PUBLIC nlohmann_json::nlohmann_json)
+set_target_properties(uav_mdp_nav_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ---------------------------------------------------------------- ROS glue (conversions, parameter loading)
-add_library(uav_mdp_nav_ros src/ros/conversions.cpp src/ros/param_loading.cpp src/ros/map_conversions.cpp)
-target_sources(uav_mdp_nav_ros PRIVATE src/ros/observation_conversions.cpp)
+add_library(uav_mdp_nav_ros
+  src/ros/conversions.cpp
+  src/ros/param_loading.cpp
+  src/ros/map_conversions.cpp
+  src/ros/observation_conversions.cpp
+  src/ros/plan_conversions.cpp
+  src/ros/planner_params.cpp
+)
 target_include_directories(uav_mdp_nav_ros PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(uav_mdp_nav_ros PUBLIC uav_mdp_nav_core ${catkin_LIBRARIES})
 target_compile_options(uav_mdp_nav_ros PRIVATE ${UAV_WARNINGS})
@@ -112,6 +125,7 @@ uav_add_node(waypoint_follower src/nodes/waypoint_follower_node.cpp)
 uav_add_node(roadmap_builder src/nodes/roadmap_builder_node.cpp)
 uav_add_node(aruco_detector src/nodes/aruco_detector_node.cpp)
 uav_add_node(ekf_localization src/nodes/ekf_localization_node.cpp)
+uav_add_node(mdp_planner src/nodes/mdp_planner_node.cpp)
 
 # ---------------------------------------------------------------- command-line tools (ROS-free)
 function(uav_add_tool name)
@@ -125,6 +139,7 @@ endfunction()
 uav_add_tool(controller_compare src/tools/controller_compare.cpp)
 uav_add_tool(roadmap_tool src/tools/roadmap_tool.cpp)
 uav_add_tool(localization_eval src/tools/localization_eval.cpp)
+uav_add_tool(plan src/tools/plan.cpp)
 
 # ---------------------------------------------------------------- benchmarks (Google Benchmark)
 find_package(benchmark QUIET)
@@ -140,6 +155,7 @@ if(benchmark_FOUND)
   uav_add_benchmark(bench_roadmap bench/roadmap_bench.cpp)
   uav_add_benchmark(bench_localization bench/localization_bench.cpp)
   uav_add_benchmark(bench_mdp bench/mdp_bench.cpp)
+  uav_add_benchmark(bench_planning bench/planning_bench.cpp)
 else()
   message(WARNING "Google Benchmark not found (libbenchmark-dev): benchmarks are not built")
 endif()
@@ -177,11 +193,22 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_astar test/unit/test_astar.cpp)
   uav_add_unit_test(test_line_of_sight test/unit/test_line_of_sight.cpp)
   uav_add_unit_test(test_timed_ekf test/unit/test_timed_ekf.cpp)
+  uav_add_unit_test(test_estimation_error test/unit/test_estimation_error.cpp)
+  uav_add_unit_test(test_planner test/unit/test_planner.cpp)
+  uav_add_unit_test(test_transition_cache test/unit/test_transition_cache.cpp)
+  uav_add_unit_test(test_paper_room_planning test/unit/test_paper_room_planning.cpp)
+  uav_add_unit_test(test_plan_tool test/unit/test_plan_tool.cpp)
+  target_link_libraries(test_plan_tool nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_plan_tool PRIVATE UAV_TOOL_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
+  add_dependencies(test_plan_tool plan)
 
   # ROS glue tests (no master needed either).
   catkin_add_gtest(test_ros_conversions test/unit/test_ros_conversions.cpp)
   target_link_libraries(test_ros_conversions uav_mdp_nav_ros ${GTEST_MAIN_LIBRARIES})
   target_compile_options(test_ros_conversions PRIVATE ${UAV_WARNINGS})
+  catkin_add_gtest(test_plan_conversions test/unit/test_plan_conversions.cpp)
+  target_link_libraries(test_plan_conversions uav_mdp_nav_ros ${GTEST_MAIN_LIBRARIES})
+  target_compile_options(test_plan_conversions PRIVATE ${UAV_WARNINGS})
 
   # Node contract and closed-loop tests with a real roscore.
   find_package(rostest REQUIRED)
@@ -192,6 +219,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/localization_bad_input.test)
   add_rostest(test/rostest/sim_camera.test)
   add_rostest(test/rostest/sim_ideal_observations.test)
+  add_rostest(test/rostest/mdp_planner.test)
 endif()
 
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})

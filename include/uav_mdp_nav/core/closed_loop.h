@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "uav_mdp_nav/core/estimation_error.h"
 #include "uav_mdp_nav/core/pose2d.h"
 #include "uav_mdp_nav/core/random.h"
 #include "uav_mdp_nav/core/switching_controller.h"
@@ -26,6 +27,8 @@ struct ClosedLoopConfig
   ControllerKind controller = ControllerKind::Switching;
   double dt_s = 0.05;        ///< control and integration step (zero-order hold)
   double max_time_s = 60.0;  ///< the flight ends here if not arrived
+  /// The controller acts on true pose + this error (the EKF's belief error); off by default. Needs an rng.
+  EstimationErrorParams estimation_error;
   std::string validate() const;
 };
 
@@ -33,7 +36,7 @@ struct ClosedLoopConfig
 struct ClosedLoopResult
 {
   Pose2D final_pose;
-  TargetError final_error;
+  TargetError final_error;  ///< of the true final pose (not the belief, with an estimation error)
   double time_s = 0.0;
   long steps = 0;
   bool arrived = false;
@@ -42,30 +45,41 @@ struct ClosedLoopResult
 
 /// Flies controller + unicycle from start to target. The hot loop of the Monte Carlo estimator, so it is a
 /// template: `visit(time_s, true_pose, control_output)` is called after each step, inlined, and returns false to
-/// stop the flight (a collision check, a recorder). `noise` and `rng` may be null for a noise-free flight.
+/// stop the flight (a collision check, a recorder). `noise` and `rng` may be null for a noise-free flight. With
+/// config.estimation_error enabled (and an rng) the controller sees a belief = true pose + a Gauss-Markov error,
+/// while collisions, arrival distance and the visitor use the true pose.
 template <typename Visitor>
 ClosedLoopResult flyClosedLoop(const Pose2D& start, const Pose2D& target, const ControllerParams& params,
                                const ClosedLoopConfig& config, const NoisyUnicycle* noise, RandomSource* rng,
                                Visitor&& visit)
 {
+  const bool with_belief_error = config.estimation_error.enabled() && rng != nullptr;
+  GaussMarkovPoseError belief_error(config.estimation_error, config.dt_s);
+  if (with_belief_error)
+  {
+    belief_error.start(*rng);
+  }
+  // The controller starts from what it sees, like every later step.
+  const Pose2D seen_start = with_belief_error ? belief_error.belief(start) : start;
   SwitchingController switching(params);
   DflController dfl(params);
-  switching.setTarget(target, start);
-  dfl.reset(start, target);
+  switching.setTarget(target, seen_start);
+  dfl.reset(seen_start, target);
 
   ClosedLoopResult result;
   Pose2D pose = start;
   const long max_steps = static_cast<long>(config.max_time_s / config.dt_s + 0.5);
   for (long step = 0; step < max_steps; ++step)
   {
+    const Pose2D seen = with_belief_error ? belief_error.belief(pose) : pose;
     ControlOutput out;
     if (config.controller == ControllerKind::Switching)
     {
-      out = switching.update(pose, config.dt_s);
+      out = switching.update(seen, config.dt_s);
     }
     else
     {
-      out.error = targetError(pose, target);
+      out.error = targetError(seen, target);
       out.mode = ControlMode::Dfl;
       if (out.error.position < params.approach_radius_m)  // where the switching controller would hand over
       {
@@ -79,11 +93,15 @@ ClosedLoopResult flyClosedLoop(const Pose2D& start, const Pose2D& target, const 
     if (out.mode == ControlMode::Arrived)
     {
       result.arrived = true;
-      result.final_error = out.error;
+      result.final_error = with_belief_error ? targetError(pose, target) : out.error;  // the truth, not the belief
       break;
     }
     pose = (noise != nullptr && rng != nullptr) ? noise->step(pose, out.command, config.dt_s, *rng)
                                                 : unicycle::propagate(pose, out.command, config.dt_s);
+    if (with_belief_error)
+    {
+      belief_error.advance(*rng);
+    }
     result.steps = step + 1;
     if (!visit(result.steps * config.dt_s, pose, out))
     {
