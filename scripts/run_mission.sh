@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The README's main command: installs what is missing, builds, and runs the default simulated flight headless.
-# Until the mission executive exists this is the foundation's job: the simulated drone flies
-# config/waypoints.yaml with the switching controller; a bag is recorded and the final errors are printed.
-# Extra arguments go to roslaunch (e.g. seed:=7 real_time_factor:=1.0).
+# Until the mission executive exists this is the waypoint job on the EKF belief (launch/localization.launch):
+# rendered camera -> ArUco detector -> EKF -> switching controller flying config/localization_waypoints.yaml in
+# paper_room; a bag is recorded and the final ground-truth errors are printed.
+# Extra arguments go to roslaunch (e.g. seed:=7 real_time_factor:=1.0 ideal_observations:=true).
 set -o pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
@@ -11,15 +12,17 @@ bash "$here/scripts/setup.sh" || exit 1
 ws=${UAV_MDP_NAV_WS:-$here/.ws}
 results=${UAV_MDP_NAV_RESULTS:-$here/results}
 mkdir -p "$results"
-bag=$results/waypoints.bag
-summary=$results/waypoints_summary.txt
+launch_file=${UAV_MDP_NAV_LAUNCH:-localization.launch}
+bag=$results/mission.bag
+summary=$results/mission_summary.txt
 rm -f "$summary"
 # shellcheck disable=SC1091
 source "$ws/install/setup.bash" || exit 1
 export ROS_LOG_DIR=$ws/log/ros ROS_HOME=$ws/log/ros_home
 
-echo "run_mission: flying the default waypoints (log: $ws/log/mission_output.txt)"
-roslaunch uav_mdp_nav waypoints.launch bag:="$bag" summary_file:="$summary" "$@" > "$ws/log/mission_output.txt" 2>&1
+echo "run_mission: $launch_file, flying the default waypoints on sim time (log: $ws/log/mission_output.txt)"
+roslaunch uav_mdp_nav "$launch_file" real_time_factor:=2.0 record:=true bag:="$bag" summary_file:="$summary" "$@" \
+  > "$ws/log/mission_output.txt" 2>&1
 sed 's/\x1b\[[0-9;]*m//g' "$ws/log/mission_output.txt" | grep -E "waypoint_follower: waypoint [0-9]+ (reached|TIMED)" |
   sed 's/^.*waypoint_follower: /  /'
 if [ ! -s "$summary" ]; then
