@@ -35,12 +35,7 @@ ControllerParams loadControllerParams(const ros::NodeHandle& nh)
   loadParam(nh, "heading_tolerance_rad", params.heading_tolerance_rad);
   loadParam(nh, "max_linear_speed_mps", params.max_linear_speed_mps);
   loadParam(nh, "max_angular_speed_radps", params.max_angular_speed_radps);
-  const std::string error = params.validate();
-  if (!error.empty())
-  {
-    throw ParamError(nh.getNamespace() + ": " + error);
-  }
-  return params;
+  return requireValid(nh, params);
 }
 
 MotionNoiseParams loadMotionNoiseParams(const ros::NodeHandle& nh)
@@ -57,12 +52,7 @@ MotionNoiseParams loadMotionNoiseParams(const ros::NodeHandle& nh)
     throw ParamError("parameter '" + nh.resolveName("noise_mode") + "' must be 'per_step' or 'per_rollout', got '" +
                      mode + "'");
   }
-  const std::string error = params.validate();
-  if (!error.empty())
-  {
-    throw ParamError(nh.getNamespace() + ": " + error);
-  }
-  return params;
+  return requireValid(nh, params);
 }
 
 ObservationNoiseParams loadObservationNoiseParams(const ros::NodeHandle& nh)
@@ -74,12 +64,7 @@ ObservationNoiseParams loadObservationNoiseParams(const ros::NodeHandle& nh)
   loadParam(nh, "eta_bearing_per_m", params.eta_bearing_per_m);
   loadParam(nh, "eta_bearing_per_rad", params.eta_bearing_per_rad);
   loadParam(nh, "sigma_bearing_rad", params.sigma_bearing_rad);
-  const std::string error = params.validate();
-  if (!error.empty())
-  {
-    throw ParamError(nh.getNamespace() + ": " + error);
-  }
-  return params;
+  return requireValid(nh, params);
 }
 
 ArucoDetectorParams loadArucoDetectorParams(const ros::NodeHandle& nh, const PinholeCamera& camera)
@@ -93,12 +78,7 @@ ArucoDetectorParams loadArucoDetectorParams(const ros::NodeHandle& nh, const Pin
   loadParam(nh, "threshold_window_step_px", params.threshold_window_step_px);
   loadParam(nh, "subpixel_corners", params.subpixel_corners);
   loadParam(nh, "corner_refinement_window_px", params.corner_refinement_window_px);
-  const std::string error = params.validate();
-  if (!error.empty())
-  {
-    throw ParamError(nh.getNamespace() + ": " + error);
-  }
-  return params;
+  return requireValid(nh, params);
 }
 
 MarkerMap loadMarkerMapParam(const ros::NodeHandle& nh, const std::string& name, bool required)

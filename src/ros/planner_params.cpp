@@ -29,12 +29,7 @@ core::TransitionEstimatorParams loadTransitionEstimatorParams(const ros::NodeHan
   params.seed = static_cast<std::uint64_t>(seed);
   params.controller = loadControllerParams(nh);
   params.noise = loadMotionNoiseParams(nh);
-  const std::string error = params.validate();
-  if (!error.empty())
-  {
-    throw ParamError(nh.getNamespace() + ": " + error);
-  }
-  return params;
+  return requireValid(nh, params);
 }
 
 core::PlannerParams loadPlannerParams(const ros::NodeHandle& nh, double max_linear_speed_mps)
@@ -42,12 +37,7 @@ core::PlannerParams loadPlannerParams(const ros::NodeHandle& nh, double max_line
   core::PlannerParams params;
   loadParam(nh, "time_weight", params.time_weight);
   params.max_linear_speed_mps = max_linear_speed_mps;
-  const std::string error = params.validate();
-  if (!error.empty())
-  {
-    throw ParamError(nh.getNamespace() + ": " + error);
-  }
-  return params;
+  return requireValid(nh, params);
 }
 
 }  // namespace uav_mdp_nav

@@ -36,6 +36,19 @@ void loadParam(const ros::NodeHandle& nh, const std::string& name, T& value)
   }
 }
 
+/// Returns params if params.validate() finds nothing wrong; otherwise throws ParamError with its message, prefixed
+/// by the node's namespace (validate() names the field).
+template <typename Params>
+Params requireValid(const ros::NodeHandle& nh, Params params)
+{
+  const std::string error = params.validate();
+  if (!error.empty())
+  {
+    throw ParamError(nh.getNamespace() + ": " + error);
+  }
+  return params;
+}
+
 /// Reads a parameter that must be a finite number > 0 (a rate, a period, a timeout).
 double loadPositiveParam(const ros::NodeHandle& nh, const std::string& name, double default_value);
 
