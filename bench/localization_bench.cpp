@@ -1,6 +1,9 @@
 // Localization costs per call: rendering a 640x480 frame, detecting 2-4 markers in it (median and p99 from a timing
-// loop, reported as counters), and EKF predict / correct.
+// loop, reported as counters), EKF predict / correct, and one camera frame's worth of EKF work (one predict and five
+// corrections; goal <= 1.5 us).
+#include <array>
 #include <chrono>
+#include <random>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -102,6 +105,59 @@ void BM_EkfCorrect(benchmark::State& state)
   }
 }
 BENCHMARK(BM_EkfCorrect);
+
+/// One frame's filter work: a predict, then five corrections. The five are the east-wall markers 6-10 of
+/// maps/paper_room_markers.yaml seen from (2, 3.39) facing east (2.9-3.7 m, bearings up to 39 deg, as the Bebop2's
+/// 856 px image shows them), each with eq. 6's R and range/bearing noise drawn from it, so the innovations are
+/// the sizes the filter really meets. 64 noisy frames are prepared and cycled; every iteration starts from the same
+/// prior, so the timing does not drift as the covariance shrinks.
+void BM_EkfPredictAndCorrectFiveMarkers(benchmark::State& state)
+{
+  constexpr int kMarkers = 5;
+  constexpr int kFrames = 64;
+  const std::array<Eigen::Vector2d, kMarkers> landmarks = {Eigen::Vector2d(4.90, 1.05), Eigen::Vector2d(4.90, 2.22),
+                                                           Eigen::Vector2d(4.90, 3.39), Eigen::Vector2d(4.90, 4.56),
+                                                           Eigen::Vector2d(4.90, 5.73)};
+  const Velocity2D command{0.3, 0.1};
+  constexpr double kDt = 0.05;
+  const Pose2D truth = unicycle::propagate({2.0, 3.39, 0.0}, command, kDt);
+
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> unit_normal;
+  std::vector<std::array<MarkerObservation, kMarkers>> frames(kFrames);
+  for (auto& frame : frames)
+  {
+    for (int m = 0; m < kMarkers; ++m)
+    {
+      const Eigen::Vector2d z = observation::predict(truth, landmarks[m]);
+      const double incidence = observation::incidenceAngle(landmarks[m].x(), landmarks[m].y(), M_PI, truth.x, truth.y);
+      MarkerObservation& o = frame[m];
+      o.id = 6 + m;
+      o.covariance = observation::noiseCovariance(ObservationNoiseParams{}, z(0), incidence);
+      o.range_m = z(0) + std::sqrt(o.covariance(0, 0)) * unit_normal(rng);
+      o.bearing_rad = z(1) + std::sqrt(o.covariance(1, 1)) * unit_normal(rng);
+      o.incidence_rad = incidence;
+    }
+  }
+  EkfLocalizer prior(EkfParams{});
+  prior.initialize({2.03, 3.36, 0.02}, Eigen::Vector3d(0.05 * 0.05, 0.05 * 0.05, 0.03 * 0.03).asDiagonal());
+
+  long accepted = 0;
+  std::size_t f = 0;
+  for (auto _ : state)
+  {
+    EkfLocalizer ekf = prior;  // a 100-byte copy: a few ns
+    benchmark::DoNotOptimize(ekf.predict(command, kDt));
+    for (const MarkerObservation& o : frames[f++ % kFrames])
+    {
+      const CorrectionResult result = ekf.correct(o, landmarks[o.id - 6]);
+      accepted += result.status == CorrectionStatus::Accepted;
+    }
+    benchmark::DoNotOptimize(ekf.mean());
+  }
+  state.counters["accepted_per_iteration"] = static_cast<double>(accepted) / state.iterations();
+}
+BENCHMARK(BM_EkfPredictAndCorrectFiveMarkers);
 }  // namespace
 
 BENCHMARK_MAIN();

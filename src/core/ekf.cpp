@@ -21,6 +21,23 @@ bool isSymmetricPositiveDefinite(const Eigen::Matrix3d& m)
   }
   return Eigen::LLT<Eigen::Matrix3d>(m).info() == Eigen::Success;
 }
+
+/// The 2x2 case in closed form (every correction checks its R): the same symmetry tolerance as isApprox, and
+/// positive definite by Sylvester's criterion on the lower triangle, as a Cholesky factorization would see it.
+bool isSymmetricPositiveDefinite(const Eigen::Matrix2d& m)
+{
+  if (!m.allFinite())
+  {
+    return false;
+  }
+  const double asymmetry = m(0, 1) - m(1, 0);
+  // isApprox(m^T, p): ||m - m^T||^2 <= p^2 ||m||^2, with ||m - m^T||^2 = 2 asymmetry^2.
+  if (!(2.0 * asymmetry * asymmetry <= 1e-18 * m.squaredNorm()))
+  {
+    return false;
+  }
+  return m(0, 0) > 0.0 && m(0, 0) * m(1, 1) - m(1, 0) * m(1, 0) > 0.0;
+}
 }  // namespace
 
 std::string EkfParams::validate() const
@@ -102,6 +119,8 @@ std::string EkfLocalizer::predict(const Velocity2D& velocity, double dt)
 
 CorrectionResult EkfLocalizer::correct(const MarkerObservation& observation, const Eigen::Vector2d& landmark)
 {
+  // Runs for every marker of every frame, so the accepted path stays on fixed-size 2x2 / 3x3 arithmetic with no heap
+  // allocation: the reason strings are only built when a correction is refused.
   CorrectionResult result;
   if (!initialized_)
   {
@@ -120,7 +139,7 @@ CorrectionResult EkfLocalizer::correct(const MarkerObservation& observation, con
     return result;
   }
   const Eigen::Matrix2d& r = observation.covariance;
-  if (!r.allFinite() || !r.isApprox(r.transpose(), 1e-9) || Eigen::LLT<Eigen::Matrix2d>(r).info() != Eigen::Success)
+  if (!isSymmetricPositiveDefinite(r))
   {
     result.reason = "ekf correct: observation of marker " + std::to_string(observation.id) +
                     ": 'covariance' must be finite, symmetric and positive definite";
@@ -131,20 +150,39 @@ CorrectionResult EkfLocalizer::correct(const MarkerObservation& observation, con
     result.reason = "ekf correct: 'landmark' of marker " + std::to_string(observation.id) + " must be finite";
     return result;
   }
-  const Pose2D prior = pose();
-  if (std::hypot(landmark.x() - prior.x, landmark.y() - prior.y) < 1e-6)
+  // eq. 5 and the H of eq. 12 from one (dx, dy): the same expressions as observation::predict and
+  // observation::jacobian (test_observation_model), without computing the range twice.
+  const double dx = landmark.x() - mean_(0);
+  const double dy = landmark.y() - mean_(1);
+  const double expected_range = std::hypot(dx, dy);
+  if (expected_range < 1e-6)
   {
     result.reason =
         "ekf correct: estimate coincides with marker " + std::to_string(observation.id) + " (bearing undefined)";
     return result;
   }
+  const double expected_bearing = wrapAngle(std::atan2(dy, dx) - mean_(2));
+  const Eigen::Vector2d innovation(observation.range_m - expected_range,
+                                   wrapAngle(observation.bearing_rad - expected_bearing));
+  const double range_sq = dx * dx + dy * dy;
+  const double range = std::sqrt(range_sq);
+  Eigen::Matrix<double, 2, 3> h;
+  h << -dx / range, -dy / range, 0.0, dy / range_sq, -dx / range_sq, -1.0;
 
-  const Eigen::Vector2d expected = observation::predict(prior, landmark);  // z-hat, eq. 5
-  Eigen::Vector2d innovation(observation.range_m - expected(0), wrapAngle(observation.bearing_rad - expected(1)));
-  const Eigen::Matrix<double, 2, 3> h = observation::jacobian(prior, landmark);
-  const Eigen::Matrix2d s = h * covariance_ * h.transpose() + r;  // innovation covariance of eq. 17
-  const Eigen::LLT<Eigen::Matrix2d> s_llt(s);
-  result.mahalanobis_sq = innovation.dot(s_llt.solve(innovation));
+  // Sigma H^T serves both S and K (eq. 17).
+  const Eigen::Matrix<double, 3, 2> sigma_ht = covariance_ * h.transpose();
+  Eigen::Matrix2d s = h * sigma_ht + r;                    // innovation covariance
+  const double s_offdiagonal = 0.5 * (s(0, 1) + s(1, 0));  // S is symmetric up to rounding
+  const double s_det = s(0, 0) * s(1, 1) - s_offdiagonal * s_offdiagonal;
+  if (!(s_det > 0.0 && s(0, 0) > 0.0))
+  {
+    result.reason =
+        "ekf correct: innovation covariance of marker " + std::to_string(observation.id) + " is not positive definite";
+    return result;
+  }
+  Eigen::Matrix2d s_inverse;  // closed form: S is 2x2 symmetric positive definite
+  s_inverse << s(1, 1) / s_det, -s_offdiagonal / s_det, -s_offdiagonal / s_det, s(0, 0) / s_det;
+  result.mahalanobis_sq = innovation.dot(s_inverse * innovation);
   if (!(result.mahalanobis_sq <= params_.gate_chi2))
   {
     result.status = CorrectionStatus::Gated;
@@ -154,14 +192,13 @@ CorrectionResult EkfLocalizer::correct(const MarkerObservation& observation, con
     result.reason = reason.str();
     return result;
   }
-  // eq. 17: K = Sigma H^T S^-1 (S symmetric, so K^T = S^-1 H Sigma).
-  const Eigen::Matrix<double, 3, 2> k = s_llt.solve(h * covariance_).transpose();
-  mean_ += k * innovation;  // eq. 15
+  const Eigen::Matrix<double, 3, 2> k = sigma_ht * s_inverse;  // eq. 17: K = Sigma H^T S^-1
+  mean_ += k * innovation;                                     // eq. 15
   mean_(2) = wrapAngle(mean_(2));
   // eq. 16 in Joseph form, (I-KH) Sigma (I-KH)^T + K R K^T: stays symmetric positive definite under rounding.
   const Eigen::Matrix3d i_kh = Eigen::Matrix3d::Identity() - k * h;
-  covariance_ = i_kh * covariance_ * i_kh.transpose() + k * r * k.transpose();
-  covariance_ = 0.5 * (covariance_ + covariance_.transpose());
+  const Eigen::Matrix3d joseph = i_kh * covariance_ * i_kh.transpose() + k * r * k.transpose();
+  covariance_ = 0.5 * (joseph + joseph.transpose());
   result.status = CorrectionStatus::Accepted;
   return result;
 }

@@ -140,6 +140,94 @@ TEST(Ekf, CorrectionIsJosephFormAndSymmetric)
   EXPECT_LT(ekf.covariance().trace(), prior.trace());
 }
 
+// correct() is written for speed (closed-form 2x2 inverse, Sigma H^T shared by S and K); it must give what the
+// textbook formulation of eqs. 15-17 gives, on seeded random priors, markers and noisy observations.
+TEST(Ekf, FastCorrectionMatchesTheTextbookFormulation)
+{
+  RandomSource rng(99);
+  int accepted = 0, gated = 0;
+  for (int trial = 0; trial < 500; ++trial)
+  {
+    const Pose2D prior_pose{4.0 * rng.uniform01(), 6.0 * rng.uniform01(), M_PI * (2.0 * rng.uniform01() - 1.0)};
+    Eigen::Matrix3d spread;
+    for (int i = 0; i < 9; ++i)
+    {
+      spread(i) = 0.1 * (2.0 * rng.uniform01() - 1.0);
+    }
+    const Eigen::Matrix3d prior_covariance = spread * spread.transpose() + Eigen::Matrix3d::Identity() * 1e-4;
+    EkfLocalizer ekf(EkfParams{});
+    ASSERT_EQ(ekf.initialize(prior_pose, prior_covariance), "");
+    const double range = 0.5 + 3.5 * rng.uniform01();
+    const double direction = M_PI * (2.0 * rng.uniform01() - 1.0);
+    const Eigen::Vector2d landmark(prior_pose.x + range * std::cos(direction),
+                                   prior_pose.y + range * std::sin(direction));
+    MarkerObservation o;
+    o.id = trial;
+    o.covariance = observation::noiseCovariance(ObservationNoiseParams{}, range, rng.uniform01());
+    o.covariance(0, 1) = o.covariance(1, 0) = 0.3 * std::sqrt(o.covariance(0, 0) * o.covariance(1, 1));
+    const Eigen::Vector2d truth = observation::predict(prior_pose, landmark);
+    o.range_m = std::max(0.05, truth(0) + 0.2 * rng.standardNormal());
+    o.bearing_rad = wrapAngle(truth(1) + 0.1 * rng.standardNormal());
+
+    // Textbook: dynamic sizes, explicit inverse, the standard covariance update (equal to Joseph's in exact math).
+    const Eigen::MatrixXd h = observation::jacobian(prior_pose, landmark);
+    const Eigen::MatrixXd sigma = prior_covariance;
+    const Eigen::MatrixXd s = h * sigma * h.transpose() + Eigen::MatrixXd(o.covariance);
+    const Eigen::VectorXd innovation =
+        (Eigen::VectorXd(2) << o.range_m - truth(0), wrapAngle(o.bearing_rad - truth(1))).finished();
+    const double mahalanobis_sq = innovation.dot(s.inverse() * innovation);
+    const Eigen::MatrixXd k = sigma * h.transpose() * s.inverse();
+    Eigen::VectorXd mean = Eigen::Vector3d(prior_pose.x, prior_pose.y, prior_pose.theta) + k * innovation;
+    mean(2) = wrapAngle(mean(2));
+    const Eigen::MatrixXd covariance = (Eigen::MatrixXd::Identity(3, 3) - k * h) * sigma;
+
+    const CorrectionResult result = ekf.correct(o, landmark);
+    EXPECT_NEAR(result.mahalanobis_sq, mahalanobis_sq, 1e-9 * std::max(1.0, mahalanobis_sq));
+    if (mahalanobis_sq > EkfParams{}.gate_chi2 * (1.0 + 1e-9))
+    {
+      EXPECT_EQ(result.status, CorrectionStatus::Gated);
+      EXPECT_EQ(ekf.covariance(), prior_covariance);
+      ++gated;
+      continue;
+    }
+    if (mahalanobis_sq < EkfParams{}.gate_chi2 * (1.0 - 1e-9))
+    {
+      ASSERT_EQ(result.status, CorrectionStatus::Accepted) << result.reason;
+      EXPECT_TRUE(result.reason.empty());
+      EXPECT_LT((ekf.mean() - mean).cwiseAbs().maxCoeff(), 1e-12) << "trial " << trial;
+      EXPECT_LT((ekf.covariance() - covariance).cwiseAbs().maxCoeff(), 1e-12 * sigma.norm()) << "trial " << trial;
+      EXPECT_EQ(ekf.covariance(), ekf.covariance().transpose());
+      ++accepted;
+    }
+  }
+  EXPECT_GT(accepted, 100);  // both paths are exercised
+  EXPECT_GT(gated, 20);
+}
+
+TEST(Ekf, ObservationCovarianceMustBeSymmetricPositiveDefinite)
+{
+  EkfLocalizer ekf(EkfParams{});
+  ASSERT_EQ(ekf.initialize({1.0, 1.0, 0.0}, Eigen::Matrix3d::Identity() * 0.01), "");
+  MarkerObservation o;
+  o.id = 3;
+  o.range_m = 2.0;
+  o.bearing_rad = 0.0;
+  const Eigen::Vector2d landmark(3.0, 1.0);
+  for (const Eigen::Matrix2d& bad : {(Eigen::Matrix2d() << 0.01, 0.002, 0.0, 0.01).finished(),  // asymmetric
+                                     (Eigen::Matrix2d() << 0.01, 0.02, 0.02, 0.01).finished(),  // indefinite
+                                     (Eigen::Matrix2d() << -0.01, 0.0, 0.0, 0.01).finished(),   // negative
+                                     (Eigen::Matrix2d() << 0.0, 0.0, 0.0, 0.0).finished()})     // singular
+  {
+    o.covariance = bad;
+    const CorrectionResult result = ekf.correct(o, landmark);
+    EXPECT_EQ(result.status, CorrectionStatus::Rejected) << bad;
+    EXPECT_NE(result.reason.find("'covariance'"), std::string::npos) << result.reason;
+  }
+  o.covariance = (Eigen::Matrix2d() << 0.01, 0.001, 0.001 * (1.0 + 1e-12), 0.01).finished();  // rounding only
+  EXPECT_EQ(ekf.correct(o, landmark).status, CorrectionStatus::Accepted);
+  EXPECT_TRUE(ekf.mean().allFinite());
+}
+
 TEST(Ekf, InnovationAngleIsWrapped)
 {
   // Marker straight behind: predicted bearing near +pi, measured near -pi; the innovation is small, not 2 pi.
