@@ -99,7 +99,7 @@ CameraRenderer::CameraRenderer(const CameraRendererParams& params, const MarkerM
   }
 }
 
-cv::Mat CameraRenderer::render(const Pose2D& pose, std::vector<int>* visible_ids)
+cv::Mat CameraRenderer::render(const Pose2D& pose, std::vector<int>* visible_ids, std::vector<int>* drawn_ids)
 {
   const PinholeCamera& cam = params_.camera;
   cv::Mat frame(cam.height_px, cam.width_px, CV_8UC1, cv::Scalar(params_.wall_grey));
@@ -108,6 +108,10 @@ cv::Mat CameraRenderer::render(const Pose2D& pose, std::vector<int>* visible_ids
   if (visible_ids != nullptr)
   {
     visible_ids->clear();
+  }
+  if (drawn_ids != nullptr)
+  {
+    drawn_ids->clear();
   }
 
   struct Candidate
@@ -196,6 +200,10 @@ cv::Mat CameraRenderer::render(const Pose2D& pose, std::vector<int>* visible_ids
     // Warp into the bounding rectangle only; BORDER_TRANSPARENT leaves the background outside the marker.
     cv::warpPerspective(bitmap, patch, cv::getPerspectiveTransform(source, target), roi.size(), cv::INTER_LINEAR,
                         cv::BORDER_TRANSPARENT);
+    if (drawn_ids != nullptr)
+    {
+      drawn_ids->push_back(markers_.markers()[c.index].id);
+    }
     if (visible_ids != nullptr && bounds == (bounds & image_rect))
     {
       visible_ids->push_back(markers_.markers()[c.index].id);

@@ -1,8 +1,10 @@
 // Detection on rendered frames at known poses: the renderer and the detector checked against each other and
 // against the geometry of eq. 5.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -10,7 +12,11 @@
 #include "uav_mdp_nav/core/angles.h"
 #include "uav_mdp_nav/core/aruco_detector.h"
 #include "uav_mdp_nav/core/camera_renderer.h"
+#include "uav_mdp_nav/core/line_of_sight.h"
+#include "uav_mdp_nav/core/localization_flight.h"
 #include "uav_mdp_nav/core/observation_model.h"
+#include "uav_mdp_nav/core/occupancy_map.h"
+#include "uav_mdp_nav/core/random.h"
 
 namespace
 {
@@ -239,4 +245,129 @@ TEST(ArucoDetection, RejectsWrongImages)
   ArucoDetectorParams bad;
   bad.camera.fx_px = std::nan("");
   EXPECT_THROW(ArucoDetector(bad, map), std::invalid_argument);
+}
+
+namespace
+{
+/// True when every cell within clearance_m of (x, y) is free: the drone's body fits there.
+bool hasClearance(const OccupancyMap& map, double x, double y, double clearance_m)
+{
+  for (double dx = -clearance_m; dx <= clearance_m; dx += map.resolution())
+  {
+    for (double dy = -clearance_m; dy <= clearance_m; dy += map.resolution())
+    {
+      const CellIndex c = map.worldToCell(x + dx, y + dy);
+      if (!map.contains(c) || map.isBlocked(c))
+      {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+/// Poses of the check: half along localization_eval's scripted loop (0,0) -> (4,0) -> (4,6) -> (0,6) -> (0,0),
+/// heading along the leg give or take 0.4 rad; half anywhere in the room, looking at a random marker up to 0.7 rad
+/// off (oblique views, and up to the room's diagonal away: far beyond max_range_m). Only poses with 0.2 m of free
+/// space around them.
+std::vector<Pose2D> paperRoomViews(const OccupancyMap& map, const MarkerMap& markers, int count, RandomSource& rng)
+{
+  const double loop[5][2] = {{0.0, 0.0}, {4.0, 0.0}, {4.0, 6.0}, {0.0, 6.0}, {0.0, 0.0}};
+  std::vector<Pose2D> poses;
+  while (static_cast<int>(poses.size()) < count)
+  {
+    Pose2D pose;
+    if (poses.size() % 2 == 0)
+    {
+      const int leg = static_cast<int>(rng.uniform01() * 4.0) % 4;
+      const double along = rng.uniform01();
+      const double dx = loop[leg + 1][0] - loop[leg][0];
+      const double dy = loop[leg + 1][1] - loop[leg][1];
+      pose = {loop[leg][0] + along * dx, loop[leg][1] + along * dy,
+              wrapAngle(std::atan2(dy, dx) + 0.8 * (rng.uniform01() - 0.5))};
+    }
+    else
+    {
+      const MarkerPose& target =
+          markers.markers()[static_cast<std::size_t>(rng.uniform01() * markers.markers().size())];
+      pose.x = map.originX() + rng.uniform01() * map.sizeX();
+      pose.y = map.originY() + rng.uniform01() * map.sizeY();
+      pose.theta = wrapAngle(std::atan2(target.y - pose.y, target.x - pose.x) + 1.4 * (rng.uniform01() - 0.5));
+    }
+    if (hasClearance(map, pose.x, pose.y, 0.2))
+    {
+      poses.push_back(pose);
+    }
+  }
+  return poses;
+}
+}  // namespace
+
+// The detector must never report a marker that is not there: a wrong id would pull the EKF to another wall's
+// marker (the gate catches only gross ones). Every reported id, unknown ones included, must be one the renderer
+// drew in this frame, and where it says: bearing within 1 deg, range within 0.5 m of the truth (a misread of one
+// marker as another marker that is also in view would otherwise pass).
+TEST(ArucoDetection, NoWrongIdsOverSeededPaperRoomViews)
+{
+  const OccupancyMap map = OccupancyMap::loadFromYaml(std::string(UAV_SOURCE_DIR) + "/maps/paper_room.yaml");
+  const MarkerMap markers = MarkerMap::loadYaml(std::string(UAV_SOURCE_DIR) + "/maps/paper_room_markers.yaml");
+  CameraRenderer renderer(realisticRendering(), markers,
+                          [&map](double x0, double y0, double x1, double y1)
+                          { return lineOfSightFree(map, x0, y0, x1, y1); });
+  const ArucoDetector detector(ArucoDetectorParams{}, markers);
+  RandomSource rng(2024);
+  const std::vector<Pose2D> poses = paperRoomViews(map, markers, 300, rng);
+
+  int correct = 0, wrong = 0, visible_in_range = 0, detected_in_range = 0;
+  std::vector<double> detect_ms;
+  for (const Pose2D& pose : poses)
+  {
+    std::vector<int> whole, drawn;
+    const cv::Mat frame = renderer.render(pose, &whole, &drawn);
+    const auto start = std::chrono::steady_clock::now();
+    const MarkerDetections detections = detector.detect(frame);
+    detect_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    for (int id : detections.unknown_ids)
+    {
+      ++wrong;
+      ADD_FAILURE() << "id " << id << " (not in the map) detected from (" << pose.x << ", " << pose.y << ", "
+                    << pose.theta << ")";
+    }
+    for (const MarkerObservation& o : detections.observations)
+    {
+      const MarkerPose* marker = markers.find(o.id);
+      const Eigen::Vector2d truth = observation::predict(pose, {marker->x, marker->y});
+      const bool was_drawn = std::find(drawn.begin(), drawn.end(), o.id) != drawn.end();
+      const bool in_place =
+          std::abs(wrapAngle(o.bearing_rad - truth(1))) < 1.0 * kDeg && std::abs(o.range_m - truth(0)) < 0.5;
+      if (was_drawn && in_place)
+      {
+        ++correct;
+        continue;
+      }
+      ++wrong;
+      ADD_FAILURE() << "id " << o.id << (was_drawn ? " drawn but" : " not drawn,") << " detected at range " << o.range_m
+                    << " bearing " << o.bearing_rad << " (truth " << truth(0) << ", " << truth(1) << ") from ("
+                    << pose.x << ", " << pose.y << ", " << pose.theta << ")";
+    }
+    for (int id : whole)
+    {
+      const MarkerPose* marker = markers.find(id);
+      if (std::hypot(marker->x - pose.x, marker->y - pose.y) <= detector.params().max_range_m)
+      {
+        ++visible_in_range;
+        detected_in_range += std::any_of(detections.observations.begin(), detections.observations.end(),
+                                         [id](const MarkerObservation& o) { return o.id == id; });
+      }
+    }
+  }
+  std::printf(
+      "%zu frames: %d correct detections, %d wrong; %d/%d whole markers within range detected; detect "
+      "median %.2f ms, p99 %.2f ms\n",
+      poses.size(), correct, wrong, detected_in_range, visible_in_range, percentile(detect_ms, 50.0),
+      percentile(detect_ms, 99.0));
+  EXPECT_EQ(wrong, 0);
+  // Not vacuous: the views do show markers, and most whole ones in range are found.
+  EXPECT_GT(correct, 300);
+  EXPECT_GT(detected_in_range, 0.85 * visible_in_range);
 }

@@ -45,8 +45,9 @@ public:
   CameraRenderer(const CameraRendererParams& params, const MarkerMap& markers, LineOfSightFn line_of_sight = {});
 
   /// Renders the 8-bit grey frame seen from the drone pose; visible_ids (optional) gets the ids drawn, whole
-  /// markers only.
-  cv::Mat render(const Pose2D& pose, std::vector<int>* visible_ids = nullptr);
+  /// markers only; drawn_ids (optional) every id drawn at all, also those cut by the image border (a detector may
+  /// still find one whose black square is whole), in painter's order.
+  cv::Mat render(const Pose2D& pose, std::vector<int>* visible_ids = nullptr, std::vector<int>* drawn_ids = nullptr);
 
   const CameraRendererParams& params() const { return params_; }
 
