@@ -8,6 +8,7 @@
 // empty) are reported (throttled) and skipped. Parameters: see config/aruco_detector.yaml.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <optional>
 #include <set>
 #include <vector>
@@ -33,9 +34,26 @@ using namespace core;  // this file glues the core to ROS
 namespace
 {
 /// The pinhole of a CameraInfo (K row-major; distortion is ignored: the simulator renders without it), or why it
-/// cannot be used.
+/// cannot be used. K's entries are named as in the message, so a driver's uncalibrated all-zero K is recognisable.
 std::string cameraFromInfo(const sensor_msgs::CameraInfo& info, double height_m, PinholeCamera* camera)
 {
+  const std::pair<int, const char*> focal_lengths[] = {{0, "fx"}, {4, "fy"}};
+  for (const auto& [index, name] : focal_lengths)
+  {
+    if (!(std::isfinite(info.K[index]) && info.K[index] > 0.0))
+    {
+      return "K[" + std::to_string(index) + "] (" + name + ") must be finite and > 0, got " +
+             std::to_string(info.K[index]);
+    }
+  }
+  const std::pair<int, const char*> principal_point[] = {{2, "cx"}, {5, "cy"}};
+  for (const auto& [index, name] : principal_point)
+  {
+    if (!std::isfinite(info.K[index]))
+    {
+      return "K[" + std::to_string(index) + "] (" + name + ") must be finite, got " + std::to_string(info.K[index]);
+    }
+  }
   camera->width_px = static_cast<int>(info.width);
   camera->height_px = static_cast<int>(info.height);
   camera->fx_px = info.K[0];
@@ -82,7 +100,10 @@ private:
     const std::string problem = cameraFromInfo(*msg, camera_height_m_, &camera);
     if (!problem.empty())
     {
-      UAV_ERROR_THROTTLE(5.0, "aruco_detector: ignoring camera_info: %s", problem.c_str());
+      // The detector (if any) keeps the last valid intrinsics: one bad message must not stop detection.
+      UAV_ERROR_THROTTLE(2.0, "aruco_detector: ignoring camera_info on %s: %s", info_sub_.getTopic().c_str(),
+                         problem.c_str());
+      rejected_camera_info_ = problem;
       return;
     }
     if (detector_ && sameCamera(camera, detector_->params().camera))
@@ -111,6 +132,13 @@ private:
     {
       return "unsupported encoding '" + msg.encoding + "' (expected mono8, bgr8 or rgb8)";
     }
+    // A row shorter than its pixels would make cv_bridge wrap rows into each other (or throw from cv::Mat).
+    const std::size_t row_bytes = static_cast<std::size_t>(msg.width) * (msg.encoding == enc::MONO8 ? 1 : 3);
+    if (msg.step < row_bytes)
+    {
+      return "image step " + std::to_string(msg.step) + " shorter than a row of " + std::to_string(msg.width) + " " +
+             msg.encoding + " pixels (" + std::to_string(row_bytes) + " bytes)";
+    }
     const PinholeCamera& camera = detector_->params().camera;
     if (static_cast<int>(msg.width) != camera.width_px || static_cast<int>(msg.height) != camera.height_px)
     {
@@ -125,8 +153,13 @@ private:
     const auto start = std::chrono::steady_clock::now();
     if (!detector_)
     {
-      ROS_WARN_ONCE("aruco_detector: no camera_info on %s yet: waiting for the intrinsics, images are skipped",
-                    info_sub_.getTopic().c_str());
+      // Repeated (throttled), not once: a camera_info that never becomes valid must stay visible in the log.
+      const std::string why =
+          rejected_camera_info_.empty() ? "none received" : "last one rejected: " + rejected_camera_info_;
+      UAV_WARN_THROTTLE(2.0,
+                        "aruco_detector: no valid camera_info on %s yet (%s): waiting for the intrinsics, images are "
+                        "skipped",
+                        info_sub_.getTopic().c_str(), why.c_str());
       return;
     }
     const std::string problem = checkImage(*msg);
@@ -187,6 +220,7 @@ private:
   std::optional<ArucoDetector> detector_;
   double camera_height_m_ = PinholeCamera().height_m;
   double stats_period_s_ = 30.0;
+  std::string rejected_camera_info_;  // why the latest invalid camera_info was ignored, for the waiting warning
   std::set<int> reported_unknown_ids_;
   std::vector<double> frame_ms_;
 };

@@ -1,9 +1,13 @@
 #!/usr/bin/env python3
 """rostest: NaN in odom and in observations, unknown marker ids, stale observations and unusable images are
-rejected with an error naming the problem, the belief stays finite and keeps predicting; invalid parameters make
-ekf_localization, aruco_detector and unicycle_sim refuse to start, naming the parameter."""
+rejected with an error naming the problem, the belief stays finite and keeps predicting; the detector waits for a
+valid camera_info (zero or NaN focal length ignored, naming K[0]); invalid parameters and bad marker maps make
+ekf_localization, aruco_detector and unicycle_sim refuse to start, naming the parameter (the file and the field)."""
 import math
+import os
+import shutil
 import sys
+import tempfile
 import threading
 import unittest
 
@@ -143,26 +147,67 @@ class LocalizationBadInputTest(unittest.TestCase):
         self.obs_pub.publish(msg)
         self.assertTrue(wait_for(lambda: self.logged("/ekf_localization", "stale observation"), 30.0))
 
-    def test_detector_skips_unusable_images_and_keeps_working(self):
+    def detector_output_count(self):
+        with self.lock:
+            return len(self.detector_outputs)
+
+    def publish_test_image(self, **fields):
+        image = Image(**fields)
+        image.header.frame_id = "detector_test"
+        image.header.stamp = rospy.Time.now()
+        self.image_pub.publish(image)
+        return image
+
+    def good_image(self):
+        return dict(height=48, width=64, encoding="mono8", step=64, data=bytes([128] * (64 * 48)))
+
+    def camera_info(self, fx=50.0):
         info = CameraInfo()
         info.width, info.height = 64, 48
-        info.K = [50.0, 0.0, 31.5, 0.0, 50.0, 23.5, 0.0, 0.0, 1.0]
-        self.info_pub.publish(info)
-        rospy.sleep(1.0)
-        wrong = Image(height=48, width=64, encoding="32FC1", step=64 * 4, data=bytes(64 * 48 * 4))
-        wrong.header.frame_id = "detector_test"
-        self.image_pub.publish(wrong)
-        self.assertTrue(wait_for(lambda: self.logged("/aruco_detector", "unsupported encoding", "32FC1"), 30.0))
-        rospy.sleep(2.5)  # image errors are throttled to one per 2 s
-        empty = Image(height=0, width=0, encoding="mono8", step=0, data=b"")
-        self.image_pub.publish(empty)
-        self.assertTrue(wait_for(lambda: self.logged("/aruco_detector", "empty image"), 30.0))
+        info.K = [fx, 0.0, 31.5, 0.0, 50.0, 23.5, 0.0, 0.0, 1.0]
+        return info
+
+    def test_detector_waits_for_a_valid_camera_info_then_skips_unusable_images(self):
+        # Nothing publishes camera_info before this test (the simulator has no camera here).
+        self.publish_test_image(**self.good_image())
+        self.assertTrue(wait_for(lambda: self.logged("/aruco_detector", "no valid camera_info", "none received"),
+                                 30.0))
+        # Zero and NaN focal lengths (an uncalibrated driver sends an all-zero K): ignored naming K[0]; images still
+        # wait. Messages of one kind are throttled to one per 2 s, hence the pauses.
+        for fx, shown in ((0.0, "got 0.0"), (float("nan"), "nan")):
+            rospy.sleep(2.2)
+            self.info_pub.publish(self.camera_info(fx))
+            self.assertTrue(wait_for(lambda: self.logged("/aruco_detector", "ignoring camera_info", "K[0] (fx)",
+                                                         shown), 30.0), "fx %s not reported" % fx)
+            self.publish_test_image(**self.good_image())
+            self.assertTrue(wait_for(lambda: self.logged("/aruco_detector", "no valid camera_info",
+                                                         "last one rejected: K[0]", shown), 30.0))
+        rospy.sleep(0.5)
+        self.assertEqual(self.detector_output_count(), 0, "detected without valid intrinsics")
+
+        self.info_pub.publish(self.camera_info())
+        self.assertTrue(wait_for(lambda: self.logged("/aruco_detector", "camera 64x48"), 30.0))
+        unusable = [
+            (dict(height=48, width=64, encoding="32FC1", step=64 * 4, data=bytes(64 * 48 * 4)),
+             ["unsupported encoding", "32FC1"]),
+            (dict(height=0, width=0, encoding="mono8", step=0, data=b""), ["empty image"]),
+            (dict(height=48, width=64, encoding="mono8", step=64, data=bytes(64 * 10)),
+             ["shorter than step x height"]),
+            (dict(height=48, width=64, encoding="mono8", step=10, data=bytes(64 * 48)), ["image step 10"]),
+            (dict(height=24, width=32, encoding="mono8", step=32, data=bytes(32 * 24)), ["camera_info says 64x48"]),
+        ]
+        for fields, words in unusable:
+            self.publish_test_image(**fields)
+            self.assertTrue(wait_for(lambda: self.logged("/aruco_detector", "skipping image", *words), 30.0),
+                            "not reported: %s" % words)
+            rospy.sleep(2.2)  # image errors are throttled to one per 2 s
+        self.assertEqual(self.detector_output_count(), 0, "an unusable image produced observations")
+        # A bad camera_info now is ignored: the detector keeps the valid intrinsics and goes on.
+        self.info_pub.publish(self.camera_info(0.0))
+        self.assertTrue(wait_for(lambda: self.logged("/aruco_detector", "ignoring camera_info", "K[0] (fx)"), 30.0))
         # A usable (blank) frame is still processed: an empty observation array with its stamp and frame.
-        good = Image(height=48, width=64, encoding="mono8", step=64, data=bytes([128] * (64 * 48)))
-        good.header.frame_id = "detector_test"
-        good.header.stamp = rospy.Time.now()
-        self.image_pub.publish(good)
-        self.assertTrue(wait_for(lambda: self.detector_outputs, 30.0), "the detector stopped after bad images")
+        good = self.publish_test_image(**self.good_image())
+        self.assertTrue(wait_for(lambda: self.detector_outputs, 30.0), "the detector stopped after bad input")
         self.assertEqual(self.detector_outputs[-1].header.stamp, good.header.stamp)
         self.assertEqual(len(self.detector_outputs[-1].observations), 0)
 
@@ -185,6 +230,31 @@ class LocalizationBadInputTest(unittest.TestCase):
             code, output = run_node(node_type, *params)
             self.assertNotEqual(code, 0, "%s %s started:\n%s" % (node_type, params, output))
             self.assertIn(name, output, "%s %s: the error does not name '%s':\n%s" % (node_type, params, name, output))
+
+    def test_bad_marker_map_refuses_to_start_naming_the_file_and_the_field(self):
+        directory = tempfile.mkdtemp(prefix="bad_marker_maps_")
+        header = "dictionary: DICT_4X4_50\nmarkers:\n"
+        files = {
+            "duplicate.yaml": (header + "  - {id: 3, x: 0.0, y: 0.0, yaw: 0.0, size_m: 0.2}\n"
+                               "  - {id: 3, x: 1.0, y: 0.0, yaw: 0.0, size_m: 0.2}\n", ["duplicate id 3"]),
+            "no_size.yaml": (header + "  - {id: 3, x: 0.0, y: 0.0, yaw: 0.0}\n", ["markers[0]", "size_m"]),
+            "no_dictionary.yaml": ("markers:\n  - {id: 3, x: 0.0, y: 0.0, yaw: 0.0, size_m: 0.2}\n",
+                                   ["'dictionary'"]),
+            "bad_number.yaml": (header + "  - {id: 3, x: left, y: 0.0, yaw: 0.0, size_m: 0.2}\n", ["field 'x'"]),
+        }
+        try:
+            for file_name, (text, words) in sorted(files.items()):
+                path = os.path.join(directory, file_name)
+                with open(path, "w") as f:
+                    f.write(text)
+                for node_type in ("aruco_detector", "ekf_localization"):
+                    code, output = run_node(node_type, ("marker_map_file", path))
+                    self.assertNotEqual(code, 0, "%s started with %s:\n%s" % (node_type, file_name, output))
+                    for word in [path] + words:
+                        self.assertIn(word, output, "%s with %s: the error does not say '%s':\n%s" %
+                                      (node_type, file_name, word, output))
+        finally:
+            shutil.rmtree(directory)
 
 
 if __name__ == "__main__":
