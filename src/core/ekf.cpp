@@ -150,8 +150,8 @@ CorrectionResult EkfLocalizer::correct(const MarkerObservation& observation, con
     result.reason = "ekf correct: 'landmark' of marker " + std::to_string(observation.id) + " must be finite";
     return result;
   }
-  // eq. 5 and the H of eq. 12 from one (dx, dy): the same expressions as observation::predict and
-  // observation::jacobian (test_observation_model), without computing the range twice.
+  // eq. 5 and the H of eq. 12 from one (dx, dy), with the same expressions as observation::predict (hypot) and
+  // observation::jacobian (sqrt), so z-hat and H are theirs bit for bit; hypot serves the coincidence check too.
   const double dx = landmark.x() - mean_(0);
   const double dy = landmark.y() - mean_(1);
   const double expected_range = std::hypot(dx, dy);
@@ -171,7 +171,7 @@ CorrectionResult EkfLocalizer::correct(const MarkerObservation& observation, con
 
   // Sigma H^T serves both S and K (eq. 17).
   const Eigen::Matrix<double, 3, 2> sigma_ht = covariance_ * h.transpose();
-  Eigen::Matrix2d s = h * sigma_ht + r;                    // innovation covariance
+  const Eigen::Matrix2d s = h * sigma_ht + r;              // innovation covariance
   const double s_offdiagonal = 0.5 * (s(0, 1) + s(1, 0));  // S is symmetric up to rounding
   const double s_det = s(0, 0) * s(1, 1) - s_offdiagonal * s_offdiagonal;
   if (!(s_det > 0.0 && s(0, 0) > 0.0))
