@@ -1,6 +1,6 @@
 // MDP solvers and A* on random geometric roadmaps of 1,000 and 10,000 states (~10 hops per state): policy
-// iteration with each policy evaluator, value iteration, and A* with and without the Euclidean heuristic.
-// Figures and the command that produced them: docs/mdp_notes.md.
+// iteration with each policy evaluator (also at 100,000 states), value iteration, and A* with and without the
+// Euclidean heuristic. Figures and the commands that produced them: docs/mdp_notes.md, docs/benchmarks.md.
 #include <map>
 #include <memory>
 
@@ -70,7 +70,7 @@ void BM_PolicyIteration(benchmark::State& state)
 }
 BENCHMARK(BM_PolicyIteration)
     ->ArgNames({"states", "lu", "reward"})
-    ->ArgsProduct({{1000, 10000}, {0, 1}, {1, 2}})
+    ->ArgsProduct({{1000, 10000, 100000}, {0, 1}, {1, 2}})
     ->Unit(benchmark::kMillisecond);
 
 // One evaluation of the most-probable-path tree policy: the evaluators alone. Args: states, evaluator, reward.
