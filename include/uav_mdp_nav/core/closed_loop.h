@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -66,6 +67,8 @@ ClosedLoopResult flyClosedLoop(const Pose2D& start, const Pose2D& target, const 
   switching.setTarget(target, seen_start);
   dfl.reset(seen_start, target);
 
+  const double target_cos = std::cos(target.theta);  // the target is fixed: its heading's cos and sin once
+  const double target_sin = std::sin(target.theta);
   ClosedLoopResult result;
   Pose2D pose = start;
   const long max_steps = static_cast<long>(config.max_time_s / config.dt_s + 0.5);
@@ -79,7 +82,7 @@ ClosedLoopResult flyClosedLoop(const Pose2D& start, const Pose2D& target, const 
     }
     else
     {
-      out.error = targetError(seen, target);
+      out.error = targetError(seen, target, target_cos, target_sin);
       out.mode = ControlMode::Dfl;
       if (out.error.position < params.approach_radius_m)  // where the switching controller would hand over
       {

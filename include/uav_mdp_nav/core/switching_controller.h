@@ -59,18 +59,23 @@ struct TargetError
   double position = 0.0;  ///< e_p, m (eq. 7)
 };
 
-inline TargetError targetError(const Pose2D& pose, const Pose2D& target)
+/// targetError with cos and sin of target.theta given: a flight's target is fixed, so the hot loop computes them
+/// once (the result is bit-identical to the overload below).
+inline TargetError targetError(const Pose2D& pose, const Pose2D& target, double c, double s)
 {
   const double dx = pose.x - target.x;
   const double dy = pose.y - target.y;
-  const double c = std::cos(target.theta);
-  const double s = std::sin(target.theta);
   TargetError error;
   error.x = c * dx + s * dy;  // eq. 8: R(v_theta)^-1 (p - v)
   error.y = -s * dx + c * dy;
   error.theta = wrapAngle(pose.theta - target.theta);
   error.position = std::sqrt(dx * dx + dy * dy);
   return error;
+}
+
+inline TargetError targetError(const Pose2D& pose, const Pose2D& target)
+{
+  return targetError(pose, target, std::cos(target.theta), std::sin(target.theta));
 }
 
 /// A command with the mode and errors it was computed from.
@@ -154,6 +159,8 @@ public:
   void setTarget(const Pose2D& target, const Pose2D& current_pose)
   {
     target_ = target;
+    target_cos_ = std::cos(target.theta);
+    target_sin_ = std::sin(target.theta);
     has_target_ = true;
     mode_ = ControlMode::Idle;
     dfl_.reset(current_pose, target);
@@ -173,7 +180,7 @@ public:
       mode_ = ControlMode::Idle;
       return out;
     }
-    out.error = targetError(pose, target_);
+    out.error = targetError(pose, target_, target_cos_, target_sin_);
     const bool approaching = mode_ == ControlMode::Idle || mode_ == ControlMode::Dfl;
     const double handover_radius_m = approaching ? params_.approach_radius_m : params_.switch_radius_m;
     if (out.error.position >= handover_radius_m)
@@ -208,6 +215,8 @@ private:
   ControllerParams params_;
   DflController dfl_;
   Pose2D target_;
+  double target_cos_ = 1.0;  ///< cos and sin of target_.theta, computed once per target
+  double target_sin_ = 0.0;
   bool has_target_ = false;
   ControlMode mode_ = ControlMode::Idle;
 };
