@@ -18,7 +18,7 @@ Two versions, both timed in CPU time (time.process_time) over the rollout loop o
           per rollout as one NumPy array, the natural way to avoid a Python-level RNG call per draw);
   batch   the rollouts of one hop as arrays, one vectorised NumPy step for all rollouts still flying.
 
-Usage: /usr/bin/python3 scripts/bench_numpy_rollouts.py [--rollouts-scalar 3] [--rollouts-batch 1000] [--repeat 3]
+Usage: /usr/bin/python3 scripts/bench_numpy_rollouts.py [--rollouts-scalar 20] [--rollouts-batch 1000] [--repeat 3]
 """
 import argparse
 import math
@@ -316,7 +316,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--map", default=os.path.join(ROOT, "maps", "paper_room.yaml"))
     parser.add_argument("--roadmap", default=os.path.join(ROOT, "maps", "paper_room_roadmap.yaml"))
-    parser.add_argument("--rollouts-scalar", type=int, default=3, help="rollouts per hop, scalar loop")
+    parser.add_argument("--rollouts-scalar", type=int, default=20, help="rollouts per hop, scalar loop")
     parser.add_argument("--rollouts-batch", type=int, default=1000, help="rollouts per hop, batch version")
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--seed", type=int, default=1)
