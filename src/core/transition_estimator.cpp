@@ -1,5 +1,6 @@
 #include "uav_mdp_nav/core/transition_estimator.h"
 
+#include <algorithm>
 #include <limits>
 #include <sstream>
 
@@ -86,7 +87,9 @@ double nominalTraverseTime(const Hop& hop, const TransitionEstimatorParams& para
   loop.max_time_s =
       60.0 + 4.0 * std::hypot(hop.to_x - hop.from_x, hop.to_y - hop.from_y) / params.controller.max_linear_speed_mps;
   const ClosedLoopResult flight = flyClosedLoop(hopStartPose(hop), hopTargetPose(hop), params.controller, loop);
-  return flight.arrived ? flight.time_s : std::numeric_limits<double>::infinity();
+  // A hop shorter than the approach radius "arrives" before the first step; it still costs a control step (and
+  // a zero time would break the time-based planners: TransitionGraph requires times > 0).
+  return flight.arrived ? std::max(flight.time_s, params.dt_s) : std::numeric_limits<double>::infinity();
 }
 
 }  // namespace core

@@ -71,6 +71,17 @@ TEST(TransitionEstimator, ManoeuvreStartsFacingTheNextState)
   EXPECT_LT(nominal, 30.0);
 }
 
+TEST(TransitionEstimator, AHopShorterThanTheApproachRadiusStillTakesAStep)
+{
+  // Two PRM states 2 cm apart: the closed loop has arrived before its first step.
+  TransitionEstimatorParams params = testParams();
+  const double nominal = nominalTraverseTime(hop(0, 1, 0, 0, 0.02, 0), params);
+  EXPECT_EQ(nominal, params.dt_s);
+  const HopEstimate e = estimateHop(FreeSpace{}, hop(0, 1, 0, 0, 0.02, 0), params);
+  EXPECT_GT(e.nominal_time_s, 0.0);
+  EXPECT_EQ(e.probability, 1.0);
+}
+
 TEST(TransitionEstimator, FreeSpaceHopsSucceedAndWallsBlock)
 {
   const TransitionEstimatorParams params = testParams();
