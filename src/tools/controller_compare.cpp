@@ -76,8 +76,8 @@ void writeCsv(const std::string& path, const std::vector<uav_mdp_nav::core::Traj
     {
       out << name << ',' << s.time_s << ',' << s.pose.x << ',' << s.pose.y << ',' << s.pose.theta << ','
           << s.control.command.linear << ',' << s.control.command.angular << ','
-          << uav_mdp_nav::core::toString(s.control.mode) << ',' << s.control.error.position << ',' << s.control.error.theta
-          << '\n';
+          << uav_mdp_nav::core::toString(s.control.mode) << ',' << s.control.error.position << ','
+          << s.control.error.theta << '\n';
     }
   };
   write("dfl", dfl);

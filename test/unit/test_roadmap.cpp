@@ -202,8 +202,9 @@ TEST(Roadmap, ValidateAgainstMapNamesOffenders)
   roadmap.addEdge(1, 4);  // free
   const FclCollisionChecker fcl_checker(map, 0.25);
   const DistanceFieldChecker field(map, 0.25);
-  for (const uav_mdp_nav::core::FootprintChecker* checker : {static_cast<const uav_mdp_nav::core::FootprintChecker*>(&fcl_checker),
-                                                       static_cast<const uav_mdp_nav::core::FootprintChecker*>(&field)})
+  for (const uav_mdp_nav::core::FootprintChecker* checker :
+       {static_cast<const uav_mdp_nav::core::FootprintChecker*>(&fcl_checker),
+        static_cast<const uav_mdp_nav::core::FootprintChecker*>(&field)})
   {
     const auto problems = uav_mdp_nav::core::validateAgainstMap(roadmap, *checker);
     ASSERT_EQ(problems.size(), 2u);

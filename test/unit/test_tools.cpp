@@ -46,7 +46,10 @@ nlohmann::json jsonOf(const ToolRun& run)
   return nlohmann::json::parse(run.output.substr(start == std::string::npos ? 0 : start));
 }
 
-std::string source(const std::string& relative) { return std::string(UAV_SOURCE_DIR) + "/" + relative; }
+std::string source(const std::string& relative)
+{
+  return std::string(UAV_SOURCE_DIR) + "/" + relative;
+}
 }  // namespace
 
 TEST(ControllerCompareTool, PaperFig34Case)
@@ -86,9 +89,8 @@ TEST(ControllerCompareTool, BadPoseNamesTheFlag)
 
 TEST(RoadmapTool, ValidatesTheShippedPaperRoomRoadmap)
 {
-  const ToolRun run =
-      runTool("roadmap_tool", "--map " + source("maps/paper_room.yaml") + " --roadmap " +
-                                  source("maps/paper_room_roadmap.yaml"));
+  const ToolRun run = runTool("roadmap_tool", "--map " + source("maps/paper_room.yaml") + " --roadmap " +
+                                                  source("maps/paper_room_roadmap.yaml"));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json result = jsonOf(run);
   EXPECT_EQ(result["nodes"].get<int>(), 28);
@@ -97,8 +99,8 @@ TEST(RoadmapTool, ValidatesTheShippedPaperRoomRoadmap)
 
 TEST(RoadmapTool, RejectsARoadmapOnTheWrongMap)
 {
-  const ToolRun run = runTool("roadmap_tool", "--map " + source("maps/paper_room.yaml") + " --roadmap " +
-                                              source("maps/office_roadmap.yaml"));
+  const ToolRun run = runTool(
+      "roadmap_tool", "--map " + source("maps/paper_room.yaml") + " --roadmap " + source("maps/office_roadmap.yaml"));
   EXPECT_NE(run.exit_code, 0) << run.output;
 }
 
@@ -106,9 +108,10 @@ TEST(RoadmapTool, SameSeedReproducesTheShippedCorridorRoadmap)
 {
   const auto out = std::filesystem::temp_directory_path() / "uav_corridor_rebuilt.yaml";
   const ToolRun run = runTool("roadmap_tool", "--map " + source("maps/corridor.yaml") +
-                                              " --nodes 200 --seed 1 --planner prm --k 8 --out " + out.string());
+                                                  " --nodes 200 --seed 1 --planner prm --k 8 --out " + out.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  const auto slurp = [](const std::filesystem::path& path) {
+  const auto slurp = [](const std::filesystem::path& path)
+  {
     std::ifstream in(path);
     std::stringstream text;
     text << in.rdbuf();
