@@ -35,3 +35,17 @@ def run_node(node_type, *params):
     args = [binary, "__name:=" + name] + ["_%s:=%s" % p for p in params]
     done = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=60)
     return done.returncode, done.stdout.decode(errors="replace")
+
+
+def target_pose(x, y, theta, frame="map"):
+    """A geometry_msgs/PoseStamped target at (x, y) with heading theta, stamped now."""
+    from geometry_msgs.msg import PoseStamped
+
+    target = PoseStamped()
+    target.header.frame_id = frame
+    target.header.stamp = rospy.Time.now()
+    target.pose.position.x = x
+    target.pose.position.y = y
+    target.pose.orientation.z = math.sin(theta / 2.0)
+    target.pose.orientation.w = math.cos(theta / 2.0)
+    return target

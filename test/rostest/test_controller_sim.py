@@ -12,7 +12,7 @@ from geometry_msgs.msg import PoseStamped, Twist
 from nav_msgs.msg import Odometry
 from uav_mdp_nav.msg import ControllerStatus
 
-from rostest_helpers import wait_for, wrap, yaw_of
+from rostest_helpers import target_pose, wait_for, wrap, yaw_of
 
 EPSILON_M = 0.1
 HEADING_TOLERANCE_RAD = 0.05
@@ -54,14 +54,7 @@ class ControllerSimTest(unittest.TestCase):
             cls.cmds_since_mark.append(msg)
 
     def send_target(self, x, y, theta):
-        target = PoseStamped()
-        target.header.frame_id = "map"
-        target.header.stamp = rospy.Time.now()
-        target.pose.position.x = x
-        target.pose.position.y = y
-        target.pose.orientation.z = math.sin(theta / 2.0)
-        target.pose.orientation.w = math.cos(theta / 2.0)
-        self.target_pub.publish(target)
+        self.target_pub.publish(target_pose(x, y, theta))
 
     def status_for(self, x, y, mode):
         s = self.status

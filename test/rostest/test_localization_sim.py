@@ -17,7 +17,7 @@ from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
 from nav_msgs.msg import Odometry
 from uav_mdp_nav.msg import ControllerStatus, MarkerObservationArray
 
-from rostest_helpers import wait_for, wrap, yaw_of
+from rostest_helpers import target_pose, wait_for, wrap, yaw_of
 
 # Legs east along y = 0 (east wall markers), north (none in range: prediction only), west (west wall markers),
 # then a turn to face south (south wall markers).
@@ -77,14 +77,7 @@ class LocalizationSimTest(unittest.TestCase):
             cls.status = msg
 
     def send_target(self, x, y, theta):
-        target = PoseStamped()
-        target.header.frame_id = "map"
-        target.header.stamp = rospy.Time.now()
-        target.pose.position.x = x
-        target.pose.position.y = y
-        target.pose.orientation.z = math.sin(theta / 2.0)
-        target.pose.orientation.w = math.cos(theta / 2.0)
-        self.target_pub.publish(target)
+        self.target_pub.publish(target_pose(x, y, theta))
 
     def arrived_at(self, x, y):
         s = self.status

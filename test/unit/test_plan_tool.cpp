@@ -1,10 +1,7 @@
 // The plan tool as a user runs it: JSON fields, the cache reused by a second run (a restart), --no-cache, a
 // corrupt cache entry recomputed with a warning, --write-transitions, --export-mdp, and errors naming the id.
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -12,40 +9,17 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tool_runner.h"
+
 namespace
 {
-struct ToolRun
-{
-  int exit_code = -1;
-  std::string out;  // stdout
-  std::string err;  // stderr
-};
+using uav_mdp_nav::test::ToolRun;
 
 ToolRun runPlan(const std::string& args)
 {
-  const std::string err_file =
-      (std::filesystem::temp_directory_path() / ("plan_err_" + std::to_string(::getpid()))).string();
   const std::string maps = std::string(UAV_SOURCE_DIR) + "/maps/";
-  const std::string command = std::string(UAV_TOOL_DIR) + "/plan --map " + maps + "paper_room.yaml --roadmap " + maps +
-                              "paper_room_roadmap.yaml --samples 40 --threads 1 " + args + " 2>" + err_file;
-  ToolRun run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr)
-  {
-    return run;
-  }
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-  {
-    run.out.append(buffer.data(), n);
-  }
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream err(err_file);
-  run.err.assign(std::istreambuf_iterator<char>(err), std::istreambuf_iterator<char>());
-  std::filesystem::remove(err_file);
-  return run;
+  return uav_mdp_nav::test::runTool("plan", "--map " + maps + "paper_room.yaml --roadmap " + maps +
+                                                "paper_room_roadmap.yaml --samples 40 --threads 1 " + args);
 }
 
 std::string freshDirectory(const std::string& name)

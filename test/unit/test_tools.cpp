@@ -1,8 +1,5 @@
 // The command-line tools, run as a user runs them: exit codes, JSON on stdout, files written.
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -11,39 +8,25 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tool_runner.h"
+
 namespace
 {
-struct ToolRun
-{
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
+using uav_mdp_nav::test::ToolRun;
 
+/// stdout and stderr together: these tests look for messages in either.
 ToolRun runTool(const std::string& tool, const std::string& args)
 {
-  const std::string command = std::string(UAV_TOOL_DIR) + "/" + tool + " " + args + " 2>&1";
-  ToolRun run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr)
-  {
-    return run;
-  }
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-  {
-    run.output.append(buffer.data(), n);
-  }
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  ToolRun run = uav_mdp_nav::test::runTool(tool, args);
+  run.out += run.err;
   return run;
 }
 
 nlohmann::json jsonOf(const ToolRun& run)
 {
   // Tools print one JSON document on stdout; stderr (merged here) only carries progress and errors before it.
-  const auto start = run.output.find('{');
-  return nlohmann::json::parse(run.output.substr(start == std::string::npos ? 0 : start));
+  const auto start = run.out.find('{');
+  return nlohmann::json::parse(run.out.substr(start == std::string::npos ? 0 : start));
 }
 
 std::string source(const std::string& relative)
@@ -56,7 +39,7 @@ TEST(ControllerCompareTool, PaperFig34Case)
 {
   const auto csv = std::filesystem::temp_directory_path() / "uav_controller_compare_test.csv";
   const ToolRun run = runTool("controller_compare", "--start 0,0,1.5 --target 1,4,0 --csv " + csv.string());
-  ASSERT_EQ(run.exit_code, 0) << run.output;
+  ASSERT_EQ(run.exit_code, 0) << run.out;
   const nlohmann::json result = jsonOf(run);
   EXPECT_LT(result["switching"]["final_heading_error_rad"].get<double>(), 0.02);
   EXPECT_LT(result["switching"]["final_position_error_m"].get<double>(), 0.1);
@@ -78,20 +61,20 @@ TEST(ControllerCompareTool, BadPoseNamesTheFlag)
 {
   ToolRun run = runTool("controller_compare", "--start 1,2 --target 1,4,0");
   EXPECT_NE(run.exit_code, 0);
-  EXPECT_NE(run.output.find("--start"), std::string::npos) << run.output;
+  EXPECT_NE(run.out.find("--start"), std::string::npos) << run.out;
   run = runTool("controller_compare", "--start 0,0,0 --target 1,nan,0");
   EXPECT_NE(run.exit_code, 0);
-  EXPECT_NE(run.output.find("--target"), std::string::npos) << run.output;
+  EXPECT_NE(run.out.find("--target"), std::string::npos) << run.out;
   run = runTool("controller_compare", "--dt -0.1");
   EXPECT_NE(run.exit_code, 0);
-  EXPECT_NE(run.output.find("dt_s"), std::string::npos) << run.output;
+  EXPECT_NE(run.out.find("dt_s"), std::string::npos) << run.out;
 }
 
 TEST(RoadmapTool, ValidatesTheShippedPaperRoomRoadmap)
 {
   const ToolRun run = runTool("roadmap_tool", "--map " + source("maps/paper_room.yaml") + " --roadmap " +
                                                   source("maps/paper_room_roadmap.yaml"));
-  ASSERT_EQ(run.exit_code, 0) << run.output;
+  ASSERT_EQ(run.exit_code, 0) << run.out;
   const nlohmann::json result = jsonOf(run);
   EXPECT_EQ(result["nodes"].get<int>(), 28);
   EXPECT_EQ(result["components"].get<int>(), 1);
@@ -101,7 +84,7 @@ TEST(RoadmapTool, RejectsARoadmapOnTheWrongMap)
 {
   const ToolRun run = runTool(
       "roadmap_tool", "--map " + source("maps/paper_room.yaml") + " --roadmap " + source("maps/office_roadmap.yaml"));
-  EXPECT_NE(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.exit_code, 0) << run.out;
 }
 
 TEST(RoadmapTool, SameSeedReproducesTheShippedCorridorRoadmap)
@@ -109,7 +92,7 @@ TEST(RoadmapTool, SameSeedReproducesTheShippedCorridorRoadmap)
   const auto out = std::filesystem::temp_directory_path() / "uav_corridor_rebuilt.yaml";
   const ToolRun run = runTool("roadmap_tool", "--map " + source("maps/corridor.yaml") +
                                                   " --nodes 200 --seed 1 --planner prm --k 8 --out " + out.string());
-  ASSERT_EQ(run.exit_code, 0) << run.output;
+  ASSERT_EQ(run.exit_code, 0) << run.out;
   const auto slurp = [](const std::filesystem::path& path)
   {
     std::ifstream in(path);
@@ -124,5 +107,5 @@ TEST(RoadmapTool, MissingMapIsAClearError)
 {
   const ToolRun run = runTool("roadmap_tool", "--map /nonexistent/map.yaml --nodes 10 --out /tmp/x.yaml");
   EXPECT_NE(run.exit_code, 0);
-  EXPECT_NE(run.output.find("/nonexistent/map.yaml"), std::string::npos) << run.output;
+  EXPECT_NE(run.out.find("/nonexistent/map.yaml"), std::string::npos) << run.out;
 }
