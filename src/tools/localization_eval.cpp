@@ -2,14 +2,17 @@
 // room with markers, without ROS. Prints error, consistency and detector-timing statistics as JSON.
 #include <cmath>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "uav_mdp_nav/core/line_of_sight.h"
 #include "uav_mdp_nav/core/localization_flight.h"
 #include "uav_mdp_nav/core/marker_map.h"
+#include "uav_mdp_nav/core/occupancy_map.h"
 
 int main(int argc, char** argv)
 {
@@ -22,10 +25,15 @@ int main(int argc, char** argv)
   std::string prediction = "command";
   uav_mdp_nav::core::LocalizationFlightConfig config;
   config.simulator.initial_pose = {0.0, 0.0, 0.0};
-  config.waypoints = {{4.0, 0.0, 1.57}, {4.0, 6.0, 3.14}, {0.0, 6.0, -1.57}, {0.0, 0.0, 0.0}};
+  // paper_room's collision-free loop (config/localization_waypoints.yaml): through the middle gap of the central
+  // wall, back by the east passage.
+  config.waypoints = {{1.5, 0.0, 1.57}, {1.75, 4.2, 0.0},  {3.9, 4.2, -1.57},
+                      {3.9, 1.8, 3.14}, {0.0, 1.8, -1.57}, {0.0, 0.0, 0.0}};
+  std::string map_path;
   config.renderer.blur_sigma_px = 0.5;
   config.renderer.pixel_noise_std = 2.0;
   app.add_option("--markers", markers_path, "marker map YAML (e.g. maps/paper_room_markers.yaml)")->required();
+  app.add_option("--map", map_path, "occupancy map YAML whose walls hide markers (e.g. maps/paper_room.yaml)");
   app.add_option("--runs", runs, "number of seeded flights")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "base seed; run i uses a stream derived from it")->capture_default_str();
   app.add_flag("--json", json_only, "print only the JSON summary");
@@ -54,11 +62,20 @@ int main(int argc, char** argv)
   try
   {
     const uav_mdp_nav::core::MarkerMap markers = uav_mdp_nav::core::MarkerMap::loadYaml(markers_path);
+    std::optional<uav_mdp_nav::core::OccupancyMap> map;
+    uav_mdp_nav::core::LineOfSightFn line_of_sight;
+    if (!map_path.empty())
+    {
+      map.emplace(uav_mdp_nav::core::OccupancyMap::loadFromYaml(map_path));
+      line_of_sight = [&map](double x0, double y0, double x1, double y1)
+      { return uav_mdp_nav::core::lineOfSightFree(*map, x0, y0, x1, y1); };
+    }
     uav_mdp_nav::core::LocalizationFlightStats total;
     for (int run = 0; run < runs; ++run)
     {
       const uav_mdp_nav::core::LocalizationFlightStats stats = uav_mdp_nav::core::runLocalizationFlight(
-          config, markers, uav_mdp_nav::core::RandomSource::streamSeed(seed, static_cast<std::uint64_t>(run)));
+          config, markers, uav_mdp_nav::core::RandomSource::streamSeed(seed, static_cast<std::uint64_t>(run)),
+          line_of_sight);
       if (!json_only)
       {
         std::cerr << "run " << run << ": rmse_position_m " << stats.rmsePosition() << ", nees_mean " << stats.neesMean()
