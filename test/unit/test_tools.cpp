@@ -109,3 +109,23 @@ TEST(RoadmapTool, MissingMapIsAClearError)
   EXPECT_NE(run.exit_code, 0);
   EXPECT_NE(run.out.find("/nonexistent/map.yaml"), std::string::npos) << run.out;
 }
+
+TEST(LocalizationEvalTool, OneFlightWithWallsHidingMarkers)
+{
+  const ToolRun run = runTool("localization_eval", "--markers " + source("maps/paper_room_markers.yaml") + " --map " +
+                                                       source("maps/paper_room.yaml") + " --runs 1 --json");
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  const nlohmann::json result = jsonOf(run);
+  EXPECT_EQ(result["waypoints_reached"].get<int>(), result["waypoints_total"].get<int>());
+  EXPECT_LT(result["rmse_position_m"].get<double>(), 0.10);
+  EXPECT_GT(result["detection_rate"].get<double>(), 0.8);
+  EXPECT_TRUE(result["unknown_ids"].empty());
+}
+
+TEST(LocalizationEvalTool, MissingMapIsAClearError)
+{
+  const ToolRun run = runTool("localization_eval", "--markers " + source("maps/paper_room_markers.yaml") +
+                                                       " --map /nonexistent/room.yaml --runs 1 --json");
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.out.find("/nonexistent/room.yaml"), std::string::npos) << run.out;
+}
