@@ -87,6 +87,8 @@ set(UAV_CORE_SOURCES
   src/core/timed_ekf.cpp
   src/core/roadmap_graph.cpp
   src/core/planner.cpp
+  src/core/turn_time.cpp
+  src/core/arrival_heading_mdp.cpp
   src/core/transition_cache.cpp
   src/core/roadmap_transitions_file.cpp
   src/core/roadmap_estimation.cpp
@@ -223,6 +225,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_timed_ekf test/unit/test_timed_ekf.cpp)
   uav_add_unit_test(test_estimation_error test/unit/test_estimation_error.cpp)
   uav_add_unit_test(test_planner test/unit/test_planner.cpp)
+  uav_add_unit_test(test_turn_pricing test/unit/test_turn_pricing.cpp)
   uav_add_unit_test(test_transition_cache test/unit/test_transition_cache.cpp)
   uav_add_unit_test(test_paper_room_planning test/unit/test_paper_room_planning.cpp)
   uav_add_unit_test(test_ekf_rollout test/unit/test_ekf_rollout.cpp)

@@ -86,3 +86,6 @@ max_angular_speed_radps: 0.5  # |w| limit (rad/s), > 0
 # --- the MDP
 time_weight: 0.1              # R2's weight of eq. 11 (>= 0; 0 = R1). Each hop costs up to this, so with 0.5 no
                               # 5-8 hop route of paper_room is worth flying (the plan request then fails, saying so)
+price_turns: true             # the MDPs' time includes the turn in place at every state (timed with the controller
+                              # above; a state remembers the hop it arrived by): R2 trades it, R1 breaks ties with it
+                              # (safest, then fastest). false: the hops' times alone, the paper's T of eq. 11

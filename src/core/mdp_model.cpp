@@ -34,11 +34,15 @@ std::string MdpParams::validate() const
   return FieldCheck("mdp")
       .inRange("discount", discount, 0.0, 1.0, /*low_open=*/true)
       .nonNegative("time_weight", time_weight)
+      .nonNegative("max_time_s", max_time_s)
       .error();
 }
 
 MdpModel::MdpModel(const TransitionGraph& graph, int goal, const MdpParams& params)
-  : num_states_(graph.num_states), goal_(goal), params_(params), max_nominal_time_s_(graph.maxNominalTime())
+  : num_states_(graph.num_states),
+    goal_(goal),
+    params_(params),
+    max_nominal_time_s_(params.max_time_s > 0.0 ? params.max_time_s : graph.maxNominalTime())
 {
   graph.throwIfInvalid();
   const std::string params_error = params.validate();

@@ -100,16 +100,42 @@ std::string PlannerParams::validate() const
   {
     error << "planner 'max_linear_speed_mps' must be finite and > 0, got " << max_linear_speed_mps;
   }
-  return error.str().empty() ? policy_iteration.validate() : error.str();
+  else if (!(std::isfinite(control_dt_s) && control_dt_s > 0.0))
+  {
+    error << "planner 'control_dt_s' must be finite and > 0, got " << control_dt_s;
+  }
+  if (!error.str().empty())
+  {
+    return error.str();
+  }
+  const std::string controller_error = controller.validate();
+  return controller_error.empty() ? policy_iteration.validate() : controller_error;
 }
 
-Planner::Planner(const Roadmap& roadmap, const std::vector<HopEstimate>& estimates, const PlannerParams& params)
-  : roadmap_(roadmap), estimates_(estimates), params_(params), graph_(buildTransitionGraph(roadmap, estimates))
+namespace
+{
+const PlannerParams& validated(const PlannerParams& params)
 {
   const std::string error = params.validate();
   if (!error.empty())
   {
     throw std::invalid_argument(error);
+  }
+  return params;
+}
+}  // namespace
+
+Planner::Planner(const Roadmap& roadmap, const std::vector<HopEstimate>& estimates, const PlannerParams& params)
+  : roadmap_(roadmap),
+    estimates_(estimates),
+    params_(validated(params)),
+    graph_(buildTransitionGraph(roadmap, estimates)),
+    turns_(params.controller, params.control_dt_s)
+{
+  for (int s = 0; s < graph_.index.size(); ++s)
+  {
+    const RoadmapNode& node = roadmap_.node(graph_.index.idOf(s));
+    positions_.push_back({node.x, node.y});
   }
 }
 
@@ -130,12 +156,17 @@ int Planner::indexOrThrow(int id, const char* role) const
   return index;
 }
 
-PlanResult Planner::plan(int start_id, int goal_id, PlanningAlgorithm algorithm) const
+PlanResult Planner::plan(int start_id, int goal_id, PlanningAlgorithm algorithm, double start_heading_rad) const
 {
   const int start = indexOrThrow(start_id, "start");
   const int goal = indexOrThrow(goal_id, "goal");
+  if (std::isinf(start_heading_rad))
+  {
+    throw PlanningError("start heading must be finite (or NaN: unknown), got " + std::to_string(start_heading_rad));
+  }
   const auto clock = std::chrono::steady_clock::now();
-  PlanResult result = algorithm == PlanningAlgorithm::Astar ? planAstar(start, goal) : planMdp(start, goal, algorithm);
+  PlanResult result = algorithm == PlanningAlgorithm::Astar ? planAstar(start, goal, start_heading_rad)
+                                                            : planMdp(start, goal, algorithm, start_heading_rad);
   result.solve_time_s = secondsSince(clock);
   result.algorithm = algorithm;
   result.start_id = start_id;
@@ -143,7 +174,7 @@ PlanResult Planner::plan(int start_id, int goal_id, PlanningAlgorithm algorithm)
   return result;
 }
 
-PlanResult Planner::planAstar(int start, int goal) const
+PlanResult Planner::planAstar(int start, int goal, double start_heading_rad) const
 {
   const int goal_id = graph_.index.idOf(goal);
   const AstarResult astar =
@@ -163,7 +194,7 @@ PlanResult Planner::planAstar(int start, int goal) const
     next[astar.path[k]] = astar.path[k + 1];
   }
   fillPolicy(next, goal, time_to_goal, &result);
-  fillPath(astar.path, &result);
+  fillPath(astar.path, start_heading_rad, &result);
   result.value_at_start = result.path_nominal_time_s;
   result.iterations = astar.expanded_states;
   return result;
@@ -181,7 +212,20 @@ MdpModel Planner::mdpModel(int goal_id, PlanningAlgorithm algorithm) const
   return MdpModel(graph_.graph, indexOrThrow(goal_id, "goal"), mdp);
 }
 
-PlanResult Planner::planMdp(int start, int goal, PlanningAlgorithm algorithm) const
+MdpSolution Planner::solve(const TransitionGraph& graph, int goal, PlanningAlgorithm algorithm, double max_time_s) const
+{
+  if (algorithm == PlanningAlgorithm::MdpR1)
+  {
+    return solveSafestThenFastest(graph, goal, params_.policy_iteration);
+  }
+  MdpParams mdp;
+  mdp.reward = RewardKind::R2TimePenalized;
+  mdp.time_weight = params_.time_weight;
+  mdp.max_time_s = max_time_s;  // the roadmap's MaxT, also on the arrival-heading graph: the same weight per second
+  return solvePolicyIteration(MdpModel(graph, goal, mdp), params_.policy_iteration);
+}
+
+PlanResult Planner::planMdp(int start, int goal, PlanningAlgorithm algorithm, double start_heading_rad) const
 {
   const MdpModel model = mdpModel(graph_.index.idOf(goal), algorithm);
   if (!model.goalReachable(start))
@@ -189,20 +233,43 @@ PlanResult Planner::planMdp(int start, int goal, PlanningAlgorithm algorithm) co
     throw PlanningError("goal state " + std::to_string(graph_.index.idOf(goal)) + " is unreachable from start state " +
                         std::to_string(graph_.index.idOf(start)) + " (no path of hops with success probability > 0)");
   }
-  const MdpSolution solution = solvePolicyIteration(model, params_.policy_iteration);
+  // Every state's policy on the roadmap graph (hop times only: after a missed hop the heading is anyone's guess);
+  // then, with turns priced, the start's route from the arrival-heading MDP overrides it on the route's states.
+  MdpSolution solution = solve(graph_.graph, goal, algorithm, model.maxNominalTime());
   PlanResult result;
   result.iterations = solution.iterations;
   result.value_at_start = solution.value[start];
-  if (algorithm == PlanningAlgorithm::MdpR2 && start != goal && !(solution.value[start] > 0.0))
+  std::vector<int> route;
+  if (params_.price_turns && start != goal)
+  {
+    const ArrivalHeadingGraph derived =
+        buildArrivalHeadingGraph(graph_.graph, positions_, start, start_heading_rad, goal, turns_);
+    const MdpSolution priced = solve(derived.graph, derived.goal, algorithm, model.maxNominalTime());
+    result.iterations += priced.iterations;
+    result.value_at_start = priced.value[derived.start];
+    route = arrivalHeadingRoute(derived, priced.policy);
+    for (int d = derived.start; !route.empty() && d != derived.goal; d = priced.policy[d])
+    {
+      solution.policy[derived.state[d]] = derived.state[priced.policy[d]];
+      solution.value[derived.state[d]] = priced.value[d];
+    }
+  }
+  if (algorithm == PlanningAlgorithm::MdpR2 && start != goal && !(result.value_at_start > 0.0))
   {
     std::ostringstream message;
     message << "no plan worth flying: the R2 value at start state " << graph_.index.idOf(start) << " is "
-            << solution.value[start] << " <= 0 (time_weight " << params_.time_weight
+            << result.value_at_start << " <= 0 (time_weight " << params_.time_weight
             << "): every way to the goal costs more than it earns, and R2's optimum is to fail cheaply; fly "
                "mdp_r1 or lower time_weight";
     result.worth_flying = false;
     result.message = message.str();
     return result;
+  }
+  if (params_.price_turns && start != goal && route.empty())
+  {
+    // Only if the arrival-heading policy revisits a state (never seen): fly the roadmap graph's policy instead.
+    result.message = "the turn-priced route revisits a state; flying the hop-time policy";
+    result.value_at_start = solution.value[start];
   }
   const PolicyPath path = followPolicy(solution.policy, start, goal);
   if (path.end != PathEnd::ReachedGoal)  // proven not to happen for R1 and for R2 with V > 0 (docs/mdp_notes.md)
@@ -211,13 +278,18 @@ PlanResult Planner::planMdp(int start, int goal, PlanningAlgorithm algorithm) co
                            " does not reach the goal: " + toString(path.end));
   }
   fillPolicy(solution.policy, goal, solution.value, &result);
-  fillPath(path.states, &result);
+  fillPath(path.states, start_heading_rad, &result);
   return result;
 }
 
 void Planner::fillPolicy(const Policy& policy, int goal, const std::vector<double>& values, PlanResult* result) const
 {
-  const PolicyOutcomes outcomes = policyOutcomes(graph_.graph, policy, goal);
+  TurnTimeFn turn_time_s;
+  if (params_.price_turns)
+  {
+    turn_time_s = [this](int from, int via, int to) { return turnTimeAt(positions_, from, via, to, turns_); };
+  }
+  const PolicyOutcomes outcomes = policyOutcomes(graph_.graph, policy, goal, turn_time_s);
   for (int s = 0; s < graph_.index.size(); ++s)
   {
     result->policy_states.push_back(graph_.index.idOf(s));
@@ -228,16 +300,23 @@ void Planner::fillPolicy(const Policy& policy, int goal, const std::vector<doubl
   result->policy_time_to_goal_s = outcomes.time_to_goal_s;
 }
 
-void Planner::fillPath(const std::vector<int>& index_path, PlanResult* result) const
+void Planner::fillPath(const std::vector<int>& index_path, double start_heading_rad, PlanResult* result) const
 {
   result->path.clear();
   result->hop_probabilities.clear();
+  result->path_turn_time_s = 0.0;
   for (std::size_t k = 0; k < index_path.size(); ++k)
   {
     result->path.push_back(graph_.index.idOf(index_path[k]));
     if (k + 1 < index_path.size())
     {
       result->hop_probabilities.push_back(graph_.graph.findEdge(index_path[k], index_path[k + 1])->success_probability);
+      const PlanarPoint& from = positions_[index_path[k]];
+      const PlanarPoint& to = positions_[index_path[k + 1]];
+      const double hop_heading = std::atan2(to.y - from.y, to.x - from.x);
+      result->path_turn_time_s +=
+          k == 0 ? turns_.seconds(start_heading_rad, hop_heading)
+                 : turnTimeAt(positions_, index_path[k - 1], index_path[k], index_path[k + 1], turns_);
     }
   }
   result->path_success_probability = pathSuccessProbability(graph_.graph, index_path);

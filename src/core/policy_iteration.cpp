@@ -341,5 +341,39 @@ MdpSolution solvePolicyIteration(const MdpModel& model, const PolicyIterationOpt
   return solution;
 }
 
+MdpSolution solveSafestThenFastest(const TransitionGraph& graph, int goal, const PolicyIterationOptions& options)
+{
+  MdpParams safest;
+  safest.reward = RewardKind::R1GoalReached;
+  MdpSolution solution = solvePolicyIteration(MdpModel(graph, goal, safest), options);
+
+  // Keep only the V-greedy hops; among them every proper policy reaches the goal with probability V, and a
+  // policy circling certain hops costs infinite time, so minimizing time picks a proper one.
+  TransitionGraph greedy(graph.num_states);
+  for (int s = 0; s < graph.num_states; ++s)
+  {
+    for (const TransitionEdge& edge : graph.out_edges[s])
+    {
+      const double q = edge.success_probability * ((edge.to == goal ? 1.0 : 0.0) + solution.value[edge.to]);
+      if (s != goal && q > 0.0 && q >= solution.value[s] - kImprovementMargin)
+      {
+        greedy.addEdge(s, edge.to, edge.success_probability, edge.nominal_time_s);
+      }
+    }
+  }
+  if (greedy.numEdges() == 0)
+  {
+    return solution;  // the goal is reachable from nowhere (or only the goal itself): nothing to break
+  }
+  MdpParams fastest;
+  fastest.reward = RewardKind::R2TimePenalized;
+  fastest.time_weight = 1.0;  // any weight > 0: the success term is the same for every candidate policy
+  const MdpSolution tie_broken = solvePolicyIteration(MdpModel(greedy, goal, fastest), options);
+  solution.policy = tie_broken.policy;
+  solution.iterations += tie_broken.iterations;
+  solution.converged = solution.converged && tie_broken.converged;
+  return solution;
+}
+
 }  // namespace core
 }  // namespace uav_mdp_nav

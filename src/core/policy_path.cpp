@@ -134,7 +134,8 @@ double pathExpectedSuccessfulTime(const TransitionGraph& graph, const std::vecto
   return time_s;
 }
 
-PolicyOutcomes policyOutcomes(const TransitionGraph& graph, const Policy& policy, int goal)
+PolicyOutcomes policyOutcomes(const TransitionGraph& graph, const Policy& policy, int goal,
+                              const TurnTimeFn& turn_time_s)
 {
   const int n = graph.num_states;
   if (static_cast<int>(policy.size()) != n)
@@ -191,6 +192,10 @@ PolicyOutcomes policyOutcomes(const TransitionGraph& graph, const Policy& policy
         const TransitionEdge& edge = requireEdge(graph, from, to);
         p *= edge.success_probability;
         t += edge.nominal_time_s;
+        if (turn_time_s && to != goal && policy[to] >= 0)
+        {
+          t += turn_time_s(from, to, policy[to]);  // facing policy[to] at `to` before its hop
+        }
       }
       else if (to >= 0 && to < n)
       {

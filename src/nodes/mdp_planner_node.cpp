@@ -10,6 +10,7 @@
 // not from /map: the cache key hashes the file, and the distance field is built from the map's own cells.
 #include <atomic>
 #include <condition_variable>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -56,7 +57,7 @@ public:
       throw ParamError("parameter '" + pnh.resolveName("footprint_radius_m") + "' must be >= 0 (0: the roadmap's)");
     }
     estimator_params_ = loadTransitionEstimatorParams(pnh);
-    planner_params_ = loadPlannerParams(pnh, estimator_params_.controller.max_linear_speed_mps);
+    planner_params_ = loadPlannerParams(pnh, estimator_params_);
     map_yaml_bytes_ = readFileBytes(map_file);
     map_ = std::make_unique<OccupancyMap>(OccupancyMap::loadFromYaml(map_file));
     if (use_cache)
@@ -241,7 +242,9 @@ private:
     }
     try
     {
-      const PlanResult result = ready.planner->plan(request.start_state, request.goal_state, algorithm);
+      const double start_heading =
+          request.use_start_heading ? request.start_heading_rad : std::numeric_limits<double>::quiet_NaN();
+      const PlanResult result = ready.planner->plan(request.start_state, request.goal_state, algorithm, start_heading);
       if (!result.worth_flying)
       {
         response.message = result.message;

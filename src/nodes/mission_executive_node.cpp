@@ -559,6 +559,8 @@ private:
       return {Outcome::INVALID_START, why.str()};
     }
     uav_mdp_nav::Plan plan;
+    plan.request.use_start_heading = true;  // the first turn in place is priced from where the drone faces
+    plan.request.start_heading_rad = belief.theta;
     if (!callPlanner(m, start_state, goal_state, algorithm_text, &plan, &ending))
     {
       return ending;
@@ -688,8 +690,9 @@ private:
           {
             path << (k ? "-" : "") << plan->response.path[k];
           }
-          ROS_INFO("mission_executive: %s plan %s: predicted success %.3f, nominal %.1f s", algorithm.c_str(),
-                   path.str().c_str(), plan->response.path_success_probability, plan->response.path_nominal_time_s);
+          ROS_INFO("mission_executive: %s plan %s: predicted success %.3f, nominal %.1f s + %.1f s of turns",
+                   algorithm.c_str(), path.str().c_str(), plan->response.path_success_probability,
+                   plan->response.path_nominal_time_s, plan->response.path_turn_time_s);
           return true;
         }
         const std::string& message = plan->response.message;

@@ -37,6 +37,7 @@ void toResponse(const core::PlanResult& result, uav_mdp_nav::Plan::Response* res
   response->hop_probabilities = result.hop_probabilities;
   response->path_success_probability = result.path_success_probability;
   response->path_nominal_time_s = result.path_nominal_time_s;
+  response->path_turn_time_s = result.path_turn_time_s;
   response->policy_states.assign(result.policy_states.begin(), result.policy_states.end());
   response->policy_next.assign(result.policy_next.begin(), result.policy_next.end());
   response->value = result.value_at_start;

@@ -69,11 +69,15 @@ core::EkfRolloutParams loadEkfRolloutParams(const ros::NodeHandle& nh)
   return requireValid(nh, params);
 }
 
-core::PlannerParams loadPlannerParams(const ros::NodeHandle& nh, double max_linear_speed_mps)
+core::PlannerParams loadPlannerParams(const ros::NodeHandle& nh, const core::TransitionEstimatorParams& estimator)
 {
   core::PlannerParams params;
   loadParam(nh, "time_weight", params.time_weight);
-  params.max_linear_speed_mps = max_linear_speed_mps;
+  loadParam(nh, "price_turns", params.price_turns);
+  // The estimator's controller: its speed bounds A*'s heuristic, its heading law times the turns in place.
+  params.max_linear_speed_mps = estimator.controller.max_linear_speed_mps;
+  params.controller = estimator.controller;
+  params.control_dt_s = estimator.dt_s;
   return requireValid(nh, params);
 }
 

@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "uav_mdp_nav/core/planner.h"
 #include "uav_mdp_nav/core/roadmap.h"
 #include "uav_mdp_nav/core/transition_estimator.h"
 
@@ -50,6 +51,24 @@ inline void addEkfStartOptions(CLI::App& app, core::EkfRolloutParams& ekf)
       ->capture_default_str();
   app.add_option("--ekf-warmup", ekf.warmup_s, "EKF rollouts: hover this long at s before each hop, observing, s")
       ->capture_default_str();
+}
+
+/// --time-weight, --hop-times-only: the planner's options.
+inline void addPlannerOptions(CLI::App& app, core::PlannerParams& planner, bool& hop_times_only)
+{
+  app.add_option("--time-weight", planner.time_weight, "R2's time weight (eq. 11), >= 0")->capture_default_str();
+  app.add_flag("--hop-times-only", hop_times_only,
+               "the MDPs' time is the hops' alone (the paper's T): do not price the turns in place between them");
+}
+
+/// The planner flies the estimator's controller: its speed bounds A*'s heuristic, its heading law times the turns.
+inline void matchPlannerToEstimator(const core::TransitionEstimatorParams& params, bool hop_times_only,
+                                    core::PlannerParams* planner)
+{
+  planner->max_linear_speed_mps = params.controller.max_linear_speed_mps;
+  planner->controller = params.controller;
+  planner->control_dt_s = params.dt_s;
+  planner->price_turns = !hop_times_only;
 }
 
 /// --footprint-radius, --cache-dir, --no-cache.

@@ -182,6 +182,7 @@ json summaryJson(const Evaluation& e)
               {"edge_probabilities", e.plan.hop_probabilities},
               {"predicted_success_probability", e.plan.path_success_probability},
               {"path_nominal_time_s", e.plan.path_nominal_time_s},
+              {"path_turn_time_s", e.plan.path_turn_time_s},
               {"runs", 0}};
   if (!e.flown)
   {
@@ -319,6 +320,7 @@ int main(int argc, char** argv)
   params.estimation_error.heading_std_rad = 0.02;
   params.estimation_error.correlation_time_s = 3.0;
   PlannerParams planner_params;
+  bool hop_times_only = false;
   MissionConfig mission;
 
   app.add_option("--map", map_path, "map_server YAML of the map")->required()->check(CLI::ExistingFile);
@@ -361,7 +363,7 @@ int main(int argc, char** argv)
                "estimate with the EKF inside Algorithm 1's rollouts (BeliefModel::Ekf: readings, ideal observations "
                "of --markers, walls hiding them) instead of the belief-error model above");
   addEkfStartOptions(app, params.ekf_rollout);  // with --belief-aware
-  app.add_option("--time-weight", planner_params.time_weight, "R2's time weight (eq. 11), >= 0")->capture_default_str();
+  addPlannerOptions(app, planner_params, hop_times_only);
   addCacheOptions(app, footprint_radius_m, cache_dir, no_cache);
   app.add_flag("--calibration", calibration, "print the calibration table (always in the JSON) on stderr");
   app.add_flag("--quiet", quiet, "no progress on stderr");
@@ -397,7 +399,7 @@ int main(int argc, char** argv)
     }
     applyNoise(noise_preset, noise_eta, noise_sigma, &params, &mission);
     params.threads = threads;
-    planner_params.max_linear_speed_mps = params.controller.max_linear_speed_mps;
+    matchPlannerToEstimator(params, hop_times_only, &planner_params);
     mission.margin_m = params.margin_m;
     mission.observations = camera ? ObservationSource::Camera : ObservationSource::Ideal;
     const OccupancyMap map = OccupancyMap::loadFromYaml(map_path);
@@ -440,7 +442,7 @@ int main(int argc, char** argv)
     std::vector<Evaluation> evaluations;
     for (PlanningAlgorithm algorithm : algorithms)
     {
-      Evaluation e{algorithm, planner.plan(start_id, goal_id, algorithm), false, {}, {}, {}};
+      Evaluation e{algorithm, planner.plan(start_id, goal_id, algorithm, start_heading), false, {}, {}, {}};
       if (!e.plan.worth_flying)
       {
         std::cerr << "evaluate: " << toString(algorithm) << ": " << e.plan.message << " (not flown)" << std::endl;
@@ -530,6 +532,7 @@ int main(int argc, char** argv)
             {"heading_std_rad", params.estimation_error.heading_std_rad},
             {"correlation_time_s", params.estimation_error.correlation_time_s}}},
           {"time_weight", planner_params.time_weight},
+          {"turns_priced", planner_params.price_turns},
           {"belief_model", toString(params.belief_model)},
           {"ekf_rollout", belief_aware ? json{{"initial_position_std_m", params.ekf_rollout.initial_position_std_m},
                                               {"initial_heading_std_rad", params.ekf_rollout.initial_heading_std_rad},

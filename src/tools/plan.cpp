@@ -59,6 +59,7 @@ nlohmann::json resultToJson(const PlanResult& result)
           {"edge_probabilities", result.hop_probabilities},
           {"path_success_probability", result.path_success_probability},
           {"path_nominal_time_s", result.path_nominal_time_s},
+          {"path_turn_time_s", result.path_turn_time_s},
           {"value_at_start", finiteOrNull(result.value_at_start)},
           {"policy", policy},
           {"policy_values", values},
@@ -78,8 +79,8 @@ void printSummary(const PlanResult& result)
   {
     std::cout << (k ? "-" : "") << result.path[k];
   }
-  std::printf("  success %.4f  nominal %.1f s  (solved in %.3f ms)\n", result.path_success_probability,
-              result.path_nominal_time_s, 1e3 * result.solve_time_s);
+  std::printf("  success %.4f  nominal %.1f s + turns %.1f s  (solved in %.3f ms)\n", result.path_success_probability,
+              result.path_nominal_time_s, result.path_turn_time_s, 1e3 * result.solve_time_s);
 }
 
 /// The estimator's settings from the flags; "none" / "default" / "high" presets for eq. 4's motion noise.
@@ -111,9 +112,14 @@ int main(int argc, char** argv)
   double footprint_radius_m = kDefaultFootprintRadiusM;
   TransitionEstimatorParams params;
   PlannerParams planner_params;
+  bool hop_times_only = false;
+  double start_heading = std::numeric_limits<double>::quiet_NaN();
   app.add_option("--map", map_path, "map_server YAML of the map")->required()->check(CLI::ExistingFile);
   app.add_option("--roadmap", roadmap_path, "roadmap YAML")->required()->check(CLI::ExistingFile);
   app.add_option("--start", start_id, "start state id")->required();
+  app.add_option("--start-heading", start_heading,
+                 "the drone's heading at the start, rad (prices the first turn; "
+                 "default: unknown, the first turn is free)");
   app.add_option("--goal", goal_id, "goal state id")->required();
   app.add_option("--algorithm", algorithm_name, "astar, mdp_r1, mdp_r2 or all")->capture_default_str();
   addSamplingOptions(app, params, "r of Algorithm 1: a rollout ending >= r from s' failed, m");
@@ -123,7 +129,7 @@ int main(int argc, char** argv)
   app.add_option("--dt", params.dt_s, "control and integration step of the rollouts, s")->capture_default_str();
   app.add_option("--time-limit-factor", params.time_limit_factor, "a rollout may fly this times the nominal time")
       ->capture_default_str();
-  app.add_option("--time-weight", planner_params.time_weight, "R2's time weight (eq. 11), >= 0")->capture_default_str();
+  addPlannerOptions(app, planner_params, hop_times_only);
   app.add_option("--noise", noise_preset, "motion noise preset of eq. 4: none, default (eta 0.1, sigma 0.01) or high")
       ->capture_default_str();
   auto* eta = app.add_option("--noise-eta", "eta of eq. 4 for both V and w (overrides the preset)");
@@ -211,7 +217,7 @@ int main(int argc, char** argv)
       ekf.markers = std::make_shared<const MarkerMap>(MarkerMap::loadYaml(markers_path));
       ekf.walls_hide_markers = !no_occlusion;
     }
-    planner_params.max_linear_speed_mps = params.controller.max_linear_speed_mps;
+    matchPlannerToEstimator(params, hop_times_only, &planner_params);
     const std::string error = params.validate();
     if (!error.empty())
     {
@@ -273,7 +279,7 @@ int main(int argc, char** argv)
     }
     for (PlanningAlgorithm algorithm : algorithms)
     {
-      const PlanResult result = planner.plan(start_id, goal_id, algorithm);
+      const PlanResult result = planner.plan(start_id, goal_id, algorithm, start_heading);
       if (!result.worth_flying)
       {
         std::cerr << "plan: " << toString(algorithm) << ": " << result.message << std::endl;

@@ -137,7 +137,8 @@ TEST(Planner, TableOneAstarShortRiskyR1SafestR2Between)
 {
   const TableOne table;
   PlannerParams params;
-  params.time_weight = 0.5;  // on this small graph; the default 0.1 is set for routes of 5-8 hops
+  params.time_weight = 0.5;    // on this small graph; the default 0.1 is set for routes of 5-8 hops
+  params.price_turns = false;  // the paper's T: the hops' times (here with a turn allowance) alone
   const Planner planner(table.roadmap, table.estimates, params);
   const PlanResult astar = planner.plan(10, 50, PlanningAlgorithm::Astar);
   const PlanResult r1 = planner.plan(10, 50, PlanningAlgorithm::MdpR1);

@@ -25,6 +25,9 @@ struct MdpParams
   RewardKind reward = RewardKind::R2TimePenalized;
   double time_weight = 0.5;  ///< R2 only: >= 0; 0 gives R1
   double discount = 1.0;     ///< gamma of eq. 1, in (0, 1]
+  /// MaxT of eq. 11 (R2's time normalizer), s, >= 0; 0: the graph's largest hop time. Set it to solve a derived
+  /// graph (arrival_heading_mdp.h, whose hop times include turns) with the roadmap's own MaxT.
+  double max_time_s = 0.0;
   /// Empty when valid, otherwise a message naming the bad field and its value.
   std::string validate() const;
 };

@@ -2,15 +2,18 @@
 
 // The planning facade over an estimated roadmap: A* (the paper's baseline), MDP-R1 and MDP-R2 (Sec. II-A, III-A,
 // eqs. 1-2, 10-11 as made exact in docs/mdp_notes.md), answering in roadmap ids.
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "uav_mdp_nav/core/arrival_heading_mdp.h"
 #include "uav_mdp_nav/core/mdp_model.h"
 #include "uav_mdp_nav/core/policy_iteration.h"
 #include "uav_mdp_nav/core/roadmap.h"
 #include "uav_mdp_nav/core/roadmap_graph.h"
 #include "uav_mdp_nav/core/transition_estimator.h"
+#include "uav_mdp_nav/core/turn_time.h"
 
 namespace uav_mdp_nav
 {
@@ -40,6 +43,12 @@ struct PlannerParams
   double time_weight = 0.1;
   double max_linear_speed_mps = 0.4;  ///< A*'s heuristic: Euclidean distance / this (a lower bound on time)
   PolicyIterationOptions policy_iteration;
+  /// Price the turn in place at every state into the MDPs' time (arrival_heading_mdp.h): R2 trades it against
+  /// safety, R1 breaks its ties with it, policy_time_to_goal_s counts it. false: the hops' times only (the paper's
+  /// T of eq. 11). A* stays the paper's baseline either way: least hop time.
+  bool price_turns = true;
+  ControllerParams controller;  ///< what the turns are timed with: the hops' controller (the estimator's)
+  double control_dt_s = 0.05;   ///< its control step, s
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
 };
@@ -59,6 +68,9 @@ struct PlanResult
   std::vector<double> hop_probabilities;  ///< p of each hop of the path
   double path_success_probability = 0.0;  ///< product of hop_probabilities (1 for start == goal)
   double path_nominal_time_s = 0.0;       ///< sum of the hops' noise-free times
+  /// Noise-free turns in place along the path, s: between its hops, and before the first when the start heading
+  /// was given. Flown on top of path_nominal_time_s.
+  double path_turn_time_s = 0.0;
   /// The whole policy: for every roadmap state (in roadmap order), the next state or -1 (goal, no way to it).
   /// A*: the least-time tree to the goal, agreeing with the A* path on its states.
   std::vector<int> policy_states;
@@ -82,8 +94,10 @@ public:
   Planner(const Roadmap& roadmap, const std::vector<HopEstimate>& estimates, const PlannerParams& params = {});
 
   /// Throws PlanningError naming the id when start or goal is not a state, or the goal cannot be reached (A*: no
-  /// hop path; MDP: no path of hops with p > 0).
-  PlanResult plan(int start_id, int goal_id, PlanningAlgorithm algorithm) const;
+  /// hop path; MDP: no path of hops with p > 0). start_heading_rad: the drone's heading at the start (prices the
+  /// first turn); NaN: unknown, the first turn is free.
+  PlanResult plan(int start_id, int goal_id, PlanningAlgorithm algorithm,
+                  double start_heading_rad = std::numeric_limits<double>::quiet_NaN()) const;
 
   /// The MDP solved for `algorithm` (R1 or R2) and goal, e.g. for mdp_json.h. Throws PlanningError for an
   /// unknown goal, std::invalid_argument for A* (it has no MDP).
@@ -101,15 +115,18 @@ public:
 
 private:
   int indexOrThrow(int id, const char* role) const;
-  PlanResult planAstar(int start, int goal) const;
-  PlanResult planMdp(int start, int goal, PlanningAlgorithm algorithm) const;
-  void fillPath(const std::vector<int>& index_path, PlanResult* result) const;
+  PlanResult planAstar(int start, int goal, double start_heading_rad) const;
+  PlanResult planMdp(int start, int goal, PlanningAlgorithm algorithm, double start_heading_rad) const;
+  MdpSolution solve(const TransitionGraph& graph, int goal, PlanningAlgorithm algorithm, double max_time_s) const;
+  void fillPath(const std::vector<int>& index_path, double start_heading_rad, PlanResult* result) const;
   void fillPolicy(const Policy& policy, int goal, const std::vector<double>& values, PlanResult* result) const;
 
   Roadmap roadmap_;
   std::vector<HopEstimate> estimates_;
   PlannerParams params_;
   RoadmapTransitionGraph graph_;
+  std::vector<PlanarPoint> positions_;  ///< per graph state
+  TurnTimeTable turns_;
 };
 
 }  // namespace core

@@ -39,5 +39,12 @@ std::vector<double> evaluatePolicy(const MdpModel& model, const Policy& policy, 
 /// deterministic and the loop ends.
 MdpSolution solvePolicyIteration(const MdpModel& model, const PolicyIterationOptions& options = {});
 
+/// R1 with its ties broken by time: the largest probability of reaching the goal (eq. 10), and among the actions
+/// that keep it (Q within 1e-12 of V), the least expected time flown (R2's time cost alone, on the graph's hop
+/// times). Without it R1 picks among equally safe routes (p = 1 everywhere) by state id. `value` is R1's V,
+/// `policy` the tie-broken one (same V: every proper policy of V-greedy actions attains V); iterations sum both
+/// solves. Throws std::invalid_argument like MdpModel for a bad graph or goal.
+MdpSolution solveSafestThenFastest(const TransitionGraph& graph, int goal, const PolicyIterationOptions& options = {});
+
 }  // namespace core
 }  // namespace uav_mdp_nav

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "uav_mdp_nav/core/mdp_model.h"
@@ -50,14 +51,20 @@ struct PolicyOutcomes
   /// P(reach the goal) from each state following the policy, a failed hop ending the flight: the product of the
   /// hops' p along the policy's path (1 at the goal; 0 where the policy has no action or loops).
   std::vector<double> success_probability;
-  /// Nominal time to the goal along the policy's path, s (0 at the goal; +inf where it never reaches it).
+  /// Nominal time to the goal along the policy's path, s (0 at the goal; +inf where it never reaches it): the
+  /// hops' times plus, with a turn-time function, the turns in place between them (not the first one, whose
+  /// heading is the drone's).
   std::vector<double> time_to_goal_s;
 };
+
+/// The turn in place at `via` between the hops from -> via and via -> to, s.
+using TurnTimeFn = std::function<double(int from, int via, int to)>;
 
 /// PolicyOutcomes for every state of `graph` (policy.size() must equal graph.num_states). Each state's value is
 /// built from its successor's in one pass (memoised), so a loop of the policy is detected, not followed forever.
 /// Throws std::invalid_argument when the sizes differ, the goal is not a state, or a policy hop is not an edge.
-PolicyOutcomes policyOutcomes(const TransitionGraph& graph, const Policy& policy, int goal);
+PolicyOutcomes policyOutcomes(const TransitionGraph& graph, const Policy& policy, int goal,
+                              const TurnTimeFn& turn_time_s = {});
 
 }  // namespace core
 }  // namespace uav_mdp_nav

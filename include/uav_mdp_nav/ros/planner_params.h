@@ -22,7 +22,8 @@ core::TransitionEstimatorParams loadTransitionEstimatorParams(const ros::NodeHan
 /// (the keys of aruco_detector). Throws ParamError naming the parameter or the marker file.
 core::EkfRolloutParams loadEkfRolloutParams(const ros::NodeHandle& nh);
 
-/// time_weight from nh; A*'s heuristic speed is the controller's limit. Throws ParamError naming the parameter.
-core::PlannerParams loadPlannerParams(const ros::NodeHandle& nh, double max_linear_speed_mps);
+/// time_weight and price_turns from nh; the estimator's controller bounds A*'s heuristic and times the turns in
+/// place. Throws ParamError naming the parameter.
+core::PlannerParams loadPlannerParams(const ros::NodeHandle& nh, const core::TransitionEstimatorParams& estimator);
 
 }  // namespace uav_mdp_nav
