@@ -13,6 +13,7 @@
 #include "uav_mdp_nav/core/marker_map.h"
 #include "uav_mdp_nav/core/occupancy_map.h"
 #include "uav_mdp_nav/core/planner.h"
+#include "uav_mdp_nav/core/random_geometric_graph.h"
 #include "uav_mdp_nav/core/roadmap_graph.h"
 #include "uav_mdp_nav/core/transition_estimator.h"
 
@@ -181,18 +182,22 @@ void BM_EstimatePaperRoomRoadmapEkf(benchmark::State& state)
       static_cast<double>(state.iterations() * room.hops.size() * params.samples), benchmark::Counter::kIsRate);
 }
 
+/// Arg: 1 = turns in place priced (the default), 0 = the hops' times alone.
 void runPlan(benchmark::State& state, PlanningAlgorithm algorithm)
 {
   const PaperRoom& room = paperRoom();
-  static const std::unique_ptr<Planner> planner = [&room]
+  static const std::vector<HopEstimate> estimates = [&room]
   {
     TransitionEstimatorParams params;
     params.samples = 200;
-    return std::make_unique<Planner>(room.roadmap, estimateTransitions(room.field, room.hops, params));
+    return estimateTransitions(room.field, room.hops, params);
   }();
+  PlannerParams params;
+  params.price_turns = state.range(0) != 0;
+  const Planner planner(room.roadmap, estimates, params);
   for (auto _ : state)
   {
-    const PlanResult result = planner->plan(10, 14, algorithm);  // across the central wall
+    const PlanResult result = planner.plan(10, 14, algorithm, 0.0);  // across the central wall
     benchmark::DoNotOptimize(result.path.data());
   }
 }
@@ -207,6 +212,47 @@ void BM_PlanMdpR1(benchmark::State& state)
 void BM_PlanMdpR2(benchmark::State& state)
 {
   runPlan(state, PlanningAlgorithm::MdpR2);
+}
+
+/// A warehouse-sized roadmap (Arg(0) states, ~10 hops each; Arg(1): turns priced): the arrival-heading MDP has a
+/// state per directed hop.
+void BM_PlanRandomRoadmap(benchmark::State& state)
+{
+  RandomGeometricGraphParams graph_params;
+  graph_params.num_states = static_cast<int>(state.range(0));
+  const GeometricGraph random = makeRandomGeometricGraph(graph_params);
+  Roadmap roadmap;
+  std::vector<HopEstimate> estimates;
+  for (int s = 0; s < random.graph.num_states; ++s)
+  {
+    roadmap.addNode(s, random.positions[s].x(), random.positions[s].y());
+  }
+  for (int s = 0; s < random.graph.num_states; ++s)
+  {
+    for (const TransitionEdge& edge : random.graph.out_edges[s])
+    {
+      if (s < edge.to)
+      {
+        roadmap.addEdge(s, edge.to);
+      }
+      HopEstimate e;
+      e.from = s;
+      e.to = edge.to;
+      e.probability = edge.success_probability;
+      e.nominal_time_s = edge.nominal_time_s;
+      estimates.push_back(e);
+    }
+  }
+  PlannerParams params;
+  params.price_turns = state.range(1) != 0;
+  const Planner planner(roadmap, estimates, params);
+  const int goal = random.graph.num_states - 1;
+  for (auto _ : state)
+  {
+    const PlanResult result = planner.plan(0, goal, PlanningAlgorithm::MdpR2, 0.0);
+    benchmark::DoNotOptimize(result.path.data());
+  }
+  state.counters["hops"] = static_cast<double>(estimates.size());
 }
 }  // namespace
 
@@ -223,7 +269,8 @@ BENCHMARK(BM_EstimatePaperRoomRoadmapEkf)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
-BENCHMARK(BM_PlanAstar)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_PlanMdpR1)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_PlanMdpR2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PlanAstar)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PlanMdpR1)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PlanMdpR2)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PlanRandomRoadmap)->Args({1600, 0})->Args({1600, 1})->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
