@@ -25,7 +25,7 @@ def main():
     nodes = {n.id: (n.x, n.y) for n in roadmap.nodes}
     rospy.wait_for_service("/plan", timeout=120)
     plan = rospy.ServiceProxy("/plan", Plan)
-    answer = wait_for(lambda: (lambda a: a if a.success else None)(plan(start, goal, "mdp_r1")), 240, poll_s=0.5)
+    answer = wait_for(lambda: (lambda a: a if a.success else None)(plan(start_state=start, goal_state=goal, algorithm="mdp_r1")), 240, poll_s=0.5)
     if not answer:
         rospy.logerr("record_mission_for_replay: no plan %d -> %d", start, goal)
         return 1

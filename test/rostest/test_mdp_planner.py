@@ -17,6 +17,14 @@ from visualization_msgs.msg import MarkerArray
 from rostest_helpers import run_node, wait_for
 
 MAPS = os.path.join(rospkg.RosPack().get_path("uav_mdp_nav"), "maps")
+
+
+def plan_client(service):
+    """plan(start, goal, algorithm, heading=None) on the service; a heading prices the first turn in place."""
+    proxy = rospy.ServiceProxy(service, Plan)
+    return lambda start, goal, algorithm, heading=None: proxy(
+        start_state=start, goal_state=goal, algorithm=algorithm, use_start_heading=heading is not None,
+        start_heading_rad=0.0 if heading is None else heading)
 ROADMAP_STATES = 28
 
 
@@ -25,7 +33,7 @@ class MdpPlannerTest(unittest.TestCase):
     def setUpClass(cls):
         rospy.init_node("test_mdp_planner")
         rospy.wait_for_service("/plan", timeout=120)
-        cls.plan = rospy.ServiceProxy("/plan", Plan)
+        cls.plan = staticmethod(plan_client("/plan"))
         cls.first_answer = cls.plan(0, 15, "astar")
         # Before the estimate is done the service says so; then it answers.
         ready = wait_for(lambda: "not ready" not in cls.plan(0, 15, "astar").message, 240, poll_s=0.5)
@@ -67,6 +75,28 @@ class MdpPlannerTest(unittest.TestCase):
                                 answers["mdp_r2"].path_success_probability - 1e-12)
         self.assertLessEqual(answers["astar"].path_nominal_time_s, answers["mdp_r1"].path_nominal_time_s + 1e-9)
         self.assertAlmostEqual(answers["mdp_r1"].value, answers["mdp_r1"].path_success_probability, places=9)
+
+    def test_turns_in_place_are_priced(self):
+        unknown = self.plan(0, 15, "mdp_r2")
+        self.check_plan(unknown, 0, 15)
+        policy = dict(zip(unknown.policy_states, unknown.policy_time_to_goal_s))
+        # Time left at the start: the hops and the turns between them (the first turn is the drone's heading's).
+        self.assertGreater(unknown.path_turn_time_s, 1.0)  # paper_room's routes have corners
+        self.assertAlmostEqual(policy[0], unknown.path_nominal_time_s + unknown.path_turn_time_s, places=6)
+        # Facing away from the first hop, that first turn is priced too.
+        first = unknown.path[1]
+        away = self.plan(0, 15, "mdp_r2", heading=math.atan2(*reversed(self.hop_vector(0, first))) + math.pi)
+        self.assertTrue(away.success, away.message)
+        if list(away.path) == list(unknown.path):
+            self.assertGreater(away.path_turn_time_s, unknown.path_turn_time_s + 5.0)  # about half a turn
+
+    def hop_vector(self, a, b):
+        nodes = {n.id: (n.x, n.y) for n in self.roadmap_nodes()}
+        return nodes[b][0] - nodes[a][0], nodes[b][1] - nodes[a][1]
+
+    def roadmap_nodes(self):
+        from uav_mdp_nav.msg import Roadmap
+        return rospy.wait_for_message("/roadmap", Roadmap, timeout=60).nodes
 
     def test_policy_and_path_are_published(self):
         answer = self.plan(0, 15, "mdp_r1")
@@ -143,7 +173,7 @@ class MdpPlannerTest(unittest.TestCase):
 
     def test_ekf_belief_model_plans(self):
         rospy.wait_for_service("/ekf/plan", timeout=120)
-        plan = rospy.ServiceProxy("/ekf/plan", Plan)
+        plan = plan_client("/ekf/plan")
         self.assertTrue(wait_for(lambda: "not ready" not in plan(10, 14, "mdp_r1").message, 240, poll_s=0.5),
                         "the EKF transition estimate never became ready")
         answer = plan(10, 14, "mdp_r1")
