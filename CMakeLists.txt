@@ -123,6 +123,7 @@ add_library(uav_mdp_nav_ros
   src/ros/sim_camera.cpp
   src/ros/mission_conversions.cpp
   src/ros/mission_executive_params.cpp
+  src/ros/mission_goal_inbox.cpp
 )
 target_include_directories(uav_mdp_nav_ros PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(uav_mdp_nav_ros PUBLIC uav_mdp_nav_core ${catkin_LIBRARIES})

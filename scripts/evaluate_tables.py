@@ -109,6 +109,11 @@ def check_claims(report):
         verdict = "holds" if d["difference"] <= 1e-9 else ("within CI" if d["ci95"][0] <= 0.0 else "fails")
         claims.append(("R2 time ≤ R1 time", verdict, "%+.1f s [%+.1f, %+.1f]" % (
             d["difference"], d["ci95"][0], d["ci95"][1])))
+    if report.get("belief_aware_estimation"):
+        plans = report["calibration"]["plans"]
+        inside = sum(1 for p in plans.values() if p["prediction_inside"])
+        claims.append(("belief-aware predictions inside the measured 95% CI", "holds" if inside == len(plans) else
+                       "fails", "%d of %d plans" % (inside, len(plans))))
     return claims
 
 

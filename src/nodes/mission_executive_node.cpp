@@ -11,6 +11,7 @@
 //             mission/status (uav_mdp_nav/MissionStatus at status_rate_hz), initialpose (after a localization gap)
 // Calls:      plan (uav_mdp_nav/Plan)
 // One mission at a time: a newer goal on any input preempts the running one (its result says PREEMPTED).
+// The goal inputs, their results and feedback live in ros/mission_goal_inbox.h; the flight decisions in the core.
 // Parameters: config/mission_executive.yaml.
 #include <atomic>
 #include <cmath>
@@ -22,10 +23,8 @@
 #include <sstream>
 #include <thread>
 
-#include <actionlib/server/simple_action_server.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
-#include <move_base_msgs/MoveBaseAction.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
 #include <std_msgs/Empty.h>
@@ -46,6 +45,7 @@
 #include "uav_mdp_nav/ros/map_conversions.h"
 #include "uav_mdp_nav/ros/mission_conversions.h"
 #include "uav_mdp_nav/ros/mission_executive_params.h"
+#include "uav_mdp_nav/ros/mission_goal_inbox.h"
 #include "uav_mdp_nav/ros/param_loading.h"
 
 namespace uav_mdp_nav
@@ -68,7 +68,7 @@ class MissionExecutiveNode
 {
 public:
   MissionExecutiveNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : nh_(nh), navigate_server_(nh, "navigate", false), move_base_server_(nh, "move_base", false)
+    : nh_(nh), goals_(nh, [this] { stopDrone("cancel / preempt request"); })
   {
     params_ = loadExecutiveParams(pnh);
     if (!params_.map_file.empty())
@@ -93,13 +93,7 @@ public:
     {
       collision_sub_ = nh_.subscribe(params_.collision_topic, 10, &MissionExecutiveNode::onCollision, this);
     }
-    simple_goal_sub_ = nh_.subscribe("move_base_simple/goal", 1, &MissionExecutiveNode::onSimpleGoal, this);
     plan_client_ = nh_.serviceClient<uav_mdp_nav::Plan>("plan");
-    // A cancel stops the drone at once; the worker then ends the mission (CANCELED) on its next step.
-    navigate_server_.registerPreemptCallback([this] { onPreemptRequest(); });
-    move_base_server_.registerPreemptCallback([this] { onPreemptRequest(); });
-    navigate_server_.start();
-    move_base_server_.start();
     status_.phase = uav_mdp_nav::MissionStatus::IDLE;
     status_.goal_state = status_.current_state = status_.next_state = -1;
     status_.predicted_success_probability = status_.estimated_time_left_s = kNaN;
@@ -128,28 +122,9 @@ public:
   }
 
 private:
-  enum class Source
-  {
-    Navigate,
-    MoveBase,
-    Topic,
-  };
-
-  struct Mission
-  {
-    Source source = Source::Navigate;
-    int goal_state = -1;
-    bool pose_goal = false;
-    geometry_msgs::PoseStamped pose;
-    std::string algorithm;
-    double goal_heading_rad = kNaN;
-  };
-
-  struct Ending
-  {
-    std::uint32_t outcome = Outcome::SUCCESS;
-    std::string message;
-  };
+  using Mission = MissionRequest;
+  using Source = MissionRequest::Source;
+  using Ending = MissionEnding;
 
   // ------------------------------------------------------------------ inputs (spinner threads)
   void onRoadmap(const uav_mdp_nav::Roadmap::ConstPtr& msg)
@@ -225,16 +200,6 @@ private:
     }
   }
 
-  void onSimpleGoal(const geometry_msgs::PoseStamped::ConstPtr& msg)
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    topic_goal_ = *msg;
-    ROS_INFO("mission_executive: goal on move_base_simple/goal (%.2f, %.2f)", msg->pose.position.x,
-             msg->pose.position.y);
-  }
-
-  void onPreemptRequest() { stopDrone("cancel / preempt request"); }
-
   // ------------------------------------------------------------------ outputs
   void stopDrone(const std::string& why)
   {
@@ -278,7 +243,7 @@ private:
   {
     while (!shutting_down_ && ros::ok())
     {
-      std::optional<Mission> mission = nextMission();
+      std::optional<Mission> mission = goals_.next();
       if (!mission)
       {
         ros::WallDuration(0.02).sleep();
@@ -302,75 +267,14 @@ private:
     }
   }
 
-  std::optional<Mission> nextMission()
-  {
-    if (navigate_server_.isNewGoalAvailable())
-    {
-      const auto goal = navigate_server_.acceptNewGoal();
-      Mission m;
-      m.source = Source::Navigate;
-      m.goal_state = goal->goal_state;
-      m.pose_goal = goal->goal_state < 0;
-      m.pose = goal->target_pose;
-      m.algorithm = goal->algorithm;
-      m.goal_heading_rad = goal->goal_heading_rad;
-      ROS_INFO("mission_executive: navigate goal: %s, algorithm '%s'",
-               m.pose_goal ? "a pose" : ("state " + std::to_string(m.goal_state)).c_str(), m.algorithm.c_str());
-      return m;
-    }
-    if (move_base_server_.isNewGoalAvailable())
-    {
-      const auto goal = move_base_server_.acceptNewGoal();
-      Mission m;
-      m.source = Source::MoveBase;
-      m.pose_goal = true;
-      m.pose = goal->target_pose;
-      ROS_INFO("mission_executive: move_base goal (%.2f, %.2f)", m.pose.pose.position.x, m.pose.pose.position.y);
-      return m;
-    }
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (topic_goal_)
-    {
-      Mission m;
-      m.source = Source::Topic;
-      m.pose_goal = true;
-      m.pose = *topic_goal_;
-      topic_goal_.reset();
-      return m;
-    }
-    return std::nullopt;
-  }
-
-  /// Why the running mission must end now (cancel, a newer goal, shutdown), if it must.
+  /// Why the running mission must end now (shutdown, cancel, a newer goal), if it must.
   std::optional<Ending> interruption(const Mission& m)
   {
     if (shutting_down_ || !ros::ok())
     {
       return Ending{Outcome::SHUTDOWN, "the executive shut down"};
     }
-    const bool navigate_new = navigate_server_.isNewGoalAvailable();
-    const bool move_base_new = move_base_server_.isNewGoalAvailable();
-    bool topic_new = false;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      topic_new = topic_goal_.has_value();
-    }
-    if (m.source == Source::Navigate && navigate_server_.isPreemptRequested() && !navigate_new)
-    {
-      return Ending{Outcome::CANCELED, "cancelled by the navigate client"};
-    }
-    if (m.source == Source::MoveBase && move_base_server_.isPreemptRequested() && !move_base_new)
-    {
-      return Ending{Outcome::CANCELED, "cancelled by the move_base client"};
-    }
-    if (navigate_new || move_base_new || topic_new)
-    {
-      return Ending{Outcome::PREEMPTED,
-                    std::string("preempted by a new goal on ") + (navigate_new    ? "navigate"
-                                                                  : move_base_new ? "move_base"
-                                                                                  : "move_base_simple/goal")};
-    }
-    return std::nullopt;
+    return goals_.interruption(m);
   }
 
   void finish(const Mission& m, const Ending& ending, NavigateToStateResult* result)
@@ -400,25 +304,7 @@ private:
       ROS_WARN("mission_executive: %s (final state %d, flight %.1f s, %u re-attachments)", text.c_str(),
                result->final_state, result->flight_time_s, result->reattachments);
     }
-    if (m.source == Source::Navigate)
-    {
-      if (ending.outcome == Outcome::SUCCESS)
-        navigate_server_.setSucceeded(*result, text);
-      else if (ending.outcome == Outcome::CANCELED || ending.outcome == Outcome::PREEMPTED)
-        navigate_server_.setPreempted(*result, text);
-      else
-        navigate_server_.setAborted(*result, text);
-    }
-    else if (m.source == Source::MoveBase)
-    {
-      move_base_msgs::MoveBaseResult none;
-      if (ending.outcome == Outcome::SUCCESS)
-        move_base_server_.setSucceeded(none, text);
-      else if (ending.outcome == Outcome::CANCELED || ending.outcome == Outcome::PREEMPTED)
-        move_base_server_.setPreempted(none, text);
-      else
-        move_base_server_.setAborted(none, text);
-    }
+    goals_.finish(m, ending, *result, text);
   }
 
   /// Sleeps one wall-clock poll; false when the mission must end (then *ending says why).
@@ -962,36 +848,30 @@ private:
       status_.reattachments = static_cast<std::uint32_t>(reattach_base + out.reattachments);
     }
     setStatus(phase, out.reason);
-    if (m.source == Source::Navigate)
+    NavigateToStateFeedback feedback;
+    feedback.current_state = out.current_state;
+    feedback.next_state = out.next_state;
+    feedback.predicted_success_probability = p;
+    feedback.estimated_time_left_s = left;
+    feedback.phase = missionPhaseName(phase);
+    feedback.reattachments = static_cast<std::uint32_t>(reattach_base + out.reattachments);
+    geometry_msgs::PoseStamped base_position;
     {
-      NavigateToStateFeedback feedback;
-      feedback.current_state = out.current_state;
-      feedback.next_state = out.next_state;
-      feedback.predicted_success_probability = p;
-      feedback.estimated_time_left_s = left;
-      feedback.phase = missionPhaseName(phase);
-      feedback.reattachments = static_cast<std::uint32_t>(reattach_base + out.reattachments);
-      navigate_server_.publishFeedback(feedback);
-    }
-    else if (m.source == Source::MoveBase)
-    {
-      move_base_msgs::MoveBaseFeedback feedback;
       std::lock_guard<std::mutex> lock(mutex_);
-      feedback.base_position.header.stamp = ros::Time::now();
-      feedback.base_position.header.frame_id = params_.map_frame;
-      feedback.base_position.pose = toMsg(belief_);
-      move_base_server_.publishFeedback(feedback);
+      base_position.header.stamp = ros::Time::now();
+      base_position.header.frame_id = params_.map_frame;
+      base_position.pose = toMsg(belief_);
     }
+    goals_.publishFeedback(m, feedback, base_position);
     (void)elapsed_s;
   }
 
   ros::NodeHandle nh_;
   ExecutiveParams params_;
   std::unique_ptr<OccupancyMap> map_;
-  actionlib::SimpleActionServer<uav_mdp_nav::NavigateToStateAction> navigate_server_;
-  actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction> move_base_server_;
+  MissionGoalInbox goals_;
   ros::Publisher target_pub_, stop_pub_, status_pub_, initial_pose_pub_;
-  ros::Subscriber roadmap_sub_, belief_sub_, controller_sub_, collision_sub_, simple_goal_sub_;
+  ros::Subscriber roadmap_sub_, belief_sub_, controller_sub_, collision_sub_;
   ros::ServiceClient plan_client_;
   ros::WallTimer status_timer_;
 
@@ -1008,7 +888,6 @@ private:
   uav_mdp_nav::ControllerStatus controller_status_;
   ros::Time controller_status_time_, target_sent_time_;
   bool has_controller_status_ = false;
-  std::optional<geometry_msgs::PoseStamped> topic_goal_;
   std::atomic<bool> collided_{false}, shutting_down_{false};
   double belief_jump_m_ = 0.0;       // the last jump of the belief larger than max_belief_jump_m (0: none), mutex_
   bool freeze_good_belief_ = false;  // mutex_: last_good_belief_ is not updated (set on a jump and while HOLDING)
