@@ -96,6 +96,7 @@ set(UAV_CORE_SOURCES
   src/core/mission_statistics.cpp
   src/core/ideal_observation_sampler.cpp
   src/core/ekf_rollout.cpp
+  src/core/hop_start_measurement.cpp
   src/core/localization_hold.cpp
   src/core/trajectory_decimator.cpp
   src/core/policy_arrows.cpp
@@ -226,6 +227,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_transition_cache test/unit/test_transition_cache.cpp)
   uav_add_unit_test(test_paper_room_planning test/unit/test_paper_room_planning.cpp)
   uav_add_unit_test(test_ekf_rollout test/unit/test_ekf_rollout.cpp)
+  uav_add_unit_test(test_hop_start_measurement test/unit/test_hop_start_measurement.cpp)
   uav_add_tool_test(test_plan_tool test/unit/test_plan_tool.cpp plan)
   uav_add_unit_test(test_bebop_command_scaling test/unit/test_bebop_command_scaling.cpp)
   uav_add_unit_test(test_aruco_distortion test/unit/test_aruco_distortion.cpp)

@@ -46,6 +46,15 @@ ekf_reading_noise_angular_radps: 0.02 # the same for w (rad/s), >= 0
 ekf_initial_position_std_m: 0.02  # belief x, y error at the start of a hop ~ N(0, this^2), the filter's std too (m), > 0
 ekf_initial_heading_std_rad: 0.015  # the same for the heading (rad), > 0
 ekf_warmup_s: 0.0                 # hover this long at s, observing, before each hop (s), >= 0; 0 = start at once
+ekf_start_offset_position_std_m: 0.0   # true x, y offset from s at the start of a hop ~ N(0, this^2): the previous
+                                       # hop's arrival error (m), >= 0; 0 = the truth starts exactly at s
+ekf_start_offset_heading_std_rad: 0.0  # the same for the true heading (rad), >= 0
+ekf_hop_start: fixed              # fixed: the four hop-start stds above as given; measured: a seeded pilot pass of
+                                  # EKF rollouts measures them at the hops' own arrivals (truth offset from s', belief
+                                  # error), iterated to a fixed point, and the estimate uses those (logged)
+ekf_hop_start_pilot_hops: 100     # measured: hops in the pilot (an evenly spaced subset), > 0
+ekf_hop_start_pilot_rollouts: 50  # measured: rollouts per pilot hop per round, > 0
+ekf_hop_start_pilot_rounds: 3     # measured: at most this many rounds (stops when no std changes by > 10%), > 0
 ekf_eta_v: 0.1                    # the filter's Q of eq. 4 (as config/ekf_localization.yaml), >= 0
 ekf_eta_w: 0.1
 ekf_sigma_v: 0.0141               # m/s, >= 0: motion noise + the readings' own noise

@@ -8,6 +8,36 @@ namespace uav_mdp_nav
 {
 namespace core
 {
+const char* toString(HopStartMode mode)
+{
+  return mode == HopStartMode::Measured ? "measured" : "fixed";
+}
+
+bool parseHopStartMode(const std::string& text, HopStartMode* mode)
+{
+  for (HopStartMode candidate : {HopStartMode::Fixed, HopStartMode::Measured})
+  {
+    if (text == toString(candidate))
+    {
+      *mode = candidate;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string HopStartPilotParams::validate() const
+{
+  return FieldCheck("hop start pilot")
+      .positive("max_hops", max_hops)
+      .positive("rollouts_per_hop", rollouts_per_hop)
+      .positive("max_rounds", max_rounds)
+      .nonNegative("relative_tolerance", relative_tolerance)
+      .positive("min_position_std_m", min_position_std_m)
+      .positive("min_heading_std_rad", min_heading_std_rad)
+      .error();
+}
+
 std::string EkfRolloutParams::validate() const
 {
   return FieldCheck("ekf rollout")
@@ -19,6 +49,9 @@ std::string EkfRolloutParams::validate() const
       .include(observations.validate())
       .positive("initial_position_std_m", initial_position_std_m)
       .positive("initial_heading_std_rad", initial_heading_std_rad)
+      .nonNegative("start_offset_position_std_m", start_offset_position_std_m)
+      .nonNegative("start_offset_heading_std_rad", start_offset_heading_std_rad)
+      .include(hop_start == HopStartMode::Measured ? hop_start_pilot.validate() : std::string())
       .nonNegative("warmup_s", warmup_s)
       .require(markers != nullptr, "'markers' must be set: belief model ekf needs a marker map")
       .error();
@@ -71,9 +104,22 @@ void EkfRollout::observe(double time_s, const Pose2D& truth, RandomSource& rng, 
   }
 }
 
-void EkfRollout::startBelief(const Pose2D& start, double dt_s, RandomSource& rng, EkfRolloutResult* result)
+Pose2D EkfRollout::startBelief(const Pose2D& s, double dt_s, RandomSource& rng, EkfRolloutResult* result)
 {
-  // The belief's error at s drawn from the filter's own N(0, P0): a consistent filter.
+  // The truth where the previous hop left it; no draws when off, so those rollouts are as before.
+  Pose2D start = s;
+  const double so = params_.start_offset_position_std_m;
+  const double sto = params_.start_offset_heading_std_rad;
+  if (so > 0.0)
+  {
+    start.x += so * rng.standardNormal();
+    start.y += so * rng.standardNormal();
+  }
+  if (sto > 0.0)
+  {
+    start.theta = wrapAngle(start.theta + sto * rng.standardNormal());
+  }
+  // The belief's error at the true start drawn from the filter's own N(0, P0): a consistent filter.
   const double sp = params_.initial_position_std_m;
   const double sh = params_.initial_heading_std_rad;
   const Pose2D belief{start.x + sp * rng.standardNormal(), start.y + sp * rng.standardNormal(),
@@ -103,6 +149,7 @@ void EkfRollout::startBelief(const Pose2D& start, double dt_s, RandomSource& rng
   {
     filter_.predictTo(0.0);
   }
+  return start;
 }
 
 EkfRolloutResult EkfRollout::fly(const Pose2D& start, const Pose2D& target, const ControllerParams& controller_params,
@@ -110,12 +157,11 @@ EkfRolloutResult EkfRollout::fly(const Pose2D& start, const Pose2D& target, cons
                                  const StepVisitor& visit)
 {
   EkfRolloutResult result;
-  startBelief(start, dt_s, rng, &result);
+  Pose2D truth = startBelief(start, dt_s, rng, &result);
   SwitchingController controller(controller_params);
   controller.setTarget(target, filter_.filter().pose());  // it starts from what it believes
 
   ClosedLoopResult& flight = result.flight;
-  Pose2D truth = start;
   double time_s = 0.0;
   double flown_distance_m = 0.0, flown_turn_rad = 0.0, flown_time_s = 0.0;  // since the last reading
   const long max_steps = static_cast<long>(max_time_s / dt_s + 0.5);

@@ -80,6 +80,26 @@ void addEkfRolloutParams(const EkfRolloutParams& r, StableHash* hash)
     hash->addDouble(value);
   }
   hash->addInt(r.walls_hide_markers ? 1 : 0);
+  // Only when not today's start (truth at s, fixed stds), so the keys of those estimates stay what they were.
+  if (r.hop_start != HopStartMode::Fixed || r.start_offset_position_std_m != 0.0 ||
+      r.start_offset_heading_std_rad != 0.0)
+  {
+    hash->addString("hop start");
+    hash->addString(toString(r.hop_start));
+    hash->addDouble(r.start_offset_position_std_m);
+    hash->addDouble(r.start_offset_heading_std_rad);
+    if (r.hop_start == HopStartMode::Measured)  // the measured values are a function of all this
+    {
+      const HopStartPilotParams& p = r.hop_start_pilot;
+      hash->addInt(p.max_hops);
+      hash->addInt(p.rollouts_per_hop);
+      hash->addInt(p.max_rounds);
+      for (double value : {p.relative_tolerance, p.min_position_std_m, p.min_heading_std_rad})
+      {
+        hash->addDouble(value);
+      }
+    }
+  }
   hash->addString("markers");
   if (r.markers == nullptr)
   {
@@ -288,7 +308,7 @@ std::string TransitionCache::pathFor(std::uint64_t key) const
 }
 
 bool TransitionCache::load(std::uint64_t key, const std::vector<Hop>& hops, std::vector<HopEstimate>* estimates,
-                           std::string* warning) const
+                           std::string* warning, nlohmann::json* extra) const
 {
   const std::string path = pathFor(key);
   std::ifstream file(path);
@@ -342,6 +362,10 @@ bool TransitionCache::load(std::uint64_t key, const std::vector<Hop>& hops, std:
       matched.push_back(it->second);
     }
     *estimates = std::move(matched);
+    if (extra != nullptr)
+    {
+      *extra = root.contains("extra") ? root.at("extra") : nlohmann::json(nullptr);
+    }
     return true;
   }
   catch (const std::exception& e)  // parse errors, missing fields, wrong types: ignore the entry
@@ -354,7 +378,8 @@ bool TransitionCache::load(std::uint64_t key, const std::vector<Hop>& hops, std:
   }
 }
 
-void TransitionCache::store(std::uint64_t key, const std::vector<HopEstimate>& estimates) const
+void TransitionCache::store(std::uint64_t key, const std::vector<HopEstimate>& estimates,
+                            const nlohmann::json& extra) const
 {
   std::error_code error;
   std::filesystem::create_directories(directory_, error);
@@ -369,8 +394,11 @@ void TransitionCache::store(std::uint64_t key, const std::vector<HopEstimate>& e
   }
   std::ostringstream key_text;
   key_text << std::hex << std::setw(16) << std::setfill('0') << key;
-  const nlohmann::json root = {
-      {"schema", kCacheSchema}, {"version", kCacheVersion}, {"key", key_text.str()}, {"hops", hops}};
+  nlohmann::json root = {{"schema", kCacheSchema}, {"version", kCacheVersion}, {"key", key_text.str()}, {"hops", hops}};
+  if (!extra.is_null())
+  {
+    root["extra"] = extra;
+  }
   const std::string path = pathFor(key);
   // Unique per process and thread: two writers of the same key must not share a temporary file.
   std::ostringstream temporary;

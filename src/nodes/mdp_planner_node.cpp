@@ -197,6 +197,15 @@ private:
       ROS_INFO("mdp_planner: transition estimate done: %ld rollouts in %.2f s%s", estimate.rollouts,
                estimate.estimation_time_s, cache_ ? (", cached in " + estimate.cache_file).c_str() : "");
     }
+    if (estimate.hop_start)
+    {
+      const HopStartMeasurement& m = *estimate.hop_start;
+      ROS_INFO(
+          "mdp_planner: measured hop start: truth offset %.4f m / %.4f rad, belief error %.4f m / %.4f rad per "
+          "axis (%d rounds%s, %d hops, %ld rollouts, %.2f s)",
+          m.offset_position_std_m, m.offset_heading_std_rad, m.belief_position_std_m, m.belief_heading_std_rad,
+          m.rounds, m.converged ? "" : ", not converged", m.hops, m.rollouts, m.time_s);
+    }
     if (!planner->unflyableHops().empty())
     {
       ROS_WARN("mdp_planner: %zu hops never arrive even without noise and are left out",

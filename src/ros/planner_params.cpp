@@ -56,6 +56,19 @@ core::EkfRolloutParams loadEkfRolloutParams(const ros::NodeHandle& nh)
   params.initial_position_std_m = loadPositiveParam(nh, "ekf_initial_position_std_m", params.initial_position_std_m);
   params.initial_heading_std_rad = loadPositiveParam(nh, "ekf_initial_heading_std_rad", params.initial_heading_std_rad);
   loadParam(nh, "ekf_warmup_s", params.warmup_s);
+  loadParam(nh, "ekf_start_offset_position_std_m", params.start_offset_position_std_m);
+  loadParam(nh, "ekf_start_offset_heading_std_rad", params.start_offset_heading_std_rad);
+  std::string hop_start = core::toString(params.hop_start);
+  loadParam(nh, "ekf_hop_start", hop_start);
+  if (!core::parseHopStartMode(hop_start, &params.hop_start))
+  {
+    throw ParamError("parameter '" + nh.resolveName("ekf_hop_start") + "' must be 'fixed' or 'measured', got '" +
+                     hop_start + "'");
+  }
+  core::HopStartPilotParams& pilot = params.hop_start_pilot;
+  loadParam(nh, "ekf_hop_start_pilot_hops", pilot.max_hops);
+  loadParam(nh, "ekf_hop_start_pilot_rollouts", pilot.rollouts_per_hop);
+  loadParam(nh, "ekf_hop_start_pilot_rounds", pilot.max_rounds);
   core::MotionNoiseParams& q = params.filter.ekf.motion_noise;
   loadParam(nh, "ekf_eta_v", q.eta_v);
   loadParam(nh, "ekf_eta_w", q.eta_w);

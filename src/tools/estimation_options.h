@@ -2,12 +2,15 @@
 
 // The command-line options that `plan` and `evaluate` share: Algorithm 1's sampling, the rollouts' belief-error
 // model, the EKF rollouts' hop start, the transition cache; and the start/goal check before a long estimate.
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "uav_mdp_nav/core/roadmap.h"
+#include "uav_mdp_nav/core/roadmap_estimation.h"
 #include "uav_mdp_nav/core/transition_estimator.h"
 
 namespace uav_mdp_nav
@@ -39,9 +42,31 @@ inline void addBeliefErrorOptions(CLI::App& app, core::EstimationErrorParams& er
       ->capture_default_str();
 }
 
-/// --ekf-initial-position-std, --ekf-initial-heading-std, --ekf-warmup: the EKF rollouts' hop start.
+/// --ekf-initial-position-std, --ekf-initial-heading-std, --ekf-start-offset-position-std,
+/// --ekf-start-offset-heading-std, --ekf-hop-start, --ekf-warmup: the EKF rollouts' hop start. --ekf-hop-start
+/// is parsed into ekf.hop_start by the check this adds (CLI11 transform), so a bad value fails the parse.
 inline void addEkfStartOptions(CLI::App& app, core::EkfRolloutParams& ekf)
 {
+  app.add_option_function<std::string>(
+         "--ekf-hop-start",
+         [&ekf](const std::string& text)
+         {
+           if (!core::parseHopStartMode(text, &ekf.hop_start))
+           {
+             throw CLI::ValidationError("--ekf-hop-start", "must be fixed or measured, got '" + text + "'");
+           }
+         },
+         "EKF rollouts: fixed (the stds below as given) or measured (a pilot pass of rollouts measures the hop "
+         "start, truth offset and belief error, at the hops' own arrivals; the measured values replace the four "
+         "stds below); default fixed")
+      ->type_name("fixed|measured");
+  app.add_option("--ekf-start-offset-position-std", ekf.start_offset_position_std_m,
+                 "EKF rollouts: std of the true pose's x, y offset from s at the start of a hop (the previous hop's "
+                 "arrival error), m; 0: the truth starts at s")
+      ->capture_default_str();
+  app.add_option("--ekf-start-offset-heading-std", ekf.start_offset_heading_std_rad,
+                 "EKF rollouts: std of the true heading's offset at the start of a hop, rad")
+      ->capture_default_str();
   app.add_option("--ekf-initial-position-std", ekf.initial_position_std_m,
                  "EKF rollouts: std of the belief's x, y error at the start of a hop (and the filter's), m")
       ->capture_default_str();
@@ -50,6 +75,38 @@ inline void addEkfStartOptions(CLI::App& app, core::EkfRolloutParams& ekf)
       ->capture_default_str();
   app.add_option("--ekf-warmup", ekf.warmup_s, "EKF rollouts: hover this long at s before each hop, observing, s")
       ->capture_default_str();
+}
+
+/// The EKF rollouts' hop start as the estimate flew it (the measured values in mode measured) for the tools'
+/// JSON: hop_start (mode), initial_position_std_m, initial_heading_std_rad, start_offset_position_std_m,
+/// start_offset_heading_std_rad, measured_hop_start (hopStartToJson, null in mode fixed).
+inline nlohmann::json ekfHopStartJson(const core::EkfRolloutParams& ekf, const core::RoadmapEstimate& estimate)
+{
+  const core::EkfRolloutParams used = estimate.hop_start ? core::withHopStart(ekf, *estimate.hop_start) : ekf;
+  return {
+      {"hop_start", core::toString(ekf.hop_start)},
+      {"initial_position_std_m", used.initial_position_std_m},
+      {"initial_heading_std_rad", used.initial_heading_std_rad},
+      {"start_offset_position_std_m", used.start_offset_position_std_m},
+      {"start_offset_heading_std_rad", used.start_offset_heading_std_rad},
+      {"measured_hop_start", estimate.hop_start ? core::hopStartToJson(*estimate.hop_start) : nlohmann::json(nullptr)}};
+}
+
+/// One line for the terminal: the measured hop start, or empty in mode fixed.
+inline std::string measuredHopStartText(const core::RoadmapEstimate& estimate)
+{
+  if (!estimate.hop_start)
+  {
+    return "";
+  }
+  const core::HopStartMeasurement& m = *estimate.hop_start;
+  char text[400];
+  std::snprintf(text, sizeof(text),
+                "measured hop start: truth offset %.4f m / %.4f rad, belief error %.4f m / %.4f rad per axis (%d "
+                "round%s%s, %d hops, %ld rollouts, %.1f s)",
+                m.offset_position_std_m, m.offset_heading_std_rad, m.belief_position_std_m, m.belief_heading_std_rad,
+                m.rounds, m.rounds == 1 ? "" : "s", m.converged ? "" : ", not converged", m.hops, m.rollouts, m.time_s);
+  return text;
 }
 
 /// --footprint-radius, --cache-dir, --no-cache.

@@ -435,6 +435,10 @@ int main(int argc, char** argv)
     {
       std::cerr << "evaluate: warning: " << warning << std::endl;
     }
+    if (!quiet && estimate.hop_start)
+    {
+      std::cerr << "evaluate: " << measuredHopStartText(estimate) << std::endl;
+    }
     const Planner planner(roadmap, estimate.estimates, planner_params);
 
     std::vector<Evaluation> evaluations;
@@ -551,6 +555,10 @@ int main(int argc, char** argv)
           {"start_heading_rad", start_heading}}},
         {"flying_time_s", flying_s},
         {"missions_per_s", flying_s > 0 ? tasks.size() / flying_s : 0.0}};
+    if (belief_aware)  // the hop start as the estimate flew it: the measured values in mode measured
+    {
+      report["estimation"]["ekf_rollout"].update(ekfHopStartJson(params.ekf_rollout, estimate));
+    }
     for (const Evaluation& e : evaluations)
     {
       report[toString(e.algorithm)] = summaryJson(e);

@@ -266,10 +266,9 @@ int main(int argc, char** argv)
                                              {"marker_count", ekf.markers->markers().size()},
                                              {"camera_rate_hz", ekf.camera_rate_hz},
                                              {"odometry_rate_hz", ekf.odometry_rate_hz},
-                                             {"initial_position_std_m", ekf.initial_position_std_m},
-                                             {"initial_heading_std_rad", ekf.initial_heading_std_rad},
                                              {"warmup_s", ekf.warmup_s},
                                              {"walls_hide_markers", ekf.walls_hide_markers}};
+      report["estimation"]["ekf_rollout"].update(ekfHopStartJson(ekf, estimate));
     }
     for (PlanningAlgorithm algorithm : algorithms)
     {
@@ -306,6 +305,10 @@ int main(int argc, char** argv)
     {
       std::printf("estimate: %zu hops, %s in %.2f s\n", estimate.estimates.size(),
                   estimate.from_cache ? "from the cache" : "estimated", estimate.estimation_time_s);
+      if (estimate.hop_start)
+      {
+        std::printf("%s\n", measuredHopStartText(estimate).c_str());
+      }
     }
     return 0;
   }

@@ -319,6 +319,22 @@ TEST(TransitionCacheKey, BeliefModelsAndEveryEkfRolloutSettingAndTheMarkerMapCha
   expectNewKey("initial heading std", [](auto& p) { p.initial_heading_std_rad = 0.02; });
   expectNewKey("warm-up", [](auto& p) { p.warmup_s = 1.0; });
   expectNewKey("walls", [](auto& p) { p.walls_hide_markers = false; });
+  expectNewKey("start offset position", [](auto& p) { p.start_offset_position_std_m = 0.03; });
+  expectNewKey("start offset heading", [](auto& p) { p.start_offset_heading_std_rad = 0.02; });
+  expectNewKey("hop start measured", [](auto& p) { p.hop_start = HopStartMode::Measured; });
+  expectNewKey("pilot rollouts",
+               [](auto& p)
+               {
+                 p.hop_start = HopStartMode::Measured;
+                 p.hop_start_pilot.rollouts_per_hop = 40;
+               });
+  {
+    // Zero offsets and mode fixed: the key of the estimates cached before the hop start had settings.
+    TransitionEstimatorParams zero = ekf;
+    zero.ekf_rollout.start_offset_position_std_m = -0.0;
+    zero.ekf_rollout.hop_start_pilot.rollouts_per_hop = 7;  // unused in mode fixed
+    EXPECT_EQ(key(zero), key(ekf));
+  }
   const std::vector<MarkerPose> shipped = markers->markers();
   auto withMarkers = [](const std::vector<MarkerPose>& list)
   { return std::make_shared<const MarkerMap>("DICT_4X4_50", list); };

@@ -34,6 +34,32 @@ inline TimedEkfParams rolloutFilterDefaults()
   return params;
 }
 
+/// How the rollouts' hop start (the true pose's offset from s and the belief's error there) is set.
+enum class HopStartMode
+{
+  Fixed,     ///< start_offset_* and initial_*_std as given
+  Measured,  ///< measured by a pilot pass of rollouts (hop_start_measurement.h), then used for the estimate
+};
+const char* toString(HopStartMode mode);  ///< "fixed", "measured"
+/// Parses "fixed" / "measured"; false on anything else.
+bool parseHopStartMode(const std::string& text, HopStartMode* mode);
+
+/// The pilot pass of HopStartMode::Measured: EKF rollouts of a deterministic subset of the hops, iterated as a
+/// fixed point (each round starts from the previous round's measured hop start).
+struct HopStartPilotParams
+{
+  int max_hops = 100;               ///< hops flown per round (an evenly spaced subset when there are more)
+  int rollouts_per_hop = 50;        ///< rollouts per hop per round
+  int max_rounds = 3;               ///< at most this many rounds ...
+  double relative_tolerance = 0.1;  ///< ... or until no measured std changes by more than this fraction
+  /// Floors of the measured stds used for the estimate (P0 must stay > 0), m and rad.
+  double min_position_std_m = 0.002;
+  double min_heading_std_rad = 0.001;
+
+  /// Empty when valid, otherwise a message naming the bad field.
+  std::string validate() const;
+};
+
 /// Settings of the EKF in the rollouts. Defaults: the shipped localization chain (localization.launch with ideal
 /// observations). See docs/planning_notes.md, "The EKF in the rollouts".
 struct EkfRolloutParams
@@ -51,6 +77,14 @@ struct EkfRolloutParams
   /// hops (docs/planning_notes.md), so a hop starts as the previous one ended.
   double initial_position_std_m = 0.02;
   double initial_heading_std_rad = 0.015;
+  /// The true pose at the start of a hop: s + N(0, diag(s_o^2, s_o^2, s_oth^2)), the previous hop's arrival error
+  /// (the belief is then drawn around this true start). 0 (default): the truth starts exactly at s.
+  double start_offset_position_std_m = 0.0;
+  double start_offset_heading_std_rad = 0.0;
+  /// Fixed (default): the four stds above as given. Measured: estimateRoadmap replaces them by what a pilot pass
+  /// measures at the rollouts' own arrivals (measureHopStart), so a hop starts as the previous one ended.
+  HopStartMode hop_start = HopStartMode::Fixed;
+  HopStartPilotParams hop_start_pilot;  ///< used only with HopStartMode::Measured
   /// Hover this long at s (true pose held, readings of zero motion, observations) before the hop starts, so the
   /// filter settles to what s itself can see. 0 (default): start the hop at once from the N(0, P0) draw.
   double warmup_s = 0.0;
@@ -108,16 +142,17 @@ public:
     bool (*call_)(const void*, double, const Pose2D&, const ControlOutput&);
   };
 
-  /// Flies from start (true pose) to target with the switching controller acting on the EKF's belief, at most
-  /// max_time_s in steps of dt_s. `motion` must have had startRollout(rng) called for this rollout.
-  /// `visit(time_s, true_pose, control_output)` after each step returns false to stop (a collision).
+  /// Flies from start (s: the true pose plus the start offset, if any) to target with the switching controller acting
+  /// on the EKF's belief, at most max_time_s in steps of dt_s. `motion` must have had startRollout(rng) called for this
+  /// rollout. `visit(time_s, true_pose, control_output)` after each step returns false to stop (a collision).
   EkfRolloutResult fly(const Pose2D& start, const Pose2D& target, const ControllerParams& controller_params,
                        double dt_s, double max_time_s, const NoisyUnicycle& motion, RandomSource& rng,
                        const StepVisitor& visit);
 
 private:
-  /// Draws the initial belief and runs the warm-up; the hop then starts at time 0.
-  void startBelief(const Pose2D& start, double dt_s, RandomSource& rng, EkfRolloutResult* result);
+  /// Draws the true start (s plus the start offset) and the initial belief around it, runs the warm-up; the hop
+  /// then starts at time 0. Returns the true start.
+  Pose2D startBelief(const Pose2D& start, double dt_s, RandomSource& rng, EkfRolloutResult* result);
   /// Observations of the true pose at time_s, fused.
   void observe(double time_s, const Pose2D& truth, RandomSource& rng, EkfRolloutResult* result);
   Velocity2D reading(double distance_m, double turn_rad, double period_s, RandomSource& rng) const;

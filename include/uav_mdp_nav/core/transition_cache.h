@@ -64,12 +64,14 @@ public:
 
   /// The estimates stored under key, matched to `hops` (same order). False when there is no file, and also, with
   /// `warning` set, when the file is corrupt or does not hold exactly these hops (it is then to be recomputed).
-  bool load(std::uint64_t key, const std::vector<Hop>& hops, std::vector<HopEstimate>* estimates,
-            std::string* warning) const;
+  /// `extra` (optional): the entry's "extra" object (e.g. the measured hop start), null when it has none.
+  bool load(std::uint64_t key, const std::vector<Hop>& hops, std::vector<HopEstimate>* estimates, std::string* warning,
+            nlohmann::json* extra = nullptr) const;
 
   /// Writes the estimates under key (creates the directory; writes a temporary file and renames it, so a crash
   /// never leaves a half-written entry). Throws std::runtime_error naming the path on failure.
-  void store(std::uint64_t key, const std::vector<HopEstimate>& estimates) const;
+  /// `extra`, when not null, is stored with them (what else the estimate found, e.g. the measured hop start).
+  void store(std::uint64_t key, const std::vector<HopEstimate>& estimates, const nlohmann::json& extra = nullptr) const;
 
 private:
   std::string directory_;

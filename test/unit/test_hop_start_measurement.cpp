@@ -1,0 +1,372 @@
+// The EKF rollouts' hop start: the true pose's offset from s (start_offset_*: off by default, and then the rollouts
+// are today's bit for bit), and HopStartMode::Measured, where a pilot pass of rollouts measures the offset and the
+// belief error at the hops' own arrivals (measureHopStart) and estimateRoadmap flies the estimate from them.
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "uav_mdp_nav/core/hop_start_measurement.h"
+#include "uav_mdp_nav/core/roadmap_estimation.h"
+#include "uav_mdp_nav/core/roadmap_graph.h"
+
+namespace
+{
+using namespace uav_mdp_nav::core;
+
+const std::string kMaps = std::string(UAV_SOURCE_DIR) + "/maps/";
+
+struct FreeSpace
+{
+  bool isFree(double, double) const { return true; }
+};
+
+/// A corridor |y| < half_width along x (the footprint's centre must stay inside it).
+struct Corridor
+{
+  double half_width;
+  bool isFree(double, double y) const { return std::abs(y) < half_width; }
+};
+
+/// Three markers on a wall across the end of the corridor (x = 3.8), facing back down it: in view all along a hop
+/// from (0, 0) to (3, 0).
+std::shared_ptr<const MarkerMap> wallAhead()
+{
+  std::vector<MarkerPose> markers;
+  for (int i = 0; i < 3; ++i)
+  {
+    MarkerPose m;
+    m.id = i;
+    m.x = 3.8;
+    m.y = -0.6 + 0.6 * i;
+    m.yaw = M_PI;
+    m.size_m = 0.2;
+    markers.push_back(m);
+  }
+  return std::make_shared<const MarkerMap>("DICT_4X4_50", markers);
+}
+
+TransitionEstimatorParams ekfParams()
+{
+  TransitionEstimatorParams params;
+  params.samples = 200;
+  params.belief_model = BeliefModel::Ekf;
+  params.ekf_rollout.markers = wallAhead();
+  return params;
+}
+
+/// Hops along the corridor towards the markers, of several lengths.
+std::vector<Hop> corridorHops()
+{
+  std::vector<Hop> hops;
+  for (int i = 0; i < 6; ++i)
+  {
+    hops.push_back({i, i + 1, 0.3 * i, 0.0, 1.8 + 0.2 * i, 0.0});
+  }
+  return hops;
+}
+
+/// Per-axis RMS arrival errors of `rollouts` rollouts per hop, flown here by hand from seeds the pilot never uses.
+HopStartMeasurement arrivalsByHand(const std::vector<Hop>& hops, const TransitionEstimatorParams& params, int rollouts)
+{
+  EkfRollout ekf(params.ekf_rollout);
+  NoisyUnicycle motion(params.noise);
+  double offset_m2 = 0, offset_rad2 = 0, belief_m2 = 0, belief_rad2 = 0;
+  long n = 0;
+  for (const Hop& hop : hops)
+  {
+    const Pose2D target = hopTargetPose(hop);
+    for (int i = 0; i < rollouts; ++i)
+    {
+      RandomSource rng(1000003 * (hop.from + 1) + i);
+      motion.startRollout(rng);
+      const EkfRolloutResult r = ekf.fly(hopStartPose(hop), target, params.controller, params.dt_s,
+                                         params.time_limit_factor * nominalTraverseTime(hop, params), motion, rng,
+                                         [](double, const Pose2D&, const ControlOutput&) { return true; });
+      const Pose2D& p = r.flight.final_pose;
+      if (std::hypot(p.x - target.x, p.y - target.y) >= params.margin_m)
+      {
+        continue;
+      }
+      ++n;
+      offset_m2 += std::pow(p.x - target.x, 2) + std::pow(p.y - target.y, 2);
+      offset_rad2 += std::pow(wrapAngle(p.theta - target.theta), 2);
+      belief_m2 += std::pow(r.final_belief_error.x, 2) + std::pow(r.final_belief_error.y, 2);
+      belief_rad2 += std::pow(r.final_belief_error.theta, 2);
+    }
+  }
+  HopStartMeasurement m;
+  m.arrivals = n;
+  m.offset_position_std_m = std::sqrt(offset_m2 / (2.0 * n));
+  m.offset_heading_std_rad = std::sqrt(offset_rad2 / n);
+  m.belief_position_std_m = std::sqrt(belief_m2 / (2.0 * n));
+  m.belief_heading_std_rad = std::sqrt(belief_rad2 / n);
+  return m;
+}
+
+void expectNear(const HopStartMeasurement& a, const HopStartMeasurement& b, double relative)
+{
+  EXPECT_NEAR(a.offset_position_std_m, b.offset_position_std_m, relative * b.offset_position_std_m);
+  EXPECT_NEAR(a.offset_heading_std_rad, b.offset_heading_std_rad, relative * b.offset_heading_std_rad);
+  EXPECT_NEAR(a.belief_position_std_m, b.belief_position_std_m, relative * b.belief_position_std_m);
+  EXPECT_NEAR(a.belief_heading_std_rad, b.belief_heading_std_rad, relative * b.belief_heading_std_rad);
+}
+}  // namespace
+
+TEST(HopStart, ModeNamesRoundTripAndTheDefaultIsTodaysStart)
+{
+  for (HopStartMode mode : {HopStartMode::Fixed, HopStartMode::Measured})
+  {
+    HopStartMode parsed = HopStartMode::Fixed;
+    ASSERT_TRUE(parseHopStartMode(toString(mode), &parsed));
+    EXPECT_EQ(parsed, mode);
+  }
+  HopStartMode untouched = HopStartMode::Measured;
+  EXPECT_FALSE(parseHopStartMode("calibrated", &untouched));
+  EXPECT_EQ(untouched, HopStartMode::Measured);
+  const EkfRolloutParams defaults;
+  EXPECT_EQ(defaults.hop_start, HopStartMode::Fixed);
+  EXPECT_EQ(defaults.start_offset_position_std_m, 0.0);
+  EXPECT_EQ(defaults.start_offset_heading_std_rad, 0.0);
+}
+
+// Zero offsets draw nothing: the rollouts are those of the estimator before the offsets existed (checked when they
+// came: paper_room's belief-aware estimate, 84 hops x 5000 rollouts, was the cached one of the estimator before,
+// entry for entry). The counts here are pinned so that any later change to the draws shows.
+TEST(HopStart, ZeroOffsetsAreTodaysRolloutsBitForBit)
+{
+  TransitionEstimatorParams params = ekfParams();
+  const Hop h{0, 1, 0, 0, 3, 0};
+  const HopEstimate today = estimateHop(Corridor{0.01}, h, params);
+  EXPECT_EQ(today.samples, 200);
+  EXPECT_EQ(today.successes, 155);
+  EXPECT_EQ(today.collisions, 45);
+  params.ekf_rollout.start_offset_position_std_m = 0.0;
+  params.ekf_rollout.start_offset_heading_std_rad = -0.0;
+  const HopEstimate zero = estimateHop(Corridor{0.01}, h, params);
+  EXPECT_EQ(zero.successes, today.successes);
+  EXPECT_EQ(zero.collisions, today.collisions);
+  EXPECT_EQ(zero.mean_time_s, today.mean_time_s);  // bit for bit
+}
+
+// The truth starts off s: a narrow corridor gets riskier, and the start is spread as asked (seen at the first step,
+// 0.05 s in: the lateral position hardly moves in that time; the heading does, the controller turning at once).
+TEST(HopStart, AStartOffsetLowersSuccessInANarrowCorridorAndSpreadsTheStart)
+{
+  TransitionEstimatorParams params = ekfParams();
+  params.samples = 300;
+  const Hop h{0, 1, 0, 0, 3, 0};
+  const HopEstimate at_s = estimateHop(Corridor{0.04}, h, params);
+  TransitionEstimatorParams offset = params;
+  offset.ekf_rollout.start_offset_position_std_m = 0.03;
+  offset.ekf_rollout.start_offset_heading_std_rad = 0.03;
+  const HopEstimate off_s = estimateHop(Corridor{0.04}, h, offset);
+  EXPECT_LT(off_s.ci95_high, at_s.ci95_low) << "at s " << at_s.probability << ", offset " << off_s.probability;
+  EXPECT_GT(off_s.collisions, at_s.collisions);
+
+  auto firstStepSpread = [&h](const TransitionEstimatorParams& p, double* y_std)
+  {
+    EkfRollout ekf(p.ekf_rollout);
+    NoisyUnicycle motion(p.noise);
+    double y2 = 0;
+    const int n = 400;
+    for (int i = 0; i < n; ++i)
+    {
+      RandomSource rng(i);
+      motion.startRollout(rng);
+      Pose2D first{0, 0, 0};
+      bool seen = false;
+      ekf.fly(hopStartPose(h), hopTargetPose(h), p.controller, p.dt_s, 1.0, motion, rng,
+              [&](double, const Pose2D& pose, const ControlOutput&)
+              {
+                first = seen ? first : pose;
+                seen = true;
+                return false;  // one step is enough
+              });
+      y2 += first.y * first.y;
+    }
+    *y_std = std::sqrt(y2 / n);
+  };
+  double y0, y1;
+  firstStepSpread(params, &y0);
+  firstStepSpread(offset, &y1);
+  EXPECT_LT(y0, 0.003);
+  EXPECT_NEAR(y1, 0.03, 0.005);
+}
+
+TEST(HopStart, PilotHopsAreAnEvenlySpacedSubsetWhateverTheOrder)
+{
+  std::vector<Hop> hops;
+  for (int i = 0; i < 10; ++i)
+  {
+    hops.push_back({9 - i, 10 - i, 0, 0, 1, 0});
+  }
+  const std::vector<Hop> all = hopStartPilotHops(hops, 100);
+  ASSERT_EQ(all.size(), 10u);
+  EXPECT_EQ(all.front().from, 0);
+  const std::vector<Hop> some = hopStartPilotHops(hops, 4);
+  ASSERT_EQ(some.size(), 4u);
+  EXPECT_EQ(some[0].from, 0);
+  EXPECT_EQ(some[1].from, 3);
+  EXPECT_EQ(some[2].from, 6);
+  EXPECT_EQ(some[3].from, 9);
+  const std::vector<Hop> reversed(hops.rbegin(), hops.rend());
+  EXPECT_EQ(hopStartPilotHops(reversed, 4)[1].from, 3);
+}
+
+// The pilot of a simple map (a corridor in view of markers): the same numbers for 1 and 2 threads, and what rollouts
+// flown by hand from other seeds measure at their arrivals: one round started from the fixed start, and the fixed
+// point (flown from what it measured, the rollouts arrive with what it measured).
+TEST(HopStart, MeasuredHopStartIsDeterministicAndMatchesTheRolloutsArrivals)
+{
+  TransitionEstimatorParams params = ekfParams();
+  params.ekf_rollout.hop_start = HopStartMode::Measured;
+  params.ekf_rollout.hop_start_pilot.rollouts_per_hop = 60;
+  const std::vector<Hop> hops = corridorHops();
+  params.threads = 1;
+  const HopStartMeasurement one = measureHopStart(FreeSpace{}, hops, params);
+  params.threads = 2;
+  const HopStartMeasurement two = measureHopStart(FreeSpace{}, std::vector<Hop>(hops.rbegin(), hops.rend()), params);
+  EXPECT_EQ(one.offset_position_std_m, two.offset_position_std_m);
+  EXPECT_EQ(one.offset_heading_std_rad, two.offset_heading_std_rad);
+  EXPECT_EQ(one.belief_position_std_m, two.belief_position_std_m);
+  EXPECT_EQ(one.belief_heading_std_rad, two.belief_heading_std_rad);
+  EXPECT_EQ(one.rounds, two.rounds);
+  EXPECT_GE(one.rounds, 2);  // the first round starts from zero offsets: it cannot be a fixed point
+  EXPECT_EQ(one.hops, 6);
+  EXPECT_EQ(one.rollouts, 6L * 60 * one.rounds);
+  EXPECT_GT(one.arrivals, 6 * 60 * 9 / 10);
+  EXPECT_GT(one.offset_position_std_m, 0.005);
+  EXPECT_GT(one.belief_position_std_m, 0.002);
+
+  TransitionEstimatorParams first_round = params;
+  first_round.ekf_rollout.hop_start_pilot.max_rounds = 1;
+  const HopStartMeasurement from_fixed = measureHopStart(FreeSpace{}, hops, first_round);
+  EXPECT_EQ(from_fixed.rounds, 1);
+  EXPECT_FALSE(from_fixed.converged);
+  expectNear(from_fixed, arrivalsByHand(hops, params, 200), 0.2);
+
+  TransitionEstimatorParams fixed_point = params;
+  fixed_point.ekf_rollout = withHopStart(params.ekf_rollout, one);
+  fixed_point.ekf_rollout.hop_start = HopStartMode::Fixed;
+  expectNear(one, arrivalsByHand(hops, fixed_point, 200), 0.2);
+}
+
+TEST(HopStart, WithHopStartFloorsTheBeliefStds)
+{
+  EkfRolloutParams ekf;
+  HopStartMeasurement m;
+  m.offset_position_std_m = 0.03;
+  m.offset_heading_std_rad = 0.02;
+  m.belief_position_std_m = 0.0;
+  m.belief_heading_std_rad = 0.01;
+  const EkfRolloutParams used = withHopStart(ekf, m);
+  EXPECT_EQ(used.start_offset_position_std_m, 0.03);
+  EXPECT_EQ(used.start_offset_heading_std_rad, 0.02);
+  EXPECT_EQ(used.initial_position_std_m, ekf.hop_start_pilot.min_position_std_m);
+  EXPECT_EQ(used.initial_heading_std_rad, 0.01);
+  const HopStartMeasurement back = hopStartFromJson(hopStartToJson(m));
+  EXPECT_EQ(back.offset_heading_std_rad, 0.02);
+  EXPECT_THROW(hopStartFromJson(nlohmann::json::object()), std::runtime_error);
+}
+
+// estimateRoadmap measures the hop start first, flies the estimate from it and stores it with the cache entry: a
+// second call reads both back. The measured start changes the estimate.
+TEST(HopStart, EstimateRoadmapMeasuresTheStartAndCachesIt)
+{
+  const OccupancyMap map = OccupancyMap::loadFromYaml(kMaps + "paper_room.yaml");
+  const std::string yaml = readFileBytes(kMaps + "paper_room.yaml");
+  const Roadmap roadmap = Roadmap::load(kMaps + "paper_room_roadmap.yaml");
+  const DistanceFieldChecker checker(map);
+  TransitionEstimatorParams params;
+  params.samples = 30;
+  params.belief_model = BeliefModel::Ekf;
+  params.ekf_rollout.markers =
+      std::make_shared<const MarkerMap>(MarkerMap::loadYaml(kMaps + "paper_room_markers.yaml"));
+  params.ekf_rollout.hop_start_pilot.max_hops = 20;
+  params.ekf_rollout.hop_start_pilot.rollouts_per_hop = 20;
+  const RoadmapEstimate fixed = estimateRoadmap(checker, yaml, map, roadmap, params, nullptr);
+  EXPECT_FALSE(fixed.hop_start.has_value());
+
+  params.ekf_rollout.hop_start = HopStartMode::Measured;
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("uav_hop_start_test_" + std::to_string(::getpid()))).string();
+  std::filesystem::remove_all(dir);
+  const TransitionCache cache(dir);
+  const RoadmapEstimate measured = estimateRoadmap(checker, yaml, map, roadmap, params, &cache);
+  ASSERT_TRUE(measured.hop_start.has_value());
+  EXPECT_FALSE(measured.from_cache);
+  EXPECT_EQ(measured.hop_start->hops, 20);
+  EXPECT_GT(measured.hop_start->offset_position_std_m, 0.01);
+  EXPECT_NE(measured.cache_key, fixed.cache_key);
+  int differences = 0;
+  for (std::size_t i = 0; i < fixed.estimates.size(); ++i)
+  {
+    differences += measured.estimates[i].successes != fixed.estimates[i].successes ? 1 : 0;
+  }
+  EXPECT_GT(differences, 0);
+
+  const RoadmapEstimate again = estimateRoadmap(checker, yaml, map, roadmap, params, &cache);
+  EXPECT_TRUE(again.from_cache);
+  ASSERT_TRUE(again.hop_start.has_value());
+  EXPECT_EQ(again.hop_start->offset_position_std_m, measured.hop_start->offset_position_std_m);
+  EXPECT_EQ(again.hop_start->belief_heading_std_rad, measured.hop_start->belief_heading_std_rad);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(HopStart, ValidationNamesTheField)
+{
+  TransitionEstimatorParams params = ekfParams();
+  ASSERT_TRUE(params.validate().empty()) << params.validate();
+  auto expectNamed = [&params](const std::string& field, const std::function<void(EkfRolloutParams&)>& change)
+  {
+    TransitionEstimatorParams bad = params;
+    change(bad.ekf_rollout);
+    const std::string error = bad.validate();
+    EXPECT_NE(error.find(field), std::string::npos) << field << ": " << error;
+    EXPECT_THROW(EkfRollout{bad.ekf_rollout}, std::invalid_argument) << field;
+  };
+  expectNamed("start_offset_position_std_m", [](auto& p) { p.start_offset_position_std_m = -0.01; });
+  expectNamed("start_offset_position_std_m", [](auto& p) { p.start_offset_position_std_m = std::nan(""); });
+  expectNamed("start_offset_heading_std_rad", [](auto& p) { p.start_offset_heading_std_rad = -0.01; });
+  expectNamed("start_offset_heading_std_rad",
+              [](auto& p) { p.start_offset_heading_std_rad = std::numeric_limits<double>::infinity(); });
+  auto measured = [](auto& p) { p.hop_start = HopStartMode::Measured; };
+  expectNamed("max_hops",
+              [&](auto& p)
+              {
+                measured(p);
+                p.hop_start_pilot.max_hops = 0;
+              });
+  expectNamed("rollouts_per_hop",
+              [&](auto& p)
+              {
+                measured(p);
+                p.hop_start_pilot.rollouts_per_hop = -1;
+              });
+  expectNamed("relative_tolerance",
+              [&](auto& p)
+              {
+                measured(p);
+                p.hop_start_pilot.relative_tolerance = std::nan("");
+              });
+  expectNamed("min_position_std_m",
+              [&](auto& p)
+              {
+                measured(p);
+                p.hop_start_pilot.min_position_std_m = 0.0;
+              });
+  // The pilot's settings are not checked in mode fixed.
+  TransitionEstimatorParams fixed = params;
+  fixed.ekf_rollout.hop_start_pilot.max_hops = 0;
+  EXPECT_TRUE(fixed.validate().empty());
+  // measureHopStart needs the EKF model.
+  TransitionEstimatorParams gauss_markov;
+  EXPECT_THROW(measureHopStart(FreeSpace{}, corridorHops(), gauss_markov), std::invalid_argument);
+}
