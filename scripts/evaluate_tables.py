@@ -36,16 +36,17 @@ EXPERIMENTS = [
      ["--samples", "1000", "--adaptive", "--max-mission-time", "900"]),
 ]
 # Table I's experiments again, planned on the belief-aware estimate (the EKF inside Algorithm 1's rollouts): with
-# its default start (belief error 0.02 m / 0.015 rad at s), and "calibrated": the start widened to what the
-# missions measured at their hop starts (true offset from s about 0.035 m per axis and belief error about 0.02 m:
-# sqrt(0.035^2 + 0.02^2) = 0.04 m; heading 0.025 rad; the "hop_start" fields of the reports above).
-CALIBRATED_START = ["--ekf-initial-position-std", "0.04", "--ekf-initial-heading-std", "0.025"]
+# its default start (the truth at s, belief error 0.02 m / 0.015 rad), and "measured": the hop start measured by the
+# estimator itself (--ekf-hop-start measured: a pilot pass of rollouts measures the true offset from s' and the
+# belief error at the hops' arrivals, iterated to a fixed point; the estimate starts each hop from those). The
+# values used are in each report's estimation.ekf_rollout; the missions' own are the "hop_start" fields.
+MEASURED_START = ["--ekf-hop-start", "measured"]
 BELIEF_AWARE_EXPERIMENTS = [
     ("paper_room %d → %d, belief-aware" % (s, g), "paper_room", s, g, None, ["--belief-aware"])
     for s, g in [(8, 19), (8, 24), (10, 14)]
 ] + [
-    ("paper_room %d → %d, belief-aware calibrated" % (s, g), "paper_room", s, g, None,
-     ["--belief-aware"] + CALIBRATED_START)
+    ("paper_room %d → %d, belief-aware measured" % (s, g), "paper_room", s, g, None,
+     ["--belief-aware"] + MEASURED_START)
     for s, g in [(8, 19), (8, 24), (10, 14)]
 ] + [
     ("office 276 → 377, belief-aware", "office", 276, 377, 200,
@@ -191,8 +192,11 @@ def settings_text(report):
     err = e["estimation_error"]
     ekf = e.get("ekf_rollout")
     if ekf:
-        belief = "the EKF in the rollouts (hop start %.3f m / %.3f rad, %.0f Hz observations)" % (
-            ekf["initial_position_std_m"], ekf["initial_heading_std_rad"], ekf["camera_rate_hz"])
+        belief = "the EKF in the rollouts (hop start %s: belief error %.3f m / %.3f rad, truth offset %.3f m / "\
+                 "%.3f rad, %.0f Hz observations)" % (
+                     ekf.get("hop_start", "fixed"), ekf["initial_position_std_m"], ekf["initial_heading_std_rad"],
+                     ekf.get("start_offset_position_std_m", 0.0), ekf.get("start_offset_heading_std_rad", 0.0),
+                     ekf["camera_rate_hz"])
     else:
         belief = "belief-error model %.2f m / %.2f rad / %.0f s" % (
             err["position_std_m"], err["heading_std_rad"], err["correlation_time_s"])
