@@ -140,6 +140,18 @@ class MdpPlannerTest(unittest.TestCase):
                                 ("ekf_camera_rate_hz", "0.0"))
         self.assertNotEqual(code, 0)
         self.assertIn("ekf_camera_rate_hz", output)
+        code, output = run_node("mdp_planner", ("map_file", os.path.join(MAPS, "paper_room.yaml")),
+                                ("belief_model", "ekf"),
+                                ("marker_map_file", os.path.join(MAPS, "paper_room_markers.yaml")),
+                                ("ekf_hop_start", "calibrated"))
+        self.assertNotEqual(code, 0)
+        self.assertIn("ekf_hop_start", output)
+        code, output = run_node("mdp_planner", ("map_file", os.path.join(MAPS, "paper_room.yaml")),
+                                ("belief_model", "ekf"),
+                                ("marker_map_file", os.path.join(MAPS, "paper_room_markers.yaml")),
+                                ("ekf_start_offset_position_std_m", "-0.01"))
+        self.assertNotEqual(code, 0)
+        self.assertIn("start_offset_position_std_m", output)
 
     def test_ekf_belief_model_plans(self):
         rospy.wait_for_service("/ekf/plan", timeout=120)

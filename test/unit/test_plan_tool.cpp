@@ -164,3 +164,50 @@ TEST(PlanTool, EkfBeliefModelWithTheMarkerMap)
   EXPECT_EQ(bad_map.exit_code, 2);
   EXPECT_NE(bad_map.err.find("paper_room.yaml"), std::string::npos) << bad_map.err;
 }
+
+// --ekf-hop-start measured: the JSON reports the measured hop start and the stds flown (the measured ones); a cache
+// hit reports the same; bad values are named.
+TEST(PlanTool, EkfMeasuredHopStart)
+{
+  const std::string maps = std::string(UAV_SOURCE_DIR) + "/maps/";
+  const std::string cache = freshDirectory("hop_start");
+  const std::string flags =
+      "--start 10 --goal 14 --algorithm mdp_r1 --json --belief-model ekf "
+      "--ekf-hop-start measured --markers " +
+      maps + "paper_room_markers.yaml --cache-dir " + cache;
+  const ToolRun first = runPlan(flags);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const nlohmann::json ekf = nlohmann::json::parse(first.out)["estimation"]["ekf_rollout"];
+  EXPECT_EQ(ekf["hop_start"], "measured");
+  const nlohmann::json& measured = ekf["measured_hop_start"];
+  ASSERT_TRUE(measured.is_object()) << ekf.dump();
+  EXPECT_EQ(measured["hops"].get<int>(), 84);
+  EXPECT_GT(measured["offset_position_std_m"].get<double>(), 0.01);
+  EXPECT_EQ(ekf["start_offset_position_std_m"], measured["offset_position_std_m"]);
+  EXPECT_EQ(ekf["initial_heading_std_rad"], measured["belief_heading_std_rad"]);
+  const ToolRun again = runPlan(flags);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const nlohmann::json estimation = nlohmann::json::parse(again.out)["estimation"];
+  EXPECT_TRUE(estimation["from_cache"].get<bool>());
+  EXPECT_EQ(estimation["ekf_rollout"]["measured_hop_start"]["offset_position_std_m"],
+            measured["offset_position_std_m"]);
+
+  const ToolRun fixed = runPlan("--start 10 --goal 14 --json --belief-model ekf --no-cache --markers " + maps +
+                                "paper_room_markers.yaml --ekf-start-offset-position-std 0.03");
+  ASSERT_EQ(fixed.exit_code, 0) << fixed.err;
+  const nlohmann::json fixed_ekf = nlohmann::json::parse(fixed.out)["estimation"]["ekf_rollout"];
+  EXPECT_EQ(fixed_ekf["hop_start"], "fixed");
+  EXPECT_EQ(fixed_ekf["start_offset_position_std_m"].get<double>(), 0.03);
+  EXPECT_TRUE(fixed_ekf["measured_hop_start"].is_null());
+
+  const ToolRun bad_mode = runPlan(
+      "--start 10 --goal 14 --belief-model ekf --no-cache --ekf-hop-start calibrated "
+      "--markers " +
+      maps + "paper_room_markers.yaml");
+  EXPECT_NE(bad_mode.exit_code, 0);
+  EXPECT_NE(bad_mode.err.find("--ekf-hop-start"), std::string::npos) << bad_mode.err;
+  const ToolRun negative = runPlan("--start 10 --goal 14 --belief-model ekf --no-cache --markers " + maps +
+                                   "paper_room_markers.yaml --ekf-start-offset-heading-std -0.1");
+  EXPECT_EQ(negative.exit_code, 2);
+  EXPECT_NE(negative.err.find("start_offset_heading_std_rad"), std::string::npos) << negative.err;
+}
