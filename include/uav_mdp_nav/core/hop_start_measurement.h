@@ -30,7 +30,7 @@ struct HopStartMeasurement
   double belief_position_std_m = 0.0;   ///< belief - truth per axis: the next hop's initial belief error
   double belief_heading_std_rad = 0.0;
   int rounds = 0;          ///< pilot rounds flown
-  bool converged = false;  ///< the last round changed no std by more than relative_tolerance
+  bool converged = false;  ///< the last round measured what it started from, within relative_tolerance
   int hops = 0;            ///< hops of the pilot subset (per round)
   long rollouts = 0;       ///< rollouts flown, all rounds
   long arrivals = 0;       ///< successful rollouts of the last round (the sample of the values above)
@@ -64,14 +64,15 @@ std::uint64_t hopStartPilotSeed(std::uint64_t seed);
 HopStartMeasurement hopStartFromSums(const std::vector<HopArrivalSums>& sums);
 
 /// `ekf` with the measured hop start: start offsets = the measured offsets, initial stds = the measured belief
-/// errors, each floored at the pilot's min_*_std (P0 > 0 and a consistent filter).
+/// errors floored at hop_start_pilot's min_*_std (P0 > 0). hop_start is left as it is.
 EkfRolloutParams withHopStart(const EkfRolloutParams& ekf, const HopStartMeasurement& measured);
 
 /// Throws std::invalid_argument unless params are valid and the belief model is Ekf.
 void requireHopStartParams(const TransitionEstimatorParams& params);
 
 /// Rollouts `rollouts` of one hop with params' EKF settings, summed over the successful ones (as estimateHop
-/// counts success: no collision and ending within margin_m of s'). params.ekf_rollout.line_of_sight must be set.
+/// counts success: no collision and ending within margin_m of s'). The walls are params.ekf_rollout.line_of_sight's
+/// (estimateRoadmap sets it from the map; empty: none hide markers).
 template <typename FootprintChecker>
 HopArrivalSums flyHopStartPilot(const FootprintChecker& checker, const Hop& hop,
                                 const TransitionEstimatorParams& params, std::uint64_t seed, int rollouts)
