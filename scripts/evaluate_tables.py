@@ -37,8 +37,9 @@ EXPERIMENTS = [
 ]
 # Table I's experiments again, planned on the belief-aware estimate (the EKF inside Algorithm 1's rollouts): with
 # its default start (the truth at s, belief error 0.02 m / 0.015 rad), and "measured": the hop start measured by the
-# estimator itself (--ekf-hop-start measured: a pilot pass of rollouts measures the true offset from s' and the
-# belief error at the hops' arrivals, iterated to a fixed point; the estimate starts each hop from those). The
+# estimator itself (--ekf-hop-start measured: a pilot pass of rollouts measures, per state, the true offset from it
+# and the belief error after the hops into it and the turn in place there, iterated to a fixed point; each hop
+# starts from its state's values, the heading aimed by the belief as the turn leaves it). The
 # values used are in each report's estimation.ekf_rollout; the missions' own are the "hop_start" fields.
 MEASURED_START = ["--ekf-hop-start", "measured"]
 BELIEF_AWARE_EXPERIMENTS = [

@@ -35,6 +35,7 @@ std::string HopStartPilotParams::validate() const
       .nonNegative("relative_tolerance", relative_tolerance)
       .positive("min_position_std_m", min_position_std_m)
       .positive("min_heading_std_rad", min_heading_std_rad)
+      .atLeast("min_state_arrivals", min_state_arrivals, 1)
       .error();
 }
 
@@ -55,6 +56,22 @@ std::string EkfRolloutParams::validate() const
       .nonNegative("warmup_s", warmup_s)
       .require(markers != nullptr, "'markers' must be set: belief model ekf needs a marker map")
       .error();
+}
+
+EkfRolloutParams EkfRolloutParams::atState(int state) const
+{
+  EkfRolloutParams result = *this;
+  if (hop_start_by_state)
+  {
+    const auto found = hop_start_by_state->find(state);
+    if (found != hop_start_by_state->end())
+    {
+      result.start_offset_position_std_m = found->second.start_offset_position_std_m;
+      result.initial_position_std_m = found->second.initial_position_std_m;
+      result.initial_heading_std_rad = found->second.initial_heading_std_rad;
+    }
+  }
+  return result;
 }
 
 namespace
@@ -115,15 +132,21 @@ Pose2D EkfRollout::startBelief(const Pose2D& s, double dt_s, RandomSource& rng, 
     start.x += so * rng.standardNormal();
     start.y += so * rng.standardNormal();
   }
-  if (sto > 0.0)
+  if (sto > 0.0 && !params_.heading_aimed_by_belief)
   {
     start.theta = wrapAngle(start.theta + sto * rng.standardNormal());
   }
   // The belief's error at the true start drawn from the filter's own N(0, P0): a consistent filter.
   const double sp = params_.initial_position_std_m;
   const double sh = params_.initial_heading_std_rad;
-  const Pose2D belief{start.x + sp * rng.standardNormal(), start.y + sp * rng.standardNormal(),
-                      wrapAngle(start.theta + sh * rng.standardNormal())};
+  const double error_x = sp * rng.standardNormal();  // drawn in this order (x, y, heading) in every mode
+  const double error_y = sp * rng.standardNormal();
+  const double error_theta = sh * rng.standardNormal();
+  if (params_.heading_aimed_by_belief)
+  {
+    start.theta = wrapAngle(s.theta - error_theta);  // the turn in place aimed the belief, not the truth, at s'
+  }
+  const Pose2D belief{start.x + error_x, start.y + error_y, wrapAngle(start.theta + error_theta)};
   const Eigen::Matrix3d p0 = Eigen::Vector3d(sp * sp, sp * sp, sh * sh).asDiagonal();
   const long warmup_steps = static_cast<long>(params_.warmup_s / dt_s + 0.5);
   const double t0 = -warmup_steps * dt_s;
@@ -157,25 +180,43 @@ EkfRolloutResult EkfRollout::fly(const Pose2D& start, const Pose2D& target, cons
                                  const StepVisitor& visit)
 {
   EkfRolloutResult result;
-  Pose2D truth = startBelief(start, dt_s, rng, &result);
-  SwitchingController controller(controller_params);
-  controller.setTarget(target, filter_.filter().pose());  // it starts from what it believes
+  const Pose2D truth = startBelief(start, dt_s, rng, &result);
+  clock_s_ = 0.0;
+  flown_distance_m_ = flown_turn_rad_ = flown_time_s_ = 0.0;
+  run(truth, target, controller_params, dt_s, max_time_s, motion, rng, visit, &result);
+  return result;
+}
 
-  ClosedLoopResult& flight = result.flight;
-  double time_s = 0.0;
-  double flown_distance_m = 0.0, flown_turn_rad = 0.0, flown_time_s = 0.0;  // since the last reading
+EkfRolloutResult EkfRollout::flyOn(const Pose2D& truth, const Pose2D& target, const ControllerParams& controller_params,
+                                   double dt_s, double max_time_s, const NoisyUnicycle& motion, RandomSource& rng,
+                                   const StepVisitor& visit)
+{
+  EkfRolloutResult result;
+  run(truth, target, controller_params, dt_s, max_time_s, motion, rng, visit, &result);
+  return result;
+}
+
+void EkfRollout::run(Pose2D truth, const Pose2D& target, const ControllerParams& controller_params, double dt_s,
+                     double max_time_s, const NoisyUnicycle& motion, RandomSource& rng, const StepVisitor& visit,
+                     EkfRolloutResult* result)
+{
+  SwitchingController controller(controller_params);
+  controller.setTarget(target, filter_.extrapolatedPoseTo(clock_s_));  // it starts from what it believes
+
+  ClosedLoopResult& flight = result->flight;
+  const double t0 = clock_s_;
   const long max_steps = static_cast<long>(max_time_s / dt_s + 0.5);
   for (long step = 0; step < max_steps; ++step)
   {
     // The node publishes the filter's estimate extrapolated to now; the controller acts on that.
-    const Pose2D belief = filter_.extrapolatedPoseTo(time_s);
+    const Pose2D belief = filter_.extrapolatedPoseTo(clock_s_);
     const ControlOutput out = controller.update(belief, dt_s);
     const double error_x = belief.x - truth.x;
     const double error_y = belief.y - truth.y;
     const double error_theta = wrapAngle(belief.theta - truth.theta);
-    result.sum_sq_position_error_m2 += error_x * error_x + error_y * error_y;
-    result.sum_sq_heading_error_rad2 += error_theta * error_theta;
-    ++result.control_steps;
+    result->sum_sq_position_error_m2 += error_x * error_x + error_y * error_y;
+    result->sum_sq_heading_error_rad2 += error_theta * error_theta;
+    ++result->control_steps;
     if (out.mode == ControlMode::Arrived)
     {
       flight.arrived = true;
@@ -183,23 +224,24 @@ EkfRolloutResult EkfRollout::fly(const Pose2D& start, const Pose2D& target, cons
     }
     const Velocity2D actual = motion.actualVelocity(out.command, dt_s, rng);  // eq. 3-4
     truth = unicycle::propagate(truth, actual, dt_s);
-    flown_distance_m += actual.linear * dt_s;
-    flown_turn_rad += actual.angular * dt_s;
-    flown_time_s += dt_s;
+    flown_distance_m_ += actual.linear * dt_s;
+    flown_turn_rad_ += actual.angular * dt_s;
+    flown_time_s_ += dt_s;
     flight.steps = step + 1;
-    time_s = flight.steps * dt_s;
+    clock_s_ = t0 + flight.steps * dt_s;
+    const double time_s = clock_s_;
     if (time_s + 1e-9 >= next_reading_s_)
     {
-      filter_.addVelocityReading(time_s, reading(flown_distance_m, flown_turn_rad, flown_time_s, rng));
-      flown_distance_m = flown_turn_rad = flown_time_s = 0.0;
+      filter_.addVelocityReading(time_s, reading(flown_distance_m_, flown_turn_rad_, flown_time_s_, rng));
+      flown_distance_m_ = flown_turn_rad_ = flown_time_s_ = 0.0;
       next_reading_s_ += odometry_period_s_;
     }
     if (time_s + 1e-9 >= next_frame_s_)
     {
-      observe(time_s, truth, rng, &result);
+      observe(time_s, truth, rng, result);
       next_frame_s_ += camera_period_s_;
     }
-    if (!visit(time_s, truth, out))
+    if (!visit(flight.steps * dt_s, truth, out))
     {
       flight.stopped_by_visitor = true;
       break;
@@ -208,10 +250,9 @@ EkfRolloutResult EkfRollout::fly(const Pose2D& start, const Pose2D& target, cons
   flight.final_pose = truth;
   flight.time_s = flight.steps * dt_s;
   flight.final_error = targetError(truth, target);  // the truth, not the belief
-  const Pose2D belief = filter_.extrapolatedPoseTo(time_s);
-  result.final_belief_error = {belief.x - truth.x, belief.y - truth.y, wrapAngle(belief.theta - truth.theta)};
-  result.final_covariance = filter_.filter().covariance();
-  return result;
+  const Pose2D belief = filter_.extrapolatedPoseTo(clock_s_);
+  result->final_belief_error = {belief.x - truth.x, belief.y - truth.y, wrapAngle(belief.theta - truth.theta)};
+  result->final_covariance = filter_.filter().covariance();
 }
 
 }  // namespace core

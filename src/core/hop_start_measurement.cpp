@@ -1,6 +1,8 @@
 #include "uav_mdp_nav/core/hop_start_measurement.h"
 
 #include <cmath>
+#include <map>
+#include <memory>
 #include <stdexcept>
 #include <utility>
 
@@ -33,29 +35,61 @@ std::uint64_t hopStartPilotSeed(std::uint64_t seed)
   return RandomSource::streamSeed(seed, 0x686f7073746172ULL);  // "hopstar": not a rollout index the estimate uses
 }
 
-HopStartMeasurement hopStartFromSums(const std::vector<HopArrivalSums>& sums)
+namespace
+{
+HopArrivalSums add(HopArrivalSums total, const HopArrivalSums& s)
+{
+  total.rollouts += s.rollouts;
+  total.arrivals += s.arrivals;
+  total.offset_sq_m2 += s.offset_sq_m2;
+  total.offset_sq_rad2 += s.offset_sq_rad2;
+  total.belief_sq_m2 += s.belief_sq_m2;
+  total.belief_sq_rad2 += s.belief_sq_rad2;
+  return total;
+}
+
+/// Per-axis RMS values of the sums (x and y pooled for the position); zeros without arrivals.
+HopStartMeasurement::AtState rms(const HopArrivalSums& total)
+{
+  HopStartMeasurement::AtState m;
+  m.arrivals = total.arrivals;
+  if (total.arrivals > 0)
+  {
+    const double n = static_cast<double>(total.arrivals);
+    m.offset_position_std_m = std::sqrt(total.offset_sq_m2 / (2.0 * n));
+    m.offset_heading_std_rad = std::sqrt(total.offset_sq_rad2 / n);
+    m.belief_position_std_m = std::sqrt(total.belief_sq_m2 / (2.0 * n));
+    m.belief_heading_std_rad = std::sqrt(total.belief_sq_rad2 / n);
+  }
+  return m;
+}
+}  // namespace
+
+HopStartMeasurement hopStartFromSums(const std::vector<Hop>& hops, const std::vector<HopArrivalSums>& sums,
+                                     long min_state_arrivals)
 {
   HopArrivalSums total;
-  for (const HopArrivalSums& s : sums)
+  std::map<int, HopArrivalSums> into;
+  for (std::size_t i = 0; i < sums.size(); ++i)
   {
-    total.rollouts += s.rollouts;
-    total.arrivals += s.arrivals;
-    total.offset_sq_m2 += s.offset_sq_m2;
-    total.offset_sq_rad2 += s.offset_sq_rad2;
-    total.belief_sq_m2 += s.belief_sq_m2;
-    total.belief_sq_rad2 += s.belief_sq_rad2;
+    total = add(total, sums[i]);
+    into[hops[i].to] = add(into[hops[i].to], sums[i]);
   }
   HopStartMeasurement measured;
   measured.hops = static_cast<int>(sums.size());
   measured.rollouts = total.rollouts;
   measured.arrivals = total.arrivals;
-  if (total.arrivals > 0)
+  const HopStartMeasurement::AtState pooled = rms(total);
+  measured.offset_position_std_m = pooled.offset_position_std_m;
+  measured.offset_heading_std_rad = pooled.offset_heading_std_rad;
+  measured.belief_position_std_m = pooled.belief_position_std_m;
+  measured.belief_heading_std_rad = pooled.belief_heading_std_rad;
+  for (const auto& [state, state_sums] : into)
   {
-    const double n = static_cast<double>(total.arrivals);
-    measured.offset_position_std_m = std::sqrt(total.offset_sq_m2 / (2.0 * n));  // x and y pooled: per axis
-    measured.offset_heading_std_rad = std::sqrt(total.offset_sq_rad2 / n);
-    measured.belief_position_std_m = std::sqrt(total.belief_sq_m2 / (2.0 * n));
-    measured.belief_heading_std_rad = std::sqrt(total.belief_sq_rad2 / n);
+    if (state_sums.arrivals >= std::max(1L, min_state_arrivals))
+    {
+      measured.by_state[state] = rms(state_sums);
+    }
   }
   return measured;
 }
@@ -65,11 +99,38 @@ EkfRolloutParams withHopStart(const EkfRolloutParams& ekf, const HopStartMeasure
   const HopStartPilotParams& pilot = ekf.hop_start_pilot;
   EkfRolloutParams result = ekf;
   result.start_offset_position_std_m = measured.offset_position_std_m;
-  result.start_offset_heading_std_rad = measured.offset_heading_std_rad;
   result.initial_position_std_m = std::max(measured.belief_position_std_m, pilot.min_position_std_m);
   result.initial_heading_std_rad = std::max(measured.belief_heading_std_rad, pilot.min_heading_std_rad);
+  // The turn in place re-aims the drone before the hop, on its belief: the arrival's heading offset is gone and the
+  // truth's heading is off by minus the belief's error (EkfRolloutParams::heading_aimed_by_belief).
+  result.start_offset_heading_std_rad = 0.0;
+  result.heading_aimed_by_belief = true;
+  auto by_state = std::make_shared<std::map<int, StateHopStart>>();
+  for (const auto& [state, m] : measured.by_state)
+  {
+    (*by_state)[state] = {m.offset_position_std_m, std::max(m.belief_position_std_m, pilot.min_position_std_m),
+                          std::max(m.belief_heading_std_rad, pilot.min_heading_std_rad)};
+  }
+  result.hop_start_by_state = by_state->empty() ? nullptr : std::move(by_state);
   return result;
 }
+
+namespace
+{
+nlohmann::json byStateToJson(const HopStartMeasurement& m)
+{
+  nlohmann::json by_state = nlohmann::json::object();
+  for (const auto& [state, at] : m.by_state)
+  {
+    by_state[std::to_string(state)] = {{"offset_position_std_m", at.offset_position_std_m},
+                                       {"offset_heading_std_rad", at.offset_heading_std_rad},
+                                       {"belief_position_std_m", at.belief_position_std_m},
+                                       {"belief_heading_std_rad", at.belief_heading_std_rad},
+                                       {"arrivals", at.arrivals}};
+  }
+  return by_state;
+}
+}  // namespace
 
 nlohmann::json hopStartToJson(const HopStartMeasurement& m)
 {
@@ -82,7 +143,8 @@ nlohmann::json hopStartToJson(const HopStartMeasurement& m)
           {"hops", m.hops},
           {"rollouts", m.rollouts},
           {"arrivals", m.arrivals},
-          {"time_s", m.time_s}};
+          {"time_s", m.time_s},
+          {"by_state", byStateToJson(m)}};
 }
 
 HopStartMeasurement hopStartFromJson(const nlohmann::json& json)
@@ -108,6 +170,18 @@ HopStartMeasurement hopStartFromJson(const nlohmann::json& json)
     m.rollouts = field("rollouts").get<long>();
     m.arrivals = field("arrivals").get<long>();
     m.time_s = field("time_s").get<double>();
+    if (json.contains("by_state"))
+    {
+      for (const auto& [state, at] : json.at("by_state").items())
+      {
+        HopStartMeasurement::AtState& a = m.by_state[std::stoi(state)];
+        a.offset_position_std_m = at.at("offset_position_std_m").get<double>();
+        a.offset_heading_std_rad = at.at("offset_heading_std_rad").get<double>();
+        a.belief_position_std_m = at.at("belief_position_std_m").get<double>();
+        a.belief_heading_std_rad = at.at("belief_heading_std_rad").get<double>();
+        a.arrivals = at.at("arrivals").get<long>();
+      }
+    }
   }
   catch (const nlohmann::json::exception& e)
   {

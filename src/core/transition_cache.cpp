@@ -82,18 +82,22 @@ void addEkfRolloutParams(const EkfRolloutParams& r, StableHash* hash)
   hash->addInt(r.walls_hide_markers ? 1 : 0);
   // Only when not today's start (truth at s, fixed stds), so the keys of those estimates stay what they were.
   if (r.hop_start != HopStartMode::Fixed || r.start_offset_position_std_m != 0.0 ||
-      r.start_offset_heading_std_rad != 0.0)
+      r.start_offset_heading_std_rad != 0.0 || r.heading_aimed_by_belief)
   {
     hash->addString("hop start");
     hash->addString(toString(r.hop_start));
     hash->addDouble(r.start_offset_position_std_m);
     hash->addDouble(r.start_offset_heading_std_rad);
+    // Measured starts are always aimed by the belief (withHopStart): keyed so, unlike the first measured ones.
+    hash->addInt(r.heading_aimed_by_belief || r.hop_start == HopStartMode::Measured ? 1 : 0);
     if (r.hop_start == HopStartMode::Measured)  // the measured values are a function of all this
     {
       const HopStartPilotParams& p = r.hop_start_pilot;
       hash->addInt(p.max_hops);
       hash->addInt(p.rollouts_per_hop);
       hash->addInt(p.max_rounds);
+      hash->addString("per state, after the turn");  // measured starts: per arrival state, after the turn in place
+      hash->addInt(p.min_state_arrivals);
       for (double value : {p.relative_tolerance, p.min_position_std_m, p.min_heading_std_rad})
       {
         hash->addDouble(value);

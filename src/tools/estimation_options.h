@@ -108,6 +108,7 @@ inline nlohmann::json ekfHopStartJson(const core::EkfRolloutParams& ekf, const c
       {"initial_heading_std_rad", used.initial_heading_std_rad},
       {"start_offset_position_std_m", used.start_offset_position_std_m},
       {"start_offset_heading_std_rad", used.start_offset_heading_std_rad},
+      {"heading_aimed_by_belief", used.heading_aimed_by_belief},
       {"measured_hop_start", estimate.hop_start ? core::hopStartToJson(*estimate.hop_start) : nlohmann::json(nullptr)}};
 }
 

@@ -258,6 +258,41 @@ TEST(HopStart, MeasuredHopStartIsDeterministicAndMatchesTheRolloutsArrivals)
   expectNear(one, arrivalsByHand(hops, fixed_point, 200), 0.2);
 }
 
+// Aimed by the belief (the turn in place ends when the belief faces s'): the first step's true heading is off the
+// hop's by about the belief's heading error, whatever start_offset_heading_std_rad says; not aimed, by that offset.
+TEST(HopStart, AimedByTheBeliefTheTruthIsOffByMinusTheBeliefError)
+{
+  TransitionEstimatorParams params = ekfParams();
+  params.noise.eta_v = params.noise.eta_w = params.noise.sigma_v = params.noise.sigma_w = 0.0;
+  params.ekf_rollout.start_offset_heading_std_rad = 0.3;
+  params.ekf_rollout.initial_heading_std_rad = 0.02;
+  const Hop hop{0, 1, 0.0, 0.0, 2.0, 0.0};
+  const auto first_step_heading_rms = [&](bool aimed)
+  {
+    TransitionEstimatorParams p = params;
+    p.ekf_rollout.heading_aimed_by_belief = aimed;
+    EkfRollout ekf(p.ekf_rollout);
+    NoisyUnicycle motion(p.noise);
+    double sum_sq = 0.0;
+    for (int i = 0; i < 200; ++i)
+    {
+      RandomSource rng(77 + i);
+      motion.startRollout(rng);
+      double first = 0.0;
+      ekf.fly(hopStartPose(hop), hopTargetPose(hop), p.controller, p.dt_s, 0.05, motion, rng,
+              [&first](double, const Pose2D& pose, const ControlOutput&)
+              {
+                first = pose.theta;
+                return false;
+              });
+      sum_sq += first * first;
+    }
+    return std::sqrt(sum_sq / 200);
+  };
+  EXPECT_LT(first_step_heading_rms(true), 0.03);   // ~0.02 plus one step's turn
+  EXPECT_GT(first_step_heading_rms(false), 0.25);  // the 0.3 rad offset
+}
+
 TEST(HopStart, WithHopStartFloorsTheBeliefStds)
 {
   EkfRolloutParams ekf;
@@ -268,7 +303,9 @@ TEST(HopStart, WithHopStartFloorsTheBeliefStds)
   m.belief_heading_std_rad = 0.01;
   const EkfRolloutParams used = withHopStart(ekf, m);
   EXPECT_EQ(used.start_offset_position_std_m, 0.03);
-  EXPECT_EQ(used.start_offset_heading_std_rad, 0.02);
+  // The turn in place re-aims on the belief: the arrival's heading offset is not flown.
+  EXPECT_EQ(used.start_offset_heading_std_rad, 0.0);
+  EXPECT_TRUE(used.heading_aimed_by_belief);
   EXPECT_EQ(used.initial_position_std_m, ekf.hop_start_pilot.min_position_std_m);
   EXPECT_EQ(used.initial_heading_std_rad, 0.01);
   const HopStartMeasurement back = hopStartFromJson(hopStartToJson(m));

@@ -5,6 +5,7 @@
 // the EKF (eqs. 13-17, through TimedEkf as the ekf_localization node drives it) fusing them, and the switching
 // controller acting on the EKF's belief. Collisions and arrival are judged on the true pose.
 #include <cmath>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -55,9 +56,19 @@ struct HopStartPilotParams
   /// Floors of the measured stds used for the estimate (P0 must stay > 0), m and rad.
   double min_position_std_m = 0.002;
   double min_heading_std_rad = 0.001;
+  /// A state gets its own hop start from this many arrivals of the pilot's hops into it (fewer: the pooled one).
+  int min_state_arrivals = 50;
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
+};
+
+/// The hop start at one state (the measured hop start, per state): replaces EkfRolloutParams' stds for hops from it.
+struct StateHopStart
+{
+  double start_offset_position_std_m = 0.0;
+  double initial_position_std_m = 0.02;
+  double initial_heading_std_rad = 0.015;
 };
 
 /// Settings of the EKF in the rollouts. Defaults: the shipped localization chain (localization.launch with ideal
@@ -81,6 +92,14 @@ struct EkfRolloutParams
   /// (the belief is then drawn around this true start). 0 (default): the truth starts exactly at s.
   double start_offset_position_std_m = 0.0;
   double start_offset_heading_std_rad = 0.0;
+  /// The executive's turn in place before a hop ends when the *belief* faces s' (PolicyFollower): then the belief's
+  /// heading starts exactly at the hop's heading and the truth's is off by minus the belief's heading error
+  /// (start_offset_heading_std_rad is not used). The measured hop start sets it; false (default): as above.
+  bool heading_aimed_by_belief = false;
+  /// Per state (roadmap id) hop starts that replace the stds above for the hops from that state: a state without a
+  /// marker in view starts its hops less certain than the average (the measured hop start fills it). Empty or null:
+  /// the stds above everywhere.
+  std::shared_ptr<const std::map<int, StateHopStart>> hop_start_by_state;
   /// Fixed (default): the four stds above as given. Measured: estimateRoadmap replaces them by what a pilot pass
   /// measures at the rollouts' own arrivals (measureHopStart), so a hop starts as the previous one ended.
   HopStartMode hop_start = HopStartMode::Fixed;
@@ -98,6 +117,9 @@ struct EkfRolloutParams
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
+
+  /// These settings for the hops from `state`: its hop_start_by_state entry, if it has one.
+  EkfRolloutParams atState(int state) const;
 };
 
 /// One EKF rollout's outcome.
@@ -149,7 +171,17 @@ public:
                        double dt_s, double max_time_s, const NoisyUnicycle& motion, RandomSource& rng,
                        const StepVisitor& visit);
 
+  /// Flies on from where the last fly() or flyOn() ended, with the same filter, readings and frames and the time
+  /// going on: the executive's next manoeuvre (e.g. the turn in place at s' to face the next state). `truth`: the
+  /// true pose the last flight ended at (its final_pose). time_s in the visitor and the result count from here.
+  EkfRolloutResult flyOn(const Pose2D& truth, const Pose2D& target, const ControllerParams& controller_params,
+                         double dt_s, double max_time_s, const NoisyUnicycle& motion, RandomSource& rng,
+                         const StepVisitor& visit);
+
 private:
+  void run(Pose2D truth, const Pose2D& target, const ControllerParams& controller_params, double dt_s,
+           double max_time_s, const NoisyUnicycle& motion, RandomSource& rng, const StepVisitor& visit,
+           EkfRolloutResult* result);
   /// Draws the true start (s plus the start offset) and the initial belief around it, runs the warm-up; the hop
   /// then starts at time 0. Returns the true start.
   Pose2D startBelief(const Pose2D& start, double dt_s, RandomSource& rng, EkfRolloutResult* result);
@@ -165,6 +197,8 @@ private:
   // Schedules in rollout time; reset by startBelief.
   double next_reading_s_ = 0.0;
   double next_frame_s_ = 0.0;
+  double clock_s_ = 0.0;  ///< rollout time now (0 at the hop's start)
+  double flown_distance_m_ = 0.0, flown_turn_rad_ = 0.0, flown_time_s_ = 0.0;  // since the last reading
 };
 
 }  // namespace core

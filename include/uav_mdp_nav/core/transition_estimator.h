@@ -113,7 +113,7 @@ template <typename FootprintChecker>
                                          const Pose2D& target, const ClosedLoopConfig& loop, NoisyUnicycle* motion,
                                          HopEstimate* estimate)
 {
-  EkfRollout ekf(params.ekf_rollout);
+  EkfRollout ekf(params.ekf_rollout.atState(hop.from));  // the hop starts as hops into its start arrive
   double time_sum_s = 0.0;
   const int batch = params.adaptive ? params.adaptive_batch : params.samples;
   while (estimate->samples < params.samples)
