@@ -9,6 +9,13 @@ namespace uav_mdp_nav
 {
 namespace core
 {
+namespace
+{
+/// Observations kept for re-fusing in one reading period: 4 Hz readings and 30 Hz frames of a few markers need
+/// tens; more means the readings stopped, and the period is closed where it is.
+constexpr std::size_t kMaxPeriodObservations = 512;
+}  // namespace
+
 std::string TimedEkfParams::validate() const
 {
   const std::string ekf_error = ekf.validate();
@@ -51,7 +58,36 @@ std::string TimedEkf::initialize(const Pose2D& pose, const Eigen::Matrix3d& cova
   time_s_ = time_s;
   last_correction_s_.reset();
   held_velocity_ = {};
+  period_start_.reset();
+  period_observations_.clear();
+  if (time_s_)
+  {
+    startPeriod();  // the first reading covers the time since
+  }
   return {};
+}
+
+void TimedEkf::startPeriod()
+{
+  period_start_ = PeriodStart{ekf_, *time_s_, last_correction_s_};
+  period_observations_.clear();
+}
+
+void TimedEkf::replayPeriod(const Velocity2D& velocity)
+{
+  ekf_ = period_start_->ekf;
+  time_s_ = period_start_->time_s;
+  last_correction_s_ = period_start_->last_correction_s;
+  held_velocity_ = velocity;
+  for (const FusedObservation& fused : period_observations_)
+  {
+    // Valid inputs, stamps in order and not before the period's start: they were fused so before.
+    predictTo(fused.time_s);
+    if (ekf_.correct(fused.observation, fused.landmark).status == CorrectionStatus::Accepted)
+    {
+      last_correction_s_ = std::max(last_correction_s_.value_or(fused.time_s), fused.time_s);
+    }
+  }
 }
 
 std::string TimedEkf::checkStamp(double time_s, const char* what) const
@@ -119,10 +155,24 @@ std::string TimedEkf::addVelocityReading(double time_s, const Velocity2D& veloci
   {
     return error;
   }
-  // The reading is the mean over the period ending at time_s: it describes the motion up to its stamp better than
-  // the one held so far.
-  held_velocity_ = velocity;
-  return predictTo(time_s);
+  // The reading is the mean over the period ending at time_s: it describes the motion since the previous reading
+  // better than the velocity held so far, also where observations already moved the filter's clock on.
+  // (A reading stamped at or before the previous one, within the stale tolerance, has no period of its own.)
+  const bool new_period = !period_start_ || time_s > period_start_->time_s;
+  if (period_start_ && new_period)
+  {
+    replayPeriod(velocity);
+  }
+  else
+  {
+    held_velocity_ = velocity;
+  }
+  error = predictTo(time_s);
+  if (error.empty() && new_period && time_s_)
+  {
+    startPeriod();
+  }
+  return error;
 }
 
 std::string TimedEkf::addVelocityCommand(double time_s, const Velocity2D& velocity)
@@ -141,6 +191,8 @@ std::string TimedEkf::addVelocityCommand(double time_s, const Velocity2D& veloci
   if (error.empty())
   {
     held_velocity_ = velocity;
+    period_start_.reset();  // a command holds from its stamp: nothing to re-predict
+    period_observations_.clear();
   }
   return error;
 }
@@ -163,6 +215,17 @@ TimedCorrectionResult TimedEkf::correct(double time_s, const MarkerObservation& 
     return result;
   }
   result.correction = ekf_.correct(observation, landmark);
+  if (period_start_ && result.correction.status != CorrectionStatus::Rejected)
+  {
+    if (period_observations_.size() >= kMaxPeriodObservations)
+    {
+      startPeriod();  // no reading for long (odometry lost): keep the estimate as it is, bound the memory
+    }
+    else
+    {
+      period_observations_.push_back({*time_s_, observation, landmark});  // fused again with the period's reading
+    }
+  }
   if (result.correction.status == CorrectionStatus::Accepted)
   {
     last_correction_s_ = std::max(last_correction_s_.value_or(time_s), time_s);

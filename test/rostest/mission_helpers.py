@@ -24,6 +24,7 @@ class MissionObserver:
     def __init__(self):
         self.lock = threading.Lock()
         self.truth = None  # (x, y, theta)
+        self.truth_stamp = None  # sim time of self.truth
         self.truth_log = []  # (wall time, x, y, theta)
         self.cmd_log = []  # (wall time, v, w)
         self.phases = []  # phase names in order of change
@@ -43,6 +44,7 @@ class MissionObserver:
         p = msg.pose.pose
         with self.lock:
             self.truth = (p.position.x, p.position.y, yaw_of(p.orientation))
+            self.truth_stamp = msg.header.stamp.to_sec()
             self.truth_log.append((time.time(),) + self.truth)
 
     def on_belief(self, msg):
@@ -105,10 +107,20 @@ class MissionObserver:
     def wait_phase(self, names, timeout_s):
         return wait_for(lambda: self.status is not None and self.status.phase_name in names, timeout_s, poll_s=0.05)
 
-    def error_to(self, state, heading=float("nan")):
-        """Ground-truth distance to a roadmap state and heading error (NaN: not asked)."""
+    def error_to(self, state, heading=float("nan"), timeout_s=30.0):
+        """Ground-truth distance to a roadmap state and heading error (NaN: not asked), from a ground truth stamped
+        at or after the last mission/status: each topic's callback runs on its own thread, so the pose at hand can
+        be older than the status that ended the mission (seen 0.35 s on a loaded machine)."""
+        with self.lock:
+            status_stamp = self.status.header.stamp.to_sec()
+            asked_stamp = self.truth_stamp
+        fresh = wait_for(lambda: self.truth_stamp >= status_stamp, timeout_s)
         with self.lock:
             x, y, theta = self.truth
+            rospy.loginfo("error_to(%d): status at %.2f s; ground truth at %.2f s %s (when asked: %.2f s), belief %s",
+                          state, status_stamp, self.truth_stamp, self.truth, asked_stamp, self.belief)
+        assert fresh, "no ground truth stamped after the mission status at %.2f s (last at %.2f s)" % (
+            status_stamp, self.truth_stamp)
         sx, sy = self.roadmap[state]
         return math.hypot(x - sx, y - sy), (wrap(theta - heading) if not math.isnan(heading) else 0.0)
 

@@ -1,9 +1,12 @@
 // The EKF driven by stamped inputs: predict to each stamp, hold the velocity, drop stale inputs.
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "uav_mdp_nav/core/pose2d.h"
 #include "uav_mdp_nav/core/timed_ekf.h"
 #include "uav_mdp_nav/core/unicycle_model.h"
 
@@ -139,4 +142,92 @@ TEST(TimedEkf, ValidationNamesTheField)
   params.ekf.gate_chi2 = -2.0;
   EXPECT_NE(params.validate().find("gate_chi2"), std::string::npos);
   EXPECT_THROW(TimedEkf{params}, std::invalid_argument);
+}
+
+namespace
+{
+/// An observation that carries no information (huge R): it only advances the filter's clock.
+MarkerObservation uninformativeObservation(const Pose2D& truth, const Eigen::Vector2d& landmark)
+{
+  MarkerObservation o = observationOf(truth, landmark);
+  o.covariance = 1e8 * Eigen::Matrix2d::Identity();
+  return o;
+}
+}  // namespace
+
+TEST(TimedEkf, ReadingCoversItsWholePeriodEvenWhenObservationsAdvancedTheClockWithinIt)
+{
+  TimedEkf filter{TimedEkfParams{}};
+  filter.initialize({0.0, 0.0, 0.0}, kInitialCovariance, 0.0);
+  ASSERT_EQ(filter.addVelocityReading(0.25, {0.0, 0.0}), "");  // hovering over (0, 0.25]
+  const Eigen::Vector2d landmark(3.0, 0.0);
+  for (double t : {0.3, 0.35, 0.45})
+  {
+    ASSERT_EQ(filter.correct(t, uninformativeObservation({0.0, 0.0, 0.0}, landmark), landmark).correction.status,
+              CorrectionStatus::Accepted);
+  }
+  // Meanwhile the estimate is predicted with the velocity held from the last reading (hovering).
+  EXPECT_NEAR(filter.filter().pose().theta, 0.0, 1e-6);
+  EXPECT_DOUBLE_EQ(*filter.time(), 0.45);
+  // The reading at 0.5 s says the drone turned at 0.4 rad/s over (0.25, 0.5]: all of it counts, not only the
+  // 0.05 s after the last observation (which would leave the heading 0.08 rad short).
+  ASSERT_EQ(filter.addVelocityReading(0.5, {0.0, 0.4}), "");
+  EXPECT_NEAR(filter.filter().pose().theta, 0.1, 1e-6);
+  EXPECT_DOUBLE_EQ(*filter.time(), 0.5);
+  EXPECT_DOUBLE_EQ(*filter.lastCorrectionTime(), 0.45) << "the re-fused observations keep their stamps";
+  // The period's covariance is the one of predicting over all of it with the reading, observations re-fused.
+  TimedEkf expected{TimedEkfParams{}};
+  expected.initialize({0.0, 0.0, 0.0}, kInitialCovariance, 0.0);
+  expected.addVelocityReading(0.25, {0.0, 0.0});
+  expected.addVelocityCommand(0.25, {0.0, 0.4});
+  for (double t : {0.3, 0.35, 0.45})
+  {
+    expected.correct(t, uninformativeObservation({0.0, 0.0, 0.0}, landmark), landmark);
+  }
+  expected.predictTo(0.5);
+  EXPECT_LT((filter.filter().covariance() - expected.filter().covariance()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_NEAR(filter.filter().pose().theta, expected.filter().pose().theta, 1e-12);
+}
+
+TEST(TimedEkf, TurnReversalBetweenReadingsLeavesNoHeadingErrorForTheGateToLockIn)
+{
+  // The mission_interfaces incident: at the end of a hop the drone turned right, then left, then stopped, while
+  // 15 Hz observations of three markers advanced the filter's clock with the previous reading's turn between the
+  // 4 Hz readings. The filter came out up to 0.18 rad off, with a covariance so small (heading std 0.01-0.03 rad)
+  // that the observations that would have told it were gated out.
+  TimedEkf filter{TimedEkfParams{}};
+  Pose2D truth{1.2, 1.0, 0.0};
+  filter.initialize(truth, kInitialCovariance, -2.0);
+  const std::vector<Eigen::Vector2d> landmarks = {{4.9, -0.12}, {4.9, 1.05}, {4.9, 2.22}};
+  const double dt = 0.01;
+  double turned_rad = 0.0, turned_s = 0.0;
+  double worst_error_at_readings = 0.0;
+  for (int step = -199; step <= 200; ++step)
+  {
+    const double t = step * dt;
+    const double w = t <= 0.0 ? 0.0 : (t <= 0.5 ? -0.37 : (t <= 0.75 ? 0.5 : 0.0));  // hover, right, left, stop
+    truth = unicycle::propagate(truth, {0.0, w}, dt);
+    turned_rad += w * dt;
+    turned_s += dt;
+    if (step % 25 == 0)  // a reading every 0.25 s: the mean turn rate over its period, exactly
+    {
+      ASSERT_EQ(filter.addVelocityReading(t, {0.0, turned_rad / turned_s}), "");
+      turned_rad = turned_s = 0.0;
+      worst_error_at_readings =
+          std::max(worst_error_at_readings, std::abs(wrapAngle(filter.filter().pose().theta - truth.theta)));
+    }
+    if ((step + 200) % 7 == 0)  // frames at about 15 Hz, not in step with the readings
+    {
+      for (const Eigen::Vector2d& landmark : landmarks)
+      {
+        filter.correct(t, observationOf(truth, landmark), landmark);
+      }
+    }
+  }
+  const double heading_error = wrapAngle(filter.filter().pose().theta - truth.theta);
+  EXPECT_LT(std::abs(heading_error), 0.01) << "truth " << truth.theta << ", belief " << filter.filter().pose().theta;
+  // Within a period the drone turned right, then left: its mean rate is not the rate at every instant, so the
+  // re-fused observations still correct a little.
+  EXPECT_LT(worst_error_at_readings, 0.03);
+  EXPECT_GE(*filter.lastCorrectionTime(), 1.9);
 }

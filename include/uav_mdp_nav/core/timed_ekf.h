@@ -2,6 +2,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -35,6 +36,14 @@ struct TimedCorrectionResult
 /// The EKF of ekf.h driven by stamped inputs that arrive in any order: it keeps the filter's time and the
 /// velocity in effect (zero-order hold), predicts to each input's stamp before using it, and drops inputs that are
 /// older than the filter's time by more than a tolerance. Time is an argument (STYLE.md 2): stamps in seconds.
+///
+/// A velocity reading averages the motion over the period since the previous reading, so it is only known at the
+/// period's end. Observations inside the period are fused on a prediction with the previous reading's velocity
+/// (provisional: what extrapolatedTo and the controller see meanwhile); when the reading arrives the filter goes
+/// back to the start of its period, predicts with the reading over all of it and fuses those observations again
+/// at their times. Without that, the previous period's turn rate was integrated over most of each period (15 Hz
+/// frames, 4 Hz readings): a turn reversal left the heading 0.2 rad off with a covariance small enough for the
+/// gate to refuse every observation that would have told (README, ekf_localization).
 class TimedEkf
 {
 public:
@@ -45,8 +54,9 @@ public:
   /// no time_s the filter's time is taken from the next stamped input; the held velocity is reset to zero.
   std::string initialize(const Pose2D& pose, const Eigen::Matrix3d& covariance, std::optional<double> time_s = {});
 
-  /// A velocity reading that averages the motion over the period ending at time_s (the Bebop's optical flow):
-  /// predicts to time_s with it, then holds it. Returns a reason when it was not used (non-finite, stale).
+  /// A velocity reading that averages the motion over the period ending at time_s (the Bebop's optical flow),
+  /// since the previous reading: re-predicts that period with it (observations in it fused again at their
+  /// times), then holds it. Returns a reason when it was not used (non-finite, stale).
   std::string addVelocityReading(double time_s, const Velocity2D& velocity);
 
   /// A command in effect from time_s on: predicts to time_s with the held velocity, then holds the command.
@@ -56,7 +66,8 @@ public:
   /// Predicts to time_s under the held velocity (no-op for time_s at or before the filter's time).
   std::string predictTo(double time_s);
 
-  /// Predicts to the observation's stamp and corrects with it (at the filter's time when slightly older).
+  /// Predicts to the observation's stamp and corrects with it (at the filter's time when slightly older). Between
+  /// readings the verdict is provisional: the next reading fuses the observation again on the right prediction.
   TimedCorrectionResult correct(double time_s, const MarkerObservation& observation, const Eigen::Vector2d& landmark);
 
   /// The estimate extrapolated to time_s under the held velocity; this filter is left unchanged.
@@ -78,12 +89,33 @@ private:
   /// Empty when an input stamped time_s may be used, else why not.
   std::string checkStamp(double time_s, const char* what) const;
   static std::string predictFilter(EkfLocalizer& ekf, const Velocity2D& velocity, double dt, double max_step_s);
+  /// Back to the start of the reading period, then predicts over it with velocity, re-fusing its observations.
+  void replayPeriod(const Velocity2D& velocity);
+  /// The current estimate becomes the start of the next reading period.
+  void startPeriod();
 
   TimedEkfParams params_;
   EkfLocalizer ekf_;
   std::optional<double> time_s_;
   std::optional<double> last_correction_s_;
   Velocity2D held_velocity_;
+
+  /// The filter as it was at the last reading (or the stamped initialization), and the observations fused since,
+  /// at the times they were fused: what a reading re-predicts. Empty with commands, which hold from their stamp.
+  struct PeriodStart
+  {
+    EkfLocalizer ekf;
+    double time_s;
+    std::optional<double> last_correction_s;
+  };
+  struct FusedObservation
+  {
+    double time_s;
+    MarkerObservation observation;
+    Eigen::Vector2d landmark;
+  };
+  std::optional<PeriodStart> period_start_;
+  std::vector<FusedObservation> period_observations_;  // cleared, not freed: no allocation once warm
 };
 
 }  // namespace core
