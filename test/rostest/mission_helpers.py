@@ -110,7 +110,7 @@ class MissionObserver:
     def error_to(self, state, heading=float("nan"), timeout_s=30.0):
         """Ground-truth distance to a roadmap state and heading error (NaN: not asked), from a ground truth stamped
         at or after the last mission/status: each topic's callback runs on its own thread, so the pose at hand can
-        be older than the status that ended the mission (seen 0.35 s on a loaded machine)."""
+        be older than the status that ended the mission."""
         with self.lock:
             status_stamp = self.status.header.stamp.to_sec()
             asked_stamp = self.truth_stamp
