@@ -23,6 +23,16 @@ gate_chi2: 9.21
 stale_tolerance_s: 0.1
 # Predictions over longer gaps are split into steps of at most this (s, > 0).
 max_prediction_step_s: 0.05
+# With prediction_source odom, each reading is the mean velocity over the period since the previous one, and is
+# used over all of it (observations fused meanwhile on the previous reading's velocity are fused again). A reading
+# only averages over reading_period_s (s, >= 0; 0.25 = the simulator's 4 Hz; 0 = over any gap): one coming more
+# than 1.5 periods after the previous means readings were lost, and the motion before its own period is unknown.
+# It is predicted with this reading, with a velocity error of missed_reading_std_linear_mps /
+# missed_reading_std_angular_radps (m/s, rad/s, >= 0) held over it added to the covariance, so that the
+# observations after the gap are not gated out.
+reading_period_s: 0.25
+missed_reading_std_linear_mps: 0.2
+missed_reading_std_angular_radps: 0.3
 
 # Initial belief in map_frame (m, m, rad) and its standard deviations (m, m, rad; > 0). Reset at any time with
 # initialpose (rviz "2D Pose Estimate"; its x, y, yaw covariance is used).

@@ -32,6 +32,18 @@ std::string TimedEkfParams::validate() const
   {
     error << "'max_prediction_step_s' must be finite and > 0, got " << max_prediction_step_s;
   }
+  else if (!(std::isfinite(reading_period_s) && reading_period_s >= 0.0))
+  {
+    error << "'reading_period_s' must be finite and >= 0, got " << reading_period_s;
+  }
+  else if (!(std::isfinite(missed_reading_std_linear_mps) && missed_reading_std_linear_mps >= 0.0))
+  {
+    error << "'missed_reading_std_linear_mps' must be finite and >= 0, got " << missed_reading_std_linear_mps;
+  }
+  else if (!(std::isfinite(missed_reading_std_angular_radps) && missed_reading_std_angular_radps >= 0.0))
+  {
+    error << "'missed_reading_std_angular_radps' must be finite and >= 0, got " << missed_reading_std_angular_radps;
+  }
   return error.str();
 }
 
@@ -73,21 +85,49 @@ void TimedEkf::startPeriod()
   period_observations_.clear();
 }
 
-void TimedEkf::replayPeriod(const Velocity2D& velocity)
+void TimedEkf::addUnknownMotion(double duration_s, double span_s)
+{
+  // A velocity error of missed_reading_std_* held over the span leaves the position along the heading and the
+  // heading off by std x span. Spread over the span as a random walk of the same end variance, so that the
+  // observations inside it are fused against a covariance that grows as the unknown motion does.
+  const double theta = ekf_.pose().theta;
+  const double scale = std::sqrt(duration_s * span_s);
+  Eigen::Matrix<double, 3, 2> g = Eigen::Matrix<double, 3, 2>::Zero();
+  g(0, 0) = scale * std::cos(theta);
+  g(1, 0) = scale * std::sin(theta);
+  g(2, 1) = scale;
+  const Eigen::Vector2d std_dev(params_.missed_reading_std_linear_mps, params_.missed_reading_std_angular_radps);
+  const Eigen::Matrix3d covariance = ekf_.covariance() + g * std_dev.cwiseProduct(std_dev).asDiagonal() * g.transpose();
+  ekf_.initialize(ekf_.pose(), covariance);  // still symmetric positive definite: only grown
+}
+
+void TimedEkf::replayPeriod(const Velocity2D& velocity, double uncovered_until_s)
 {
   ekf_ = period_start_->ekf;
   time_s_ = period_start_->time_s;
   last_correction_s_ = period_start_->last_correction_s;
   held_velocity_ = velocity;
+  const double uncovered_span_s = uncovered_until_s - *time_s_;
+  const auto predictThrough = [&](double time_s)
+  {
+    const double from_s = *time_s_;
+    predictTo(time_s);
+    const double unknown_s = std::min(time_s, uncovered_until_s) - from_s;
+    if (unknown_s > 0.0 && ekf_.initialized())
+    {
+      addUnknownMotion(unknown_s, uncovered_span_s);
+    }
+  };
   for (const FusedObservation& fused : period_observations_)
   {
     // Valid inputs, stamps in order and not before the period's start: they were fused so before.
-    predictTo(fused.time_s);
+    predictThrough(fused.time_s);
     if (ekf_.correct(fused.observation, fused.landmark).status == CorrectionStatus::Accepted)
     {
       last_correction_s_ = std::max(last_correction_s_.value_or(fused.time_s), fused.time_s);
     }
   }
+  predictThrough(uncovered_until_s);
 }
 
 std::string TimedEkf::checkStamp(double time_s, const char* what) const
@@ -161,7 +201,9 @@ std::string TimedEkf::addVelocityReading(double time_s, const Velocity2D& veloci
   const bool new_period = !period_start_ || time_s > period_start_->time_s;
   if (period_start_ && new_period)
   {
-    replayPeriod(velocity);
+    const double period_s = params_.reading_period_s;
+    const bool readings_lost = period_s > 0.0 && time_s - period_start_->time_s > 1.5 * period_s;
+    replayPeriod(velocity, readings_lost ? time_s - period_s : period_start_->time_s);
   }
   else
   {

@@ -50,6 +50,10 @@ TimedEkfParams loadTimedEkfParams(const ros::NodeHandle& pnh)
   loadParam(pnh, "gate_chi2", params.ekf.gate_chi2);
   loadParam(pnh, "stale_tolerance_s", params.stale_tolerance_s);
   loadParam(pnh, "max_prediction_step_s", params.max_prediction_step_s);
+  params.reading_period_s = 0.25;  // unicycle_sim's 4 Hz (the node's default, not the core's)
+  loadParam(pnh, "reading_period_s", params.reading_period_s);
+  loadParam(pnh, "missed_reading_std_linear_mps", params.missed_reading_std_linear_mps);
+  loadParam(pnh, "missed_reading_std_angular_radps", params.missed_reading_std_angular_radps);
   const std::string error = params.validate();
   if (!error.empty())
   {

@@ -231,3 +231,89 @@ TEST(TimedEkf, TurnReversalBetweenReadingsLeavesNoHeadingErrorForTheGateToLockIn
   EXPECT_LT(worst_error_at_readings, 0.03);
   EXPECT_GE(*filter.lastCorrectionTime(), 1.9);
 }
+
+namespace
+{
+/// Hovering at (1.2, 1.0) facing three markers 3.7-3.9 m away, then a quarter-second turn at 0.5 rad/s whose
+/// reading is lost (the next one, of hovering again, averages over its own 0.25 s only), then hovering. Returns
+/// the heading error 1 s after the turn and, right after the gap, the error and its std; *gated counts the
+/// observations refused after the gap.
+double headingErrorAfterLostReading(const TimedEkfParams& params, int* gated, double* error_after_gap,
+                                    double* std_after_gap)
+{
+  TimedEkf filter(params);
+  Pose2D truth{1.2, 1.0, 0.0};
+  filter.initialize(truth, kInitialCovariance, -2.0);
+  const std::vector<Eigen::Vector2d> landmarks = {{4.9, -0.12}, {4.9, 1.05}, {4.9, 2.22}};
+  const double dt = 0.01;
+  double turned_rad = 0.0, turned_s = 0.0;
+  *gated = 0;
+  for (int step = -199; step <= 150; ++step)
+  {
+    const double t = step * dt;
+    const double w = (t > 0.0 && t <= 0.25) ? 0.5 : 0.0;
+    truth = unicycle::propagate(truth, {0.0, w}, dt);
+    turned_rad += w * dt;
+    turned_s += dt;
+    if (step % 25 == 0)
+    {
+      if (step != 25)  // the reading of the turn never arrives
+      {
+        EXPECT_EQ(filter.addVelocityReading(t, {0.0, turned_rad / turned_s}), "");
+        if (step == 50)
+        {
+          *error_after_gap = wrapAngle(filter.filter().pose().theta - truth.theta);
+          *std_after_gap = std::sqrt(filter.filter().covariance()(2, 2));
+        }
+      }
+      turned_rad = turned_s = 0.0;
+    }
+    if ((step + 200) % 7 == 0)
+    {
+      for (const Eigen::Vector2d& landmark : landmarks)
+      {
+        const CorrectionStatus status = filter.correct(t, observationOf(truth, landmark), landmark).correction.status;
+        *gated += t > 0.5 && status == CorrectionStatus::Gated;
+      }
+    }
+  }
+  return wrapAngle(filter.filter().pose().theta - truth.theta);
+}
+}  // namespace
+
+TEST(TimedEkf, LostReadingIsUnknownMotionNotTheNextReadingsVelocity)
+{
+  // Readings of 0.25 s: the gap before the reading at 0.5 s is a turn of 0.125 rad nobody measured. As unknown
+  // motion, the observations made during it are fused again against a covariance that allows it.
+  TimedEkfParams params;
+  params.reading_period_s = 0.25;
+  int gated = 0;
+  double error_after_gap = 0.0, std_after_gap = 0.0;
+  const double error = headingErrorAfterLostReading(params, &gated, &error_after_gap, &std_after_gap);
+  EXPECT_LT(std::abs(error_after_gap), 0.02);
+  EXPECT_LT(std::abs(error_after_gap), 3.0 * std_after_gap);
+  EXPECT_LT(std::abs(error), 0.01);
+  EXPECT_EQ(gated, 0);
+
+  // Taken as hovering over the whole 0.5 s (reading_period_s 0), the filter stays as sure as before the gap and
+  // comes out 0.125 rad off: every observation after it is gated out and the error stays.
+  params.reading_period_s = 0.0;
+  const double locked_error = headingErrorAfterLostReading(params, &gated, &error_after_gap, &std_after_gap);
+  EXPECT_GT(std::abs(error_after_gap), 0.1);
+  EXPECT_GT(std::abs(error_after_gap), 5.0 * std_after_gap);
+  EXPECT_GT(std::abs(locked_error), 0.1);
+  EXPECT_GT(gated, 20);
+}
+
+TEST(TimedEkf, LostReadingValidation)
+{
+  TimedEkfParams params;
+  params.reading_period_s = -0.25;
+  EXPECT_NE(params.validate().find("reading_period_s"), std::string::npos);
+  params = TimedEkfParams{};
+  params.missed_reading_std_angular_radps = std::numeric_limits<double>::infinity();
+  EXPECT_NE(params.validate().find("missed_reading_std_angular_radps"), std::string::npos);
+  params = TimedEkfParams{};
+  params.missed_reading_std_linear_mps = -1.0;
+  EXPECT_NE(params.validate().find("missed_reading_std_linear_mps"), std::string::npos);
+}

@@ -21,6 +21,13 @@ struct TimedEkfParams
   double stale_tolerance_s = 0.1;
   /// Longer predictions are split into steps of at most this (s, > 0): eq. 13-14 linearize over one step.
   double max_prediction_step_s = 0.05;
+  /// The period one velocity reading averages over (s, >= 0; 0 = since the previous reading, whatever the gap).
+  /// With it, a reading more than 1.5 periods after the previous one means readings were lost: the time before its
+  /// own period is unknown motion, predicted with this reading but with the missed_reading_std_* velocity error
+  /// held over it added to the covariance, so that the observations after the gap are not gated out.
+  double reading_period_s = 0.0;
+  double missed_reading_std_linear_mps = 0.2;
+  double missed_reading_std_angular_radps = 0.3;
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
@@ -89,8 +96,11 @@ private:
   /// Empty when an input stamped time_s may be used, else why not.
   std::string checkStamp(double time_s, const char* what) const;
   static std::string predictFilter(EkfLocalizer& ekf, const Velocity2D& velocity, double dt, double max_step_s);
-  /// Back to the start of the reading period, then predicts over it with velocity, re-fusing its observations.
-  void replayPeriod(const Velocity2D& velocity);
+  /// Back to the start of the reading period, then predicts over it with velocity, re-fusing its observations;
+  /// the part of it before uncovered_until_s (readings lost) as unknown motion.
+  void replayPeriod(const Velocity2D& velocity, double uncovered_until_s);
+  /// Adds duration_s's share of the covariance of the missed_reading_std_* velocity error held over span_s.
+  void addUnknownMotion(double duration_s, double span_s);
   /// The current estimate becomes the start of the next reading period.
   void startPeriod();
 
