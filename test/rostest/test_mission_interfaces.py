@@ -19,7 +19,7 @@ REACHED_M = 0.2  # ideal observations: the belief is within a few cm; this bound
 # truth) is mission_sim.test's. The heading bound is looser: once, on a loaded machine, the first mission ended
 # 0.12 rad off by ground truth with the belief at the goal heading: the EKF had integrated the previous reading's
 # turn rate between readings and gated out the observations that would have told (fixed in TimedEkf, README
-# ekf_localization "Readings"). The states 2 and 9 are reached facing no marker in range: dead-reckoned turns.
+# ekf_localization "Readings"). State 2 facing south has no marker in view: its final turn is dead-reckoned.
 HEADING_RAD = 0.2
 
 
