@@ -25,7 +25,8 @@ stale_tolerance_s: 0.1
 max_prediction_step_s: 0.05
 # With prediction_source odom, each reading is the mean velocity over the period since the previous one, and is
 # used over all of it (observations fused meanwhile on the previous reading's velocity are fused again). A reading
-# only averages over reading_period_s (s, >= 0; 0.25 = the simulator's 4 Hz; 0 = over any gap): one coming more
+# only averages over reading_period_s (s, >= 0; 0.25 = the simulator's 4 Hz; 0 = over any gap, right for
+# bebop_adapter, whose readings span the gaps between the driver messages it got): one coming more
 # than 1.5 periods after the previous means readings were lost, and the motion before its own period is unknown.
 # It is predicted with this reading, with a velocity error of missed_reading_std_linear_mps /
 # missed_reading_std_angular_radps (m/s, rad/s, >= 0) held over it added to the covariance, so that the
