@@ -62,7 +62,12 @@ double numberOr(const nlohmann::json& json, const char* field, double when_null)
 /// is not hashed: estimateRoadmap derives it from the map (hashed) and walls_hide_markers.
 void addEkfRolloutParams(const EkfRolloutParams& r, StableHash* hash)
 {
-  hash->addString("belief ekf");
+  // v2: TimedEkf re-predicts each reading's whole period (it had flown the previous reading's rate over most of it),
+  // so every EKF estimate before it is stale.
+  hash->addString("belief ekf v2");
+  hash->addDouble(r.filter.reading_period_s);
+  hash->addDouble(r.filter.missed_reading_std_linear_mps);
+  hash->addDouble(r.filter.missed_reading_std_angular_radps);
   const MotionNoiseParams& q = r.filter.ekf.motion_noise;
   for (double value :
        {q.eta_v, q.eta_w, q.sigma_v, q.sigma_w, r.filter.ekf.gate_chi2, r.filter.stale_tolerance_s,

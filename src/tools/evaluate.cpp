@@ -307,7 +307,8 @@ int main(int argc, char** argv)
   CLI::App app{"Fly N closed-loop missions per algorithm (A*, MDP-R1, MDP-R2) and measure success and time."};
   std::string map_path, roadmap_path, markers_path, json_path, csv_path, algorithms_text = "astar,mdp_r1,mdp_r2";
   std::string cache_dir = defaultTransitionCacheDir();
-  int start_id = 0, goal_id = 0, runs = 100, threads = 0, inject_fault_run = -1;
+  int start_id = 0, goal_id = 0, runs = 100, threads = 0, inject_fault_run = -1, trajectory_run = -1;
+  std::string trajectory_csv_path;
   std::uint64_t seed = 1;
   bool camera = false, no_cache = false, quiet = false, calibration = false, belief_aware = false;
   double start_heading = 0.0, footprint_radius_m = kDefaultFootprintRadiusM;
@@ -368,6 +369,10 @@ int main(int argc, char** argv)
   app.add_flag("--calibration", calibration, "print the calibration table (always in the JSON) on stderr");
   app.add_flag("--quiet", quiet, "no progress on stderr");
   app.add_option("--inject-fault", inject_fault_run, "testing: mission RUN of every algorithm throws after 1 s");
+  app.add_option(
+      "--trajectory-run", trajectory_run,
+      "record mission RUN of every algorithm (truth, belief, std, phase every 0.05 s) into --trajectory-csv");
+  app.add_option("--trajectory-csv", trajectory_csv_path, "the file --trajectory-run writes (one row per sample)");
   CLI11_PARSE(app, argc, argv);
 
   try
@@ -500,7 +505,13 @@ int main(int argc, char** argv)
                                     }
                                   };
                                 }
-                                e.results[run] = runMission(mission, e.mission, world, e.seeds[run], hook);
+                                MissionConfig config = mission;
+                                if (run == trajectory_run)  // one mission to look into, step by step
+                                {
+                                  config.record_trajectory = true;
+                                  config.record_period_s = config.dt_s;
+                                }
+                                e.results[run] = runMission(config, e.mission, world, e.seeds[run], hook);
                                 const std::size_t finished = ++done;
                                 if (!quiet)
                                 {
@@ -619,6 +630,28 @@ int main(int argc, char** argv)
       if (!csv)
       {
         throw std::runtime_error("--csv: cannot write '" + csv_path + "'");
+      }
+    }
+    if (trajectory_run >= 0 && !trajectory_csv_path.empty())
+    {
+      std::ofstream csv(trajectory_csv_path);
+      csv << "algorithm,run,time_s,truth_x,truth_y,truth_theta,belief_x,belief_y,belief_theta,position_std_m,phase\n";
+      for (const Evaluation& e : evaluations)
+      {
+        if (!e.flown || trajectory_run >= runs)
+        {
+          continue;
+        }
+        for (const MissionSample& sample : e.results[trajectory_run].trajectory)
+        {
+          csv << toString(e.algorithm) << ',' << trajectory_run << ',' << sample.time_s << ',' << sample.truth.x << ','
+              << sample.truth.y << ',' << sample.truth.theta << ',' << sample.belief.x << ',' << sample.belief.y << ','
+              << sample.belief.theta << ',' << sample.position_std_m << ',' << toString(sample.phase) << '\n';
+        }
+      }
+      if (!csv)
+      {
+        throw std::runtime_error("--trajectory-csv: cannot write '" + trajectory_csv_path + "'");
       }
     }
     const std::string text = report.dump(2);
