@@ -53,6 +53,13 @@ BELIEF_AWARE_EXPERIMENTS = [
     ("office 276 → 377, belief-aware", "office", 276, 377, 200,
      ["--belief-aware", "--samples", "1000", "--adaptive", "--max-mission-time", "900"]),
 ]
+# Where planning under uncertainty should pay: eq. 4's motion noise high (eta 0.2, sigma 0.05) in the simulator, the
+# EKF and the estimator alike, planned on the belief-aware measured estimate (2000 rollouts per hop).
+HIGH_NOISE_EXPERIMENTS = [
+    ("paper_room %d → %d, high noise" % (s, g), "paper_room", s, g, None,
+     ["--noise", "high", "--samples", "2000", "--belief-aware"] + MEASURED_START)
+    for s, g in [(8, 19), (8, 24), (10, 14)]
+]
 # The same paper_room experiments with the rendered camera and the real detector (about 100x slower per mission).
 CAMERA_EXPERIMENTS = [
     ("paper_room 8 → 19, camera", "paper_room", 8, 19, 100, ["--camera"]),
@@ -266,7 +273,8 @@ def main():
     args = parser.parse_args()
 
     os.makedirs(OUT_DIR, exist_ok=True)
-    experiments = EXPERIMENTS + BELIEF_AWARE_EXPERIMENTS + ([] if args.no_camera else CAMERA_EXPERIMENTS)
+    experiments = (EXPERIMENTS + BELIEF_AWARE_EXPERIMENTS + HIGH_NOISE_EXPERIMENTS +
+                   ([] if args.no_camera else CAMERA_EXPERIMENTS))
     entries = []
     for name, map_name, start, goal, runs, flags in experiments:
         path = os.path.join(OUT_DIR, slug(name) + ".json")
@@ -315,7 +323,9 @@ def main():
         f.write(replace_section(readme, "<!-- evaluate:begin -->", "<!-- evaluate:end -->", body))
     for line in failed:
         print("evaluate_tables: " + line, file=sys.stderr)
-    return 1 if any(" fails (" in line for line in failed) else 0
+    # The high-noise experiments probe the model's limits (turns in place are not in p): reported, not gating.
+    stress = tuple(name for name, *_ in HIGH_NOISE_EXPERIMENTS)
+    return 1 if any(" fails (" in line and not line.startswith(stress) for line in failed) else 0
 
 
 if __name__ == "__main__":
