@@ -3,16 +3,36 @@
 // Shared checks of the transition estimator's tests (any belief model).
 #include <cmath>
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "uav_mdp_nav/core/marker_map.h"
 #include "uav_mdp_nav/core/transition_estimator.h"
 
 namespace uav_mdp_nav
 {
 namespace core
 {
+/// Three markers on a wall across the end of a corridor along x (x = 3.8), facing back down it (-x): in view all
+/// along a hop from (0, 0) to (3, 0).
+inline std::shared_ptr<const MarkerMap> wallAhead()
+{
+  std::vector<MarkerPose> markers;
+  for (int i = 0; i < 3; ++i)
+  {
+    MarkerPose m;
+    m.id = i;
+    m.x = 3.8;
+    m.y = -0.6 + 0.6 * i;
+    m.yaw = M_PI;
+    m.size_m = 0.2;
+    markers.push_back(m);
+  }
+  return std::make_shared<const MarkerMap>("DICT_4X4_50", markers);
+}
+
 /// Same seed: the same estimates for 1 and 2 threads and for the hops in reverse order; another seed: other ones.
 /// Some hop must be uncertain, otherwise the comparison proves little.
 template <typename Checker>

@@ -2,6 +2,7 @@
 // exception-message check.
 #pragma once
 
+#include <cmath>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -10,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "uav_mdp_nav/core/random.h"
+#include "uav_mdp_nav/core/transition_estimator.h"
 #include "uav_mdp_nav/core/transition_graph.h"
 
 namespace uav_mdp_nav
@@ -17,6 +19,20 @@ namespace uav_mdp_nav
 namespace test
 {
 using namespace uav_mdp_nav::core;
+
+/// A hop estimate with probability p (rounded to `samples` rollouts) and its nominal (= mean) time.
+inline HopEstimate hopEstimate(int from, int to, double p, double nominal_time_s, int samples)
+{
+  HopEstimate e;
+  e.from = from;
+  e.to = to;
+  e.samples = samples;
+  e.successes = static_cast<int>(std::lround(p * samples));
+  e.probability = static_cast<double>(e.successes) / samples;
+  e.nominal_time_s = nominal_time_s;
+  e.mean_time_s = nominal_time_s;
+  return e;
+}
 
 /// A random small graph: 4-8 states, each ordered pair linked with probability 0.45; p is 0 or 1 a fifth of the
 /// time each, otherwise uniform; times uniform in [0.5, 10] s.

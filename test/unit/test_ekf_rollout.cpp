@@ -39,24 +39,6 @@ Hop hop(int from, int to, double x0, double y0, double x1, double y1)
   return {from, to, x0, y0, x1, y1};
 }
 
-/// Three markers on a wall across the end of the corridor (x = 3.8), facing back down it (-x): in view all along
-/// a hop from (0, 0) to (3, 0).
-std::shared_ptr<const MarkerMap> wallAhead()
-{
-  std::vector<MarkerPose> markers;
-  for (int i = 0; i < 3; ++i)
-  {
-    MarkerPose m;
-    m.id = i;
-    m.x = 3.8;
-    m.y = -0.6 + 0.6 * i;
-    m.yaw = M_PI;
-    m.size_m = 0.2;
-    markers.push_back(m);
-  }
-  return std::make_shared<const MarkerMap>("DICT_4X4_50", markers);
-}
-
 std::shared_ptr<const MarkerMap> noMarkers()
 {
   return std::make_shared<const MarkerMap>("DICT_4X4_50", std::vector<MarkerPose>{});

@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include "estimator_test_support.h"
+
 #include "uav_mdp_nav/core/hop_start_measurement.h"
 #include "uav_mdp_nav/core/roadmap_estimation.h"
 #include "uav_mdp_nav/core/roadmap_graph.h"
@@ -33,24 +35,6 @@ struct Corridor
   double half_width;
   bool isFree(double, double y) const { return std::abs(y) < half_width; }
 };
-
-/// Three markers on a wall across the end of the corridor (x = 3.8), facing back down it: in view all along a hop
-/// from (0, 0) to (3, 0).
-std::shared_ptr<const MarkerMap> wallAhead()
-{
-  std::vector<MarkerPose> markers;
-  for (int i = 0; i < 3; ++i)
-  {
-    MarkerPose m;
-    m.id = i;
-    m.x = 3.8;
-    m.y = -0.6 + 0.6 * i;
-    m.yaw = M_PI;
-    m.size_m = 0.2;
-    markers.push_back(m);
-  }
-  return std::make_shared<const MarkerMap>("DICT_4X4_50", markers);
-}
 
 TransitionEstimatorParams ekfParams()
 {

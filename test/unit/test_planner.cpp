@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "graph_test_support.h"
+
 #include "uav_mdp_nav/core/footprint_collision.h"
 #include "uav_mdp_nav/core/occupancy_map.h"
 #include "uav_mdp_nav/core/planner.h"
@@ -23,15 +25,7 @@ const std::string kMaps = std::string(UAV_SOURCE_DIR) + "/maps/";
 
 HopEstimate estimate(int from, int to, double p, double nominal_time_s)
 {
-  HopEstimate e;
-  e.from = from;
-  e.to = to;
-  e.samples = 100;
-  e.successes = static_cast<int>(std::lround(p * 100));
-  e.probability = e.successes / 100.0;
-  e.nominal_time_s = nominal_time_s;
-  e.mean_time_s = nominal_time_s;
-  return e;
+  return uav_mdp_nav::test::hopEstimate(from, to, p, nominal_time_s, 100);
 }
 
 /// Table I in miniature, ids deliberately sparse: start 10, goal 50; a short risky route via 20 (p 0.6 per hop),

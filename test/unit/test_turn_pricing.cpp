@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "graph_test_support.h"
+
 #include "uav_mdp_nav/core/arrival_heading_mdp.h"
 #include "uav_mdp_nav/core/planner.h"
 #include "uav_mdp_nav/core/policy_iteration.h"
@@ -21,15 +23,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 HopEstimate estimate(int from, int to, double p, double nominal_time_s)
 {
-  HopEstimate e;
-  e.from = from;
-  e.to = to;
-  e.samples = 1000;
-  e.successes = static_cast<int>(std::lround(p * 1000));
-  e.probability = e.successes / 1000.0;
-  e.nominal_time_s = nominal_time_s;
-  e.mean_time_s = nominal_time_s;
-  return e;
+  return uav_mdp_nav::test::hopEstimate(from, to, p, nominal_time_s, 1000);
 }
 
 /// Start 1 at (0, 0), goal 9 at (4, 0). Two routes of equal hop time 10 s and equal p: via 2 at (2, 2) (two 90-degree
