@@ -5,6 +5,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
+#include <map>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -175,6 +179,54 @@ TEST(EvaluateTool, AFaultingRunIsCountedWithItsReasonAndTheOthersAreKept)
   }
   EXPECT_TRUE(named) << r1["failures_by_reason"].dump();
   EXPECT_GE(r1["successes"].get<int>(), 7);  // the other nine flew
+}
+
+// One mission recorded step by step: a row per 0.05 s for each algorithm, time rising, the truth starting at the
+// start state, and the phases the follower goes through.
+TEST(EvaluateTool, ATrajectoryRunIsRecordedStepByStep)
+{
+  const std::string dir = freshDirectory("trajectory");
+  const ToolRun run = runEvaluate(
+      "--start 10 --goal 14 --runs 3 --algorithms astar,mdp_r1 --trajectory-run 1 "
+      "--trajectory-csv " +
+      dir + "/trajectory.csv --quiet");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  std::ifstream csv(dir + "/trajectory.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line,
+            "algorithm,run,time_s,truth_x,truth_y,truth_theta,belief_x,belief_y,belief_theta,position_std_m,phase");
+  std::map<std::string, std::vector<double>> times;
+  std::set<std::string> phases;
+  double first_x = 0.0, first_y = 0.0;
+  while (std::getline(csv, line))
+  {
+    std::stringstream row(line);
+    std::vector<std::string> f;
+    for (std::string cell; std::getline(row, cell, ',');)
+    {
+      f.push_back(cell);
+    }
+    ASSERT_EQ(f.size(), 11u) << line;
+    EXPECT_EQ(f[1], "1");
+    if (times[f[0]].empty())
+    {
+      first_x = std::stod(f[3]);
+      first_y = std::stod(f[4]);
+      EXPECT_NEAR(first_x, 2.6, 0.05) << "state 10 is at (2.6, 1.8)";
+      EXPECT_NEAR(first_y, 1.8, 0.05);
+    }
+    times[f[0]].push_back(std::stod(f[2]));
+    phases.insert(f[10]);
+  }
+  ASSERT_EQ(times.size(), 2u);
+  for (const auto& [algorithm, t] : times)
+  {
+    EXPECT_GT(t.size(), 400u) << algorithm << ": a mission of tens of seconds at 0.05 s";
+    EXPECT_TRUE(std::is_sorted(t.begin(), t.end())) << algorithm;
+    EXPECT_NEAR(t[1] - t[0], 0.05, 1e-9);
+  }
+  EXPECT_TRUE(phases.count("TURNING") && phases.count("HOPPING")) << "phases seen: " << phases.size();
 }
 
 TEST(EvaluateTool, BadInputIsNamed)
