@@ -150,13 +150,10 @@ void BM_StepsPaperRoomEkf(benchmark::State& state)
   state.counters["observations_per_step"] = static_cast<double>(observations) / static_cast<double>(steps);
 }
 
-/// Algorithm 1 over all 84 directed hops at 200 samples; state.range(0) threads. Wall time (UseRealTime).
-void BM_EstimatePaperRoomRoadmap(benchmark::State& state)
+/// Algorithm 1 over all 84 directed hops with `params`, wall time (UseRealTime).
+void runEstimate(benchmark::State& state, const TransitionEstimatorParams& params)
 {
   const PaperRoom& room = paperRoom();
-  TransitionEstimatorParams params;
-  params.samples = 200;
-  params.threads = static_cast<int>(state.range(0));
   for (auto _ : state)
   {
     const auto estimates = estimateTransitions(room.field, room.hops, params);
@@ -166,20 +163,22 @@ void BM_EstimatePaperRoomRoadmap(benchmark::State& state)
       static_cast<double>(state.iterations() * room.hops.size() * params.samples), benchmark::Counter::kIsRate);
 }
 
-/// The same with the EKF in the loop: state.range(0) samples, state.range(1) threads. Wall time.
+/// At 200 samples; state.range(0) threads.
+void BM_EstimatePaperRoomRoadmap(benchmark::State& state)
+{
+  TransitionEstimatorParams params;
+  params.samples = 200;
+  params.threads = static_cast<int>(state.range(0));
+  runEstimate(state, params);
+}
+
+/// The same with the EKF in the loop: state.range(0) samples, state.range(1) threads.
 void BM_EstimatePaperRoomRoadmapEkf(benchmark::State& state)
 {
-  const PaperRoom& room = paperRoom();
-  TransitionEstimatorParams params = room.ekfParams();
+  TransitionEstimatorParams params = paperRoom().ekfParams();
   params.samples = static_cast<int>(state.range(0));
   params.threads = static_cast<int>(state.range(1));
-  for (auto _ : state)
-  {
-    const auto estimates = estimateTransitions(room.field, room.hops, params);
-    benchmark::DoNotOptimize(estimates.data());
-  }
-  state.counters["rollouts_per_s"] = benchmark::Counter(
-      static_cast<double>(state.iterations() * room.hops.size() * params.samples), benchmark::Counter::kIsRate);
+  runEstimate(state, params);
 }
 
 /// Arg: 1 = turns in place priced (the default), 0 = the hops' times alone.

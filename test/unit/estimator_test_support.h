@@ -15,6 +15,18 @@ namespace uav_mdp_nav
 {
 namespace core
 {
+/// Footprint checkers of the estimator tests: nothing in the way, and a corridor |y| < half_width along x (the
+/// footprint's centre must stay inside it).
+struct FreeSpace
+{
+  bool isFree(double, double) const { return true; }
+};
+struct Corridor
+{
+  double half_width;
+  bool isFree(double, double y) const { return std::abs(y) < half_width; }
+};
+
 /// Three markers on a wall across the end of a corridor along x (x = 3.8), facing back down it (-x): in view all
 /// along a hop from (0, 0) to (3, 0).
 inline std::shared_ptr<const MarkerMap> wallAhead()

@@ -22,18 +22,6 @@ namespace
 {
 using namespace uav_mdp_nav::core;
 
-struct FreeSpace
-{
-  bool isFree(double, double) const { return true; }
-};
-
-/// A corridor |y| < half_width along x (the footprint's centre must stay inside it).
-struct Corridor
-{
-  double half_width;
-  bool isFree(double, double y) const { return std::abs(y) < half_width; }
-};
-
 Hop hop(int from, int to, double x0, double y0, double x1, double y1)
 {
   return {from, to, x0, y0, x1, y1};

@@ -24,18 +24,6 @@ using namespace uav_mdp_nav::core;
 
 const std::string kMaps = std::string(UAV_SOURCE_DIR) + "/maps/";
 
-struct FreeSpace
-{
-  bool isFree(double, double) const { return true; }
-};
-
-/// A corridor |y| < half_width along x (the footprint's centre must stay inside it).
-struct Corridor
-{
-  double half_width;
-  bool isFree(double, double y) const { return std::abs(y) < half_width; }
-};
-
 TransitionEstimatorParams ekfParams()
 {
   TransitionEstimatorParams params;

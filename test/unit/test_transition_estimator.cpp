@@ -10,18 +10,6 @@ namespace
 {
 using namespace uav_mdp_nav::core;
 
-struct FreeSpace
-{
-  bool isFree(double, double) const { return true; }
-};
-
-/// A corridor |y| < half_width along x (the footprint's centre must stay inside it).
-struct Corridor
-{
-  double half_width;
-  bool isFree(double, double y) const { return std::abs(y) < half_width; }
-};
-
 /// A wall x in [1.0, 1.1] across everything.
 struct Wall
 {
