@@ -83,8 +83,28 @@ int PolicyFollower::nearestState(double x, double y) const
   return nearest;
 }
 
+int PolicyFollower::nearerEndOfCurrentHop(const Pose2D& belief) const
+{
+  int nearer = -1;
+  double nearer_m = std::numeric_limits<double>::infinity();
+  for (int state : {out_.current_state, out_.next_state})
+  {
+    const auto found = states_.find(state);
+    if (found != states_.end())
+    {
+      const double d = std::hypot(found->second.x - belief.x, found->second.y - belief.y);
+      if (d < nearer_m)
+      {
+        nearer_m = d;
+        nearer = state;
+      }
+    }
+  }
+  return nearer;
+}
+
 FollowerOutput PolicyFollower::start(const std::unordered_map<int, int>& next_state, int goal_state,
-                                     double goal_heading_rad, const Pose2D& belief, double time_s)
+                                     double goal_heading_rad, const Pose2D& belief, double time_s, int fallback_state)
 {
   out_ = FollowerOutput{};
   next_state_ = next_state;
@@ -94,7 +114,7 @@ FollowerOutput PolicyFollower::start(const std::unordered_map<int, int>& next_st
   {
     return abort(FollowerAbort::GoalNotAState, "goal state " + std::to_string(goal_state) + " is not a roadmap state");
   }
-  return attach(belief, time_s);
+  return attach(belief, time_s, fallback_state);
 }
 
 void PolicyFollower::cancel()
@@ -111,9 +131,13 @@ FollowerOutput PolicyFollower::abort(FollowerAbort kind, const std::string& reas
   return out_;
 }
 
-FollowerOutput PolicyFollower::attach(const Pose2D& belief, double time_s)
+FollowerOutput PolicyFollower::attach(const Pose2D& belief, double time_s, int fallback_state)
 {
-  const int state = nearestState(belief.x, belief.y);
+  int state = nearestState(belief.x, belief.y);
+  if (state < 0 && states_.count(fallback_state) != 0)
+  {
+    state = fallback_state;
+  }
   if (state < 0)
   {
     std::ostringstream why;

@@ -739,7 +739,9 @@ private:
           belief_jump_m_ = 0.0;  // our own reset moved the belief too
           freeze_good_belief_ = false;
         }
-        out = follower->start(policy, goal_state, goal_heading, belief, now.toSec());
+        // Mid-hop the nearest state may be beyond attach_radius_m: then the nearer end of the interrupted hop.
+        const int fallback = follower->nearerEndOfCurrentHop(belief);
+        out = follower->start(policy, goal_state, goal_heading, belief, now.toSec(), fallback);
         ROS_INFO("mission_executive: localization back after HOLDING: re-attached to state %d", out.current_state);
         if (out.phase == FollowerPhase::Aborted)
         {

@@ -103,6 +103,27 @@ TEST(PolicyFollower, AMissedHopReattachesToTheNearestStateAndGoesOn)
   EXPECT_NE(out.reason.find("re-attaching"), std::string::npos) << out.reason;
 }
 
+// A localization gap mid-hop, on a long hop: the belief after the reset is farther than attach_radius_m from every
+// state; restarting with the nearer end of the interrupted hop as the fallback attaches to it, without it aborts.
+TEST(PolicyFollower, AfterAGapMidHopTheNearerEndOfTheHopIsTheFallback)
+{
+  PolicyFollowerParams params;
+  params.attach_radius_m = 0.6;
+  PolicyFollower follower(lStates(), params);
+  follower.start(kPolicyToGoal2, 2, 0.0, {0, 0, 0}, 0.0);
+  ASSERT_EQ(follower.update({0, 0, 0}, true, 1.0).phase, FollowerPhase::Hopping);  // 0 -> 1, 2 m long
+  const Pose2D mid_hop{1.3, 0.05, 0.0};                                            // 0.7 m from 1, 1.3 m from 0
+  EXPECT_EQ(follower.nearerEndOfCurrentHop(mid_hop), 1);
+  EXPECT_EQ(follower.nearestState(mid_hop.x, mid_hop.y), -1);
+  const int fallback = follower.nearerEndOfCurrentHop(mid_hop);
+  const FollowerOutput resumed = follower.start(kPolicyToGoal2, 2, 0.0, mid_hop, 20.0, fallback);
+  EXPECT_EQ(resumed.phase, FollowerPhase::Turning);
+  EXPECT_EQ(resumed.current_state, 1);
+  EXPECT_EQ(resumed.next_state, 2);
+  EXPECT_EQ(follower.start(kPolicyToGoal2, 2, 0.0, mid_hop, 20.0).abort_kind, FollowerAbort::OffRoadmap);
+  EXPECT_EQ(follower.nearerEndOfCurrentHop(mid_hop), -1);  // after an abort: no hop
+}
+
 TEST(PolicyFollower, GivesUpWithAReason)
 {
   PolicyFollowerParams params;

@@ -74,8 +74,10 @@ public:
 
   /// Starts a mission towards goal_state from the belief pose. goal_heading_rad: the heading to end with
   /// (NaN: keep the heading of the last hop). Returns the first output (Aborted if it cannot attach).
+  /// fallback_state: attached to when no state is within attach_radius_m — after a localization gap mid-hop the
+  /// nearer end of the interrupted hop, reachable along the hop's own (collision-free) segment; -1: none, abort.
   FollowerOutput start(const std::unordered_map<int, int>& next_state, int goal_state, double goal_heading_rad,
-                       const Pose2D& belief, double time_s);
+                       const Pose2D& belief, double time_s, int fallback_state = -1);
 
   /// One step: `arrived` is whether the controller reports ARRIVED at the target last output asked for.
   FollowerOutput update(const Pose2D& belief, bool arrived, double time_s);
@@ -86,6 +88,10 @@ public:
   /// Noise-free time estimate of a hop, used for its timeout (nominal time of the transition estimator).
   void setNominalHopTime(int from, int to, double seconds);
 
+  /// Of the current hop's two states (or the current state alone), the one nearer to the belief; -1 without one.
+  /// The fallback of start() when a localization gap interrupted the hop.
+  int nearerEndOfCurrentHop(const Pose2D& belief) const;
+
   /// The state nearest to (x, y), or -1 if none is within attach_radius_m.
   int nearestState(double x, double y) const;
 
@@ -93,7 +99,7 @@ public:
 
 private:
   FollowerOutput abort(FollowerAbort kind, const std::string& reason);
-  FollowerOutput attach(const Pose2D& belief, double time_s);
+  FollowerOutput attach(const Pose2D& belief, double time_s, int fallback_state = -1);
   FollowerOutput headFor(int state, double time_s);
   FollowerOutput alignAtGoal(const Pose2D& belief, double time_s);
   void setTarget(FollowerPhase phase, const Pose2D& target, double time_s, double timeout_s);
