@@ -4,7 +4,7 @@ path it names outside code blocks exists; every relative link of README.md and o
 executable of CMakeLists.txt has its page (docs/nodes/NAME.md, docs/tools/NAME.md), linked from the README, and each
 node page holds its parameter table between the markers the parameter generator rewrites.
 
-Run by ctest (catkin writes the JUnit result); by hand: /usr/bin/python3 test/unit/test_docs.py --text
+Run by ctest (catkin writes the JUnit result); by hand: /usr/bin/python3 test/unit/tools/test_docs.py --text
 """
 import os
 import re
@@ -13,7 +13,7 @@ import sys
 import tempfile
 import unittest
 
-REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 MAX_README_LINES = 300
 
 EXECUTABLE = re.compile(r"^\s*uav_add_(node|tool)\(\s*([A-Za-z0-9_]+)", re.MULTILINE)
