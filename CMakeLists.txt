@@ -54,7 +54,7 @@ file(MAKE_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_PYTHON_DESTINATION})
 safe_execute_process(COMMAND ${GENERATE_ENVIRONMENT_CACHE_COMMAND})
 
 # ---------------------------------------------------------------- ROS-free core library
-# No catkin include directories or libraries here: the core must build without ROS (STYLE.md 1).
+# No catkin include directories or libraries here: the core must build without ROS (docs/style.md 1).
 set(UAV_CORE_SOURCES
   # common
   src/core/common/statistics.cpp

@@ -1,6 +1,6 @@
 # bebop_adapter: our unicycle cmd_vel (V m/s, w rad/s) -> the bebop_autonomy driver's normalized bebop/cmd_vel,
 # and the driver's bebop/odom -> our odom (the velocity readings ekf_localization predicts with). Every key is
-# optional; the value shown is the default. See README "Flying the real Bebop2" for calibrating them.
+# optional; the value shown is the default. See docs/real_drone.md for calibrating them.
 
 # ---- Command scaling: linear.x = V / (speed_per_tilt_mps_per_deg * max_tilt_deg), angular.z = w / max rotation
 # speed, each clamped to [-1, 1] (the saturation is logged).

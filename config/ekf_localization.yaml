@@ -1,4 +1,4 @@
-# ekf_localization: EKF on (x, y, theta) (paper eqs. 13-17, corrected as in README): predicts with the unicycle of
+# ekf_localization: EKF on (x, y, theta) (paper eqs. 13-17, corrected as in docs/errata.md E1-E3): predicts with the unicycle of
 # eq. 3 and Q of eq. 4, corrects with marker range/bearing (eq. 5) gated by Mahalanobis distance, Joseph form.
 # Every key is optional except marker_map_file; the value shown is the default.
 

@@ -13,7 +13,7 @@ pose_timeout_s: 0.5
 world_frame: map
 
 # DFL gains, eq. 19 (1/s^2, 1/s). Equal, critically damped (kd^2 = 4 kp); the paper's kp = 0.3, kd = 0.4 break the
-# paper's own gain conditions, see README.
+# paper's own gain conditions, see docs/errata.md E12.
 kp1: 0.5
 kp2: 0.5
 kd1: 1.4142135623730951

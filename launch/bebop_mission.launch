@@ -1,5 +1,5 @@
 <!-- The mission on the real Parrot Bebop2, through the bebop_autonomy driver (not a Debian package: build it in a
-     catkin workspace, README "Flying the real Bebop2"). Wall time throughout.
+     catkin workspace, docs/real_drone.md). Wall time throughout.
        driver (namespace bebop) -> bebop/odom, bebop/image_raw + bebop/camera_info (856x480)
        bebop_adapter: bebop/odom -> odom (V, w for the EKF); cmd_vel (V, w) -> bebop/cmd_vel normalized [-1, 1]
        navigation.launch (detector, EKF, roadmap, planner, controller, executive) with its camera topics remapped

@@ -1,5 +1,5 @@
 # One ArUco marker seen by the drone's front camera: the range/bearing measurement z of the paper's eq. 5 (with the
-# corrected bearing sign, README) and its covariance R of eq. 6.
+# corrected bearing sign, docs/errata.md E5) and its covariance R of eq. 6.
 uint32 id              # marker id in the marker map's dictionary
 float64 range_m        # horizontal distance camera -> marker centre, m
 float64 bearing_rad    # marker centre from the optical axis (the drone's heading), counter-clockwise positive, rad

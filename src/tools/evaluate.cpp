@@ -338,7 +338,9 @@ int main(int argc, char** argv)
   app.add_option("--json", json_path, "also write the JSON report to this file");
   app.add_option("--csv", csv_path, "write one row per mission to this file");
   app.add_option("--algorithms", algorithms_text, "comma-separated: astar, mdp_r1, mdp_r2")->capture_default_str();
-  app.add_flag("--camera", camera, "rendered camera + ArUco detector instead of eq. 5-6 observations (~50x slower)");
+  app.add_flag("--camera", camera,
+               "rendered camera + ArUco detector instead of eq. 5-6 observations (~3.5 ms per frame: thousands of "
+               "times slower)");
   app.add_option("--start-heading", start_heading, "the drone's true heading at the start state, rad")
       ->capture_default_str();
   app.add_option("--max-mission-time", mission.max_mission_time_s, "a mission not done by then is a timeout, s")

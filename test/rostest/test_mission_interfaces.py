@@ -16,10 +16,8 @@ from rostest_helpers import wait_for
 
 REACHED_M = 0.2  # ideal observations: the belief is within a few cm; this bounds belief + controller tolerance
 # These tests check that each input flies a mission to its goal; a mission's accuracy (0.15 m / 0.1 rad by ground
-# truth) is mission_sim.test's. The heading bound is looser: once, on a loaded machine, the first mission ended
-# 0.12 rad off by ground truth with the belief at the goal heading: the EKF had integrated the previous reading's
-# turn rate between readings and gated out the observations that would have told (fixed in TimedEkf, README
-# ekf_localization "Readings"). State 2 facing south has no marker in view: its final turn is dead-reckoned.
+# truth) is mission_sim.test's. The heading bound is looser because state 2 facing south has no marker in view: its
+# final turn is dead-reckoned, and a belief at the goal heading can be a tenth of a radian off by ground truth.
 HEADING_RAD = 0.2
 
 

@@ -1,4 +1,4 @@
-// The core library must build without ROS (STYLE.md 1). ROS headers sit in /usr/include on Debian, so a stray
+// The core library must build without ROS (docs/style.md 1). ROS headers sit in /usr/include on Debian, so a stray
 // #include would compile: this test reads every core file and fails on any ROS include.
 #include <filesystem>
 #include <fstream>

@@ -1,4 +1,4 @@
-// Formatting is automated (STYLE.md 12): every C++ file of the package must be as the committed .clang-format
+// Formatting is automated (docs/style.md 12): every C++ file of the package must be as the committed .clang-format
 // writes it. `clang-format -i FILE` fixes a failure.
 #include <cstdlib>
 #include <filesystem>

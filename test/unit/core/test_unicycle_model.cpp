@@ -76,7 +76,7 @@ TEST(UnicycleModel, JacobiansMatchFiniteDifferences)
 
 TEST(UnicycleModel, StateJacobianHasTheCorrectedSign)
 {
-  // DESIGN.md: dx'/dtheta = -V dt sin(theta); the paper prints +.
+  // errata E1: dx'/dtheta = -V dt sin(theta); the paper prints +.
   const Eigen::Matrix3d a = unicycle::stateJacobian({0, 0, M_PI / 2}, {0.4, 0.0}, 0.1);
   EXPECT_NEAR(a(0, 2), -0.04, 1e-12);
   EXPECT_NEAR(a(1, 2), 0.0, 1e-12);

@@ -7,7 +7,7 @@
 // SpeedSettingsMaxRotationSpeedCurrent (deg/s), counter-clockwise positive (REP-103; the driver flips the sign for
 // the SDK). See https://bebop-autonomy.readthedocs.io/en/latest/piloting.html.
 //
-// Model (needs calibrating on the real drone, README "Flying the real Bebop2"): a held pitch of t degrees makes the
+// Model (needs calibrating on the real drone, docs/real_drone.md): a held pitch of t degrees makes the
 // Bebop fly forward at the steady speed V = speed_per_tilt_mps_per_deg * t (drag balancing the tilted thrust:
 // V ∝ tan t, within 1 % of linear below 10 degrees). So linear.x = V / (speed_per_tilt * max_tilt) and
 // angular.z = w [deg/s] / max_rotation_speed. The tilt really sets an acceleration; the firmware's own velocity

@@ -73,7 +73,7 @@ struct BebopOdometryResult
   bool rejected = false;                   ///< the message was bad (non-finite, stamp not increasing): an error
 };
 
-/// Turns the driver's odometry messages, in order, into readings. Time is an argument (STYLE.md 2).
+/// Turns the driver's odometry messages, in order, into readings. Time is an argument (docs/style.md 2).
 class BebopOdometryAdapter
 {
 public:

@@ -6,7 +6,7 @@ namespace uav_mdp_nav
 {
 namespace core
 {
-/// Wraps an angle to [-pi, pi). Every angle difference and innovation goes through this (DESIGN.md, eq. 5).
+/// Wraps an angle to [-pi, pi). Every angle difference and innovation goes through this (eq. 5, errata E5).
 inline double wrapAngle(double angle_rad)
 {
   constexpr double kTwoPi = 2.0 * M_PI;

@@ -61,7 +61,7 @@ struct TransitionEstimatorParams
   std::string validate() const;
 };
 
-/// The Markov manoeuvre of a hop (DESIGN.md): the executive turns the drone in place to face s', then flies the
+/// The Markov manoeuvre of a hop (errata E14): the executive turns the drone in place to face s', then flies the
 /// switching controller to s', arriving with that heading. So a rollout starts at s facing s', whatever came
 /// before, and the hop's success depends only on (s, s').
 Pose2D hopStartPose(const Hop& hop);

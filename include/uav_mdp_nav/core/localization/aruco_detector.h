@@ -48,7 +48,7 @@ struct MarkerDetections
 };
 
 /// ArUco detection (Garrido-Jurado et al. 2014, OpenCV's cv::aruco) and per-marker pose (estimatePoseSingleMarkers),
-/// turned into the range/bearing observation of eq. 5 (corrected bearing sign, DESIGN.md) with the covariance of
+/// turned into the range/bearing observation of eq. 5 (corrected bearing sign, errata E5) with the covariance of
 /// eq. 6.
 class ArucoDetector
 {

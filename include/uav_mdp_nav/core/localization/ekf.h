@@ -41,8 +41,8 @@ struct CorrectionResult
 };
 
 /// EKF on the pose (x, y, theta) with the unicycle of eq. 3 and range/bearing to known markers (eq. 5), following
-/// the paper's eqs. 13-17 as corrected in DESIGN.md and Thrun et al., Probabilistic Robotics, Table 7.2. Time is an
-/// argument: the filter never reads a clock.
+/// the paper's eqs. 13-17 as corrected in docs/errata.md (E1-E3) and Thrun et al., Probabilistic Robotics, Table 7.2.
+/// Time is an argument: the filter never reads a clock.
 class EkfLocalizer
 {
 public:

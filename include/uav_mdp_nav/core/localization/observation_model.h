@@ -34,7 +34,7 @@ struct MarkerObservation
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity();  ///< R of eq. 6 for (range, bearing)
 };
 
-/// The range/bearing observation model, eq. 5 with the corrected bearing (DESIGN.md): the marker seen from the
+/// The range/bearing observation model, eq. 5 with the corrected bearing (errata E5): the marker seen from the
 /// drone is atan2(L_y - y, L_x - x) - theta, not the paper's atan2(d2, d1) - theta with d = p - L.
 namespace observation
 {

@@ -42,7 +42,7 @@ struct TimedCorrectionResult
 
 /// The EKF of ekf.h driven by stamped inputs that arrive in any order: it keeps the filter's time and the
 /// velocity in effect (zero-order hold), predicts to each input's stamp before using it, and drops inputs that are
-/// older than the filter's time by more than a tolerance. Time is an argument (STYLE.md 2): stamps in seconds.
+/// older than the filter's time by more than a tolerance. Time is an argument (docs/style.md 2): stamps in seconds.
 ///
 /// A velocity reading averages the motion over the period since the previous reading, so it is only known at the
 /// period's end. Observations inside the period are fused on a prediction with the previous reading's velocity
@@ -50,7 +50,7 @@ struct TimedCorrectionResult
 /// back to the start of its period, predicts with the reading over all of it and fuses those observations again
 /// at their times. Without that, the previous period's turn rate was integrated over most of each period (15 Hz
 /// frames, 4 Hz readings): a turn reversal left the heading 0.2 rad off with a covariance small enough for the
-/// gate to refuse every observation that would have told (README, ekf_localization).
+/// gate to refuse every observation that would have told (docs/nodes/ekf_localization.md).
 class TimedEkf
 {
 public:

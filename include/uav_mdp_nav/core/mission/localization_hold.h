@@ -47,7 +47,7 @@ struct LocalizationSample
   double belief_time_s = -std::numeric_limits<double>::infinity();  ///< ... and when it arrived
 };
 
-/// The hold's state machine. Time is an argument (STYLE.md 2).
+/// The hold's state machine. Time is an argument (docs/style.md 2).
 class LocalizationHold
 {
 public:

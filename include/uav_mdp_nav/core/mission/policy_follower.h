@@ -68,7 +68,7 @@ struct StatePosition
   double y = 0.0;
 };
 
-/// Flies a policy: next_state[s] is the state to go to from s (-1: none). Time is an argument (STYLE.md 2).
+/// Flies a policy: next_state[s] is the state to go to from s (-1: none). Time is an argument (docs/style.md 2).
 class PolicyFollower
 {
 public:

@@ -15,7 +15,7 @@ namespace core
 struct ControllerParams
 {
   // DFL, eq. 19. Equal, critically damped gains (kd^2 = 4 kp): the first printed condition holds with both sides
-  // zero; the printed kp = 0.3, kd = 0.4 violate the printed conditions and are not used (DESIGN.md).
+  // zero; the printed kp = 0.3, kd = 0.4 violate the printed conditions and are not used (errata E12).
   double kp1 = 0.5;
   double kp2 = 0.5;
   double kd1 = 1.4142135623730951;
@@ -130,7 +130,7 @@ private:
   double xi_ = 0.0;
 };
 
-/// The heading controller of eq. 9 with the stable sign (DESIGN.md): V = 0, w = -K_theta tanh(k_theta theta-breve).
+/// The heading controller of eq. 9 with the stable sign (errata E8): V = 0, w = -K_theta tanh(k_theta theta-breve).
 /// With L = theta-breve^2 / 2, dL/dt = -K_theta theta-breve tanh(k_theta theta-breve) <= 0.
 inline Velocity2D headingControl(const ControllerParams& params, const TargetError& error)
 {

@@ -20,7 +20,7 @@ enum class NoiseMode
   PerRollout,  ///< Algorithm 1: one sample per rollout, applied as a constant velocity bias
 };
 
-/// Parameters of the motion noise covariance, eq. 4: std = eta * |u| + sigma_b (|u|: DESIGN.md, eq. 4).
+/// Parameters of the motion noise covariance, eq. 4: std = eta * |u| + sigma_b (|u|: errata E4).
 struct MotionNoiseParams
 {
   double eta_v = 0.1;     ///< proportional part for V (unitless)
@@ -38,7 +38,7 @@ bool parseNoiseMode(const std::string& text, NoiseMode* mode);
 const char* toString(NoiseMode mode);
 
 /// The unicycle kinematics of eq. 3 and its Jacobians. One model serves the simulator, the EKF and the Monte
-/// Carlo rollouts (STYLE.md 3).
+/// Carlo rollouts (docs/style.md 3).
 namespace unicycle
 {
 /// eq. 3 with the noise folded into the velocity: V*dt + n_v*sqrt(dt) = (V + n_v/sqrt(dt))*dt, so a noisy step
@@ -66,7 +66,7 @@ Eigen::Matrix3d stateJacobian(const Pose2D& pose, const Velocity2D& velocity, do
 /// df/du: the Jacobian with respect to the command (V, w).
 Eigen::Matrix<double, 3, 2> inputJacobian(const Pose2D& pose, double dt);
 
-/// G = df/d(n_v, n_w) = [sqrt(dt) cos(theta) 0; sqrt(dt) sin(theta) 0; 0 sqrt(dt)] (DESIGN.md: the printed 3x5 G
+/// G = df/d(n_v, n_w) = [sqrt(dt) cos(theta) 0; sqrt(dt) sin(theta) 0; 0 sqrt(dt)] (errata E3: the printed 3x5 G
 /// is not usable).
 Eigen::Matrix<double, 3, 2> noiseJacobian(const Pose2D& pose, double dt);
 }  // namespace unicycle

@@ -34,7 +34,7 @@ struct VelocityReading
   double period_s = 0.0;  ///< time the reading averages over
 };
 
-/// Integrates eq. 3 under the latest command; time is an argument (STYLE.md 2), so it runs at any speed.
+/// Integrates eq. 3 under the latest command; time is an argument (docs/style.md 2), so it runs at any speed.
 class UnicycleSimulator
 {
 public:
