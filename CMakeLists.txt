@@ -86,6 +86,8 @@ set(UAV_CORE_SOURCES
   src/core/roadmap/roadmap.cpp
   # mission
   src/core/mission/localization_hold.cpp
+  src/core/mission/mission_supervisor.cpp
+  src/core/mission/planner_reply.cpp
   src/core/mission/policy_follower.cpp
   # estimation
   src/core/estimation/ekf_rollout.cpp
@@ -131,13 +133,17 @@ add_library(uav_mdp_nav_ros
   src/ros/param_loading.cpp
   src/ros/map_conversions.cpp
   src/ros/observation_conversions.cpp
+  src/ros/plan_client.cpp
   src/ros/plan_conversions.cpp
   src/ros/planner_params.cpp
   src/ros/visualization_conversions.cpp
   src/ros/sim_camera.cpp
+  src/ros/executive_supervision.cpp
   src/ros/mission_conversions.cpp
   src/ros/mission_executive_params.cpp
   src/ros/mission_goal_inbox.cpp
+  src/ros/mission_goal_resolution.cpp
+  src/ros/mission_reporter.cpp
 )
 target_include_directories(uav_mdp_nav_ros PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(uav_mdp_nav_ros PUBLIC uav_mdp_nav_core ${catkin_LIBRARIES})
@@ -253,6 +259,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_trajectory_decimator test/unit/core/test_trajectory_decimator.cpp)
   uav_add_unit_test(test_policy_arrows test/unit/core/test_policy_arrows.cpp)
   uav_add_unit_test(test_mission_simulation test/unit/core/test_mission_simulation.cpp)
+  uav_add_unit_test(test_mission_supervisor test/unit/core/test_mission_supervisor.cpp)
   uav_add_tool_test(test_evaluate_tool test/unit/tools/test_evaluate_tool.cpp evaluate)
   # The documentation: README.md at most 300 lines, its docs/ paths and every relative link of the pages resolve,
   # a page per node and tool linked from the README. A Python unittest; rosunit writes the JUnit result.
@@ -266,11 +273,13 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${name} uav_mdp_nav_ros ${GTEST_MAIN_LIBRARIES})
     target_compile_options(${name} PRIVATE ${UAV_WARNINGS})
     target_compile_definitions(${name} PRIVATE UAV_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test/support)
   endfunction()
   uav_add_ros_unit_test(test_ros_conversions test/unit/ros/test_ros_conversions.cpp)
   uav_add_ros_unit_test(test_plan_conversions test/unit/ros/test_plan_conversions.cpp)
   uav_add_ros_unit_test(test_visualization_conversions test/unit/ros/test_visualization_conversions.cpp)
   uav_add_ros_unit_test(test_mission_conversions test/unit/ros/test_mission_conversions.cpp)
+  uav_add_ros_unit_test(test_supervisor_drivers test/unit/ros/test_supervisor_drivers.cpp)
 
   # Node contract and closed-loop tests with a real roscore.
   find_package(rostest REQUIRED)

@@ -55,11 +55,14 @@ collision_topic: ground_truth/collision
 # Frame of beliefs, goals and targets.
 map_frame: map
 
-# The policy follower (core PolicyFollower). The belief must be within attach_radius_m (m, > 0) of a state to
-# start or re-attach; a turn or hop not done in hop_time_factor (>= 1) x its nominal time, and never before
-# min_hop_timeout_s (s, > 0; 30, not the core's 15: a first turn in place without markers in view, then a
-# correction, took 23 s), has missed: re-attach to the nearest state; more than max_reattachments (>= 0) misses
-# abort MISSED_HOPS.
+# The policy follower (core PolicyFollower inside the MissionSupervisor, docs/mission_supervisor.md; these
+# supervision keys and their values are the core defaults, the evaluate tool flies the same). The belief must be
+# within attach_radius_m (m, > 0) of a state to start or re-attach. A hop's time is the plan's: its noise-free
+# flight (policy_hop_time_s) plus the turn in place before it (policy_turn_time_s). A hop not done in
+# hop_time_factor (>= 1) x that time has missed, and so has a turn in place not done in min_hop_timeout_s; neither
+# before min_hop_timeout_s (s, > 0). 30 s: a first turn in place with no marker in view, then a correction, took
+# 23 s in the rostests, and a hold's resumption restarts with such a turn; 15 s called those turns missed.
+# A miss re-attaches to the nearest state; more than max_reattachments (>= 0) misses abort MISSED_HOPS.
 attach_radius_m: 0.6
 hop_time_factor: 3.0
 min_hop_timeout_s: 30.0

@@ -14,6 +14,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <tuple>
 #include <thread>
 
 #include <nav_msgs/Path.h>
@@ -219,7 +220,7 @@ private:
 
   bool onPlan(uav_mdp_nav::Plan::Request& request, uav_mdp_nav::Plan::Response& response)
   {
-    response.success = false;
+    setFailure(PlannerStatus::NotReady, "", &response);
     Estimated ready;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -229,7 +230,7 @@ private:
         const double percent = total > 0 ? 100.0 * hops_done_.load() / total : 0.0;
         char text[96];
         std::snprintf(text, sizeof(text), "transition estimate not ready (%.0f%% done)", percent);
-        response.message = text;
+        setFailure(PlannerStatus::NotReady, text, &response);
         return true;
       }
       ready = ready_;
@@ -237,15 +238,18 @@ private:
     PlanningAlgorithm algorithm;
     if (!parsePlanningAlgorithm(request.algorithm, &algorithm))
     {
-      response.message = "algorithm: unknown '" + request.algorithm + "' (astar, mdp_r1 or mdp_r2)";
+      setFailure(PlannerStatus::BadAlgorithm,
+                 "algorithm: unknown '" + request.algorithm + "' (astar, mdp_r1 or mdp_r2)", &response);
       return true;
     }
-    for (const auto& [id, field] :
-         {std::pair<int, const char*>{request.start_state, "start_state"}, {request.goal_state, "goal_state"}})
+    for (const auto& [id, field, status] :
+         {std::tuple<int, const char*, PlannerStatus>{request.start_state, "start_state", PlannerStatus::BadStart},
+          {request.goal_state, "goal_state", PlannerStatus::BadGoal}})
     {
       if (!ready.planner->index().contains(id))
       {
-        response.message = std::string(field) + ": " + std::to_string(id) + " is not a state of the roadmap";
+        setFailure(status, std::string(field) + ": " + std::to_string(id) + " is not a state of the roadmap",
+                   &response);
         return true;
       }
     }
@@ -256,7 +260,7 @@ private:
       const PlanResult result = ready.planner->plan(request.start_state, request.goal_state, algorithm, start_heading);
       if (!result.worth_flying)
       {
-        response.message = result.message;
+        setFailure(PlannerStatus::NotWorthFlying, result.message, &response);
         response.value = result.value_at_start;
         return true;
       }
@@ -273,7 +277,7 @@ private:
     }
     catch (const PlanningError& e)  // unreachable goal
     {
-      response.message = e.what();
+      setFailure(PlannerStatus::Unreachable, e.what(), &response);
     }
     return true;
   }

@@ -62,6 +62,39 @@ std::uint32_t outcomeOf(core::FollowerAbort kind, bool before_flight)
   return uav_mdp_nav::NavigateToStateResult::FAILURE;
 }
 
+std::uint32_t outcomeOf(core::MissionEnd end)
+{
+  using Result = uav_mdp_nav::NavigateToStateResult;
+  switch (end)
+  {
+    case core::MissionEnd::Succeeded:
+      return Result::SUCCESS;
+    case core::MissionEnd::Canceled:
+      return Result::CANCELED;
+    case core::MissionEnd::InvalidGoal:
+      return Result::INVALID_GOAL;
+    case core::MissionEnd::InvalidStart:
+      return Result::INVALID_START;
+    case core::MissionEnd::NoPlan:
+      return Result::NO_PLAN;
+    case core::MissionEnd::NotReady:
+      return Result::NOT_READY;
+    case core::MissionEnd::OffRoadmap:
+      return Result::OFF_ROADMAP;
+    case core::MissionEnd::MissedHops:
+      return Result::MISSED_HOPS;
+    case core::MissionEnd::LostLocalization:
+      return Result::LOST_LOCALIZATION;
+    case core::MissionEnd::Collision:
+      return Result::COLLISION;
+    case core::MissionEnd::Timeout:
+      return Result::TIMEOUT;
+    case core::MissionEnd::None:
+      break;
+  }
+  return Result::FAILURE;
+}
+
 std::uint8_t statusPhase(core::FollowerPhase phase)
 {
   switch (phase)

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <utility>
 
 #include <tf2/LinearMath/Quaternion.h>
 
@@ -31,6 +33,7 @@ std_msgs::ColorRGBA probabilityColour(double p)
 
 void toResponse(const core::PlanResult& result, uav_mdp_nav::Plan::Response* response)
 {
+  response->status = uav_mdp_nav::Plan::Response::OK;
   response->success = true;
   response->message = result.message;
   response->path.assign(result.path.begin(), result.path.end());
@@ -43,6 +46,61 @@ void toResponse(const core::PlanResult& result, uav_mdp_nav::Plan::Response* res
   response->value = result.value_at_start;
   response->policy_success_probability = result.policy_success_probability;
   response->policy_time_to_goal_s = result.policy_time_to_goal_s;
+  response->policy_hop_time_s = result.policy_hop_time_s;
+  response->policy_turn_time_s = result.policy_turn_time_s;
+}
+
+void setFailure(core::PlannerStatus status, const std::string& message, uav_mdp_nav::Plan::Response* response)
+{
+  response->status = static_cast<std::uint8_t>(status);
+  response->success = false;
+  response->message = message;
+}
+
+core::PlanReply fromMsg(const uav_mdp_nav::Plan::Response& response)
+{
+  core::PlanReply reply;
+  if (!core::plannerStatusFromNumber(response.status, &reply.status))
+  {
+    throw std::invalid_argument("plan response: 'status' " + std::to_string(response.status) +
+                                " is none of srv/Plan.srv's constants");
+  }
+  reply.message = response.message;
+  if (reply.status != core::PlannerStatus::Ok)
+  {
+    return reply;
+  }
+  const std::size_t n = response.policy_states.size();
+  for (const auto& [field, size] : {std::pair<const char*, std::size_t>{"policy_next", response.policy_next.size()},
+                                    {"policy_hop_time_s", response.policy_hop_time_s.size()},
+                                    {"policy_turn_time_s", response.policy_turn_time_s.size()},
+                                    {"policy_success_probability", response.policy_success_probability.size()},
+                                    {"policy_time_to_goal_s", response.policy_time_to_goal_s.size()}})
+  {
+    if (size != n)
+    {
+      throw std::invalid_argument(std::string("plan response: '") + field + "' has " + std::to_string(size) +
+                                  " entries, 'policy_states' " + std::to_string(n));
+    }
+  }
+  reply.path.assign(response.path.begin(), response.path.end());
+  reply.path_success_probability = response.path_success_probability;
+  reply.path_nominal_time_s = response.path_nominal_time_s;
+  reply.path_turn_time_s = response.path_turn_time_s;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const int from = response.policy_states[i];
+    const int to = response.policy_next[i];
+    reply.plan.next_state[from] = to;
+    reply.success_probability[from] = response.policy_success_probability[i];
+    reply.time_to_goal_s[from] = response.policy_time_to_goal_s[i];
+    if (to >= 0 && std::isfinite(response.policy_hop_time_s[i]))
+    {
+      reply.plan.hop_nominal_time_s[core::hopKey(from, to)] = response.policy_hop_time_s[i];
+      reply.plan.hop_turn_time_s[core::hopKey(from, to)] = response.policy_turn_time_s[i];
+    }
+  }
+  return reply;
 }
 
 uav_mdp_nav::Policy toPolicyMsg(const core::PlanResult& result, const std::string& frame_id)

@@ -343,11 +343,11 @@ int main(int argc, char** argv)
       ->capture_default_str();
   app.add_option("--max-mission-time", mission.max_mission_time_s, "a mission not done by then is a timeout, s")
       ->capture_default_str();
-  app.add_option("--max-position-std", mission.max_position_std_m,
-                 "lost localization: belief position std above this, m")
+  app.add_option("--max-position-std", mission.supervisor.max_position_std_m,
+                 "the supervisor holds while the belief's position std is above this, m")
       ->capture_default_str();
-  app.add_option("--max-time-without-correction", mission.max_time_without_correction_s,
-                 "lost localization: no accepted marker correction for this long, s")
+  app.add_option("--recovery-timeout", mission.supervisor.localization_recovery_timeout_s,
+                 "lost localization: a hold longer than this, s")
       ->capture_default_str();
   app.add_flag("--initial-belief-error", mission.initial_belief_error,
                "start the EKF off the true pose by an error drawn from its initial covariance (0.1 m, 0.1 rad)");
@@ -561,8 +561,10 @@ int main(int argc, char** argv)
             {"sigma_w", params.noise.sigma_w}}}}},
         {"mission",
          {{"max_mission_time_s", mission.max_mission_time_s},
-          {"max_position_std_m", mission.max_position_std_m},
-          {"max_time_without_correction_s", mission.max_time_without_correction_s},
+          {"max_position_std_m", mission.supervisor.max_position_std_m},
+          {"localization_recovery_timeout_s", mission.supervisor.localization_recovery_timeout_s},
+          {"min_hop_timeout_s", mission.supervisor.follower.min_hop_timeout_s},
+          {"final_settle_s", mission.supervisor.final_settle_s},
           {"camera_period_s", mission.camera_period_s},
           {"initial_belief_error", mission.initial_belief_error},
           {"dt_s", mission.dt_s},

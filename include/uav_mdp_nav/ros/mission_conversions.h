@@ -8,6 +8,7 @@
 
 #include "uav_mdp_nav/MissionStatus.h"
 #include "uav_mdp_nav/NavigateToStateAction.h"
+#include "uav_mdp_nav/core/mission/mission_supervisor.h"
 #include "uav_mdp_nav/core/mission/policy_follower.h"
 
 namespace uav_mdp_nav
@@ -17,6 +18,9 @@ const char* outcomeName(std::uint32_t outcome);
 
 /// The outcome of a follower abort; OffRoadmap is INVALID_START before the flight, OFF_ROADMAP during it.
 std::uint32_t outcomeOf(core::FollowerAbort kind, bool before_flight);
+
+/// The outcome code of how the supervisor ended a mission (None: FAILURE).
+std::uint32_t outcomeOf(core::MissionEnd end);
 
 /// The MissionStatus phase of a follower phase (Idle: IDLE).
 std::uint8_t statusPhase(core::FollowerPhase phase);

@@ -10,14 +10,24 @@
 
 #include "uav_mdp_nav/Plan.h"
 #include "uav_mdp_nav/Policy.h"
+#include "uav_mdp_nav/core/mission/planner_reply.h"
 #include "uav_mdp_nav/core/planning/planner.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
 #include "uav_mdp_nav/core/estimation/transition_estimator.h"
 
 namespace uav_mdp_nav
 {
-/// Fills a successful response (success = true) from a plan that is worth flying.
+/// Fills a successful response (status OK, success = true) from a plan that is worth flying.
 void toResponse(const core::PlanResult& result, uav_mdp_nav::Plan::Response* response);
+
+/// Marks a response as failed: status (not Ok), success false, message.
+void setFailure(core::PlannerStatus status, const std::string& message, uav_mdp_nav::Plan::Response* response);
+
+/// The reply as the mission supervisor takes it: the typed status, and for OK the policy with each policy hop's
+/// nominal and turn times (the plan's states are left to the caller: the reply carries ids only). Throws
+/// std::invalid_argument naming the field for an unknown status number, or OK with policy arrays of unequal
+/// lengths.
+core::PlanReply fromMsg(const uav_mdp_nav::Plan::Response& response);
 
 uav_mdp_nav::Policy toPolicyMsg(const core::PlanResult& result, const std::string& frame_id);
 

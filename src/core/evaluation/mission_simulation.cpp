@@ -66,7 +66,7 @@ std::string MissionConfig::validate() const
   return FieldCheck("mission")
       .include(simulator.validate())
       .include(controller.validate())
-      .include(follower.validate())
+      .include(supervisor.validate())
       .include(ekf.validate())
       .include(renderer.validate())
       .include(detector.validate())
@@ -75,8 +75,6 @@ std::string MissionConfig::validate() const
       .positive("odometry_period_s", odometry_period_s)
       .positive("max_mission_time_s", max_mission_time_s)
       .positive("margin_m", margin_m)
-      .positive("max_position_std_m", max_position_std_m)
-      .positive("max_time_without_correction_s", max_time_without_correction_s)
       .positive("record_period_s", record_period_s)
       .require(covariance_ok, "'initial_covariance' must be finite, symmetric and positive definite")
       .error();
@@ -98,6 +96,10 @@ MissionPlan missionPlanFor(const Roadmap& roadmap, const PlanResult& plan, const
   for (std::size_t i = 0; i < plan.policy_states.size() && i < plan.policy_next.size(); ++i)
   {
     mission.next_state[plan.policy_states[i]] = plan.policy_next[i];
+    if (plan.policy_next[i] >= 0 && i < plan.policy_turn_time_s.size())
+    {
+      mission.hop_turn_time_s[hopKey(plan.policy_states[i], plan.policy_next[i])] = plan.policy_turn_time_s[i];
+    }
   }
   for (const HopEstimate& e : estimates)
   {
@@ -223,12 +225,6 @@ bool anyMarkerDetectable(const Pose2D& truth, const MarkerMap& markers, const Ar
   return false;
 }
 
-bool sameTarget(const FollowerOutput& a, const FollowerOutput& b)
-{
-  return a.phase == b.phase && a.has_target == b.has_target && a.target.x == b.target.x && a.target.y == b.target.y &&
-         a.target.theta == b.target.theta;
-}
-
 /// The mission itself; fills `result` as it goes, so a fault keeps what was flown.
 void flyMission(const MissionConfig& config, const MissionPlan& plan, const MissionWorld& world, std::uint64_t seed,
                 const MissionStepHook& hook, MissionResult& result)
@@ -276,23 +272,23 @@ void flyMission(const MissionConfig& config, const MissionPlan& plan, const Miss
   }
 
   SwitchingController controller(config.controller);
-  PolicyFollower follower(plan.states, config.follower);
-  for (const auto& [key, seconds] : plan.nominal_time_s)
-  {
-    follower.setNominalHopTime(static_cast<int>(key >> 32), static_cast<int>(key & 0xffffffffLL), seconds);
-  }
+  MissionSupervisor supervisor(config.supervisor);
+  supervisor.setPlan(FlightPlan{plan.states, plan.next_state, plan.nominal_time_s, plan.hop_turn_time_s});
 
   double time_s = 0.0;
   Pose2D belief = ekf.filter().pose();
-  FollowerOutput out = follower.start(plan.next_state, plan.goal_state, plan.goal_heading_rad, belief, time_s);
+  supervisor.onBelief(belief, positionStd(ekf.filter().covariance()), time_s);
+  const SupervisorStep& first = supervisor.start(plan.goal_state, plan.goal_heading_rad, time_s);
+  const FollowerOutput& out = supervisor.follower();
   result.visited_states.push_back(out.current_state);
-  if (out.phase == FollowerPhase::Aborted)
+  if (first.end != MissionEnd::None)
   {
     result.outcome = MissionOutcome::Aborted;
-    result.reason = out.reason;
+    result.reason = first.reason;
     return;
   }
-  controller.setTarget(out.target, belief);
+  controller.setTarget(first.target, belief);
+  bool stopped = false;  // the supervisor holds the drone (Stop) until its next target
   double hop_start_s = 0.0;
   Pose2D hop_start_offset{0.0, 0.0, 0.0};
   Pose2D hop_start_belief_error{0.0, 0.0, 0.0};
@@ -326,6 +322,7 @@ void flyMission(const MissionConfig& config, const MissionPlan& plan, const Miss
   double next_reading_s = config.odometry_period_s;
   double next_frame_s = config.camera_period_s;
   double next_record_s = 0.0;
+  FollowerOutput before;
   const long max_steps = static_cast<long>(std::ceil(config.max_mission_time_s / config.dt_s - 1e-9));
   for (long step = 0; step < max_steps; ++step)
   {
@@ -339,42 +336,22 @@ void flyMission(const MissionConfig& config, const MissionPlan& plan, const Miss
       next_record_s += config.record_period_s;
     }
 
-    // Lost localization: what the executive watches on the belief topic.
-    const double since_correction_s = time_s - ekf.lastCorrectionTime().value_or(0.0);
-    if (!(std::isfinite(belief.x) && std::isfinite(belief.y) && std::isfinite(belief.theta) &&
-          std::isfinite(position_std)))
-    {
-      result.outcome = MissionOutcome::LostLocalization;
-      result.reason = "the belief is not finite";
-      break;
-    }
-    if (position_std > config.max_position_std_m || since_correction_s > config.max_time_without_correction_s)
-    {
-      std::ostringstream why;
-      why.precision(3);
-      if (position_std > config.max_position_std_m)
-      {
-        why << "belief position std " << position_std << " m above max_position_std_m " << config.max_position_std_m;
-      }
-      else
-      {
-        why << "no marker correction for " << since_correction_s << " s (max_time_without_correction_s "
-            << config.max_time_without_correction_s << ")";
-      }
-      why << " during " << describeHop(out);
-      result.outcome = MissionOutcome::LostLocalization;
-      result.reason = why.str();
-      break;
-    }
-
-    // Controller on the belief, then the executive's logic with the controller's ARRIVED.
+    // Controller on the belief, then the supervisor with the controller's ARRIVED.
     ControlOutput control = controller.update(belief, config.dt_s);
-    const FollowerOutput before = out;
-    out = follower.update(belief, control.mode == ControlMode::Arrived, time_s);
+    before = out;
+    const bool arrived = control.mode == ControlMode::Arrived;
+    const bool finite = std::isfinite(belief.x) && std::isfinite(belief.y) && std::isfinite(belief.theta) &&
+                        std::isfinite(position_std);
+    if (!finite)
+    {
+      supervisor.onBeliefRejected("the belief is not finite");
+    }
+    const SupervisorStep& decision = finite ? superviseInProcess(supervisor, belief, position_std, arrived, time_s)
+                                            : supervisor.step(time_s, arrived, true);
     if (before.phase == FollowerPhase::Hopping &&
         (out.phase != FollowerPhase::Hopping || out.current_state != before.current_state))
     {
-      endHop(before, control.mode == ControlMode::Arrived, false);
+      endHop(before, arrived, false);
     }
     if (out.phase == FollowerPhase::Hopping && before.phase != FollowerPhase::Hopping)
     {
@@ -388,22 +365,40 @@ void flyMission(const MissionConfig& config, const MissionPlan& plan, const Miss
     {
       result.visited_states.push_back(out.current_state);
     }
-    result.reattachments = out.reattachments;
-    if (out.phase == FollowerPhase::Succeeded)
+    result.reattachments = supervisor.reattachments();
+    if (decision.end != MissionEnd::None)
     {
-      result.outcome = MissionOutcome::Succeeded;
+      result.outcome = decision.end == MissionEnd::Succeeded          ? MissionOutcome::Succeeded
+                       : decision.end == MissionEnd::LostLocalization ? MissionOutcome::LostLocalization
+                                                                      : MissionOutcome::Aborted;
+      result.reason = decision.end == MissionEnd::Succeeded ? "" : decision.reason;
       break;
     }
-    if (out.phase == FollowerPhase::Aborted)
+    switch (decision.command)
     {
-      result.outcome = MissionOutcome::Aborted;
-      result.reason = out.reason;
-      break;
+      case SupervisorCommand::SetTarget:
+        controller.setTarget(decision.target, belief);
+        control = controller.update(belief, config.dt_s);  // the new target's command flies this step
+        stopped = false;
+        break;
+      case SupervisorCommand::Stop:
+        stopped = true;
+        break;
+      case SupervisorCommand::SendReset:
+      {
+        // The in-process localizer takes the reset as ekf_localization takes initialpose.
+        const double p = config.supervisor.reinit_position_std_m * config.supervisor.reinit_position_std_m;
+        const double h = config.supervisor.reinit_heading_std_rad * config.supervisor.reinit_heading_std_rad;
+        ekf.initialize(decision.reset_pose,
+                       config.initial_covariance + Eigen::Vector3d(p, p, h).asDiagonal().toDenseMatrix(), time_s);
+        break;
+      }
+      case SupervisorCommand::None:
+        break;
     }
-    if (!sameTarget(before, out))
+    if (stopped)
     {
-      controller.setTarget(out.target, belief);
-      control = controller.update(belief, config.dt_s);  // the new target's command flies this step
+      control.command = Velocity2D{};
     }
 
     simulator.setCommand(control.command, time_s);

@@ -1,5 +1,6 @@
 #include "uav_mdp_nav/core/planning/planner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -298,6 +299,34 @@ void Planner::fillPolicy(const Policy& policy, int goal, const std::vector<doubl
   }
   result->policy_success_probability = outcomes.success_probability;
   result->policy_time_to_goal_s = outcomes.time_to_goal_s;
+
+  const int n = graph_.index.size();
+  const double half_turn_s = turns_.seconds(0.0, M_PI);
+  result->policy_hop_time_s.assign(n, std::numeric_limits<double>::quiet_NaN());
+  result->policy_turn_time_s.assign(n, std::numeric_limits<double>::quiet_NaN());
+  std::vector<bool> entered(n, false);
+  for (int s = 0; s < n; ++s)
+  {
+    if (policy[s] < 0)
+    {
+      continue;
+    }
+    result->policy_hop_time_s[s] = graph_.graph.findEdge(s, policy[s])->nominal_time_s;
+    const int via = policy[s];
+    if (policy[via] >= 0)  // the turn at `via` after arriving from s
+    {
+      const double turn_s = turnTimeAt(positions_, s, via, policy[via], turns_);
+      result->policy_turn_time_s[via] = entered[via] ? std::max(result->policy_turn_time_s[via], turn_s) : turn_s;
+      entered[via] = true;
+    }
+  }
+  for (int s = 0; s < n; ++s)
+  {
+    if (policy[s] >= 0 && !entered[s])
+    {
+      result->policy_turn_time_s[s] = half_turn_s;
+    }
+  }
 }
 
 void Planner::fillPath(const std::vector<int>& index_path, double start_heading_rad, PlanResult* result) const

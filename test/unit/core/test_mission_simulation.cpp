@@ -157,25 +157,28 @@ TEST(MissionSimulation, APolicyIntoAWallCollidesAndSaysWhere)
 TEST(MissionSimulation, NoMarkersLoseTheLocalization)
 {
   const StraightWorld w(false, false);
-  // The covariance only grows without corrections: the std limit trips (0.3 m: this short flight stays below the
-  // default, config/mission_executive.yaml's 0.5 m).
+  // The covariance only grows without corrections: the supervisor holds once the std passes its limit (0.3 m:
+  // this short flight stays below the default, config/mission_executive.yaml's 0.5 m), and the drone held still
+  // with no marker in view cannot recover: LostLocalization after localization_recovery_timeout_s.
   MissionConfig tight;
-  tight.max_position_std_m = 0.3;
+  tight.supervisor.max_position_std_m = 0.3;
+  tight.supervisor.localization_recovery_timeout_s = 5.0;
   const MissionResult r = runMission(tight, w.plan(), w.world(), 1);
   ASSERT_EQ(r.outcome, MissionOutcome::LostLocalization) << r.reason;
-  EXPECT_NE(r.reason.find("above max_position_std_m 0.3"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("max_position_std_m 0.3"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("localization_recovery_timeout_s (5 s)"), std::string::npos) << r.reason;
   EXPECT_EQ(r.corrections_accepted, 0);
   EXPECT_GT(r.max_position_std_m, 0.3);
-  EXPECT_LT(r.time_s, MissionConfig{}.max_time_without_correction_s);
 
-  // With a loose std limit, the time without a correction trips.
-  MissionConfig config;
-  config.max_position_std_m = 10.0;
-  config.max_time_without_correction_s = 5.0;
-  const MissionResult s = runMission(config, w.plan(), w.world(), 1);
+  // With the default 30 s hold the same mission ends at least 25 s later (no hysteresis: the hovering filter's std
+  // may dip under the limit once, the flight resumes and holds again).
+  MissionConfig held = tight;
+  held.supervisor.localization_recovery_timeout_s = 30.0;
+  const MissionResult s = runMission(held, w.plan(), w.world(), 1);
   ASSERT_EQ(s.outcome, MissionOutcome::LostLocalization) << s.reason;
-  EXPECT_NE(s.reason.find("no marker correction for"), std::string::npos) << s.reason;
-  EXPECT_NEAR(s.time_s, 5.0, 0.06);
+  EXPECT_NE(s.reason.find("localization_recovery_timeout_s (30 s)"), std::string::npos) << s.reason;
+  EXPECT_GE(s.time_s, r.time_s + 25.0 - 0.06);
+  EXPECT_LT(s.time_s, MissionConfig{}.max_mission_time_s);
 }
 
 TEST(MissionSimulation, TheMissionTimeoutEndsAMissionNotDone)

@@ -78,12 +78,12 @@ TEST(MissionConversions, ParametersAreValidatedNamingTheField)
   params.default_algorithm = "dijkstra";
   EXPECT_NE(params.validate().find("'default_algorithm'"), std::string::npos) << params.validate();
   params = ExecutiveParams();
-  params.belief_timeout_s = 0.0;
+  params.supervisor.belief_timeout_s = 0.0;
   EXPECT_NE(params.validate().find("'belief_timeout_s'"), std::string::npos) << params.validate();
   params = ExecutiveParams();
-  params.follower.max_reattachments = -1;
+  params.supervisor.follower.max_reattachments = -1;
   EXPECT_NE(params.validate().find("'max_reattachments'"), std::string::npos) << params.validate();
   params = ExecutiveParams();
-  params.final_settle_s = std::numeric_limits<double>::quiet_NaN();
+  params.supervisor.final_settle_s = std::numeric_limits<double>::quiet_NaN();
   EXPECT_NE(params.validate().find("'final_settle_s'"), std::string::npos) << params.validate();
 }

@@ -1,6 +1,8 @@
 // The planner's ROS conversions (no master): service response, Policy message, path poses facing the next state,
 // and hop markers coloured by success probability, shifted so both directions show.
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -37,6 +39,8 @@ core::PlanResult pathFourSevenNine()
   result.value_at_start = 0.45;
   result.policy_success_probability = {0.45, 0.5, 1.0};
   result.policy_time_to_goal_s = {12.5, 6.0, 0.0};
+  result.policy_hop_time_s = {5.0, 6.0, std::nan("")};
+  result.policy_turn_time_s = {4.5, 1.5, std::nan("")};
   return result;
 }
 
@@ -69,6 +73,10 @@ TEST(PlanConversions, ResponseAndPolicyCarryTheWholePlan)
   EXPECT_EQ(response.value, 0.45);
   EXPECT_EQ(response.policy_success_probability, (std::vector<double>{0.45, 0.5, 1.0}));
   EXPECT_EQ(response.policy_time_to_goal_s, (std::vector<double>{12.5, 6.0, 0.0}));
+  EXPECT_EQ(response.status, uav_mdp_nav::Plan::Response::OK);
+  ASSERT_EQ(response.policy_hop_time_s.size(), 3u);
+  EXPECT_EQ(response.policy_hop_time_s[1], 6.0);
+  EXPECT_EQ(response.policy_turn_time_s[0], 4.5);
 
   const uav_mdp_nav::Policy policy = toPolicyMsg(result, "map");
   EXPECT_EQ(policy.header.frame_id, "map");
@@ -115,4 +123,55 @@ TEST(PlanConversions, HopsRedToGreenShiftedToTheirRightAndThePathHighlighted)
   EXPECT_EQ(path.points.size(), 3u);
   EXPECT_EQ(transitionMarkers(threeStates(), estimates, {}, "map").markers[1].action,
             visualization_msgs::Marker::DELETE);
+}
+
+TEST(PlanConversions, AReplyBecomesTheSupervisorsPlanWithEachPolicyHopsTimes)
+{
+  uav_mdp_nav::Plan::Response response;
+  toResponse(pathFourSevenNine(), &response);
+  const core::PlanReply reply = fromMsg(response);
+  EXPECT_EQ(reply.status, core::PlannerStatus::Ok);
+  EXPECT_EQ(reply.path, (std::vector<int>{4, 7, 9}));
+  EXPECT_EQ(reply.path_success_probability, 0.45);
+  EXPECT_EQ(reply.plan.next_state.at(4), 7);
+  EXPECT_EQ(reply.plan.next_state.at(9), -1);
+  EXPECT_EQ(reply.plan.hop_nominal_time_s.at(core::hopKey(4, 7)), 5.0);
+  EXPECT_EQ(reply.plan.hop_turn_time_s.at(core::hopKey(7, 9)), 1.5);
+  EXPECT_EQ(reply.plan.hop_nominal_time_s.size(), 2u);  // the goal has no hop
+  EXPECT_EQ(reply.success_probability.at(7), 0.5);
+  EXPECT_EQ(reply.time_to_goal_s.at(4), 12.5);
+  EXPECT_TRUE(reply.plan.states.empty());  // the caller's roadmap gives the positions
+}
+
+TEST(PlanConversions, AFailedReplyKeepsItsStatusAndABadReplyIsNamed)
+{
+  uav_mdp_nav::Plan::Response response;
+  setFailure(core::PlannerStatus::BadGoal, "goal_state: 99 is not a state of the roadmap", &response);
+  EXPECT_FALSE(response.success);
+  EXPECT_EQ(response.status, uav_mdp_nav::Plan::Response::BAD_GOAL);
+  const core::PlanReply reply = fromMsg(response);
+  EXPECT_EQ(reply.status, core::PlannerStatus::BadGoal);
+  EXPECT_EQ(reply.message, "goal_state: 99 is not a state of the roadmap");
+
+  response.status = 42;
+  try
+  {
+    fromMsg(response);
+    FAIL() << "an unknown status was accepted";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("'status' 42"), std::string::npos) << e.what();
+  }
+  toResponse(pathFourSevenNine(), &response);
+  response.policy_turn_time_s.pop_back();
+  try
+  {
+    fromMsg(response);
+    FAIL() << "unequal policy arrays were accepted";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("'policy_turn_time_s'"), std::string::npos) << e.what();
+  }
 }

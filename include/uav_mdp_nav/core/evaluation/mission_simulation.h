@@ -3,7 +3,8 @@
 // One complete closed-loop mission in one process, the logic the ROS graph runs (issue 6/7): the noisy unicycle
 // simulator (eq. 3-4, 4 Hz velocity readings), observations (eq. 5-6 with walls hiding markers, or a rendered frame
 // through the real cv::aruco detector), the EKF (TimedEkf, prediction from the readings as ekf_localization does),
-// the switching controller acting on the *belief* (eq. 7) and the PolicyFollower (the mission executive's logic).
+// the switching controller acting on the *belief* (eq. 7) and the MissionSupervisor (the mission executive's logic:
+// the follower, the localization hold, the settle at the goal, hop timeouts; docs/mission_supervisor.md).
 // Ground truth is used only to judge: the disc footprint against the map's distance field, and Algorithm 1's
 // margin r at the end of each hop.
 #include <cstdint>
@@ -20,7 +21,7 @@
 #include "uav_mdp_nav/core/localization/marker_map.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/planning/planner.h"
-#include "uav_mdp_nav/core/mission/policy_follower.h"
+#include "uav_mdp_nav/core/mission/mission_supervisor.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
 #include "uav_mdp_nav/core/motion/switching_controller.h"
 #include "uav_mdp_nav/core/localization/timed_ekf.h"
@@ -33,11 +34,11 @@ namespace core
 /// How a mission ended.
 enum class MissionOutcome
 {
-  Succeeded,         ///< the follower reached the goal state and its heading
+  Succeeded,         ///< the supervisor reached the goal state and its heading, settled
   Collision,         ///< the true footprint touched an obstacle
   Timeout,           ///< max_mission_time_s passed
-  LostLocalization,  ///< the belief's position std grew too large, or no correction for too long, or NaN
-  Aborted,           ///< the follower gave up (its reason: too many missed hops, no attachable state, ...)
+  LostLocalization,  ///< the supervisor held (belief too uncertain, not finite) longer than its recovery timeout
+  Aborted,           ///< the supervisor gave up otherwise (its reason: too many missed hops, no attachable state, ...)
   InvalidInput,      ///< the configuration or the plan was not usable (nothing flown)
   Fault,             ///< an exception inside the run (its message is the reason); other runs are unaffected
 };
@@ -55,7 +56,7 @@ struct MissionConfig
 {
   SimulatorParams simulator;  ///< noise and reading noise; initial_pose and seed are set per mission
   ControllerParams controller;
-  PolicyFollowerParams follower;
+  MissionSupervisorParams supervisor;  ///< the executive's: the same defaults as config/mission_executive.yaml
   TimedEkfParams ekf = defaultEkf();
   CameraRendererParams renderer = defaultRenderer();
   ArucoDetectorParams detector;
@@ -63,14 +64,8 @@ struct MissionConfig
   double dt_s = 0.05;                   ///< control and integration step (the controller node's 20 Hz)
   double camera_period_s = 1.0 / 15.0;  ///< time between frames / observation sets (mission.launch's 15 Hz)
   double odometry_period_s = 0.25;      ///< the Bebop's 4 Hz velocity readings
-  double max_mission_time_s = 300.0;
+  double max_mission_time_s = 300.0;    ///< the simulated horizon: a mission not done by then is a Timeout
   double margin_m = 0.2;  ///< Algorithm 1's r: a hop counts as arrived when it ends within r of s' by ground truth
-  /// Lost localization: the belief's position std (sqrt of the largest eigenvalue of the x-y covariance) above
-  /// this (config/mission_executive.yaml's max_position_std_m), or no accepted correction for
-  /// max_time_without_correction_s (a safety net: paper_room has stretches of 10-20 s with no marker within the
-  /// detector's 4 m).
-  double max_position_std_m = 0.5;
-  double max_time_without_correction_s = 30.0;
   /// The EKF starts at the true start pose with this covariance (ekf_localization.yaml's initial sigmas, 0.1)...
   Eigen::Matrix3d initial_covariance = Eigen::Vector3d(0.1 * 0.1, 0.1 * 0.1, 0.1 * 0.1).asDiagonal();
   /// ... plus, when set, an error drawn from it (a placement error: the ROS mission has none, its EKF starts at the
@@ -91,8 +86,9 @@ struct MissionConfig
 struct MissionPlan
 {
   std::unordered_map<int, StatePosition> states;
-  std::unordered_map<int, int> next_state;                   ///< the policy: next state per state (-1: none)
-  std::unordered_map<std::uint64_t, double> nominal_time_s;  ///< per hop (hopKey), for the follower's hop timeouts
+  std::unordered_map<int, int> next_state;                    ///< the policy: next state per state (-1: none)
+  std::unordered_map<std::uint64_t, double> nominal_time_s;   ///< per hop (hopKey), for the hop timeouts ...
+  std::unordered_map<std::uint64_t, double> hop_turn_time_s;  ///< ... with the turn before the hop (FlightPlan)
   int start_state = -1;
   int goal_state = -1;
   double goal_heading_rad = 0.0;  ///< NaN: keep the heading the last hop arrives with
@@ -100,7 +96,8 @@ struct MissionPlan
   std::vector<int> planned_path;  ///< the plan's path (for the strict-success judgement)
 };
 
-/// The mission for a plan: the whole policy, nominal hop times from the estimates, the drone at the start state
+/// The mission for a plan: the whole policy, nominal hop times from the estimates and the turn before each policy
+/// hop from the plan (policy_turn_time_s), the drone at the start state
 /// facing start_heading_rad, the goal heading that of the plan's last hop (the heading it arrives with).
 /// Throws std::invalid_argument when the plan has no path (not worth flying) or names states the roadmap lacks.
 MissionPlan missionPlanFor(const Roadmap& roadmap, const PlanResult& plan, const std::vector<HopEstimate>& estimates,

@@ -19,7 +19,7 @@ struct PolicyFollowerParams
 {
   double attach_radius_m = 0.6;     ///< the belief must be this close to a state to attach to it
   double hop_time_factor = 3.0;     ///< a hop (or turn) not done in factor x its nominal time has missed
-  double min_hop_timeout_s = 15.0;  ///< ... but never before this long
+  double min_hop_timeout_s = 30.0;  ///< ... but never before this long (config/mission_executive.yaml says why)
   int max_reattachments = 5;        ///< more missed hops than this in one mission: abort
 
   /// Empty when valid, otherwise a message naming the bad field.

@@ -81,6 +81,11 @@ struct PlanResult
   /// +inf where it never arrives). What the executive reports as predicted success and time left.
   std::vector<double> policy_success_probability;
   std::vector<double> policy_time_to_goal_s;
+  /// Per policy state: the noise-free time of its hop to policy_next (NaN: none), and of the turn in place
+  /// before it: the longest over the policy's hops into the state, the half turn where none leads in (a start or a
+  /// re-attachment may face anywhere). The mission supervisor's hop timeout is based on their sum.
+  std::vector<double> policy_hop_time_s;
+  std::vector<double> policy_turn_time_s;
   double value_at_start = 0.0;  ///< V(start); for A*, the path's nominal time
   double solve_time_s = 0.0;
   int iterations = 0;  ///< policy improvements (MDP) or expanded states (A*)

@@ -1,0 +1,188 @@
+#pragma once
+
+// The mission's supervision, ROS-free and shared by the executive node and the in-process simulation (evaluate):
+// the PolicyFollower (turn in place, hop, re-attach), the LocalizationHold (stop while the belief is missing,
+// stale, jumping or too uncertain; reset the localizer; resume or give up), the settle at the goal, hop timeouts
+// from the plan, the mission time limit, collisions and the planner's answers. Time and observations are passed
+// in (docs/style.md 2); commands and events come out. docs/mission_supervisor.md lists every rule.
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string>
+#include <unordered_map>
+
+#include "uav_mdp_nav/core/common/pose2d.h"
+#include "uav_mdp_nav/core/mission/flight_plan.h"
+#include "uav_mdp_nav/core/mission/localization_hold.h"
+#include "uav_mdp_nav/core/mission/planner_reply.h"
+#include "uav_mdp_nav/core/mission/policy_follower.h"
+
+namespace uav_mdp_nav
+{
+namespace core
+{
+/// Every supervision setting; config/mission_executive.yaml repeats these defaults (test_mission_supervisor).
+struct MissionSupervisorParams
+{
+  PolicyFollowerParams follower;    ///< attach radius, hop timeouts, re-attachments
+  double belief_timeout_s = 1.0;    ///< a belief older than this (by receipt) is stale: hold and reset
+  double max_position_std_m = 0.5;  ///< a belief more uncertain than this: hold
+  double max_belief_jump_m = 1.0;   ///< a belief that jumps farther: the localizer restarted, hold and reset
+  double localization_recovery_timeout_s = 30.0;  ///< a hold longer than this: LostLocalization
+  bool reinitialize_localization = true;          ///< after a stale or jumping belief, reset to the last good belief
+  double reinit_position_std_m = 0.2;             ///< the reset's added position std; 3x it confirms the reset
+  double reinit_heading_std_rad = 0.1;            ///< the reset's added heading std
+  double final_settle_s = 2.0;                    ///< at the goal, ARRIVED must hold this long before success
+  double max_mission_time_s = 0.0;                ///< a longer flight ends Timeout (0: no limit)
+
+  /// Empty when valid, otherwise a message naming the bad field.
+  std::string validate() const;
+  /// The hold's settings: a reset is confirmed by a belief within 3 reinit_position_std_m of it.
+  LocalizationHoldParams holdParams() const;
+};
+
+/// What the driver must do after a step.
+enum class SupervisorCommand
+{
+  None,       ///< keep doing what the last command said
+  SetTarget,  ///< send `target` to the controller
+  Stop,       ///< stop the drone (hover) until the next SetTarget
+  SendReset,  ///< reset the localizer to `reset_pose` (plus the reinit stds), the drone still stopped
+};
+
+/// What happened at a step (None on most).
+enum class SupervisorEvent
+{
+  None,
+  Started,     ///< the flight began at `follower().current_state`
+  Turning,     ///< turning in place at current_state to face next_state
+  Hopping,     ///< flying current_state -> next_state
+  FinalAlign,  ///< at the goal, turning to its heading
+  Reattached,  ///< a turn or hop timed out: going on from the nearest state (reason says which)
+  Holding,     ///< localization lost: stopped (reason says why)
+  Resumed,     ///< localization back: re-attached at current_state
+  Ended,       ///< the mission is over: end() says how
+};
+const char* toString(SupervisorEvent event);
+
+/// How a mission ended.
+enum class MissionEnd
+{
+  None,              ///< not ended
+  Succeeded,         ///< at the goal state and heading, settled
+  Canceled,          ///< cancel()
+  InvalidGoal,       ///< the goal is not a state (the planner or the follower says so)
+  InvalidStart,      ///< the start is off the roadmap, or the planner rejected it
+  NoPlan,            ///< no policy action to follow, or the planner found no plan worth flying
+  NotReady,          ///< the planner stayed not ready (the driver's wait ran out)
+  OffRoadmap,        ///< re-attaching in flight found no state within attach_radius_m
+  MissedHops,        ///< more missed hops than max_reattachments
+  LostLocalization,  ///< held longer than localization_recovery_timeout_s
+  Collision,         ///< onCollision()
+  Timeout,           ///< longer than max_mission_time_s
+};
+const char* toString(MissionEnd end);
+
+/// The outcome of one step (valid until the next call).
+struct SupervisorStep
+{
+  SupervisorCommand command = SupervisorCommand::None;
+  Pose2D target;      ///< SetTarget
+  Pose2D reset_pose;  ///< SendReset
+  SupervisorEvent event = SupervisorEvent::None;
+  MissionEnd end = MissionEnd::None;
+  std::string reason;  ///< Reattached, Holding, Ended (not Succeeded): why
+};
+
+/// What the driver does with a planner reply.
+struct PlanReplyDecision
+{
+  bool fly = false;                   ///< Ok: setPlan(reply.plan) and start()
+  bool retry = false;                 ///< NotReady: ask again (the driver bounds the wait; then NotReady)
+  MissionEnd end = MissionEnd::None;  ///< otherwise: the mission ends so
+};
+/// Decides on the status alone, never on the message.
+PlanReplyDecision decidePlanReply(PlannerStatus status);
+
+class MissionSupervisor
+{
+public:
+  /// Throws std::invalid_argument naming the field on invalid params.
+  explicit MissionSupervisor(const MissionSupervisorParams& params = {});
+
+  /// Takes the plan to fly (states alone are enough for nearestState()). Allocates what the steps need.
+  void setPlan(FlightPlan plan);
+  /// The state nearest to (x, y) within attach_radius_m, -1 if none (needs setPlan).
+  int nearestState(double x, double y) const;
+
+  /// Starts flying to goal_state (goal_heading_rad NaN: keep the last hop's heading) from the latest belief.
+  const SupervisorStep& start(int goal_state, double goal_heading_rad, double time_s);
+  /// One supervision step. arrived: the controller reports ARRIVED at the last target sent, in a status newer
+  /// than that target. reset_listener: a reset sent now would be received (the localizer subscribes it).
+  /// Allocates nothing on a step without an event.
+  const SupervisorStep& step(double time_s, bool arrived, bool reset_listener);
+  /// Ends the mission (Canceled).
+  const SupervisorStep& cancel();
+
+  /// A belief: its pose, position std (m) and receipt time. Returns whether it is a good one (certain enough and
+  /// not after a jump or during a hold): the pose a later reset goes back to.
+  bool onBelief(const Pose2D& pose, double position_std_m, double time_s);
+  /// A belief that could not be used (non-finite, wrong frame): the reason holds until the next good one.
+  void onBeliefRejected(const std::string& why);
+  void onCollision() { collided_ = true; }
+
+  /// Empty when the latest belief is fresh and certain enough at now_s, otherwise why not. *needs_reset: the
+  /// belief is missing, stale, rejected or jumped (not merely uncertain).
+  std::string localizationProblem(double now_s, bool* needs_reset = nullptr) const;
+
+  bool flying() const { return flying_; }
+  bool holding() const { return hold_.holding(); }
+  const FollowerOutput& follower() const { return follower_->output(); }
+  /// Re-attachments so far, resumptions after a hold included.
+  int reattachments() const;
+  const Pose2D& belief() const { return belief_; }
+  double flightStartTime() const { return flight_start_s_; }
+  const MissionSupervisorParams& params() const { return params_; }
+
+private:
+  const SupervisorStep& end(MissionEnd end, const std::string& reason);
+  const SupervisorStep& endOnAbort(bool before_flight);
+  const SupervisorStep& followed(const FollowerOutput& before);
+  bool problemNow(double now_s, bool* needs_reset);
+  void setTargetCommand(const Pose2D& target);
+
+  MissionSupervisorParams params_;
+  FlightPlan plan_;
+  std::unique_ptr<PolicyFollower> follower_;
+  LocalizationHold hold_;
+  SupervisorStep step_;
+  LocalizationSample sample_;
+  FollowerOutput before_;
+
+  int goal_state_ = -1;
+  double goal_heading_rad_ = 0.0;
+  bool flying_ = false;
+  bool collided_ = false;
+  double flight_start_s_ = 0.0;
+  int reattach_base_ = 0;
+  bool arrived_ = false;
+  double arrived_since_s_ = 0.0;
+
+  bool has_belief_ = false;
+  Pose2D belief_;
+  double belief_std_m_ = 0.0;
+  double belief_time_s_ = -std::numeric_limits<double>::infinity();
+  std::string belief_rejected_;
+  bool has_good_belief_ = false;
+  Pose2D good_belief_;
+  double jump_m_ = 0.0;       ///< the last jump above max_belief_jump_m (0: none pending)
+  bool freeze_good_ = false;  ///< a jump or a hold: beliefs are not good until the flight resumes
+};
+
+/// How an in-process driver (mission_simulation) feeds the supervisor at one control step: this step's belief,
+/// received now, then the step; a reset always reaches the in-process localizer.
+const SupervisorStep& superviseInProcess(MissionSupervisor& supervisor, const Pose2D& belief, double position_std_m,
+                                         bool arrived, double time_s);
+
+}  // namespace core
+}  // namespace uav_mdp_nav

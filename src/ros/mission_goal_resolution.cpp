@@ -1,0 +1,89 @@
+#include "uav_mdp_nav/ros/mission_goal_resolution.h"
+
+#include <cmath>
+#include <limits>
+
+#include <ros/console.h>
+
+#include "uav_mdp_nav/core/roadmap/goal_snap.h"
+#include "uav_mdp_nav/ros/conversions.h"
+#include "uav_mdp_nav/ros/param_loading.h"
+
+namespace uav_mdp_nav
+{
+std::unique_ptr<core::OccupancyMap> loadGoalCheckMap(const ros::NodeHandle& pnh, const std::string& map_file)
+{
+  if (map_file.empty())
+  {
+    return nullptr;
+  }
+  try
+  {
+    return std::make_unique<core::OccupancyMap>(core::OccupancyMap::loadFromYaml(map_file));
+  }
+  catch (const std::exception& e)
+  {
+    throw ParamError("parameter '" + pnh.resolveName("map_file") + "': " + e.what());
+  }
+}
+
+ResolvedGoal resolveMissionGoal(const MissionRequest& request, const core::Roadmap& roadmap,
+                                const core::FclCollisionChecker* checker, const std::string& map_frame,
+                                double goal_snap_radius_m)
+{
+  ResolvedGoal goal;
+  goal.goal_state = request.goal_state;
+  goal.goal_heading_rad = request.goal_heading_rad;
+  if (!request.pose_goal)
+  {
+    if (!roadmap.hasNode(goal.goal_state))
+    {
+      goal.error = "goal_state " + std::to_string(goal.goal_state) + " is not a roadmap state";
+    }
+    else if (std::isinf(goal.goal_heading_rad))
+    {
+      goal.error = "goal_heading_rad must be finite or NaN (keep the heading)";
+    }
+    return goal;
+  }
+  const geometry_msgs::Pose& pose = request.pose.pose;
+  std::string problem = firstNonFiniteField(pose);
+  if (!problem.empty())
+  {
+    goal.error = "goal pose has non-finite " + problem;
+    return goal;
+  }
+  if (!request.pose.header.frame_id.empty() && request.pose.header.frame_id != map_frame)
+  {
+    goal.error = "goal pose is in frame '" + request.pose.header.frame_id + "', expected '" + map_frame + "'";
+    return goal;
+  }
+  const auto& q = pose.orientation;
+  if (q.x == 0.0 && q.y == 0.0 && q.z == 0.0 && q.w == 0.0)
+  {
+    goal.goal_heading_rad = std::numeric_limits<double>::quiet_NaN();  // keep the heading of the last hop
+  }
+  else if (!(problem = checkQuaternion(q)).empty())
+  {
+    goal.error = "goal pose: " + problem;
+    return goal;
+  }
+  else
+  {
+    goal.goal_heading_rad = yawFromQuaternion(q);
+  }
+  const core::GoalSnap snap =
+      core::snapGoalToState(roadmap, checker, pose.position.x, pose.position.y, goal_snap_radius_m);
+  if (!snap.error.empty())
+  {
+    goal.error = snap.error + " (goal_snap_radius_m " + std::to_string(goal_snap_radius_m) + ")";
+    return goal;
+  }
+  goal.goal_state = snap.state;
+  goal.snap_distance_m = snap.distance_m;
+  ROS_INFO("mission_executive: goal pose (%.2f, %.2f) taken to state %d (%.2f m away)", pose.position.x,
+           pose.position.y, snap.state, snap.distance_m);
+  return goal;
+}
+
+}  // namespace uav_mdp_nav

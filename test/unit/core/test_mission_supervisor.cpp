@@ -1,0 +1,242 @@
+// The MissionSupervisor: one set of defaults (config/mission_executive.yaml repeats them), validation naming the
+// field, steps that allocate nothing, and each rule on scripted missions (hop timeouts from the plan's hop and
+// turn times, the hold and its give-up, the settle at the goal, collisions, the time limit, planner replies).
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include "supervisor_scenarios.h"
+#include "uav_mdp_nav/core/mission/mission_supervisor.h"
+
+namespace
+{
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// GCC takes the replaced operator new's malloc for a mismatch with its free once both are inlined.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+// Counts every allocation of this test binary (the allocation-free step test reads it).
+void* operator new(std::size_t size)
+{
+  ++g_allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size))
+  {
+    return p;
+  }
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept
+{
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept
+{
+  std::free(p);
+}
+
+namespace
+{
+using namespace uav_mdp_nav::core;
+using namespace supervisor_scenarios;
+
+std::vector<SupervisorEvent> kinds(const std::vector<EventRecord>& events)
+{
+  std::vector<SupervisorEvent> out;
+  for (const EventRecord& e : events)
+  {
+    out.push_back(e.event);
+  }
+  return out;
+}
+
+long stepOf(const std::vector<EventRecord>& events, SupervisorEvent event)
+{
+  for (const EventRecord& e : events)
+  {
+    if (e.event == event)
+    {
+      return e.step;
+    }
+  }
+  return -1;
+}
+
+}  // namespace
+
+TEST(MissionSupervisorParams, TheShippedYamlRepeatsEveryDefaultAndListsNoOtherSupervisionKey)
+{
+  const YAML::Node yaml = YAML::LoadFile(std::string(UAV_SOURCE_DIR) + "/config/mission_executive.yaml");
+  const MissionSupervisorParams d;
+  const std::map<std::string, double> defaults = {
+      {"attach_radius_m", d.follower.attach_radius_m},
+      {"hop_time_factor", d.follower.hop_time_factor},
+      {"min_hop_timeout_s", d.follower.min_hop_timeout_s},
+      {"max_reattachments", d.follower.max_reattachments},
+      {"belief_timeout_s", d.belief_timeout_s},
+      {"max_position_std_m", d.max_position_std_m},
+      {"max_belief_jump_m", d.max_belief_jump_m},
+      {"localization_recovery_timeout_s", d.localization_recovery_timeout_s},
+      {"reinitialize_localization", d.reinitialize_localization ? 1.0 : 0.0},
+      {"reinit_position_std_m", d.reinit_position_std_m},
+      {"reinit_heading_std_rad", d.reinit_heading_std_rad},
+      {"final_settle_s", d.final_settle_s},
+      {"max_mission_time_s", d.max_mission_time_s},
+  };
+  // The node's own keys (ROS I/O: rates, wall-time waits, frames, the goal inputs), loaded by
+  // ros/mission_executive_params.h; every other key of the file must be a supervisor field.
+  const std::set<std::string> node_keys = {"default_algorithm",  "update_rate_hz", "status_rate_hz",
+                                           "startup_timeout_s",  "plan_timeout_s", "plan_retry_period_s",
+                                           "goal_snap_radius_m", "map_file",       "footprint_radius_m",
+                                           "collision_topic",    "map_frame"};
+  for (const auto& [key, value] : defaults)
+  {
+    ASSERT_TRUE(yaml[key]) << "config/mission_executive.yaml lacks the supervisor key '" << key << "'";
+    const double shipped =
+        key == "reinitialize_localization" ? (yaml[key].as<bool>() ? 1.0 : 0.0) : yaml[key].as<double>();
+    EXPECT_EQ(shipped, value) << "config/mission_executive.yaml's " << key << " differs from MissionSupervisorParams";
+  }
+  for (const auto& entry : yaml)
+  {
+    const std::string key = entry.first.as<std::string>();
+    EXPECT_TRUE(defaults.count(key) || node_keys.count(key)) << "unknown key '" << key << "'";
+  }
+}
+
+TEST(MissionSupervisorParams, ValidateNamesTheBadField)
+{
+  MissionSupervisorParams p;
+  EXPECT_EQ(p.validate(), "");
+  p.final_settle_s = -1.0;
+  EXPECT_NE(p.validate().find("final_settle_s"), std::string::npos) << p.validate();
+  p = {};
+  p.follower.min_hop_timeout_s = 0.0;
+  EXPECT_NE(p.validate().find("min_hop_timeout_s"), std::string::npos) << p.validate();
+  EXPECT_THROW(MissionSupervisor{p}, std::invalid_argument);
+  p = {};
+  p.reinit_position_std_m = 0.1;
+  EXPECT_DOUBLE_EQ(p.holdParams().reset_confirm_radius_m, 0.3);
+}
+
+TEST(MissionSupervisor, ACleanFlightTurnsHopsAlignsAndSucceedsAfterTheSettle)
+{
+  MissionSupervisorParams params;
+  const std::vector<EventRecord> events = flyInProcess(params, Script{});
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().end, MissionEnd::Succeeded) << describe(events);
+  const std::vector<SupervisorEvent> expected = {SupervisorEvent::Started,    SupervisorEvent::Hopping,
+                                                 SupervisorEvent::Turning,    SupervisorEvent::Hopping,
+                                                 SupervisorEvent::FinalAlign, SupervisorEvent::Ended};
+  EXPECT_EQ(kinds(events), expected) << describe(events);
+  // FinalAlign's target equals the last hop's (goal heading 0 = the hop's): ARRIVED at once, then 2 s of settle.
+  const long align = stepOf(events, SupervisorEvent::FinalAlign);
+  EXPECT_GE(events.back().step - align, static_cast<long>(params.final_settle_s / kDt)) << describe(events);
+  params.final_settle_s = 0.0;
+  const std::vector<EventRecord> unsettled = flyInProcess(params, Script{});
+  EXPECT_LT(unsettled.back().step, events.back().step - 15);
+}
+
+TEST(MissionSupervisor, AHopTimesOutAfterFactorTimesItsNominalPlusTurnTimeAndReattaches)
+{
+  MissionSupervisorParams params;
+  params.follower.min_hop_timeout_s = 10.0;  // the plan's 3 x (4 + 1) = 15 s decides the hop
+  Script script;
+  script.stuck_from_s = 0.0;
+  script.stuck_until_s = 30.0;
+  const std::vector<EventRecord> events = flyInProcess(params, script);
+  // Stuck at state 1: the turn (facing 2 already) is done at once, the hop then misses after 15 s.
+  const long hop = stepOf(events, SupervisorEvent::Hopping);
+  const long missed = stepOf(events, SupervisorEvent::Reattached);
+  ASSERT_GE(hop, 0) << describe(events);
+  ASSERT_GE(missed, 0) << describe(events);
+  EXPECT_NEAR((missed - hop) * kDt, 15.0, 0.15) << describe(events);
+  EXPECT_EQ(events.back().end, MissionEnd::Succeeded) << describe(events);
+}
+
+TEST(MissionSupervisor, LostMarkersMidHopHoldThenResumeFromTheNearerEnd)
+{
+  Script script;
+  script.lost_from_s = 5.0;  // mid-hop 1 -> 2
+  script.lost_until_s = 9.0;
+  const std::vector<EventRecord> events = flyInProcess(MissionSupervisorParams{}, script);
+  const long hold = stepOf(events, SupervisorEvent::Holding);
+  const long resume = stepOf(events, SupervisorEvent::Resumed);
+  ASSERT_GE(hold, 0) << describe(events);
+  EXPECT_NEAR(hold * kDt, 5.0, 0.15);
+  EXPECT_NEAR(resume * kDt, 9.0, 0.15);
+  EXPECT_EQ(events.back().end, MissionEnd::Succeeded) << describe(events);
+}
+
+TEST(MissionSupervisor, AHoldLongerThanTheRecoveryTimeoutIsLostLocalization)
+{
+  Script script;
+  script.lost_from_s = 5.0;
+  const std::vector<EventRecord> events = flyInProcess(MissionSupervisorParams{}, script);
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().end, MissionEnd::LostLocalization) << describe(events);
+  EXPECT_NEAR(events.back().step * kDt, 5.0 + 30.0, 0.15);
+}
+
+TEST(MissionSupervisor, CollisionAndTimeLimitEndTheFlight)
+{
+  Script script;
+  script.collision_at_s = 3.0;
+  EXPECT_EQ(flyInProcess(MissionSupervisorParams{}, script).back().end, MissionEnd::Collision);
+  MissionSupervisorParams params;
+  params.max_mission_time_s = 4.0;
+  const std::vector<EventRecord> events = flyInProcess(params, Script{});
+  EXPECT_EQ(events.back().end, MissionEnd::Timeout);
+  EXPECT_NEAR(events.back().step * kDt, 4.1, 0.05);
+}
+
+TEST(MissionSupervisor, PlannerRepliesAreDecidedOnTheStatus)
+{
+  EXPECT_TRUE(decidePlanReply(PlannerStatus::Ok).fly);
+  EXPECT_TRUE(decidePlanReply(PlannerStatus::NotReady).retry);
+  EXPECT_EQ(decidePlanReply(PlannerStatus::BadGoal).end, MissionEnd::InvalidGoal);
+  EXPECT_EQ(decidePlanReply(PlannerStatus::BadStart).end, MissionEnd::InvalidStart);
+  EXPECT_EQ(decidePlanReply(PlannerStatus::Unreachable).end, MissionEnd::NoPlan);
+  EXPECT_EQ(decidePlanReply(PlannerStatus::NotWorthFlying).end, MissionEnd::NoPlan);
+  EXPECT_EQ(decidePlanReply(PlannerStatus::BadAlgorithm).end, MissionEnd::NoPlan);
+}
+
+TEST(MissionSupervisor, StartingOffTheRoadmapIsInvalidStart)
+{
+  MissionSupervisor supervisor;
+  supervisor.setPlan(linePlan());
+  supervisor.onBelief({1.0, 1.0, 0.0}, 0.05, 0.0);
+  const SupervisorStep& s = supervisor.start(3, 0.0, 0.0);
+  EXPECT_EQ(s.end, MissionEnd::InvalidStart);
+  EXPECT_FALSE(supervisor.flying());
+}
+
+TEST(MissionSupervisor, AStepWithoutAnEventAllocatesNothing)
+{
+  MissionSupervisor supervisor;
+  supervisor.setPlan(linePlan());
+  Script script;
+  ScriptedDrone drone(script);
+  supervisor.onBelief(drone.pose(), 0.05, 0.0);
+  drone.apply(supervisor.start(3, 0.0, 0.0));
+  long quiet_steps = 0, allocations_in_quiet_steps = 0;
+  for (long k = 1; k < 400 && supervisor.flying(); ++k)
+  {
+    const double t = k * kDt;
+    drone.advance(t);
+    const long before = g_allocations.load();
+    const SupervisorStep& s = superviseInProcess(supervisor, drone.pose(), 0.05, drone.arrived(), t);
+    const long allocated = g_allocations.load() - before;
+    if (s.event == SupervisorEvent::None)
+    {
+      ++quiet_steps;
+      allocations_in_quiet_steps += allocated;
+    }
+    drone.apply(s);
+  }
+  EXPECT_GT(quiet_steps, 80);
+  EXPECT_EQ(allocations_in_quiet_steps, 0);
+}

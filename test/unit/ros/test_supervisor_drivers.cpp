@@ -1,0 +1,177 @@
+// The two drivers of the MissionSupervisor fly the same scripted missions and make the same decisions: the
+// in-process simulation's calls (core superviseInProcess, as mission_simulation makes them) and the executive's
+// ROS glue (ExecutiveSupervision, as mission_executive calls it from its callbacks: belief and controller-status
+// messages, receipt times). Scenarios: a clean flight, lost markers mid-hop, a missed hop, a lost localization,
+// a correction right after arrival at the goal, a collision; and every planner status through Plan's fromMsg.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "supervisor_scenarios.h"
+#include "uav_mdp_nav/ros/conversions.h"
+#include "uav_mdp_nav/ros/executive_supervision.h"
+#include "uav_mdp_nav/ros/plan_conversions.h"
+
+namespace
+{
+using namespace uav_mdp_nav;
+using namespace supervisor_scenarios;
+
+geometry_msgs::PoseWithCovarianceStamped beliefMsg(const Pose2D& pose, double std_m)
+{
+  geometry_msgs::PoseWithCovarianceStamped msg;
+  msg.header.frame_id = "map";
+  msg.pose.pose = toMsg(pose);
+  msg.pose.covariance[0] = msg.pose.covariance[7] = std_m * std_m;
+  msg.pose.covariance[35] = 0.01;
+  return msg;
+}
+
+uav_mdp_nav::ControllerStatus statusMsg(const ScriptedDrone& drone)
+{
+  uav_mdp_nav::ControllerStatus msg;
+  msg.mode = drone.arrived() ? uav_mdp_nav::ControllerStatus::ARRIVED : uav_mdp_nav::ControllerStatus::DFL;
+  msg.target.x = drone.target().x;
+  msg.target.y = drone.target().y;
+  msg.target.theta = drone.target().theta;
+  return msg;
+}
+
+/// Flies the script as mission_executive does: messages into the glue, then its step.
+std::vector<EventRecord> flyThroughTheExecutiveGlue(const MissionSupervisorParams& params, const Script& script,
+                                                    long max_steps = 1200)
+{
+  ExecutiveSupervision glue(params, "map");
+  FlightPlan plan = linePlan();
+  glue.setPlan(plan);
+  ScriptedDrone drone(script);
+  std::vector<EventRecord> events;
+  glue.onBelief(beliefMsg(drone.pose(), drone.positionStd(0.0)), 0.0);
+  const SupervisorStep first = glue.start(3, 0.0, 0.0);
+  record(0, first, glue.follower(), &events);
+  drone.apply(first);
+  bool flying = first.end == MissionEnd::None;
+  for (long k = 1; k <= max_steps && flying; ++k)
+  {
+    const double t = k * kDt;
+    drone.advance(t);
+    glue.onBelief(beliefMsg(drone.pose(), drone.positionStd(t)), t);
+    glue.onControllerStatus(statusMsg(drone), t);
+    if (drone.collided(t))
+    {
+      glue.onCollision();
+    }
+    const SupervisorStep s = glue.step(t, true);
+    record(k, s, glue.follower(), &events);
+    drone.apply(s);
+    flying = s.end == MissionEnd::None;
+  }
+  return events;
+}
+
+void expectSameDecisions(const MissionSupervisorParams& params, const Script& script, MissionEnd expected_end)
+{
+  const std::vector<EventRecord> in_process = flyInProcess(params, script);
+  const std::vector<EventRecord> executive = flyThroughTheExecutiveGlue(params, script);
+  ASSERT_FALSE(in_process.empty());
+  EXPECT_EQ(in_process.back().end, expected_end) << describe(in_process);
+  EXPECT_TRUE(in_process == executive) << "in process: " << describe(in_process)
+                                       << "\nexecutive:  " << describe(executive);
+}
+
+bool has(const std::vector<EventRecord>& events, SupervisorEvent event)
+{
+  for (const EventRecord& e : events)
+  {
+    if (e.event == event)
+    {
+      return true;
+    }
+  }
+  return false;
+}
+}  // namespace
+
+TEST(SupervisorDrivers, ACleanFlight)
+{
+  expectSameDecisions(MissionSupervisorParams{}, Script{}, MissionEnd::Succeeded);
+}
+
+TEST(SupervisorDrivers, LostMarkersMidHop)
+{
+  Script script;
+  script.lost_from_s = 5.0;
+  script.lost_until_s = 9.0;
+  expectSameDecisions(MissionSupervisorParams{}, script, MissionEnd::Succeeded);
+  EXPECT_TRUE(has(flyThroughTheExecutiveGlue(MissionSupervisorParams{}, script), SupervisorEvent::Holding));
+  EXPECT_TRUE(has(flyThroughTheExecutiveGlue(MissionSupervisorParams{}, script), SupervisorEvent::Resumed));
+}
+
+TEST(SupervisorDrivers, LostLocalizationForGood)
+{
+  Script script;
+  script.lost_from_s = 5.0;
+  expectSameDecisions(MissionSupervisorParams{}, script, MissionEnd::LostLocalization);
+}
+
+TEST(SupervisorDrivers, AMissedHopReattaches)
+{
+  MissionSupervisorParams params;
+  params.follower.min_hop_timeout_s = 10.0;
+  Script script;
+  script.stuck_from_s = 0.0;
+  script.stuck_until_s = 30.0;
+  expectSameDecisions(params, script, MissionEnd::Succeeded);
+  EXPECT_TRUE(has(flyInProcess(params, script), SupervisorEvent::Reattached));
+  params.follower.max_reattachments = 0;
+  expectSameDecisions(params, script, MissionEnd::MissedHops);
+}
+
+TEST(SupervisorDrivers, ACorrectionRightAfterArrivalIsFlownBeforeSuccess)
+{
+  Script script;
+  script.goal_correction_m = 0.1;
+  expectSameDecisions(MissionSupervisorParams{}, script, MissionEnd::Succeeded);
+  // The success waits for the settle after the correction was flown out, not after the first arrival.
+  const std::vector<EventRecord> corrected = flyInProcess(MissionSupervisorParams{}, script);
+  const std::vector<EventRecord> clean = flyInProcess(MissionSupervisorParams{}, Script{});
+  EXPECT_GT(corrected.back().step, clean.back().step + 4) << describe(corrected) << "\n" << describe(clean);
+}
+
+TEST(SupervisorDrivers, ACollisionEndsBoth)
+{
+  Script script;
+  script.collision_at_s = 3.0;
+  expectSameDecisions(MissionSupervisorParams{}, script, MissionEnd::Collision);
+}
+
+TEST(SupervisorDrivers, EveryPlannerStatusIsDecidedAlikeFromTheServiceReply)
+{
+  const std::vector<std::pair<std::uint8_t, core::PlannerStatus>> statuses = {
+      {uav_mdp_nav::Plan::Response::OK, core::PlannerStatus::Ok},
+      {uav_mdp_nav::Plan::Response::NOT_READY, core::PlannerStatus::NotReady},
+      {uav_mdp_nav::Plan::Response::BAD_ALGORITHM, core::PlannerStatus::BadAlgorithm},
+      {uav_mdp_nav::Plan::Response::BAD_START, core::PlannerStatus::BadStart},
+      {uav_mdp_nav::Plan::Response::BAD_GOAL, core::PlannerStatus::BadGoal},
+      {uav_mdp_nav::Plan::Response::UNREACHABLE, core::PlannerStatus::Unreachable},
+      {uav_mdp_nav::Plan::Response::NOT_WORTH_FLYING, core::PlannerStatus::NotWorthFlying}};
+  for (const auto& [number, status] : statuses)
+  {
+    uav_mdp_nav::Plan::Response response;
+    setFailure(status, "a message the decision must not read: not ready, goal_state", &response);
+    if (status == core::PlannerStatus::Ok)
+    {
+      response.success = true;
+    }
+    EXPECT_EQ(response.status, number);
+    const core::PlanReply reply = fromMsg(response);
+    EXPECT_EQ(reply.status, status);
+    const core::PlanReplyDecision from_msg = core::decidePlanReply(reply.status);
+    const core::PlanReplyDecision in_process = core::decidePlanReply(status);
+    EXPECT_EQ(from_msg.fly, in_process.fly);
+    EXPECT_EQ(from_msg.retry, in_process.retry);
+    EXPECT_EQ(from_msg.end, in_process.end) << core::toString(status);
+  }
+}
