@@ -75,6 +75,7 @@ set(UAV_CORE_SOURCES
   src/core/localization/ideal_observation_sampler.cpp
   src/core/localization/ideal_observations.cpp
   src/core/localization/localization_flight.cpp
+  src/core/localization/simulated_localization.cpp
   src/core/localization/marker_map.cpp
   src/core/localization/observation_model.cpp
   src/core/localization/pinhole_camera.cpp

@@ -91,7 +91,8 @@ EkfRollout::EkfRollout(const EkfRolloutParams& params)
   : params_(validated(params)),
     filter_(params_.filter),
     odometry_period_s_(1.0 / params.odometry_rate_hz),
-    camera_period_s_(1.0 / params.camera_rate_hz)
+    camera_period_s_(1.0 / params.camera_rate_hz),
+    sensors_(odometry_period_s_, camera_period_s_)
 {
   observations_.reserve(params_.markers->markers().size());
 }
@@ -112,13 +113,10 @@ void EkfRollout::observe(double time_s, const Pose2D& truth, RandomSource& rng, 
 {
   const MarkerMap& markers = *params_.markers;
   sampleIdealObservations(truth, markers, params_.observations, rng, params_.line_of_sight, &observations_);
-  for (const MarkerObservation& o : observations_)
-  {
-    const MarkerPose* marker = markers.find(o.id);
-    const TimedCorrectionResult corrected = filter_.correct(time_s, o, {marker->x, marker->y});
-    ++result->observations;
-    result->corrections_accepted += corrected.correction.status == CorrectionStatus::Accepted ? 1 : 0;
-  }
+  CorrectionCounts counts;
+  correctWithFrame(filter_, time_s, observations_, markers, &counts);
+  result->observations += counts.observations;
+  result->corrections_accepted += counts.accepted;
 }
 
 Pose2D EkfRollout::startBelief(const Pose2D& s, double dt_s, RandomSource& rng, EkfRolloutResult* result)
@@ -151,21 +149,18 @@ Pose2D EkfRollout::startBelief(const Pose2D& s, double dt_s, RandomSource& rng, 
   const long warmup_steps = static_cast<long>(params_.warmup_s / dt_s + 0.5);
   const double t0 = -warmup_steps * dt_s;
   filter_.initialize(belief, p0, t0);  // valid by construction: finite pose, P0 > 0
-  next_reading_s_ = t0 + odometry_period_s_;
-  next_frame_s_ = t0 + camera_period_s_;
+  sensors_.restart(t0);
   // Warm-up: hovering at s (the true pose held), readings of zero motion plus their noise, frames as in flight.
   for (long step = 1; step <= warmup_steps; ++step)
   {
     const double time_s = t0 + step * dt_s;
-    if (time_s + 1e-9 >= next_reading_s_)
+    if (sensors_.readingDue(time_s))
     {
       filter_.addVelocityReading(time_s, reading(0.0, 0.0, odometry_period_s_, rng));
-      next_reading_s_ += odometry_period_s_;
     }
-    if (time_s + 1e-9 >= next_frame_s_)
+    if (sensors_.frameDue(time_s))
     {
       observe(time_s, start, rng, result);
-      next_frame_s_ += camera_period_s_;
     }
   }
   if (warmup_steps > 0)
@@ -230,16 +225,14 @@ void EkfRollout::run(Pose2D truth, const Pose2D& target, const ControllerParams&
     flight.steps = step + 1;
     clock_s_ = t0 + flight.steps * dt_s;
     const double time_s = clock_s_;
-    if (time_s + 1e-9 >= next_reading_s_)
+    if (sensors_.readingDue(time_s))
     {
       filter_.addVelocityReading(time_s, reading(flown_distance_m_, flown_turn_rad_, flown_time_s_, rng));
       flown_distance_m_ = flown_turn_rad_ = flown_time_s_ = 0.0;
-      next_reading_s_ += odometry_period_s_;
     }
-    if (time_s + 1e-9 >= next_frame_s_)
+    if (sensors_.frameDue(time_s))
     {
       observe(time_s, truth, rng, result);
-      next_frame_s_ += camera_period_s_;
     }
     if (!visit(flight.steps * dt_s, truth, out))
     {

@@ -13,6 +13,7 @@
 #include "uav_mdp_nav/core/localization/ideal_observation_sampler.h"
 #include "uav_mdp_nav/core/map/line_of_sight.h"
 #include "uav_mdp_nav/core/localization/observation_model.h"
+#include "uav_mdp_nav/core/localization/simulated_localization.h"
 
 namespace uav_mdp_nav
 {
@@ -319,8 +320,8 @@ void flyMission(const MissionConfig& config, const MissionPlan& plan, const Miss
   ideal.occlusion_margin_m = config.renderer.occlusion_margin_m;
   std::vector<MarkerObservation> observations;  // reused by every frame
 
-  double next_reading_s = config.odometry_period_s;
-  double next_frame_s = config.camera_period_s;
+  SensorSchedule sensors(config.odometry_period_s, config.camera_period_s);
+  CorrectionCounts corrections;
   double next_record_s = 0.0;
   FollowerOutput before;
   const long max_steps = static_cast<long>(std::ceil(config.max_mission_time_s / config.dt_s - 1e-9));
@@ -421,14 +422,12 @@ void flyMission(const MissionConfig& config, const MissionPlan& plan, const Miss
       break;
     }
 
-    if (time_s + 1e-9 >= next_reading_s)
+    if (sensors.readingDue(time_s))
     {
       ekf.addVelocityReading(time_s, simulator.takeVelocityReading().velocity);
-      next_reading_s += config.odometry_period_s;
     }
-    if (time_s + 1e-9 >= next_frame_s)
+    if (sensors.frameDue(time_s))
     {
-      next_frame_s += config.camera_period_s;
       observations.clear();
       if (config.observations == ObservationSource::Ideal)
       {
@@ -439,17 +438,9 @@ void flyMission(const MissionConfig& config, const MissionPlan& plan, const Miss
         observations = detector->detect(renderer->render(truth)).observations;
         ++result.frames;
       }
-      for (const MarkerObservation& o : observations)
-      {
-        const MarkerPose* marker = world.markers->find(o.id);
-        if (marker == nullptr)
-        {
-          continue;  // the detector only reports known ids; kept safe anyway
-        }
-        const TimedCorrectionResult corrected = ekf.correct(time_s, o, {marker->x, marker->y});
-        result.corrections_accepted += corrected.correction.status == CorrectionStatus::Accepted;
-        result.corrections_gated += corrected.correction.status == CorrectionStatus::Gated;
-      }
+      correctWithFrame(ekf, time_s, observations, *world.markers, &corrections);
+      result.corrections_accepted = corrections.accepted;
+      result.corrections_gated = corrections.gated;
     }
     result.time_s = time_s;
     result.final_pose = truth;

@@ -1,3 +1,4 @@
+#include "uav_mdp_nav/core/localization/simulated_localization.h"
 #include "uav_mdp_nav/core/localization/localization_flight.h"
 
 #include <algorithm>
@@ -80,8 +81,8 @@ LocalizationFlightStats runLocalizationFlight(const LocalizationFlightConfig& co
 
   LocalizationFlightStats stats;
   double time_s = 0.0;
-  double next_frame_s = config.camera_period_s;
-  double next_reading_s = config.odometry_period_s;
+  SensorSchedule sensors(config.odometry_period_s, config.camera_period_s);
+  CorrectionCounts corrections;
   Velocity2D latest_reading;
   for (const Pose2D& waypoint : config.waypoints)
   {
@@ -98,16 +99,14 @@ LocalizationFlightStats runLocalizationFlight(const LocalizationFlightConfig& co
       simulator.setCommand(out.command, time_s);
       simulator.step(time_s, config.dt_s);
       time_s += config.dt_s;
-      if (time_s + 1e-9 >= next_reading_s)
+      if (sensors.readingDue(time_s))
       {
         latest_reading = simulator.takeVelocityReading().velocity;
-        next_reading_s += config.odometry_period_s;
       }
       ekf.predict(config.prediction == PredictionInput::Command ? out.command : latest_reading, config.dt_s);
 
-      if (time_s + 1e-9 >= next_frame_s)
+      if (sensors.frameDue(time_s))
       {
-        next_frame_s += config.camera_period_s;
         std::vector<MarkerObservation> observations;
         if (config.ideal_observations)
         {
@@ -141,14 +140,10 @@ LocalizationFlightStats runLocalizationFlight(const LocalizationFlightConfig& co
           stats.unknown_ids.insert(detections.unknown_ids.begin(), detections.unknown_ids.end());
           observations = std::move(detections.observations);
         }
-        for (const MarkerObservation& o : observations)
-        {
-          const MarkerPose* marker = markers.find(o.id);
-          const CorrectionResult result = ekf.correct(o, {marker->x, marker->y});
-          stats.corrections_accepted += result.status == CorrectionStatus::Accepted;
-          stats.corrections_gated += result.status == CorrectionStatus::Gated;
-          stats.corrections_rejected += result.status == CorrectionStatus::Rejected;
-        }
+        correctWithFrame(ekf, observations, markers, &corrections);
+        stats.corrections_accepted = corrections.accepted;
+        stats.corrections_gated = corrections.gated;
+        stats.corrections_rejected = corrections.rejected;
       }
       const Pose2D truth = simulator.pose();
       const Eigen::Vector3d error(ekf.mean()(0) - truth.x, ekf.mean()(1) - truth.y,

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "uav_mdp_nav/core/localization/simulated_localization.h"
 #include "uav_mdp_nav/core/motion/closed_loop.h"
 #include "uav_mdp_nav/core/localization/ideal_observation_sampler.h"
 #include "uav_mdp_nav/core/map/line_of_sight.h"
@@ -195,9 +196,8 @@ private:
   double odometry_period_s_;
   double camera_period_s_;
   // Schedules in rollout time; reset by startBelief.
-  double next_reading_s_ = 0.0;
-  double next_frame_s_ = 0.0;
-  double clock_s_ = 0.0;  ///< rollout time now (0 at the hop's start)
+  SensorSchedule sensors_;  ///< the readings' and frames' times of the current rollout
+  double clock_s_ = 0.0;    ///< rollout time now (0 at the hop's start)
   double flown_distance_m_ = 0.0, flown_turn_rad_ = 0.0, flown_time_s_ = 0.0;  // since the last reading
 };
 
