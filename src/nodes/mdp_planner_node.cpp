@@ -9,6 +9,7 @@
 // Parameters: config/mdp_planner.yaml. The map comes from the file `map_file` (the one roadmap_builder loads),
 // not from /map: the cache key hashes the file, and the distance field is built from the map's own cells.
 #include <atomic>
+#include <cmath>
 #include <condition_variable>
 #include <limits>
 #include <memory>
@@ -252,6 +253,13 @@ private:
                    &response);
         return true;
       }
+    }
+    if (request.use_start_heading && std::isinf(request.start_heading_rad))
+    {
+      setFailure(PlannerStatus::BadStart,
+                 "start heading must be finite (or NaN: unknown), got " + std::to_string(request.start_heading_rad),
+                 &response);
+      return true;
     }
     try
     {

@@ -11,7 +11,7 @@ import rospy
 import rostest
 from nav_msgs.msg import Path
 from uav_mdp_nav.msg import Policy
-from uav_mdp_nav.srv import Plan
+from uav_mdp_nav.srv import Plan, PlanResponse
 from visualization_msgs.msg import MarkerArray
 
 from rostest_helpers import run_node, wait_for
@@ -43,9 +43,19 @@ class MdpPlannerTest(unittest.TestCase):
         answer = self.first_answer
         if not answer.success:
             self.assertRegex(answer.message, r"transition estimate not ready \(\d+% done\)")
+            self.assertEqual(answer.status, PlanResponse.NOT_READY)
+        else:
+            self.assertEqual(answer.status, PlanResponse.OK)
 
     def check_plan(self, answer, start, goal):
         self.assertTrue(answer.success, answer.message)
+        self.assertEqual(answer.status, PlanResponse.OK)
+        # Per policy state the hop's nominal time and the turn before it (the executive's hop timeouts).
+        self.assertEqual(len(answer.policy_hop_time_s), len(answer.policy_states))
+        self.assertEqual(len(answer.policy_turn_time_s), len(answer.policy_states))
+        at_start = list(answer.policy_states).index(start)
+        self.assertGreater(answer.policy_hop_time_s[at_start], 0.0)
+        self.assertGreaterEqual(answer.policy_turn_time_s[at_start], 0.0)
         self.assertEqual(answer.path[0], start)
         self.assertEqual(answer.path[-1], goal)
         self.assertEqual(len(answer.hop_probabilities), len(answer.path) - 1)
@@ -135,12 +145,19 @@ class MdpPlannerTest(unittest.TestCase):
         self.assertFalse(answer.success)
         self.assertIn("algorithm", answer.message)
         self.assertIn("dijkstra", answer.message)
+        self.assertEqual(answer.status, PlanResponse.BAD_ALGORITHM)
         answer = self.plan(99, 15, "astar")
         self.assertFalse(answer.success)
         self.assertIn("start_state", answer.message)
         self.assertIn("99", answer.message)
+        self.assertEqual(answer.status, PlanResponse.BAD_START)
         answer = self.plan(0, -3, "mdp_r2")
         self.assertFalse(answer.success)
+        self.assertEqual(answer.status, PlanResponse.BAD_GOAL)
+        answer = self.plan(0, 15, "astar", float("inf"))
+        self.assertFalse(answer.success)
+        self.assertIn("start heading must be finite", answer.message)
+        self.assertEqual(answer.status, PlanResponse.BAD_START)
         self.assertIn("goal_state", answer.message)
         self.assertIn("-3", answer.message)
 
