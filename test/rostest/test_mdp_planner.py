@@ -154,12 +154,12 @@ class MdpPlannerTest(unittest.TestCase):
         answer = self.plan(0, -3, "mdp_r2")
         self.assertFalse(answer.success)
         self.assertEqual(answer.status, PlanResponse.BAD_GOAL)
+        self.assertIn("goal_state", answer.message)
+        self.assertIn("-3", answer.message)
         answer = self.plan(0, 15, "astar", float("inf"))
         self.assertFalse(answer.success)
         self.assertIn("start heading must be finite", answer.message)
         self.assertEqual(answer.status, PlanResponse.BAD_START)
-        self.assertIn("goal_state", answer.message)
-        self.assertIn("-3", answer.message)
 
     def test_bad_parameters_stop_the_node_naming_them(self):
         code, output = run_node("mdp_planner", ("map_file", os.path.join(MAPS, "paper_room.yaml")),
