@@ -213,3 +213,33 @@ TEST(PlannerTurns, R1BreaksItsTieByTheTurnsAndR2TradesThem)
                    .plan(1, 9, PlanningAlgorithm::MdpR1, std::numeric_limits<double>::infinity()),
                PlanningError);
 }
+
+TEST(PlannerTurnPricing, EachPolicyHopCarriesItsNominalTimeAndTheTurnBeforeIt)
+{
+  const TwoRoutes world;  // straight via 5 wins: 1 -> 5 -> 9
+  const Planner planner(world.roadmap, world.estimates);
+  const PlanResult plan = planner.plan(1, 9, PlanningAlgorithm::MdpR1);
+  ASSERT_EQ(plan.path, (std::vector<int>{1, 5, 9}));
+  ASSERT_EQ(plan.policy_hop_time_s.size(), plan.policy_states.size());
+  ASSERT_EQ(plan.policy_turn_time_s.size(), plan.policy_states.size());
+  const TurnTimeTable turns(PlannerParams{}.controller, PlannerParams{}.control_dt_s);
+  for (std::size_t i = 0; i < plan.policy_states.size(); ++i)
+  {
+    const int state = plan.policy_states[i];
+    if (plan.policy_next[i] < 0)
+    {
+      EXPECT_TRUE(std::isnan(plan.policy_hop_time_s[i])) << state;  // the goal has no hop
+      continue;
+    }
+    EXPECT_EQ(plan.policy_hop_time_s[i], 5.0) << state;  // every hop of TwoRoutes' straight route and the zigzag's
+  }
+  const auto at = [&](int state)
+  {
+    const auto it = std::find(plan.policy_states.begin(), plan.policy_states.end(), state);
+    return static_cast<std::size_t>(it - plan.policy_states.begin());
+  };
+  // Into 5 from 1 and on to 9: straight on, no turn. Nothing leads into the start: the half turn.
+  EXPECT_NEAR(plan.policy_turn_time_s[at(5)], turns.seconds(0.0, 0.0), 1e-9);
+  EXPECT_NEAR(plan.policy_turn_time_s[at(1)], turns.seconds(0.0, M_PI), 1e-9);
+  EXPECT_GT(plan.policy_turn_time_s[at(1)], plan.policy_turn_time_s[at(5)] + 1.0);
+}
