@@ -172,15 +172,18 @@ private:
     reportInputProblem("cmd_vel", filter_.addVelocityCommand(ros::Time::now().toSec(), fromMsg(*msg)));
   }
 
-  void reportInputProblem(const char* topic, const std::string& problem) const
+  void reportInputProblem(const char* topic, const TimedInputResult& result) const
   {
-    if (problem.find("stale") != std::string::npos)
+    switch (result.status)
     {
-      UAV_WARN_THROTTLE(2.0, "ekf_localization: dropped %s: %s", topic, problem.c_str());
-    }
-    else if (!problem.empty())
-    {
-      UAV_ERROR_THROTTLE(1.0, "ekf_localization: rejected %s: %s", topic, problem.c_str());
+      case TimedInputStatus::Used:
+        break;
+      case TimedInputStatus::Stale:
+        UAV_WARN_THROTTLE(2.0, "ekf_localization: dropped %s: %s", topic, result.reason.c_str());
+        break;
+      case TimedInputStatus::Invalid:
+        UAV_ERROR_THROTTLE(1.0, "ekf_localization: rejected %s: %s", topic, result.reason.c_str());
+        break;
     }
   }
 
@@ -206,7 +209,7 @@ private:
         continue;
       }
       const TimedCorrectionResult result = filter_.correct(stamp_s, fromMsg(o), {marker->x, marker->y});
-      if (result.stale)
+      if (result.stale())
       {
         UAV_WARN_THROTTLE(2.0, "ekf_localization: dropped observation of marker %u: %s", o.id,
                           result.correction.reason.c_str());

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace uav_mdp_nav
 {
@@ -14,7 +15,40 @@ namespace
 /// Observations kept for re-fusing in one reading period: 4 Hz readings and 30 Hz frames of a few markers need
 /// tens; more means the readings stopped, and the period is closed where it is.
 constexpr std::size_t kMaxPeriodObservations = 512;
+
+TimedInputResult invalid(std::string reason)
+{
+  return {TimedInputStatus::Invalid, std::move(reason)};
+}
+
+/// Invalid naming the non-finite field of a velocity input, else Used.
+TimedInputResult checkVelocity(const Velocity2D& velocity, const char* what)
+{
+  if (!std::isfinite(velocity.linear))
+  {
+    return invalid(std::string(what) + " has non-finite 'linear'");
+  }
+  if (!std::isfinite(velocity.angular))
+  {
+    return invalid(std::string(what) + " has non-finite 'angular'");
+  }
+  return {};
+}
 }  // namespace
+
+const char* toString(TimedInputStatus status)
+{
+  switch (status)
+  {
+    case TimedInputStatus::Used:
+      return "used";
+    case TimedInputStatus::Stale:
+      return "stale";
+    case TimedInputStatus::Invalid:
+      return "invalid";
+  }
+  return "unknown";
+}
 
 std::string TimedEkfParams::validate() const
 {
@@ -130,18 +164,18 @@ void TimedEkf::replayPeriod(const Velocity2D& velocity, double uncovered_until_s
   predictThrough(uncovered_until_s);
 }
 
-std::string TimedEkf::checkStamp(double time_s, const char* what) const
+TimedInputResult TimedEkf::checkStamp(double time_s, const char* what) const
 {
   if (!std::isfinite(time_s))
   {
-    return std::string(what) + " has a non-finite stamp";
+    return invalid(std::string(what) + " has a non-finite stamp");
   }
   if (time_s_ && time_s < *time_s_ - params_.stale_tolerance_s)
   {
     std::ostringstream reason;
     reason << "stale " << what << ": stamped " << (*time_s_ - time_s) << " s before the filter's time (tolerance "
            << params_.stale_tolerance_s << " s)";
-    return reason.str();
+    return {TimedInputStatus::Stale, reason.str()};
   }
   return {};
 }
@@ -160,11 +194,11 @@ std::string TimedEkf::predictFilter(EkfLocalizer& ekf, const Velocity2D& velocit
   return {};
 }
 
-std::string TimedEkf::predictTo(double time_s)
+TimedInputResult TimedEkf::predictTo(double time_s)
 {
   if (!std::isfinite(time_s))
   {
-    return "predict: non-finite time";
+    return invalid("predict: non-finite time");
   }
   if (!time_s_)
   {
@@ -176,24 +210,24 @@ std::string TimedEkf::predictTo(double time_s)
     return {};
   }
   const std::string error = predictFilter(ekf_, held_velocity_, time_s - *time_s_, params_.max_prediction_step_s);
-  if (error.empty())
-  {
-    time_s_ = time_s;
-  }
-  return error;
-}
-
-std::string TimedEkf::addVelocityReading(double time_s, const Velocity2D& velocity)
-{
-  if (!std::isfinite(velocity.linear) || !std::isfinite(velocity.angular))
-  {
-    return !std::isfinite(velocity.linear) ? "velocity reading has non-finite 'linear'"
-                                           : "velocity reading has non-finite 'angular'";
-  }
-  std::string error = checkStamp(time_s, "velocity reading");
   if (!error.empty())
   {
-    return error;
+    return invalid(error);
+  }
+  time_s_ = time_s;
+  return {};
+}
+
+TimedInputResult TimedEkf::addVelocityReading(double time_s, const Velocity2D& velocity)
+{
+  TimedInputResult result = checkVelocity(velocity, "velocity reading");
+  if (result.used())
+  {
+    result = checkStamp(time_s, "velocity reading");
+  }
+  if (!result.used())
+  {
+    return result;
   }
   // The reading is the mean over the period ending at time_s: it describes the motion since the previous reading
   // better than the velocity held so far, also where observations already moved the filter's clock on.
@@ -209,51 +243,48 @@ std::string TimedEkf::addVelocityReading(double time_s, const Velocity2D& veloci
   {
     held_velocity_ = velocity;
   }
-  error = predictTo(time_s);
-  if (error.empty() && new_period && time_s_)
+  result = predictTo(time_s);
+  if (result.used() && new_period && time_s_)
   {
     startPeriod();
   }
-  return error;
+  return result;
 }
 
-std::string TimedEkf::addVelocityCommand(double time_s, const Velocity2D& velocity)
+TimedInputResult TimedEkf::addVelocityCommand(double time_s, const Velocity2D& velocity)
 {
-  if (!std::isfinite(velocity.linear) || !std::isfinite(velocity.angular))
+  TimedInputResult result = checkVelocity(velocity, "velocity command");
+  if (result.used())
   {
-    return !std::isfinite(velocity.linear) ? "velocity command has non-finite 'linear'"
-                                           : "velocity command has non-finite 'angular'";
+    result = checkStamp(time_s, "velocity command");
   }
-  std::string error = checkStamp(time_s, "velocity command");
-  if (!error.empty())
+  if (!result.used())
   {
-    return error;
+    return result;
   }
-  error = predictTo(time_s);  // the previous command was in effect until now
-  if (error.empty())
+  result = predictTo(time_s);  // the previous command was in effect until now
+  if (result.used())
   {
     held_velocity_ = velocity;
     period_start_.reset();  // a command holds from its stamp: nothing to re-predict
     period_observations_.clear();
   }
-  return error;
+  return result;
 }
 
 TimedCorrectionResult TimedEkf::correct(double time_s, const MarkerObservation& observation,
                                         const Eigen::Vector2d& landmark)
 {
   TimedCorrectionResult result;
-  std::string error = checkStamp(time_s, "observation");
-  if (!error.empty())
+  TimedInputResult input = checkStamp(time_s, "observation");
+  if (input.used())
   {
-    result.stale = std::isfinite(time_s);
-    result.correction.reason = error;
-    return result;
+    input = predictTo(time_s);
   }
-  error = predictTo(time_s);
-  if (!error.empty())
+  if (!input.used())
   {
-    result.correction.reason = error;
+    result.input = input.status;
+    result.correction.reason = std::move(input.reason);
     return result;
   }
   result.correction = ekf_.correct(observation, landmark);

@@ -37,6 +37,16 @@ MarkerObservation observationOf(const Pose2D& truth, const Eigen::Vector2d& land
   o.covariance = observation::noiseCovariance(ObservationNoiseParams{}, z(0), 0.0);
   return o;
 }
+
+/// Success when the filter used the input, else a failure with its status and reason.
+::testing::AssertionResult used(const TimedInputResult& result)
+{
+  if (result.used())
+  {
+    return ::testing::AssertionSuccess();
+  }
+  return ::testing::AssertionFailure() << toString(result.status) << ": " << result.reason;
+}
 }  // namespace
 
 TEST(TimedEkf, FirstStampStartsTheClockAndReadingsPredictOverTheirPeriod)
@@ -46,11 +56,11 @@ TEST(TimedEkf, FirstStampStartsTheClockAndReadingsPredictOverTheirPeriod)
   ASSERT_EQ(filter.initialize(start, kInitialCovariance), "");
   EXPECT_FALSE(filter.time().has_value());
   const Velocity2D u{0.3, 0.2};
-  ASSERT_EQ(filter.addVelocityReading(10.0, u), "");  // starts the clock, nothing to predict over
+  ASSERT_TRUE(used(filter.addVelocityReading(10.0, u)));  // starts the clock, nothing to predict over
   EXPECT_DOUBLE_EQ(*filter.time(), 10.0);
   EXPECT_DOUBLE_EQ(filter.filter().pose().x, start.x);
-  ASSERT_EQ(filter.addVelocityReading(10.25, u), "");
-  ASSERT_EQ(filter.addVelocityReading(10.5, u), "");
+  ASSERT_TRUE(used(filter.addVelocityReading(10.25, u)));
+  ASSERT_TRUE(used(filter.addVelocityReading(10.5, u)));
   // Predictions are split into steps of at most max_prediction_step_s (0.05 s): 10 steps over 0.5 s.
   const EkfLocalizer expected = reference(start, u, 0.5, 10);
   EXPECT_NEAR(filter.filter().pose().x, expected.pose().x, 1e-12);
@@ -65,8 +75,8 @@ TEST(TimedEkf, ReadingDescribesItsOwnPeriodWhileCommandHoldsTheOldOneUntilItsSta
   TimedEkf by_reading{TimedEkfParams{}}, by_command{TimedEkfParams{}};
   by_reading.initialize(start, kInitialCovariance, 0.0);
   by_command.initialize(start, kInitialCovariance, 0.0);
-  ASSERT_EQ(by_reading.addVelocityReading(1.0, {0.4, 0.0}), "");
-  ASSERT_EQ(by_command.addVelocityCommand(1.0, {0.4, 0.0}), "");
+  ASSERT_TRUE(used(by_reading.addVelocityReading(1.0, {0.4, 0.0})));
+  ASSERT_TRUE(used(by_command.addVelocityCommand(1.0, {0.4, 0.0})));
   EXPECT_NEAR(by_reading.filter().pose().x, 0.4, 1e-12) << "the reading covers [0, 1]";
   EXPECT_NEAR(by_command.filter().pose().x, 0.0, 1e-12) << "before the command the drone was still";
   EXPECT_NEAR(by_command.extrapolatedTo(2.0).pose().x, 0.4, 1e-12) << "the command holds after its stamp";
@@ -81,12 +91,12 @@ TEST(TimedEkf, ObservationsPredictToTheirStampAndStaleOnesAreDropped)
   TimedEkf filter(params);
   const Pose2D start{0.0, 0.0, 0.0};
   filter.initialize(start, kInitialCovariance, 0.0);
-  ASSERT_EQ(filter.addVelocityCommand(0.0, {0.2, 0.0}), "");
+  ASSERT_TRUE(used(filter.addVelocityCommand(0.0, {0.2, 0.0})));
   const Eigen::Vector2d landmark(3.0, 0.5);
 
   // An observation at t = 1 s predicts to 1 s first (the drone moved 0.2 m).
   const TimedCorrectionResult fresh = filter.correct(1.0, observationOf({0.2, 0.0, 0.0}, landmark), landmark);
-  EXPECT_FALSE(fresh.stale);
+  EXPECT_EQ(fresh.input, TimedInputStatus::Used);
   EXPECT_EQ(fresh.correction.status, CorrectionStatus::Accepted) << fresh.correction.reason;
   EXPECT_DOUBLE_EQ(*filter.time(), 1.0);
   EXPECT_NEAR(filter.filter().pose().x, 0.2, 1e-3);
@@ -94,7 +104,7 @@ TEST(TimedEkf, ObservationsPredictToTheirStampAndStaleOnesAreDropped)
 
   // Slightly older than the filter (within the tolerance): fused at the filter's time.
   const TimedCorrectionResult late = filter.correct(0.95, observationOf({0.19, 0.0, 0.0}, landmark), landmark);
-  EXPECT_FALSE(late.stale);
+  EXPECT_EQ(late.input, TimedInputStatus::Used);
   EXPECT_EQ(late.correction.status, CorrectionStatus::Accepted);
   EXPECT_DOUBLE_EQ(*filter.time(), 1.0);
   EXPECT_DOUBLE_EQ(*filter.lastCorrectionTime(), 1.0) << "the last correction time does not go back";
@@ -102,11 +112,15 @@ TEST(TimedEkf, ObservationsPredictToTheirStampAndStaleOnesAreDropped)
   // Older by more than the tolerance: stale, the estimate untouched.
   const Eigen::Vector3d before = filter.filter().mean();
   const TimedCorrectionResult stale = filter.correct(0.8, observationOf({5.0, 5.0, 0.0}, landmark), landmark);
-  EXPECT_TRUE(stale.stale);
+  EXPECT_EQ(stale.input, TimedInputStatus::Stale);
+  EXPECT_TRUE(stale.stale());
   EXPECT_EQ(stale.correction.status, CorrectionStatus::Rejected);
   EXPECT_NE(stale.correction.reason.find("stale"), std::string::npos);
   EXPECT_EQ(filter.filter().mean(), before);
-  EXPECT_NE(filter.addVelocityReading(0.5, {1.0, 1.0}).find("stale"), std::string::npos);
+  const TimedInputResult stale_reading = filter.addVelocityReading(0.5, {1.0, 1.0});
+  EXPECT_EQ(stale_reading.status, TimedInputStatus::Stale);
+  EXPECT_NE(stale_reading.reason.find("0.5 s before the filter's time"), std::string::npos) << stale_reading.reason;
+  EXPECT_EQ(filter.addVelocityCommand(0.5, {1.0, 1.0}).status, TimedInputStatus::Stale);
   EXPECT_DOUBLE_EQ(filter.heldVelocity().linear, 0.2) << "a stale reading is not held";
 }
 
@@ -114,17 +128,29 @@ TEST(TimedEkf, NonFiniteInputIsRejectedNamingTheFieldAndChangesNothing)
 {
   TimedEkf filter{TimedEkfParams{}};
   filter.initialize({1.0, 1.0, 0.0}, kInitialCovariance, 0.0);
-  ASSERT_EQ(filter.addVelocityReading(0.25, {0.1, 0.0}), "");
+  ASSERT_TRUE(used(filter.addVelocityReading(0.25, {0.1, 0.0})));
   const Eigen::Vector3d mean = filter.filter().mean();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_NE(filter.addVelocityReading(0.5, {nan, 0.0}).find("'linear'"), std::string::npos);
-  EXPECT_NE(filter.addVelocityCommand(0.5, {0.0, INFINITY}).find("'angular'"), std::string::npos);
-  EXPECT_NE(filter.addVelocityReading(nan, {0.1, 0.0}), "");
+  const TimedInputResult nan_reading = filter.addVelocityReading(0.5, {nan, 0.0});
+  EXPECT_EQ(nan_reading.status, TimedInputStatus::Invalid);
+  EXPECT_NE(nan_reading.reason.find("'linear'"), std::string::npos) << nan_reading.reason;
+  const TimedInputResult infinite_command = filter.addVelocityCommand(0.5, {0.0, INFINITY});
+  EXPECT_EQ(infinite_command.status, TimedInputStatus::Invalid);
+  EXPECT_NE(infinite_command.reason.find("'angular'"), std::string::npos) << infinite_command.reason;
+  const TimedInputResult unstamped = filter.addVelocityReading(nan, {0.1, 0.0});
+  EXPECT_EQ(unstamped.status, TimedInputStatus::Invalid);
+  EXPECT_NE(unstamped.reason.find("non-finite stamp"), std::string::npos) << unstamped.reason;
+  EXPECT_EQ(filter.predictTo(nan).status, TimedInputStatus::Invalid);
+  const TimedCorrectionResult unstamped_observation =
+      filter.correct(nan, observationOf({1.0, 1.0, 0.0}, {3.0, 1.0}), {3.0, 1.0});
+  EXPECT_EQ(unstamped_observation.input, TimedInputStatus::Invalid);
+  EXPECT_FALSE(unstamped_observation.stale());
+  EXPECT_EQ(unstamped_observation.correction.status, CorrectionStatus::Rejected);
   MarkerObservation bad = observationOf({1.0, 1.0, 0.0}, {3.0, 1.0});
   bad.range_m = nan;
   const TimedCorrectionResult result = filter.correct(0.5, bad, {3.0, 1.0});
   EXPECT_EQ(result.correction.status, CorrectionStatus::Rejected);
-  EXPECT_FALSE(result.stale);
+  EXPECT_EQ(result.input, TimedInputStatus::Used) << "the EKF refused it, not the time-keeping";
   EXPECT_TRUE(filter.filter().mean().allFinite());
   EXPECT_NEAR(filter.filter().mean()(1), mean(1), 1e-12);
   EXPECT_DOUBLE_EQ(filter.heldVelocity().linear, 0.1);
@@ -159,7 +185,7 @@ TEST(TimedEkf, ReadingCoversItsWholePeriodEvenWhenObservationsAdvancedTheClockWi
 {
   TimedEkf filter{TimedEkfParams{}};
   filter.initialize({0.0, 0.0, 0.0}, kInitialCovariance, 0.0);
-  ASSERT_EQ(filter.addVelocityReading(0.25, {0.0, 0.0}), "");  // hovering over (0, 0.25]
+  ASSERT_TRUE(used(filter.addVelocityReading(0.25, {0.0, 0.0})));  // hovering over (0, 0.25]
   const Eigen::Vector2d landmark(3.0, 0.0);
   for (double t : {0.3, 0.35, 0.45})
   {
@@ -171,7 +197,7 @@ TEST(TimedEkf, ReadingCoversItsWholePeriodEvenWhenObservationsAdvancedTheClockWi
   EXPECT_DOUBLE_EQ(*filter.time(), 0.45);
   // The reading at 0.5 s says the drone turned at 0.4 rad/s over (0.25, 0.5]: all of it counts, not only the
   // 0.05 s after the last observation (which would leave the heading 0.08 rad short).
-  ASSERT_EQ(filter.addVelocityReading(0.5, {0.0, 0.4}), "");
+  ASSERT_TRUE(used(filter.addVelocityReading(0.5, {0.0, 0.4})));
   EXPECT_NEAR(filter.filter().pose().theta, 0.1, 1e-6);
   EXPECT_DOUBLE_EQ(*filter.time(), 0.5);
   EXPECT_DOUBLE_EQ(*filter.lastCorrectionTime(), 0.45) << "the re-fused observations keep their stamps";
@@ -211,7 +237,7 @@ TEST(TimedEkf, TurnReversalBetweenReadingsLeavesNoHeadingErrorForTheGateToLockIn
     turned_s += dt;
     if (step % 25 == 0)  // a reading every 0.25 s: the mean turn rate over its period, exactly
     {
-      ASSERT_EQ(filter.addVelocityReading(t, {0.0, turned_rad / turned_s}), "");
+      ASSERT_TRUE(used(filter.addVelocityReading(t, {0.0, turned_rad / turned_s})));
       turned_rad = turned_s = 0.0;
       worst_error_at_readings =
           std::max(worst_error_at_readings, std::abs(wrapAngle(filter.filter().pose().theta - truth.theta)));
@@ -259,7 +285,7 @@ double headingErrorAfterLostReading(const TimedEkfParams& params, int* gated, do
     {
       if (step != 25)  // the reading of the turn never arrives
       {
-        EXPECT_EQ(filter.addVelocityReading(t, {0.0, turned_rad / turned_s}), "");
+        EXPECT_TRUE(used(filter.addVelocityReading(t, {0.0, turned_rad / turned_s})));
         if (step == 50)
         {
           *error_after_gap = wrapAngle(filter.filter().pose().theta - truth.theta);

@@ -33,16 +33,34 @@ struct TimedEkfParams
   std::string validate() const;
 };
 
+/// What became of a stamped input.
+enum class TimedInputStatus
+{
+  Used,     ///< predicted to its stamp and used
+  Stale,    ///< stamped earlier than the filter's time by more than stale_tolerance_s: dropped
+  Invalid,  ///< non-finite value or stamp, or a prediction the EKF refused: dropped
+};
+const char* toString(TimedInputStatus status);
+
+/// Outcome of a stamped velocity input or prediction, with the reason when it was not used.
+struct TimedInputResult
+{
+  TimedInputStatus status = TimedInputStatus::Used;
+  std::string reason;  ///< empty when used
+  bool used() const { return status == TimedInputStatus::Used; }
+};
+
 /// Outcome of a stamped correction.
 struct TimedCorrectionResult
 {
-  bool stale = false;           ///< older than the filter by more than stale_tolerance_s: dropped, not offered
-  CorrectionResult correction;  ///< the EKF's verdict (Rejected with the reason when stale)
+  TimedInputStatus input = TimedInputStatus::Used;  ///< Stale or Invalid: dropped before the EKF saw it
+  CorrectionResult correction;  ///< the EKF's verdict (Rejected with the reason when the input was dropped)
+  bool stale() const { return input == TimedInputStatus::Stale; }
 };
 
 /// The EKF of ekf.h driven by stamped inputs that arrive in any order: it keeps the filter's time and the
 /// velocity in effect (zero-order hold), predicts to each input's stamp before using it, and drops inputs that are
-/// older than the filter's time by more than a tolerance. Time is an argument (STYLE.md 2): stamps in seconds.
+/// older than the filter's time by more than a tolerance. Time is an argument (docs/style.md 2): stamps in seconds.
 ///
 /// A velocity reading averages the motion over the period since the previous reading, so it is only known at the
 /// period's end. Observations inside the period are fused on a prediction with the previous reading's velocity
@@ -50,7 +68,7 @@ struct TimedCorrectionResult
 /// back to the start of its period, predicts with the reading over all of it and fuses those observations again
 /// at their times. Without that, the previous period's turn rate was integrated over most of each period (15 Hz
 /// frames, 4 Hz readings): a turn reversal left the heading 0.2 rad off with a covariance small enough for the
-/// gate to refuse every observation that would have told (README, ekf_localization).
+/// gate to refuse every observation that would have told (docs/nodes/ekf_localization.md).
 class TimedEkf
 {
 public:
@@ -63,15 +81,16 @@ public:
 
   /// A velocity reading that averages the motion over the period ending at time_s (the Bebop's optical flow),
   /// since the previous reading: re-predicts that period with it (observations in it fused again at their
-  /// times), then holds it. Returns a reason when it was not used (non-finite, stale).
-  std::string addVelocityReading(double time_s, const Velocity2D& velocity);
+  /// times), then holds it. Stale or Invalid, with the reason, when it was not used.
+  TimedInputResult addVelocityReading(double time_s, const Velocity2D& velocity);
 
   /// A command in effect from time_s on: predicts to time_s with the held velocity, then holds the command.
-  /// Returns a reason when it was not used (non-finite, stale).
-  std::string addVelocityCommand(double time_s, const Velocity2D& velocity);
+  /// Stale or Invalid, with the reason, when it was not used.
+  TimedInputResult addVelocityCommand(double time_s, const Velocity2D& velocity);
 
-  /// Predicts to time_s under the held velocity (no-op for time_s at or before the filter's time).
-  std::string predictTo(double time_s);
+  /// Predicts to time_s under the held velocity (no-op for time_s at or before the filter's time). Invalid, with
+  /// the reason, on a non-finite time or a prediction the EKF refused.
+  TimedInputResult predictTo(double time_s);
 
   /// Predicts to the observation's stamp and corrects with it (at the filter's time when slightly older). Between
   /// readings the verdict is provisional: the next reading fuses the observation again on the right prediction.
@@ -93,8 +112,8 @@ public:
   const TimedEkfParams& params() const { return params_; }
 
 private:
-  /// Empty when an input stamped time_s may be used, else why not.
-  std::string checkStamp(double time_s, const char* what) const;
+  /// Used when an input stamped time_s may be used, else Stale or Invalid and why.
+  TimedInputResult checkStamp(double time_s, const char* what) const;
   static std::string predictFilter(EkfLocalizer& ekf, const Velocity2D& velocity, double dt, double max_step_s);
   /// Back to the start of the reading period, then predicts over it with velocity, re-fusing its observations;
   /// the part of it before uncovered_until_s (readings lost) as unknown motion.
