@@ -38,8 +38,6 @@ using namespace core;  // this file glues the core to ROS
 
 namespace
 {
-/// Index of (x, y, yaw) in the 6x6 (x, y, z, roll, pitch, yaw) covariance of geometry_msgs/PoseWithCovariance.
-constexpr int kPoseCovarianceIndex[3] = {0, 1, 5};
 /// The clock going back more than this means time restarted, not that an input is late.
 constexpr double kClockJumpBackS = 1.0;
 
@@ -242,14 +240,7 @@ private:
     {
       problem = "pose.pose.orientation: " + problem;
     }
-    Eigen::Matrix3d covariance;
-    for (int row = 0; row < 3; ++row)
-    {
-      for (int col = 0; col < 3; ++col)
-      {
-        covariance(row, col) = msg->pose.covariance[6 * kPoseCovarianceIndex[row] + kPoseCovarianceIndex[col]];
-      }
-    }
+    const Eigen::Matrix3d covariance = planarCovarianceFromMsg(msg->pose.covariance);
     const Pose2D pose = fromMsg(msg->pose.pose);
     // The filter's time restarts at the message's stamp (now, when unstamped as rviz may send it).
     const double stamp_s = msg->header.stamp.isZero() ? ros::Time::now().toSec() : msg->header.stamp.toSec();
@@ -302,13 +293,7 @@ private:
     msg.header.stamp = stamp;
     msg.header.frame_id = map_frame_;
     msg.pose.pose = toMsg(belief.pose());
-    for (int row = 0; row < 3; ++row)
-    {
-      for (int col = 0; col < 3; ++col)
-      {
-        msg.pose.covariance[6 * kPoseCovarianceIndex[row] + kPoseCovarianceIndex[col]] = belief.covariance()(row, col);
-      }
-    }
+    msg.pose.covariance = planarCovarianceToMsg(belief.covariance());
     belief_pub_.publish(msg);
   }
 

@@ -12,6 +12,32 @@ double yawFromQuaternion(const geometry_msgs::Quaternion& q)
   return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
 }
 
+Eigen::Matrix3d planarCovarianceFromMsg(const boost::array<double, 36>& covariance)
+{
+  Eigen::Matrix3d planar;
+  for (int row = 0; row < 3; ++row)
+  {
+    for (int col = 0; col < 3; ++col)
+    {
+      planar(row, col) = covariance[poseCovarianceIndex(row, col)];
+    }
+  }
+  return planar;
+}
+
+boost::array<double, 36> planarCovarianceToMsg(const Eigen::Matrix3d& covariance)
+{
+  boost::array<double, 36> msg{};
+  for (int row = 0; row < 3; ++row)
+  {
+    for (int col = 0; col < 3; ++col)
+    {
+      msg[poseCovarianceIndex(row, col)] = covariance(row, col);
+    }
+  }
+  return msg;
+}
+
 geometry_msgs::Quaternion quaternionFromYaw(double yaw_rad)
 {
   geometry_msgs::Quaternion q;

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "uav_mdp_nav/ros/conversions.h"
+
 namespace uav_mdp_nav
 {
 const char* outcomeName(std::uint32_t outcome)
@@ -92,7 +94,7 @@ const char* missionPhaseName(std::uint8_t phase)
 /// Square root of the larger eigenvalue of the (x, y) block of a ROS 6x6 pose covariance.
 double positionStd(const boost::array<double, 36>& c)
 {
-  const double a = c[0], b = c[1], d = c[7];
+  const double a = c[poseCovarianceIndex(0, 0)], b = c[poseCovarianceIndex(0, 1)], d = c[poseCovarianceIndex(1, 1)];
   const double largest = 0.5 * (a + d) + std::sqrt(0.25 * (a - d) * (a - d) + b * b);
   return std::isfinite(largest) && largest >= 0.0 ? std::sqrt(largest) : std::numeric_limits<double>::infinity();
 }

@@ -3,6 +3,8 @@
 // Free functions between ROS messages and core types (cartographer_ros's msg_conversion habit).
 #include <string>
 
+#include <Eigen/Core>
+#include <boost/array.hpp>
 #include <geometry_msgs/Pose.h>
 #include <geometry_msgs/Quaternion.h>
 #include <geometry_msgs/Twist.h>
@@ -20,6 +22,17 @@ geometry_msgs::Pose toMsg(const core::Pose2D& pose);
 
 core::Velocity2D fromMsg(const geometry_msgs::Twist& twist);
 geometry_msgs::Twist toMsg(const core::Velocity2D& velocity);
+
+/// Index in the row-major 6x6 (x, y, z, roll, pitch, yaw) covariance of geometry_msgs/PoseWithCovariance of the
+/// planar covariance's entry (row, col), rows and columns 0, 1, 2 = x, y, yaw.
+constexpr int poseCovarianceIndex(int row, int col)
+{
+  return 6 * (row == 2 ? 5 : row) + (col == 2 ? 5 : col);
+}
+/// The planar (x, y, yaw) covariance of a ROS pose covariance (the other entries ignored), and back (the other
+/// entries zero).
+Eigen::Matrix3d planarCovarianceFromMsg(const boost::array<double, 36>& covariance);
+boost::array<double, 36> planarCovarianceToMsg(const Eigen::Matrix3d& covariance);
 
 /// Name of the first non-finite field ("position.x", "orientation.w", ...), or empty when all are finite.
 std::string firstNonFiniteField(const geometry_msgs::Pose& pose);

@@ -27,6 +27,38 @@ TEST(Conversions, TwistRoundTrip)
   EXPECT_DOUBLE_EQ(v.angular, -0.2);
 }
 
+TEST(Conversions, PlanarCovarianceSitsInTheXYYawEntriesOfTheRosCovariance)
+{
+  Eigen::Matrix3d planar;
+  planar << 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0;  // not symmetric: a swapped row and column shows
+  const boost::array<double, 36> msg = planarCovarianceToMsg(planar);
+  EXPECT_EQ(msg[0], 1.0);   // (x, x)
+  EXPECT_EQ(msg[1], 2.0);   // (x, y)
+  EXPECT_EQ(msg[5], 3.0);   // (x, yaw)
+  EXPECT_EQ(msg[6], 4.0);   // (y, x)
+  EXPECT_EQ(msg[7], 5.0);   // (y, y)
+  EXPECT_EQ(msg[11], 6.0);  // (y, yaw)
+  EXPECT_EQ(msg[30], 7.0);  // (yaw, x)
+  EXPECT_EQ(msg[31], 8.0);  // (yaw, y)
+  EXPECT_EQ(msg[35], 9.0);  // (yaw, yaw)
+  double others = 0.0;
+  for (const double v : msg)
+  {
+    others += std::abs(v);
+  }
+  EXPECT_EQ(others, 45.0) << "z, roll and pitch entries stay zero";
+  EXPECT_EQ(planarCovarianceFromMsg(msg), planar);
+
+  boost::array<double, 36> full;
+  for (int i = 0; i < 36; ++i)
+  {
+    full[i] = i;
+  }
+  Eigen::Matrix3d expected;
+  expected << 0.0, 1.0, 5.0, 6.0, 7.0, 11.0, 30.0, 31.0, 35.0;
+  EXPECT_EQ(planarCovarianceFromMsg(full), expected) << "z, roll and pitch are ignored";
+}
+
 TEST(Conversions, NamesTheNonFiniteField)
 {
   geometry_msgs::Pose pose = toMsg(Pose2D{});
