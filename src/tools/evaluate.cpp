@@ -21,12 +21,10 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "estimation_options.h"
 #include "progress_bar.h"
+#include "uav_mdp_nav/core/common/parallel.h"
 #include "uav_mdp_nav/core/map/footprint_collision.h"
 #include "uav_mdp_nav/core/localization/marker_map.h"
 #include "uav_mdp_nav/core/evaluation/mission_simulation.h"
@@ -483,43 +481,35 @@ int main(int argc, char** argv)
     ProgressBar mission_progress("flying", "missions");
     std::atomic<std::size_t> done{0};
     const auto start_time = std::chrono::steady_clock::now();
-    tbb::task_arena arena(threads > 0 ? threads : tbb::this_task_arena::max_concurrency());
-    arena.execute(
-        [&]
-        {
-          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks.size(), 1),
-                            [&](const tbb::blocked_range<std::size_t>& range)
-                            {
-                              for (std::size_t t = range.begin(); t < range.end(); ++t)
-                              {
-                                Evaluation& e = evaluations[tasks[t].first];
-                                const int run = tasks[t].second;
-                                MissionStepHook hook;
-                                if (run == inject_fault_run)
-                                {
-                                  hook = [](double time_s)
-                                  {
-                                    if (time_s >= 1.0)
-                                    {
-                                      throw std::runtime_error("injected by --inject-fault");
-                                    }
-                                  };
-                                }
-                                MissionConfig config = mission;
-                                if (run == trajectory_run)  // one mission to look into, step by step
-                                {
-                                  config.record_trajectory = true;
-                                  config.record_period_s = config.dt_s;
-                                }
-                                e.results[run] = runMission(config, e.mission, world, e.seeds[run], hook);
-                                const std::size_t finished = ++done;
-                                if (!quiet)
-                                {
-                                  mission_progress(finished, tasks.size());
-                                }
-                              }
-                            });
-        });
+    parallelFor(tasks.size(), threads,
+                [&](std::size_t t)
+                {
+                  Evaluation& e = evaluations[tasks[t].first];
+                  const int run = tasks[t].second;
+                  MissionStepHook hook;
+                  if (run == inject_fault_run)
+                  {
+                    hook = [](double time_s)
+                    {
+                      if (time_s >= 1.0)
+                      {
+                        throw std::runtime_error("injected by --inject-fault");
+                      }
+                    };
+                  }
+                  MissionConfig config = mission;
+                  if (run == trajectory_run)  // one mission to look into, step by step
+                  {
+                    config.record_trajectory = true;
+                    config.record_period_s = config.dt_s;
+                  }
+                  e.results[run] = runMission(config, e.mission, world, e.seeds[run], hook);
+                  const std::size_t finished = ++done;
+                  if (!quiet)
+                  {
+                    mission_progress(finished, tasks.size());
+                  }
+                });
     const double flying_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
 
     json report = {

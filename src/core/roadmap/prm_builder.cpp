@@ -17,8 +17,8 @@
 #include <ompl/geometric/planners/prm/PRM.h>
 #include <ompl/geometric/planners/prm/PRMstar.h>
 #include <ompl/util/RandomNumbers.h>
-#include <tbb/parallel_for.h>
 
+#include "uav_mdp_nav/core/common/parallel.h"
 #include "uav_mdp_nav/core/map/footprint_collision.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 
@@ -280,12 +280,12 @@ PrmResult buildPrmRoadmap(const OccupancyMap& map, const DistanceFieldChecker& f
   std::vector<char> node_ok(vertex_count, 1);
   if (params.verify_with_fcl)
   {
-    tbb::parallel_for(0u, vertex_count,
-                      [&](unsigned int v)
-                      {
-                        const ob::State* s = data.getVertex(v).getState();
-                        node_ok[v] = verifier->isFree(stateX(s), stateY(s)) ? 1 : 0;
-                      });
+    parallelFor(vertex_count, 0,
+                [&](std::size_t v)
+                {
+                  const ob::State* s = data.getVertex(static_cast<unsigned int>(v)).getState();
+                  node_ok[v] = verifier->isFree(stateX(s), stateY(s)) ? 1 : 0;
+                });
   }
   for (unsigned int v = 0; v < vertex_count; ++v)
   {
@@ -316,13 +316,13 @@ PrmResult buildPrmRoadmap(const OccupancyMap& map, const DistanceFieldChecker& f
   std::vector<char> edge_ok(candidates.size(), 1);
   if (params.verify_with_fcl)
   {
-    tbb::parallel_for(std::size_t{0}, candidates.size(),
-                      [&](std::size_t i)
-                      {
-                        const ob::State* a = data.getVertex(candidates[i].first).getState();
-                        const ob::State* b = data.getVertex(candidates[i].second).getState();
-                        edge_ok[i] = verifier->isSegmentFree(stateX(a), stateY(a), stateX(b), stateY(b)) ? 1 : 0;
-                      });
+    parallelFor(candidates.size(), 0,
+                [&](std::size_t i)
+                {
+                  const ob::State* a = data.getVertex(candidates[i].first).getState();
+                  const ob::State* b = data.getVertex(candidates[i].second).getState();
+                  edge_ok[i] = verifier->isSegmentFree(stateX(a), stateY(a), stateX(b), stateY(b)) ? 1 : 0;
+                });
   }
   for (std::size_t i = 0; i < candidates.size(); ++i)
   {

@@ -13,10 +13,8 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
+#include "uav_mdp_nav/core/common/parallel.h"
 #include "uav_mdp_nav/core/estimation/transition_estimator.h"
 
 namespace uav_mdp_nav
@@ -167,8 +165,7 @@ HopStartMeasurement measureHopStart(const FootprintChecker& checker, const std::
     next_headings[hop.from].push_back(hopStartPose(hop).theta);
   }
   const std::uint64_t seed = hopStartPilotSeed(params.seed);
-  const int threads = params.threads > 0 ? params.threads : tbb::this_task_arena::max_concurrency();
-  tbb::task_arena arena(threads);
+  ParallelLoop parallel(params.threads);
 
   TransitionEstimatorParams round_params = params;
   round_params.ekf_rollout.hop_start = HopStartMode::Fixed;
@@ -177,21 +174,13 @@ HopStartMeasurement measureHopStart(const FootprintChecker& checker, const std::
   for (int round = 1; round <= pilot.max_rounds; ++round)
   {
     std::vector<HopArrivalSums> sums(pilot_hops.size());
-    arena.execute(
-        [&]
-        {
-          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pilot_hops.size(), 1),
-                            [&](const tbb::blocked_range<std::size_t>& r)
-                            {
-                              for (std::size_t i = r.begin(); i < r.end(); ++i)
-                              {
-                                const auto next = next_headings.find(pilot_hops[i].to);
-                                sums[i] = flyHopStartPilot(
-                                    checker, pilot_hops[i], round_params, seed, pilot.rollouts_per_hop,
-                                    next == next_headings.end() ? std::vector<double>{} : next->second);
-                              }
-                            });
-        });
+    parallel.run(pilot_hops.size(),
+                 [&](std::size_t i)
+                 {
+                   const auto next = next_headings.find(pilot_hops[i].to);
+                   sums[i] = flyHopStartPilot(checker, pilot_hops[i], round_params, seed, pilot.rollouts_per_hop,
+                                              next == next_headings.end() ? std::vector<double>{} : next->second);
+                 });
     const EkfRolloutParams& used = round_params.ekf_rollout;
     measured = hopStartFromSums(pilot_hops, sums, pilot.min_state_arrivals);
     for (const HopArrivalSums& s : sums)

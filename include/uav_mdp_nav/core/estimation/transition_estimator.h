@@ -9,10 +9,7 @@
 #include <string>
 #include <vector>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
+#include "uav_mdp_nav/core/common/parallel.h"
 #include "uav_mdp_nav/core/common/statistics.h"
 #include "uav_mdp_nav/core/motion/closed_loop.h"
 #include "uav_mdp_nav/core/roadmap/hop.h"
@@ -241,25 +238,16 @@ std::vector<HopEstimate> estimateTransitions(const FootprintChecker& checker, co
 {
   std::vector<HopEstimate> estimates(hops.size());
   std::atomic<std::size_t> done{0};
-  const int threads = params.threads > 0 ? params.threads : tbb::this_task_arena::max_concurrency();
-  tbb::task_arena arena(threads);
-  arena.execute(
-      [&]
-      {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, hops.size(), 1),
-                          [&](const tbb::blocked_range<std::size_t>& r)
-                          {
-                            for (std::size_t i = r.begin(); i < r.end(); ++i)
-                            {
-                              estimates[i] = estimateHop(checker, hops[i], params);
-                              const std::size_t finished = ++done;
-                              if (progress)
-                              {
-                                progress(finished, hops.size());
-                              }
-                            }
-                          });
-      });
+  parallelFor(hops.size(), params.threads,
+              [&](std::size_t i)
+              {
+                estimates[i] = estimateHop(checker, hops[i], params);
+                const std::size_t finished = ++done;
+                if (progress)
+                {
+                  progress(finished, hops.size());
+                }
+              });
   return estimates;
 }
 
