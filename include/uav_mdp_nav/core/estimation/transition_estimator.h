@@ -58,8 +58,8 @@ struct TransitionEstimatorParams
   std::string validate() const;
 };
 
-/// The Markov manoeuvre of a hop (DESIGN.md): the executive turns the drone in place to face s', then flies the
-/// switching controller to s', arriving with that heading. So a rollout starts at s facing s', whatever came
+/// The Markov manoeuvre of a hop (docs/errata.md E14): the executive turns the drone in place to face s', then flies
+/// the switching controller to s', arriving with that heading. So a rollout starts at s facing s', whatever came
 /// before, and the hop's success depends only on (s, s').
 Pose2D hopStartPose(const Hop& hop);
 Pose2D hopTargetPose(const Hop& hop);
@@ -77,15 +77,15 @@ inline std::uint64_t rolloutSeed(std::uint64_t seed, int from, int to, int rollo
 
 namespace detail
 {
-/// Algorithm 1's sampling loop for BeliefModel::Ekf (batches in adaptive mode): one EkfRollout (filter and
-/// buffers) flies every rollout of the hop, each from a fresh RandomSource seeded by rolloutSeed.
-template <typename FootprintChecker>
-[[gnu::noinline]] void sampleEkfRollouts(const FootprintChecker& checker, const Hop& hop,
-                                         const TransitionEstimatorParams& params, const Pose2D& start,
-                                         const Pose2D& target, const ClosedLoopConfig& loop, NoisyUnicycle* motion,
-                                         HopEstimate* estimate)
+/// Algorithm 1's sampling loop (in batches in adaptive mode), one template for every belief model so that each
+/// compiles it with its own rollout inlined: rollout i of the hop draws from a fresh RandomSource seeded by
+/// rolloutSeed, restarts `motion` with it and flies `flyRollout(rng)` (a ClosedLoopResult on the true pose); one that
+/// the visitor stopped collided, one that ends r = margin_m or farther from the target missed, the others succeeded.
+template <typename FlyRollout>
+[[gnu::always_inline]] inline void sampleRollouts(const Hop& hop, const TransitionEstimatorParams& params,
+                                                  const Pose2D& target, NoisyUnicycle* motion,
+                                                  const FlyRollout& flyRollout, HopEstimate* estimate)
 {
-  EkfRollout ekf(params.ekf_rollout.atState(hop.from));  // the hop starts as hops into its start arrive
   double time_sum_s = 0.0;
   const int batch = params.adaptive ? params.adaptive_batch : params.samples;
   while (estimate->samples < params.samples)
@@ -95,13 +95,7 @@ template <typename FootprintChecker>
     {
       RandomSource rng(rolloutSeed(params.seed, hop.from, hop.to, i));
       motion->startRollout(rng);
-      const ClosedLoopResult flight =
-          ekf.fly(start, target, params.controller, loop.dt_s, loop.max_time_s, *motion, rng,
-                  [&checker](double, const Pose2D& pose, const ControlOutput&)
-                  {
-                    return checker.isFree(pose.x, pose.y);  // stop at the first collision
-                  })
-              .flight;
+      const ClosedLoopResult flight = flyRollout(rng);
       if (flight.stopped_by_visitor)
       {
         ++estimate->collisions;
@@ -128,6 +122,29 @@ template <typename FootprintChecker>
   {
     estimate->mean_time_s = time_sum_s / estimate->successes;
   }
+}
+
+/// The sampling loop for BeliefModel::Ekf: one EkfRollout (filter and buffers) flies every rollout of the hop.
+template <typename FootprintChecker>
+[[gnu::noinline]] void sampleEkfRollouts(const FootprintChecker& checker, const Hop& hop,
+                                         const TransitionEstimatorParams& params, const Pose2D& start,
+                                         const Pose2D& target, const ClosedLoopConfig& loop, NoisyUnicycle* motion,
+                                         HopEstimate* estimate)
+{
+  EkfRollout ekf(params.ekf_rollout.atState(hop.from));  // the hop starts as hops into its start arrive
+  sampleRollouts(
+      hop, params, target, motion,
+      [&](RandomSource& rng)
+      {
+        return ekf
+            .fly(start, target, params.controller, loop.dt_s, loop.max_time_s, *motion, rng,
+                 [&checker](double, const Pose2D& pose, const ControlOutput&)
+                 {
+                   return checker.isFree(pose.x, pose.y);  // stop at the first collision
+                 })
+            .flight;
+      },
+      estimate);
 }
 
 /// BeliefModel::Exact is GaussMarkov with the error off: the same rollouts.
@@ -167,54 +184,24 @@ HopEstimate estimateHop(const FootprintChecker& checker, const Hop& hop, const T
   NoisyUnicycle motion(params.noise);
   if (params.belief_model == BeliefModel::Ekf)
   {
-    // Out of line, with its own copy of the sampling loop, so the loop below compiles as it did before.
+    // Out of line, so that the EKF rollout does not take the inliner's budget from the loop below.
     detail::sampleEkfRollouts(checker, hop, params, start, target, loop, &motion, &estimate);
     return estimate;
   }
   // Unconditionally (Exact was dispatched above): a condition here made GCC stop inlining flyClosedLoop into
   // this loop, ~6% fewer rollouts/s.
   loop.estimation_error = params.estimation_error;
-  double time_sum_s = 0.0;
-  const int batch = params.adaptive ? params.adaptive_batch : params.samples;
-  while (estimate.samples < params.samples)
-  {
-    const int batch_end = std::min(params.samples, estimate.samples + batch);
-    for (int i = estimate.samples; i < batch_end; ++i)
-    {
-      RandomSource rng(rolloutSeed(params.seed, hop.from, hop.to, i));
-      motion.startRollout(rng);
-      const ClosedLoopResult flight =
-          flyClosedLoop(start, target, params.controller, loop, &motion, &rng,
-                        [&checker](double, const Pose2D& pose, const ControlOutput&)
-                        {
-                          return checker.isFree(pose.x, pose.y);  // stop at the first collision
-                        });
-      if (flight.stopped_by_visitor)
+  detail::sampleRollouts(
+      hop, params, target, &motion,
+      [&](RandomSource& rng)
       {
-        ++estimate.collisions;
-      }
-      else if (std::hypot(flight.final_pose.x - target.x, flight.final_pose.y - target.y) >= params.margin_m)
-      {
-        ++estimate.misses;
-      }
-      else
-      {
-        ++estimate.successes;
-        time_sum_s += flight.time_s;
-      }
-    }
-    estimate.samples = batch_end;
-    wilsonInterval(estimate.successes, estimate.samples, 1.96, &estimate.ci95_low, &estimate.ci95_high);
-    if (params.adaptive && estimate.ci95_high - estimate.ci95_low < params.adaptive_ci_width)
-    {
-      break;
-    }
-  }
-  estimate.probability = static_cast<double>(estimate.successes) / estimate.samples;
-  if (estimate.successes > 0)
-  {
-    estimate.mean_time_s = time_sum_s / estimate.successes;
-  }
+        return flyClosedLoop(start, target, params.controller, loop, &motion, &rng,
+                             [&checker](double, const Pose2D& pose, const ControlOutput&)
+                             {
+                               return checker.isFree(pose.x, pose.y);  // stop at the first collision
+                             });
+      },
+      &estimate);
   return estimate;
 }
 
