@@ -2,7 +2,6 @@
 
 // Runs one of the package's command-line tools as a user would, for the tool tests.
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -10,6 +9,8 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+
+#include "temp_dir.h"
 
 namespace uav_mdp_nav
 {
@@ -25,8 +26,8 @@ struct ToolRun
 /// Runs UAV_TOOL_DIR/tool with args (a shell command line) and collects its exit code, stdout and stderr.
 inline ToolRun runTool(const std::string& tool, const std::string& args)
 {
-  const std::string err_file =
-      (std::filesystem::temp_directory_path() / (tool + "_err_" + std::to_string(::getpid()))).string();
+  const TempDir dir(tool + "_run");
+  const std::string err_file = dir.file("stderr");
   const std::string command = std::string(UAV_TOOL_DIR) + "/" + tool + " " + args + " 2>" + err_file;
   ToolRun run;
   FILE* pipe = popen(command.c_str(), "r");
@@ -44,7 +45,6 @@ inline ToolRun runTool(const std::string& tool, const std::string& args)
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   std::ifstream err(err_file);
   run.err.assign(std::istreambuf_iterator<char>(err), std::istreambuf_iterator<char>());
-  std::filesystem::remove(err_file);
   return run;
 }
 

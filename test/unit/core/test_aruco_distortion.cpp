@@ -16,6 +16,7 @@
 #include "uav_mdp_nav/core/localization/aruco_detector.h"
 #include "uav_mdp_nav/core/localization/camera_renderer.h"
 #include "uav_mdp_nav/core/localization/observation_model.h"
+#include "paper_room.h"
 
 namespace
 {
@@ -41,8 +42,7 @@ PinholeCamera bebop2Camera()
 
 const MarkerMap& paperRoomMarkers()
 {
-  static const MarkerMap markers = MarkerMap::loadYaml(std::string(UAV_SOURCE_DIR) + "/maps/paper_room_markers.yaml");
-  return markers;
+  return *uav_mdp_nav::test::paperRoom().markers;
 }
 
 cv::Mat render(const PinholeCamera& camera)

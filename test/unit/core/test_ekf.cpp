@@ -10,6 +10,7 @@
 #include "uav_mdp_nav/core/localization/localization_flight.h"
 #include "uav_mdp_nav/core/localization/marker_map.h"
 #include "uav_mdp_nav/core/common/random.h"
+#include "paper_room.h"
 
 namespace
 {
@@ -54,11 +55,6 @@ std::vector<MarkerObservation> observe(const Pose2D& truth, const MarkerMap& map
     out.push_back(o);
   }
   return out;
-}
-
-MarkerMap paperRoom()
-{
-  return MarkerMap::loadYaml(std::string(UAV_SOURCE_DIR) + "/maps/paper_room_markers.yaml");
 }
 
 double nees(const EkfLocalizer& ekf, const Pose2D& truth)
@@ -244,7 +240,7 @@ TEST(Ekf, InnovationAngleIsWrapped)
 
 TEST(Ekf, NeesInsideChiSquareBandOverSeededRunsWithEq5And6Observations)
 {
-  const MarkerMap map = paperRoom();
+  const MarkerMap& map = *uav_mdp_nav::test::paperRoom().markers;
   EkfParams params;
   ObservationNoiseParams observation_noise;
   const NoisyUnicycle truth_model(params.motion_noise);  // the truth flies the model the EKF assumes
@@ -297,7 +293,7 @@ TEST(Ekf, NeesInsideChiSquareBandOverSeededRunsWithEq5And6Observations)
 
 TEST(Ekf, TenSecondsBlindThenMarkersReturn)
 {
-  const MarkerMap map = paperRoom();
+  const MarkerMap& map = *uav_mdp_nav::test::paperRoom().markers;
   EkfParams params;
   const ObservationNoiseParams observation_noise;
   const NoisyUnicycle truth_model(params.motion_noise);
@@ -418,7 +414,7 @@ TEST(Ekf, BadInputIsRejectedWithAReason)
 
 TEST(LocalizationFlight, ScriptedFlightInPaperRoomWithRenderedDetector)
 {
-  const MarkerMap map = paperRoom();
+  const MarkerMap& map = *uav_mdp_nav::test::paperRoom().markers;
   LocalizationFlightConfig config;
   config.simulator.initial_pose = {0.0, 0.0, 0.0};
   config.waypoints = {{4.0, 0.0, 1.57}, {4.0, 6.0, 3.14}, {0.0, 6.0, -1.57}, {0.0, 0.0, 0.0}};

@@ -17,6 +17,7 @@
 #include "uav_mdp_nav/core/estimation/transition_estimator.h"
 
 #include "estimator_test_support.h"
+#include "paper_room.h"
 
 namespace
 {
@@ -103,9 +104,9 @@ TEST(EkfRollout, ExtrapolatedPoseIsTheExtrapolatedFiltersMeanBitForBit)
 // alone, on 3,000 random poses of paper_room (walls hiding markers), the same observations bit for bit.
 TEST(EkfRollout, IdealObservationPreTestsChangeNothing)
 {
-  const std::string maps = std::string(UAV_SOURCE_DIR) + "/maps/";
-  const OccupancyMap map = OccupancyMap::loadFromYaml(maps + "paper_room.yaml");
-  const MarkerMap markers = MarkerMap::loadYaml(maps + "paper_room_markers.yaml");
+  const uav_mdp_nav::test::PaperRoom& room = uav_mdp_nav::test::paperRoom();
+  const OccupancyMap& map = room.map;
+  const MarkerMap& markers = *room.markers;
   const LineOfSightFn line_of_sight = mapLineOfSight(map);
   const IdealObservationParams params;
   RandomSource poses(3);
@@ -262,10 +263,10 @@ TEST(EkfRollout, WarmUpHoversAtTheStartAndChangesTheRollouts)
 // graded by their width: the west gap below the 1.1 m middle one, beyond the intervals.
 TEST(EkfRollout, PaperRoomBlindTheWestGapIsBelowTheMiddleGapWithMarkersBothAreSafe)
 {
-  const std::string maps = std::string(UAV_SOURCE_DIR) + "/maps/";
-  const OccupancyMap map = OccupancyMap::loadFromYaml(maps + "paper_room.yaml");
-  const DistanceFieldChecker field(map);
-  const Roadmap roadmap = Roadmap::load(maps + "paper_room_roadmap.yaml");
+  const uav_mdp_nav::test::PaperRoom& room = uav_mdp_nav::test::paperRoom();
+  const OccupancyMap& map = room.map;
+  const DistanceFieldChecker& field = room.field;
+  const Roadmap& roadmap = room.roadmap;
   std::vector<Hop> hops;
   for (const Hop& h : directedHops(roadmap))
   {
@@ -289,8 +290,7 @@ TEST(EkfRollout, PaperRoomBlindTheWestGapIsBelowTheMiddleGapWithMarkersBothAreSa
   wilsonInterval(middle, 2 * blind.samples, 1.96, &middle_low, &middle_high);
   EXPECT_LT(west_high, middle_low) << "west " << west << ", middle " << middle << " of " << 2 * blind.samples;
 
-  TransitionEstimatorParams seeing =
-      ekfParams(std::make_shared<const MarkerMap>(MarkerMap::loadYaml(maps + "paper_room_markers.yaml")));
+  TransitionEstimatorParams seeing = ekfParams(room.markers);
   seeing.samples = 300;
   seeing.ekf_rollout.line_of_sight = mapLineOfSight(map);
   const std::vector<HopEstimate> seen = estimateTransitions(field, hops, seeing);

@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
 #include <gtest/gtest.h>
 
 #include "estimator_test_support.h"
+#include "paper_room.h"
+#include "temp_dir.h"
 
 #include "uav_mdp_nav/core/estimation/hop_start_measurement.h"
 #include "uav_mdp_nav/core/estimation/roadmap_estimation.h"
@@ -21,8 +21,6 @@
 namespace
 {
 using namespace uav_mdp_nav::core;
-
-const std::string kMaps = std::string(UAV_SOURCE_DIR) + "/maps/";
 
 TransitionEstimatorParams ekfParams()
 {
@@ -290,24 +288,22 @@ TEST(HopStart, WithHopStartFloorsTheBeliefStds)
 // second call reads both back. The measured start changes the estimate.
 TEST(HopStart, EstimateRoadmapMeasuresTheStartAndCachesIt)
 {
-  const OccupancyMap map = OccupancyMap::loadFromYaml(kMaps + "paper_room.yaml");
-  const std::string yaml = readFileBytes(kMaps + "paper_room.yaml");
-  const Roadmap roadmap = Roadmap::load(kMaps + "paper_room_roadmap.yaml");
-  const DistanceFieldChecker checker(map);
+  const uav_mdp_nav::test::PaperRoom& room = uav_mdp_nav::test::paperRoom();
+  const OccupancyMap& map = room.map;
+  const std::string& yaml = room.yaml;
+  const Roadmap& roadmap = room.roadmap;
+  const DistanceFieldChecker& checker = room.field;
   TransitionEstimatorParams params;
   params.samples = 30;
   params.belief_model = BeliefModel::Ekf;
-  params.ekf_rollout.markers =
-      std::make_shared<const MarkerMap>(MarkerMap::loadYaml(kMaps + "paper_room_markers.yaml"));
+  params.ekf_rollout.markers = room.markers;
   params.ekf_rollout.hop_start_pilot.max_hops = 20;
   params.ekf_rollout.hop_start_pilot.rollouts_per_hop = 20;
   const RoadmapEstimate fixed = estimateRoadmap(checker, yaml, map, roadmap, params, nullptr);
   EXPECT_FALSE(fixed.hop_start.has_value());
 
   params.ekf_rollout.hop_start = HopStartMode::Measured;
-  const std::string dir =
-      (std::filesystem::temp_directory_path() / ("uav_hop_start_test_" + std::to_string(::getpid()))).string();
-  std::filesystem::remove_all(dir);
+  const std::string dir = uav_mdp_nav::test::freshTestDirectory("hop_start_cache");
   const TransitionCache cache(dir);
   const RoadmapEstimate measured = estimateRoadmap(checker, yaml, map, roadmap, params, &cache);
   ASSERT_TRUE(measured.hop_start.has_value());

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "uav_mdp_nav/core/localization/marker_map.h"
+#include "paper_room.h"
+#include "temp_dir.h"
 
 namespace
 {
@@ -14,7 +16,8 @@ using namespace uav_mdp_nav::core;
 /// Writes text to a temporary YAML file and returns its path.
 std::string writeYaml(const std::string& name, const std::string& text)
 {
-  const std::string path = ::testing::TempDir() + "marker_map_" + name + ".yaml";
+  static const uav_mdp_nav::test::TempDir dir("uav_marker_map_test");
+  const std::string path = dir.file(name + ".yaml");
   std::ofstream(path) << text;
   return path;
 }
@@ -42,7 +45,7 @@ void expectLoadError(const std::string& name, const std::string& text, const std
 
 TEST(MarkerMap, LoadsTheShippedPaperRoomLayout)
 {
-  const MarkerMap map = MarkerMap::loadYaml(std::string(UAV_SOURCE_DIR) + "/maps/paper_room_markers.yaml");
+  const MarkerMap& map = *uav_mdp_nav::test::paperRoom().markers;
   EXPECT_EQ(map.dictionaryName(), "DICT_4X4_50");
   ASSERT_GE(map.markers().size(), 16u);
   for (const MarkerPose& m : map.markers())

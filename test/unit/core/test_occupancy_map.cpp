@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "uav_mdp_nav/core/map/occupancy_map.h"
+#include "temp_dir.h"
 
 namespace
 {
@@ -19,15 +20,6 @@ using uav_mdp_nav::core::OccupancyMap;
 class OccupancyMapTest : public ::testing::Test
 {
 protected:
-  void SetUp() override
-  {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() / (std::string("uav_map_test_") + info->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
   /// Writes a binary PGM; `rows` listed top row first, as in the file.
   void writePgm(const std::string& name, const std::vector<std::vector<std::uint8_t>>& rows)
   {
@@ -61,7 +53,8 @@ protected:
     }
   }
 
-  std::filesystem::path dir_;
+  const uav_mdp_nav::test::TempDir temp_{"uav_map_test"};
+  const std::filesystem::path dir_ = temp_.path();
 };
 
 const char* kGoodYaml =

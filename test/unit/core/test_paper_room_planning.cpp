@@ -11,17 +11,13 @@
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/planning/planner.h"
 #include "uav_mdp_nav/core/planning/roadmap_graph.h"
+#include "paper_room.h"
 
 namespace
 {
 using namespace uav_mdp_nav::core;
-
-struct PaperRoom
-{
-  OccupancyMap map = OccupancyMap::loadFromYaml(std::string(UAV_SOURCE_DIR) + "/maps/paper_room.yaml");
-  DistanceFieldChecker field{map};
-  Roadmap roadmap = Roadmap::load(std::string(UAV_SOURCE_DIR) + "/maps/paper_room_roadmap.yaml");
-};
+using uav_mdp_nav::test::PaperRoom;
+using uav_mdp_nav::test::paperRoom;
 
 const HopEstimate& find(const std::vector<HopEstimate>& estimates, int from, int to)
 {
@@ -38,7 +34,7 @@ const HopEstimate& find(const std::vector<HopEstimate>& estimates, int from, int
 
 TEST(PaperRoomPlanning, WithoutTheBeliefErrorEveryHopIsCertain)
 {
-  const PaperRoom room;
+  const PaperRoom& room = paperRoom();
   TransitionEstimatorParams params;
   params.samples = 200;
   params.estimation_error = EstimationErrorParams{};
@@ -54,7 +50,7 @@ TEST(PaperRoomPlanning, WithoutTheBeliefErrorEveryHopIsCertain)
 // so only what holds whatever it picks is asserted: R1 >= R2 >= A* in success, A* <= R2 <= R1 in time.
 TEST(PaperRoomPlanning, PessimisticBeliefErrorGradesTheCrossingsAndTheMdpsAvoidTheWestGap)
 {
-  const PaperRoom room;
+  const PaperRoom& room = paperRoom();
   TransitionEstimatorParams params;
   params.samples = 1000;
   params.estimation_error.position_std_m = 0.08;

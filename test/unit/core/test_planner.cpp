@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "graph_test_support.h"
+#include "paper_room.h"
 
 #include "uav_mdp_nav/core/map/footprint_collision.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
@@ -20,8 +21,6 @@
 namespace
 {
 using namespace uav_mdp_nav::core;
-
-const std::string kMaps = std::string(UAV_SOURCE_DIR) + "/maps/";
 
 HopEstimate estimate(int from, int to, double p, double nominal_time_s)
 {
@@ -77,7 +76,7 @@ void expectErrorNaming(const std::function<void()>& call, const std::string& tex
 
 TEST(RoadmapGraph, BothDirectionsOfEveryEdge)
 {
-  const Roadmap roadmap = Roadmap::load(kMaps + "paper_room_roadmap.yaml");
+  const Roadmap& roadmap = uav_mdp_nav::test::paperRoom().roadmap;
   const std::vector<Hop> hops = directedHops(roadmap);
   ASSERT_EQ(hops.size(), 2 * roadmap.edgeCount());
   std::set<std::pair<int, int>> seen;
@@ -271,7 +270,7 @@ TEST(Planner, UnknownOrUnreachableStatesAreNamed)
 // (turn in place, DFL acceleration from rest, the heading stage). Checked on every directed hop of paper_room.
 TEST(Planner, EuclideanOverMaxSpeedIsAdmissibleForTheClosedLoopsNominalTimes)
 {
-  const Roadmap roadmap = Roadmap::load(kMaps + "paper_room_roadmap.yaml");
+  const Roadmap& roadmap = uav_mdp_nav::test::paperRoom().roadmap;
   TransitionEstimatorParams params;
   double tightest = 1e9;
   for (const Hop& hop : directedHops(roadmap))

@@ -11,6 +11,7 @@
 #include "uav_mdp_nav/core/map/footprint_collision.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
+#include "temp_dir.h"
 
 namespace
 {
@@ -27,18 +28,10 @@ std::string sourcePath(const std::string& relative)
   return std::string(UAV_SOURCE_DIR) + "/" + relative;
 }
 
+/// A fresh temporary directory per test, removed afterwards.
 class RoadmapFileTest : public ::testing::Test
 {
 protected:
-  void SetUp() override
-  {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() / (std::string("uav_roadmap_test_") + info->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
   std::string write(const std::string& body)
   {
     const std::string path = (dir_ / "roadmap.yaml").string();
@@ -66,7 +59,8 @@ protected:
     }
   }
 
-  std::filesystem::path dir_;
+  const uav_mdp_nav::test::TempDir temp_{"uav_roadmap_test"};
+  const std::filesystem::path dir_ = temp_.path();
 };
 
 bool bitEqual(double a, double b)

@@ -8,34 +8,21 @@
 #include <set>
 #include <string>
 
-#include <unistd.h>
-
 #include <gtest/gtest.h>
 
 #include "uav_mdp_nav/core/planning/roadmap_graph.h"
 #include "uav_mdp_nav/core/estimation/roadmap_transitions_file.h"
 #include "uav_mdp_nav/core/estimation/transition_cache.h"
+#include "paper_room.h"
+#include "temp_dir.h"
 
 namespace
 {
 using namespace uav_mdp_nav::core;
 
-const std::string kMaps = std::string(UAV_SOURCE_DIR) + "/maps/";
-
-std::string freshDirectory(const std::string& name)
-{
-  const std::string dir =
-      (std::filesystem::temp_directory_path() / ("uav_cache_test_" + name + "_" + std::to_string(::getpid()))).string();
-  std::filesystem::remove_all(dir);
-  return dir;
-}
-
-struct PaperRoom
-{
-  std::string yaml = readFileBytes(kMaps + "paper_room.yaml");
-  OccupancyMap map = OccupancyMap::loadFromYaml(kMaps + "paper_room.yaml");
-  Roadmap roadmap = Roadmap::load(kMaps + "paper_room_roadmap.yaml");
-};
+using uav_mdp_nav::test::freshTestDirectory;
+using uav_mdp_nav::test::PaperRoom;
+using uav_mdp_nav::test::shippedMap;
 
 std::vector<HopEstimate> someEstimates(const std::vector<Hop>& hops)
 {
@@ -160,7 +147,7 @@ TEST(TransitionCache, StoredEstimatesAreReusedByANewCacheOnTheSameDirectory)
   const PaperRoom room;
   const std::vector<Hop> hops = directedHops(room.roadmap);
   const std::vector<HopEstimate> estimates = someEstimates(hops);
-  const std::string dir = freshDirectory("reuse");
+  const std::string dir = freshTestDirectory("reuse");
   const std::uint64_t key = 0x0123456789abcdefULL;
   std::vector<HopEstimate> loaded;
   std::string warning;
@@ -193,7 +180,7 @@ TEST(TransitionCache, CorruptOrMismatchedEntriesAreIgnoredWithAWarning)
 {
   const PaperRoom room;
   const std::vector<Hop> hops = directedHops(room.roadmap);
-  const std::string dir = freshDirectory("corrupt");
+  const std::string dir = freshTestDirectory("corrupt");
   const TransitionCache cache(dir);
   cache.store(1, someEstimates(hops));
   std::vector<HopEstimate> loaded;
@@ -230,8 +217,8 @@ TEST(TransitionCache, DefaultDirectoryFollowsRosHome)
 {
   const char* saved = std::getenv("ROS_HOME");
   const std::string saved_value = saved != nullptr ? saved : "";
-  setenv("ROS_HOME", "/tmp/some_ros_home", 1);
-  EXPECT_EQ(defaultTransitionCacheDir(), "/tmp/some_ros_home/uav_mdp_nav/transition_cache");
+  setenv("ROS_HOME", "/nonexistent/ros_home", 1);  // only the path is computed: nothing is created
+  EXPECT_EQ(defaultTransitionCacheDir(), "/nonexistent/ros_home/uav_mdp_nav/transition_cache");
   unsetenv("ROS_HOME");
   EXPECT_NE(defaultTransitionCacheDir().find("/.cache/uav_mdp_nav/transition_cache"), std::string::npos);
   if (saved != nullptr)
@@ -244,7 +231,7 @@ TEST(RoadmapTransitionsFile, WrittenBackAndStillARoadmap)
 {
   const PaperRoom room;
   const std::vector<HopEstimate> estimates = someEstimates(directedHops(room.roadmap));
-  const std::string path = freshDirectory("file") + ".yaml";
+  const std::string path = freshTestDirectory("file") + ".yaml";
   saveRoadmapWithTransitions(path, room.roadmap, estimates);
   const Roadmap again = Roadmap::load(path);
   EXPECT_EQ(again.nodeCount(), room.roadmap.nodeCount());
@@ -263,7 +250,7 @@ TEST(RoadmapTransitionsFile, WrittenBackAndStillARoadmap)
   EXPECT_TRUE(std::isinf(read[3].nominal_time_s));
   EXPECT_TRUE(std::isnan(read[0].mean_time_s));
   std::filesystem::remove(path);
-  EXPECT_THROW(loadRoadmapTransitions(kMaps + "paper_room_roadmap.yaml"), RoadmapError);
+  EXPECT_THROW(loadRoadmapTransitions(shippedMap("paper_room_roadmap.yaml")), RoadmapError);
 }
 
 TEST(TransitionCacheKey, BeliefModelsAndEveryEkfRolloutSettingAndTheMarkerMapChangeTheKey)
@@ -271,8 +258,7 @@ TEST(TransitionCacheKey, BeliefModelsAndEveryEkfRolloutSettingAndTheMarkerMapCha
   const PaperRoom room;
   auto key = [&room](const TransitionEstimatorParams& params)
   { return transitionCacheKey(room.yaml, room.map, room.roadmap, params, 0.25); };
-  const std::shared_ptr<const MarkerMap> markers =
-      std::make_shared<const MarkerMap>(MarkerMap::loadYaml(kMaps + "paper_room_markers.yaml"));
+  const std::shared_ptr<const MarkerMap> markers = room.markers;
 
   // Exact flies as GaussMarkov with the error off: one key, whatever estimation_error holds.
   TransitionEstimatorParams exact;

@@ -1,8 +1,6 @@
 // The evaluate tool as a user runs it: JSON fields present and consistent (rates sum to 1, intervals contain their
 // rates, comparisons and calibration), CSV rows = runs, same seed -> same report on any thread count, a faulting
 // run counted with its reason without losing the others, and bad flags, files and ids named.
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <algorithm>
@@ -15,27 +13,20 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "temp_dir.h"
 #include "tool_runner.h"
 
 namespace
 {
+using uav_mdp_nav::test::freshTestDirectory;
 using uav_mdp_nav::test::ToolRun;
 
 const std::string kMaps = std::string(UAV_SOURCE_DIR) + "/maps/";
 
-std::string freshDirectory(const std::string& name)
-{
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("evaluate_tool_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir.string();
-}
-
 /// paper_room with few samples and runs; the cache in a private directory, shared by the tests of this file.
 ToolRun runEvaluate(const std::string& args)
 {
-  static const std::string cache = freshDirectory("cache");
+  static const std::string cache = freshTestDirectory("cache");
   return uav_mdp_nav::test::runTool(
       "evaluate", "--map " + kMaps + "paper_room.yaml --samples 200 --cache-dir " + cache + " " + args);
 }
@@ -60,7 +51,7 @@ nlohmann::json withoutTimings(nlohmann::json report)
 
 TEST(EvaluateTool, JsonFieldsAreConsistentAndTheCsvHasARowPerRun)
 {
-  const std::string dir = freshDirectory("files");
+  const std::string dir = freshTestDirectory("files");
   const ToolRun run = runEvaluate("--start 10 --goal 14 --runs 20 --threads 2 --calibration --csv " + dir +
                                   "/runs.csv --json " + dir + "/report.json");
   ASSERT_EQ(run.exit_code, 0) << run.err;
@@ -185,7 +176,7 @@ TEST(EvaluateTool, AFaultingRunIsCountedWithItsReasonAndTheOthersAreKept)
 // start state, and the phases the follower goes through.
 TEST(EvaluateTool, ATrajectoryRunIsRecordedStepByStep)
 {
-  const std::string dir = freshDirectory("trajectory");
+  const std::string dir = freshTestDirectory("trajectory");
   const ToolRun run = runEvaluate(
       "--start 10 --goal 14 --runs 3 --algorithms astar,mdp_r1 --trajectory-run 1 "
       "--trajectory-csv " +
@@ -248,7 +239,7 @@ TEST(EvaluateTool, BadInputIsNamed)
   expectError(uav_mdp_nav::test::runTool("evaluate", "--map /nonexistent.yaml --start 1 --goal 2"), "--map");
 
   // A map whose roadmap / markers are not beside it; then an unreachable goal (state 2 has no edge).
-  const std::string dir = freshDirectory("bad");
+  const std::string dir = freshTestDirectory("bad");
   std::filesystem::copy_file(kMaps + "paper_room.yaml", dir + "/room.yaml");
   std::filesystem::copy_file(kMaps + "paper_room.pgm", dir + "/paper_room.pgm");
   const std::string args = "--map " + dir + "/room.yaml --start 0 --goal 2 --samples 20 --no-cache ";

@@ -1,7 +1,5 @@
 // The plan tool as a user runs it: JSON fields, the cache reused by a second run (a restart), --no-cache, a
 // corrupt cache entry recomputed with a warning, --write-transitions, --export-mdp, and errors naming the id.
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -9,10 +7,12 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "temp_dir.h"
 #include "tool_runner.h"
 
 namespace
 {
+using uav_mdp_nav::test::freshTestDirectory;
 using uav_mdp_nav::test::ToolRun;
 
 ToolRun runPlan(const std::string& args)
@@ -21,18 +21,11 @@ ToolRun runPlan(const std::string& args)
   return uav_mdp_nav::test::runTool("plan", "--map " + maps + "paper_room.yaml --roadmap " + maps +
                                                 "paper_room_roadmap.yaml --samples 40 --threads 1 " + args);
 }
-
-std::string freshDirectory(const std::string& name)
-{
-  const auto dir = std::filesystem::temp_directory_path() / ("plan_tool_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  return dir.string();
-}
 }  // namespace
 
 TEST(PlanTool, AllAlgorithmsAsJsonAndTheCacheIsReusedAfterARestart)
 {
-  const std::string cache = freshDirectory("cache");
+  const std::string cache = freshTestDirectory("cache");
   const ToolRun first = runPlan("--start 10 --goal 14 --algorithm all --json --cache-dir " + cache);
   ASSERT_EQ(first.exit_code, 0) << first.err;
   const nlohmann::json report = nlohmann::json::parse(first.out);
@@ -87,7 +80,7 @@ TEST(PlanTool, AllAlgorithmsAsJsonAndTheCacheIsReusedAfterARestart)
 
 TEST(PlanTool, WritesTransitionsAndTheMdp)
 {
-  const std::string dir = freshDirectory("files");
+  const std::string dir = freshTestDirectory("files");
   std::filesystem::create_directories(dir);
   const ToolRun run = runPlan("--start 0 --goal 15 --algorithm mdp_r2 --no-cache --write-transitions " + dir +
                               "/rm.yaml --export-mdp " + dir + "/mdp.json");
@@ -127,7 +120,7 @@ TEST(PlanTool, BadRequestsNameTheProblem)
 TEST(PlanTool, EkfBeliefModelWithTheMarkerMap)
 {
   const std::string maps = std::string(UAV_SOURCE_DIR) + "/maps/";
-  const std::string cache = freshDirectory("ekf");
+  const std::string cache = freshTestDirectory("ekf");
   const ToolRun ekf = runPlan("--start 10 --goal 14 --algorithm mdp_r1 --json --belief-model ekf --markers " + maps +
                               "paper_room_markers.yaml --cache-dir " + cache);
   ASSERT_EQ(ekf.exit_code, 0) << ekf.err;
@@ -170,7 +163,7 @@ TEST(PlanTool, EkfBeliefModelWithTheMarkerMap)
 TEST(PlanTool, EkfMeasuredHopStart)
 {
   const std::string maps = std::string(UAV_SOURCE_DIR) + "/maps/";
-  const std::string cache = freshDirectory("hop_start");
+  const std::string cache = freshTestDirectory("hop_start");
   const std::string flags =
       "--start 10 --goal 14 --algorithm mdp_r1 --json --belief-model ekf "
       "--ekf-hop-start measured --markers " +

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "temp_dir.h"
 #include "tool_runner.h"
 
 namespace
@@ -37,8 +38,9 @@ std::string source(const std::string& relative)
 
 TEST(ControllerCompareTool, PaperFig34Case)
 {
-  const auto csv = std::filesystem::temp_directory_path() / "uav_controller_compare_test.csv";
-  const ToolRun run = runTool("controller_compare", "--start 0,0,1.5 --target 1,4,0 --csv " + csv.string());
+  const uav_mdp_nav::test::TempDir dir("uav_controller_compare_test");
+  const std::string csv = dir.file("compare.csv");
+  const ToolRun run = runTool("controller_compare", "--start 0,0,1.5 --target 1,4,0 --csv " + csv);
   ASSERT_EQ(run.exit_code, 0) << run.out;
   const nlohmann::json result = jsonOf(run);
   EXPECT_LT(result["switching"]["final_heading_error_rad"].get<double>(), 0.02);
@@ -89,9 +91,10 @@ TEST(RoadmapTool, RejectsARoadmapOnTheWrongMap)
 
 TEST(RoadmapTool, SameSeedReproducesTheShippedCorridorRoadmap)
 {
-  const auto out = std::filesystem::temp_directory_path() / "uav_corridor_rebuilt.yaml";
+  const uav_mdp_nav::test::TempDir dir("uav_roadmap_tool_test");
+  const std::string out = dir.file("corridor_rebuilt.yaml");
   const ToolRun run = runTool("roadmap_tool", "--map " + source("maps/corridor.yaml") +
-                                                  " --nodes 200 --seed 1 --planner prm --k 8 --out " + out.string());
+                                                  " --nodes 200 --seed 1 --planner prm --k 8 --out " + out);
   ASSERT_EQ(run.exit_code, 0) << run.out;
   const auto slurp = [](const std::filesystem::path& path)
   {
@@ -105,7 +108,9 @@ TEST(RoadmapTool, SameSeedReproducesTheShippedCorridorRoadmap)
 
 TEST(RoadmapTool, MissingMapIsAClearError)
 {
-  const ToolRun run = runTool("roadmap_tool", "--map /nonexistent/map.yaml --nodes 10 --out /tmp/x.yaml");
+  const uav_mdp_nav::test::TempDir dir("uav_roadmap_tool_test");
+  const ToolRun run =
+      runTool("roadmap_tool", "--map /nonexistent/map.yaml --nodes 10 --out " + dir.file("never_written.yaml"));
   EXPECT_NE(run.exit_code, 0);
   EXPECT_NE(run.out.find("/nonexistent/map.yaml"), std::string::npos) << run.out;
 }
