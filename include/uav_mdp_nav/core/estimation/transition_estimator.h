@@ -124,6 +124,30 @@ template <typename FlyRollout>
   }
 }
 
+/// One rollout of the Gauss-Markov / true-pose belief models: the closed loop of closed_loop.h, stopped at the first
+/// collision. Forced inline, with flyClosedLoop, so that the whole rollout compiles into the sampling loop (~8% fewer
+/// instructions per rollout than with flyClosedLoop called).
+template <typename FootprintChecker>
+struct ClosedLoopRollout
+{
+  const FootprintChecker& checker;
+  const Pose2D& start;
+  const Pose2D& target;
+  const ControllerParams& controller;
+  const ClosedLoopConfig& loop;
+  const NoisyUnicycle* motion;
+
+  [[gnu::always_inline]] ClosedLoopResult operator()(RandomSource& rng) const
+  {
+    const FootprintChecker& footprint = checker;
+    return flyClosedLoop(start, target, controller, loop, motion, &rng,
+                         [&footprint](double, const Pose2D& pose, const ControlOutput&)
+                         {
+                           return footprint.isFree(pose.x, pose.y);  // stop at the first collision
+                         });
+  }
+};
+
 /// The sampling loop for BeliefModel::Ekf: one EkfRollout (filter and buffers) flies every rollout of the hop.
 template <typename FootprintChecker>
 [[gnu::noinline]] void sampleEkfRollouts(const FootprintChecker& checker, const Hop& hop,
@@ -191,17 +215,8 @@ HopEstimate estimateHop(const FootprintChecker& checker, const Hop& hop, const T
   // Unconditionally (Exact was dispatched above): a condition here made GCC stop inlining flyClosedLoop into
   // this loop, ~6% fewer rollouts/s.
   loop.estimation_error = params.estimation_error;
-  detail::sampleRollouts(
-      hop, params, target, &motion,
-      [&](RandomSource& rng)
-      {
-        return flyClosedLoop(start, target, params.controller, loop, &motion, &rng,
-                             [&checker](double, const Pose2D& pose, const ControlOutput&)
-                             {
-                               return checker.isFree(pose.x, pose.y);  // stop at the first collision
-                             });
-      },
-      &estimate);
+  const detail::ClosedLoopRollout<FootprintChecker> rollout{checker, start, target, params.controller, loop, &motion};
+  detail::sampleRollouts(hop, params, target, &motion, rollout, &estimate);
   return estimate;
 }
 

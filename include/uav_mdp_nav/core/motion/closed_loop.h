@@ -48,11 +48,13 @@ struct ClosedLoopResult
 /// template: `visit(time_s, true_pose, control_output)` is called after each step, inlined, and returns false to
 /// stop the flight (a collision check, a recorder). `noise` and `rng` may be null for a noise-free flight. With
 /// config.estimation_error enabled (and an rng) the controller sees a belief = true pose + a Gauss-Markov error,
-/// while collisions, arrival distance and the visitor use the true pose.
+/// while collisions, arrival distance and the visitor use the true pose. Always inlined: the estimator's sampling loop
+/// calls it through the rollout it is given (transition_estimator.h), where GCC would not inline it on its own.
 template <typename Visitor>
-ClosedLoopResult flyClosedLoop(const Pose2D& start, const Pose2D& target, const ControllerParams& params,
-                               const ClosedLoopConfig& config, const NoisyUnicycle* noise, RandomSource* rng,
-                               Visitor&& visit)
+[[gnu::always_inline]] inline ClosedLoopResult flyClosedLoop(const Pose2D& start, const Pose2D& target,
+                                                             const ControllerParams& params,
+                                                             const ClosedLoopConfig& config, const NoisyUnicycle* noise,
+                                                             RandomSource* rng, Visitor&& visit)
 {
   const bool with_belief_error = config.estimation_error.enabled() && rng != nullptr;
   GaussMarkovPoseError belief_error(config.estimation_error, config.dt_s);
