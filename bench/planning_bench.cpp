@@ -16,19 +16,16 @@
 #include "uav_mdp_nav/core/planning/random_geometric_graph.h"
 #include "uav_mdp_nav/core/planning/roadmap_graph.h"
 #include "uav_mdp_nav/core/estimation/transition_estimator.h"
+#include "paper_room.h"
 
 namespace
 {
 using namespace uav_mdp_nav::core;
 
-struct PaperRoom
+/// paper_room as the tests load it (test/support/paper_room.h), with its directed hops.
+struct PaperRoom : uav_mdp_nav::test::PaperRoom
 {
-  OccupancyMap map = OccupancyMap::loadFromYaml(std::string(UAV_SOURCE_DIR) + "/maps/paper_room.yaml");
-  DistanceFieldChecker field{map};
-  Roadmap roadmap = Roadmap::load(std::string(UAV_SOURCE_DIR) + "/maps/paper_room_roadmap.yaml");
   std::vector<Hop> hops = directedHops(roadmap);
-  std::shared_ptr<const MarkerMap> markers = std::make_shared<const MarkerMap>(
-      MarkerMap::loadYaml(std::string(UAV_SOURCE_DIR) + "/maps/paper_room_markers.yaml"));
 
   /// The estimator with the EKF in every rollout, walls hiding markers.
   TransitionEstimatorParams ekfParams() const

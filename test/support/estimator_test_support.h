@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstddef>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -26,6 +28,19 @@ struct Corridor
   double half_width;
   bool isFree(double, double y) const { return std::abs(y) < half_width; }
 };
+
+/// The estimate of the hop from -> to; throws std::runtime_error naming the hop when there is none.
+inline const HopEstimate& estimateOf(const std::vector<HopEstimate>& estimates, int from, int to)
+{
+  for (const HopEstimate& e : estimates)
+  {
+    if (e.from == from && e.to == to)
+    {
+      return e;
+    }
+  }
+  throw std::runtime_error("no hop " + std::to_string(from) + " -> " + std::to_string(to));
+}
 
 /// Three markers on a wall across the end of a corridor along x (x = 3.8), facing back down it (-x): in view all
 /// along a hop from (0, 0) to (3, 0).

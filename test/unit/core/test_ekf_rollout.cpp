@@ -42,17 +42,6 @@ TransitionEstimatorParams ekfParams(std::shared_ptr<const MarkerMap> markers)
   return params;
 }
 
-const HopEstimate& find(const std::vector<HopEstimate>& estimates, int from, int to)
-{
-  for (const HopEstimate& e : estimates)
-  {
-    if (e.from == from && e.to == to)
-    {
-      return e;
-    }
-  }
-  throw std::runtime_error("no hop " + std::to_string(from) + " -> " + std::to_string(to));
-}
 }  // namespace
 
 TEST(EkfRollout, BeliefModelNamesRoundTrip)
@@ -283,8 +272,8 @@ TEST(EkfRollout, PaperRoomBlindTheWestGapIsBelowTheMiddleGapWithMarkersBothAreSa
   blind.ekf_rollout.initial_heading_std_rad = 0.03;
   const std::vector<HopEstimate> estimates = estimateTransitions(field, hops, blind);
   // Both hops of a crossing count: successes of the pair out of 2 x samples.
-  const int west = find(estimates, 8, 12).successes + find(estimates, 12, 14).successes;
-  const int middle = find(estimates, 9, 27).successes + find(estimates, 27, 16).successes;
+  const int west = estimateOf(estimates, 8, 12).successes + estimateOf(estimates, 12, 14).successes;
+  const int middle = estimateOf(estimates, 9, 27).successes + estimateOf(estimates, 27, 16).successes;
   double west_low, west_high, middle_low, middle_high;
   wilsonInterval(west, 2 * blind.samples, 1.96, &west_low, &west_high);
   wilsonInterval(middle, 2 * blind.samples, 1.96, &middle_low, &middle_high);
@@ -298,7 +287,7 @@ TEST(EkfRollout, PaperRoomBlindTheWestGapIsBelowTheMiddleGapWithMarkersBothAreSa
   {
     EXPECT_GE(e.probability, 0.98) << e.from << " -> " << e.to;
   }
-  EXPECT_GT(find(seen, 8, 12).probability, find(estimates, 8, 12).probability);
+  EXPECT_GT(estimateOf(seen, 8, 12).probability, estimateOf(estimates, 8, 12).probability);
 }
 
 TEST(EkfRollout, ValidationNamesTheField)

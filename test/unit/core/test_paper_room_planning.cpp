@@ -11,6 +11,7 @@
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/planning/planner.h"
 #include "uav_mdp_nav/core/planning/roadmap_graph.h"
+#include "estimator_test_support.h"
 #include "paper_room.h"
 
 namespace
@@ -18,18 +19,6 @@ namespace
 using namespace uav_mdp_nav::core;
 using uav_mdp_nav::test::PaperRoom;
 using uav_mdp_nav::test::paperRoom;
-
-const HopEstimate& find(const std::vector<HopEstimate>& estimates, int from, int to)
-{
-  for (const HopEstimate& e : estimates)
-  {
-    if (e.from == from && e.to == to)
-    {
-      return e;
-    }
-  }
-  throw std::runtime_error("no hop " + std::to_string(from) + " -> " + std::to_string(to));
-}
 }  // namespace
 
 TEST(PaperRoomPlanning, WithoutTheBeliefErrorEveryHopIsCertain)
@@ -57,9 +46,9 @@ TEST(PaperRoomPlanning, PessimisticBeliefErrorGradesTheCrossingsAndTheMdpsAvoidT
   params.estimation_error.correlation_time_s = 3.0;
   const std::vector<HopEstimate> estimates = estimateTransitions(room.field, directedHops(room.roadmap), params);
   // Into the west gap (12), the middle gap (27), the east passage (13): narrower is riskier, beyond the intervals.
-  const HopEstimate& west = find(estimates, 8, 12);
-  const HopEstimate& middle = find(estimates, 9, 27);
-  const HopEstimate& east = find(estimates, 11, 13);
+  const HopEstimate& west = estimateOf(estimates, 8, 12);
+  const HopEstimate& middle = estimateOf(estimates, 9, 27);
+  const HopEstimate& east = estimateOf(estimates, 11, 13);
   EXPECT_LT(west.ci95_high, middle.ci95_low);
   EXPECT_LE(middle.probability, east.probability);
 

@@ -2,25 +2,16 @@
 #include <gtest/gtest.h>
 
 #include "uav_mdp_nav/core/visualization/policy_arrows.h"
+#include "roadmap_test_support.h"
 
 namespace
 {
 using namespace uav_mdp_nav::core;
-
-Roadmap threeStates()
-{
-  Roadmap roadmap;
-  roadmap.addNode(4, 0.0, 0.0);
-  roadmap.addNode(7, 2.0, 0.0);
-  roadmap.addNode(9, 2.0, 2.0);
-  roadmap.addEdge(4, 7);
-  roadmap.addEdge(7, 9);
-  return roadmap;
-}
+using uav_mdp_nav::test::threeStateRoadmap;
 
 TEST(PolicyArrows, AnArrowPerStateTowardsItsNextState)
 {
-  const PolicyArrows a = policyArrows(threeStates(), {4, 7, 9}, {7, 9, -1}, 9);
+  const PolicyArrows a = policyArrows(threeStateRoadmap(), {4, 7, 9}, {7, 9, -1}, 9);
   ASSERT_TRUE(a.error.empty());
   ASSERT_EQ(a.arrows.size(), 2u);
   EXPECT_EQ(a.arrows[0].from, 4);
@@ -37,7 +28,7 @@ TEST(PolicyArrows, AnArrowPerStateTowardsItsNextState)
 TEST(PolicyArrows, UnknownIdsAreSkippedAndListedOnce)
 {
   // 12 and 99 are not states; 99 appears as a state, a next state and the goal.
-  const PolicyArrows a = policyArrows(threeStates(), {4, 12, 99, 7, 9}, {99, 4, 7, 9, 9}, 99);
+  const PolicyArrows a = policyArrows(threeStateRoadmap(), {4, 12, 99, 7, 9}, {99, 4, 7, 9, 9}, 99);
   ASSERT_EQ(a.arrows.size(), 1u);  // 7 -> 9 only; 9 -> 9 draws nothing
   EXPECT_EQ(a.arrows[0].from, 7);
   EXPECT_EQ(a.unknown_ids, (std::vector<int>{12, 99}));
@@ -46,14 +37,14 @@ TEST(PolicyArrows, UnknownIdsAreSkippedAndListedOnce)
 
 TEST(PolicyArrows, MismatchedSizesAreAnError)
 {
-  const PolicyArrows a = policyArrows(threeStates(), {4, 7, 9}, {7, 9}, 9);
+  const PolicyArrows a = policyArrows(threeStateRoadmap(), {4, 7, 9}, {7, 9}, 9);
   EXPECT_EQ(a.error, "policy has 3 states but 2 next_states");
   EXPECT_TRUE(a.arrows.empty());
 }
 
 TEST(PolicyArrows, NoGoalIsNotAnUnknownId)
 {
-  const PolicyArrows a = policyArrows(threeStates(), {4}, {-1}, -1);
+  const PolicyArrows a = policyArrows(threeStateRoadmap(), {4}, {-1}, -1);
   EXPECT_TRUE(a.arrows.empty());
   EXPECT_TRUE(a.unknown_ids.empty());
   EXPECT_FALSE(a.has_goal);

@@ -5,21 +5,12 @@
 #include <gtest/gtest.h>
 
 #include "uav_mdp_nav/ros/plan_conversions.h"
+#include "roadmap_test_support.h"
 
 namespace
 {
 using namespace uav_mdp_nav;
-
-core::Roadmap threeStates()
-{
-  core::Roadmap roadmap;
-  roadmap.addNode(4, 0.0, 0.0);
-  roadmap.addNode(7, 2.0, 0.0);
-  roadmap.addNode(9, 2.0, 2.0);
-  roadmap.addEdge(4, 7);
-  roadmap.addEdge(7, 9);
-  return roadmap;
-}
+using uav_mdp_nav::test::threeStateRoadmap;
 
 core::PlanResult pathFourSevenNine()
 {
@@ -82,7 +73,7 @@ TEST(PlanConversions, ResponseAndPolicyCarryTheWholePlan)
 
 TEST(PlanConversions, PathPosesFaceTheNextState)
 {
-  const nav_msgs::Path path = toPathMsg(pathFourSevenNine(), threeStates(), "map");
+  const nav_msgs::Path path = toPathMsg(pathFourSevenNine(), threeStateRoadmap(), "map");
   ASSERT_EQ(path.poses.size(), 3u);
   EXPECT_EQ(path.header.frame_id, "map");
   EXPECT_DOUBLE_EQ(path.poses[1].pose.position.x, 2.0);
@@ -95,7 +86,8 @@ TEST(PlanConversions, HopsRedToGreenShiftedToTheirRightAndThePathHighlighted)
 {
   const std::vector<core::HopEstimate> estimates = {hop(4, 7, 1.0), hop(7, 4, 0.0), hop(7, 9, 0.25), hop(9, 7, 0.75),
                                                     hop(4, 99, 1.0)};  // 99: unknown, skipped
-  const visualization_msgs::MarkerArray markers = transitionMarkers(threeStates(), estimates, {4, 7, 9}, "map", 0.04);
+  const visualization_msgs::MarkerArray markers =
+      transitionMarkers(threeStateRoadmap(), estimates, {4, 7, 9}, "map", 0.04);
   ASSERT_EQ(markers.markers.size(), 2u);
   const visualization_msgs::Marker& hops = markers.markers[0];
   EXPECT_EQ(hops.ns, "hops");
@@ -113,6 +105,6 @@ TEST(PlanConversions, HopsRedToGreenShiftedToTheirRightAndThePathHighlighted)
   EXPECT_EQ(path.ns, "path");
   EXPECT_EQ(path.action, visualization_msgs::Marker::ADD);
   EXPECT_EQ(path.points.size(), 3u);
-  EXPECT_EQ(transitionMarkers(threeStates(), estimates, {}, "map").markers[1].action,
+  EXPECT_EQ(transitionMarkers(threeStateRoadmap(), estimates, {}, "map").markers[1].action,
             visualization_msgs::Marker::DELETE);
 }
