@@ -8,7 +8,6 @@ import math
 import signal
 import subprocess
 import sys
-import threading
 import time
 import unittest
 
@@ -20,6 +19,7 @@ from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Log
 from std_msgs.msg import Empty
 
+from recorder import Recorder
 from rostest_helpers import run_node, wait_for, wrap, yaw_of
 
 NODE = "/bebop_adapter"
@@ -46,27 +46,6 @@ def driver_odometry(stamp_s, x, y, yaw, vx, vy):
     m.twist.twist.linear.x = vx
     m.twist.twist.linear.y = vy
     return m
-
-
-class Recorder:
-    """Keeps every message of a topic with its wall receipt time."""
-
-    def __init__(self, topic, msg_type):
-        self.lock = threading.Lock()
-        self.messages = []
-        self.sub = rospy.Subscriber(topic, msg_type, self.on_message, queue_size=200)
-
-    def on_message(self, msg):
-        with self.lock:
-            self.messages.append((time.time(), msg))
-
-    def since(self, t):
-        with self.lock:
-            return [m for (r, m) in self.messages if r >= t]
-
-    def count(self):
-        with self.lock:
-            return len(self.messages)
 
 
 class BebopAdapterTest(unittest.TestCase):
@@ -219,7 +198,7 @@ class BebopAdapterTest(unittest.TestCase):
             for _ in range(30):
                 cmd_pub.publish(twist(0.2, 0.0))
                 time.sleep(0.05)
-            self.assertTrue(wait_for(lambda: commands.messages and commands.messages[-1][1].linear.x > 0.0, 10.0))
+            self.assertTrue(wait_for(lambda: commands.count() and commands.latest().linear.x > 0.0, 10.0))
             self.assertEqual(lands.count(), 0)
             proc.send_signal(signal.SIGINT)  # what roslaunch sends on Ctrl-C
             output = proc.communicate(timeout=30)[0].decode(errors="replace")
@@ -230,7 +209,7 @@ class BebopAdapterTest(unittest.TestCase):
         self.assertTrue(wait_for(lambda: lands.count() > 0, 10.0), "no bebop/land: " + output)
         self.assertEqual(lands.count(), 1)
         self.assertEqual(takeoffs.count(), 1)
-        last = commands.messages[-1][1]
+        last = commands.latest()
         self.assertEqual((last.linear.x, last.angular.z), (0.0, 0.0))
         self.assertIn("sent the zero command and " + ns + "/bebop/land", output)
 

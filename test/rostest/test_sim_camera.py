@@ -2,13 +2,13 @@
 """rostest: unicycle_sim's camera publishes mono8 640x480 images with a matching camera_info (K, P, zero
 distortion, frame camera), stamped on the camera period of sim time, with the markers in view drawn."""
 import sys
-import threading
 import unittest
 
 import rospy
 import rostest
 from sensor_msgs.msg import CameraInfo, Image
 
+from recorder import Recorder
 from rostest_helpers import wait_for
 
 
@@ -16,25 +16,12 @@ class SimCameraTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("test_sim_camera")
-        cls.lock = threading.Lock()
-        cls.images = []
-        cls.infos = []
-        rospy.Subscriber("/camera/image_raw", Image, cls.on_image, queue_size=50)
-        rospy.Subscriber("/camera/camera_info", CameraInfo, cls.on_info, queue_size=50)
-        assert wait_for(lambda: len(cls.images) >= 30 and len(cls.infos) >= 30, 120.0), "too few frames"
-
-    @classmethod
-    def on_image(cls, msg):
-        with cls.lock:
-            cls.images.append(msg)
-
-    @classmethod
-    def on_info(cls, msg):
-        with cls.lock:
-            cls.infos.append(msg)
+        cls.images = Recorder("/camera/image_raw", Image, queue_size=50)
+        cls.infos = Recorder("/camera/camera_info", CameraInfo, queue_size=50)
+        assert wait_for(lambda: cls.images.count() >= 30 and cls.infos.count() >= 30, 120.0), "too few frames"
 
     def test_camera_info_carries_the_intrinsics(self):
-        info = self.infos[-1]
+        info = self.infos.latest()
         self.assertEqual((info.width, info.height), (640, 480))
         self.assertEqual(info.header.frame_id, "camera")
         self.assertEqual(list(info.K), [530.0, 0.0, 319.5, 0.0, 530.0, 239.5, 0.0, 0.0, 1.0])
@@ -42,9 +29,8 @@ class SimCameraTest(unittest.TestCase):
         self.assertTrue(all(d == 0.0 for d in info.D))
 
     def test_images_are_mono8_stamped_on_the_camera_period(self):
-        with self.lock:
-            images = list(self.images)
-            info_stamps = {i.header.stamp for i in self.infos}
+        images = self.images.values()
+        info_stamps = {i.header.stamp for i in self.infos.values()}
         for image in images:
             self.assertEqual(image.encoding, "mono8")
             self.assertEqual((image.width, image.height, image.step), (640, 480, 640))
@@ -59,7 +45,7 @@ class SimCameraTest(unittest.TestCase):
         self.assertTrue(set(i.header.stamp for i in images[-10:]) <= info_stamps, "image without its camera_info")
 
     def test_markers_in_view_are_drawn(self):
-        image = self.images[-1]
+        image = self.images.latest()
         pixels = bytearray(image.data)
         # The background is grey (100 floor, 140 wall); ArUco bitmaps add black cells and the white quiet zone.
         dark = sum(1 for v in pixels if v < 50)

@@ -4,7 +4,6 @@ markers in view, their range and bearing around the true values within the eq. 6
 images."""
 import math
 import sys
-import threading
 import unittest
 
 import rospkg
@@ -14,6 +13,7 @@ import yaml
 from nav_msgs.msg import Odometry
 from uav_mdp_nav.msg import MarkerObservationArray
 
+from recorder import Recorder
 from rostest_helpers import wait_for, wrap, yaw_of
 
 
@@ -21,31 +21,17 @@ class SimIdealObservationsTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("test_sim_ideal_observations")
-        cls.lock = threading.Lock()
-        cls.arrays = []
-        cls.truth = None
         path = rospkg.RosPack().get_path("uav_mdp_nav") + "/maps/paper_room_markers.yaml"
         with open(path) as f:
             cls.markers = {m["id"]: m for m in yaml.safe_load(f)["markers"]}
-        rospy.Subscriber("/markers/observations", MarkerObservationArray, cls.on_observations, queue_size=50)
-        rospy.Subscriber("/ground_truth/odom", Odometry, cls.on_truth)
-        assert wait_for(lambda: len(cls.arrays) >= 30 and cls.truth is not None, 120.0), "too few observations"
-
-    @classmethod
-    def on_observations(cls, msg):
-        with cls.lock:
-            cls.arrays.append(msg)
-
-    @classmethod
-    def on_truth(cls, msg):
-        with cls.lock:
-            cls.truth = msg
+        cls.arrays = Recorder("/markers/observations", MarkerObservationArray, queue_size=50)
+        cls.truth = Recorder("/ground_truth/odom", Odometry)
+        assert wait_for(lambda: cls.arrays.count() >= 30 and cls.truth.count() > 0, 120.0), "too few observations"
 
     def test_observations_of_the_markers_in_view_within_their_covariance(self):
-        p = self.truth.pose.pose  # the drone hovers: no cmd_vel
+        p = self.truth.latest().pose.pose  # the drone hovers: no cmd_vel
         x, y, theta = p.position.x, p.position.y, yaw_of(p.orientation)
-        with self.lock:
-            arrays = list(self.arrays)
+        arrays = self.arrays.values()
         seen = set()
         normalized = []
         for array in arrays:
@@ -70,8 +56,7 @@ class SimIdealObservationsTest(unittest.TestCase):
         self.assertNotIn("/camera/image_raw", topics)
 
     def test_published_at_the_camera_rate(self):
-        with self.lock:
-            stamps = [a.header.stamp.to_sec() for a in self.arrays]
+        stamps = [a.header.stamp.to_sec() for a in self.arrays.values()]
         periods = [b - a for a, b in zip(stamps, stamps[1:])]
         self.assertGreaterEqual(sum(abs(p - 0.1) < 0.015 for p in periods), 0.9 * len(periods), periods)
 
