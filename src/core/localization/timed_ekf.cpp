@@ -218,13 +218,15 @@ TimedInputResult TimedEkf::predictTo(double time_s)
   return {};
 }
 
+TimedInputResult TimedEkf::checkVelocityInput(double time_s, const Velocity2D& velocity, const char* what) const
+{
+  const TimedInputResult value = checkVelocity(velocity, what);
+  return value.used() ? checkStamp(time_s, what) : value;
+}
+
 TimedInputResult TimedEkf::addVelocityReading(double time_s, const Velocity2D& velocity)
 {
-  TimedInputResult result = checkVelocity(velocity, "velocity reading");
-  if (result.used())
-  {
-    result = checkStamp(time_s, "velocity reading");
-  }
+  TimedInputResult result = checkVelocityInput(time_s, velocity, "velocity reading");
   if (!result.used())
   {
     return result;
@@ -253,11 +255,7 @@ TimedInputResult TimedEkf::addVelocityReading(double time_s, const Velocity2D& v
 
 TimedInputResult TimedEkf::addVelocityCommand(double time_s, const Velocity2D& velocity)
 {
-  TimedInputResult result = checkVelocity(velocity, "velocity command");
-  if (result.used())
-  {
-    result = checkStamp(time_s, "velocity command");
-  }
+  TimedInputResult result = checkVelocityInput(time_s, velocity, "velocity command");
   if (!result.used())
   {
     return result;

@@ -114,6 +114,8 @@ public:
 private:
   /// Used when an input stamped time_s may be used, else Stale or Invalid and why.
   TimedInputResult checkStamp(double time_s, const char* what) const;
+  /// Invalid naming a non-finite velocity field, else checkStamp.
+  TimedInputResult checkVelocityInput(double time_s, const Velocity2D& velocity, const char* what) const;
   static std::string predictFilter(EkfLocalizer& ekf, const Velocity2D& velocity, double dt, double max_step_s);
   /// Back to the start of the reading period, then predicts over it with velocity, re-fusing its observations;
   /// the part of it before uncovered_until_s (readings lost) as unknown motion.
