@@ -8,15 +8,19 @@ import rospy
 
 class Recorder:
     """Subscribes to topic and keeps each message, or convert(message) when convert is given, with the wall time it
-    arrived (the tests wait on wall-clock deadlines, sim time may run at any speed)."""
+    arrived (the tests wait on wall-clock deadlines, sim time may run at any speed); with accept, only the messages
+    for which accept(message) is true."""
 
-    def __init__(self, topic, msg_type, convert=None, queue_size=200, **subscriber_args):
+    def __init__(self, topic, msg_type, convert=None, accept=None, queue_size=200, **subscriber_args):
         self.lock = threading.Lock()
         self._convert = convert
+        self._accept = accept
         self._entries = []  # (wall receipt time, value)
         self.sub = rospy.Subscriber(topic, msg_type, self._on_message, queue_size=queue_size, **subscriber_args)
 
     def _on_message(self, msg):
+        if self._accept is not None and not self._accept(msg):
+            return
         value = msg if self._convert is None else self._convert(msg)
         with self.lock:
             self._entries.append((time.time(), value))

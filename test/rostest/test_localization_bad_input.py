@@ -8,7 +8,6 @@ import os
 import shutil
 import sys
 import tempfile
-import threading
 import unittest
 
 import rospkg
@@ -20,6 +19,7 @@ from rosgraph_msgs.msg import Log
 from sensor_msgs.msg import CameraInfo, Image
 from uav_mdp_nav.msg import MarkerObservation, MarkerObservationArray
 
+from recorder import Recorder
 from rostest_helpers import run_node, wait_for
 
 MARKERS = rospkg.RosPack().get_path("uav_mdp_nav") + "/maps/paper_room_markers.yaml"
@@ -39,53 +39,31 @@ class LocalizationBadInputTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("test_localization_bad_input")
-        cls.lock = threading.Lock()
-        cls.beliefs = []
-        cls.logs = []
-        cls.detector_outputs = []
         cls.odom_pub = rospy.Publisher("/odom", Odometry, queue_size=10)
         cls.obs_pub = rospy.Publisher("/markers/observations", MarkerObservationArray, queue_size=10)
         cls.image_pub = rospy.Publisher("/camera/image_raw", Image, queue_size=10)
         cls.info_pub = rospy.Publisher("/camera/camera_info", CameraInfo, queue_size=1, latch=True)
-        rospy.Subscriber("/belief", PoseWithCovarianceStamped, cls.on_belief)
-        cls.rosout_sub = rospy.Subscriber("/rosout", Log, cls.on_log, queue_size=200)
-        rospy.Subscriber("/markers/observations", MarkerObservationArray, cls.on_observations)
-        assert wait_for(lambda: cls.beliefs, 60.0), "no belief"
+        cls.beliefs = Recorder("/belief", PoseWithCovarianceStamped)
+        cls.logs = Recorder("/rosout", Log)
+        cls.detector_outputs = Recorder("/markers/observations", MarkerObservationArray,
+                                        accept=lambda m: m.header.frame_id == "detector_test")
+        assert wait_for(lambda: cls.beliefs.count(), 60.0), "no belief"
         assert wait_for(lambda: cls.odom_pub.get_num_connections() > 0 and cls.obs_pub.get_num_connections() > 0 and
                         cls.image_pub.get_num_connections() > 0, 30.0), "nodes not subscribed"
         # The nodes' log messages only reach the test once it is connected to each node's /rosout publisher.
-        assert wait_for(lambda: cls.rosout_sub.get_num_connections() >= 3, 30.0), "not connected to the nodes' logs"
-
-    @classmethod
-    def on_belief(cls, msg):
-        with cls.lock:
-            cls.beliefs.append(msg)
-
-    @classmethod
-    def on_log(cls, msg):
-        with cls.lock:
-            cls.logs.append(msg)
-
-    @classmethod
-    def on_observations(cls, msg):
-        if msg.header.frame_id == "detector_test":
-            with cls.lock:
-                cls.detector_outputs.append(msg)
+        assert wait_for(lambda: cls.logs.sub.get_num_connections() >= 3, 30.0), "not connected to the nodes' logs"
 
     def logged(self, node, *words):
         """True once node logged a message containing every word."""
-        with self.lock:
-            return any(log.name == node and all(w in log.msg for w in words) for log in self.logs)
+        return any(log.name == node and all(w in log.msg for w in words) for log in self.logs.values())
 
     def belief_count(self):
-        with self.lock:
-            return len(self.beliefs)
+        return self.beliefs.count()
 
     def assert_beliefs_finite_and_going_on(self):
         before = self.belief_count()
         self.assertTrue(wait_for(lambda: self.belief_count() > before + 5, 30.0), "the belief stopped")
-        with self.lock:
-            recent = self.beliefs[-20:]
+        recent = self.beliefs.values()[-20:]
         for b in recent:
             values = [b.pose.pose.position.x, b.pose.pose.position.y, b.pose.pose.orientation.z,
                       b.pose.pose.orientation.w] + list(b.pose.covariance)
@@ -132,8 +110,7 @@ class LocalizationBadInputTest(unittest.TestCase):
             rospy.sleep(0.2)
         self.assertTrue(wait_for(lambda: self.logged("/ekf_localization", "id 42", "marker map"), 30.0))
         rospy.sleep(1.0)
-        with self.lock:
-            reports = [log for log in self.logs if log.name == "/ekf_localization" and "id 42" in log.msg]
+        reports = [log for log in self.logs.values() if log.name == "/ekf_localization" and "id 42" in log.msg]
         self.assertEqual(len(reports), 1, "reported %d times" % len(reports))
         self.assert_beliefs_finite_and_going_on()
 
@@ -148,8 +125,7 @@ class LocalizationBadInputTest(unittest.TestCase):
         self.assertTrue(wait_for(lambda: self.logged("/ekf_localization", "stale observation"), 30.0))
 
     def detector_output_count(self):
-        with self.lock:
-            return len(self.detector_outputs)
+        return self.detector_outputs.count()
 
     def publish_test_image(self, **fields):
         image = Image(**fields)
@@ -207,9 +183,9 @@ class LocalizationBadInputTest(unittest.TestCase):
         self.assertTrue(wait_for(lambda: self.logged("/aruco_detector", "ignoring camera_info", "K[0] (fx)"), 30.0))
         # A usable (blank) frame is still processed: an empty observation array with its stamp and frame.
         good = self.publish_test_image(**self.good_image())
-        self.assertTrue(wait_for(lambda: self.detector_outputs, 30.0), "the detector stopped after bad input")
-        self.assertEqual(self.detector_outputs[-1].header.stamp, good.header.stamp)
-        self.assertEqual(len(self.detector_outputs[-1].observations), 0)
+        self.assertTrue(wait_for(lambda: self.detector_outputs.count(), 30.0), "the detector stopped after bad input")
+        self.assertEqual(self.detector_outputs.latest().header.stamp, good.header.stamp)
+        self.assertEqual(len(self.detector_outputs.latest().observations), 0)
 
     def test_invalid_parameters_refuse_to_start_and_name_the_parameter(self):
         cases = [
