@@ -193,6 +193,7 @@ if(benchmark_FOUND)
     target_link_libraries(${name} uav_mdp_nav_core benchmark::benchmark)
     target_compile_options(${name} PRIVATE ${UAV_WARNINGS})
     target_compile_definitions(${name} PRIVATE UAV_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test/support)  # the paper_room fixture
     set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
   endfunction()
   uav_add_benchmark(bench_closed_loop bench/closed_loop_bench.cpp)

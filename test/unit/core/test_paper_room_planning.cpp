@@ -11,34 +11,19 @@
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/planning/planner.h"
 #include "uav_mdp_nav/core/planning/roadmap_graph.h"
+#include "estimator_test_support.h"
+#include "paper_room.h"
 
 namespace
 {
 using namespace uav_mdp_nav::core;
-
-struct PaperRoom
-{
-  OccupancyMap map = OccupancyMap::loadFromYaml(std::string(UAV_SOURCE_DIR) + "/maps/paper_room.yaml");
-  DistanceFieldChecker field{map};
-  Roadmap roadmap = Roadmap::load(std::string(UAV_SOURCE_DIR) + "/maps/paper_room_roadmap.yaml");
-};
-
-const HopEstimate& find(const std::vector<HopEstimate>& estimates, int from, int to)
-{
-  for (const HopEstimate& e : estimates)
-  {
-    if (e.from == from && e.to == to)
-    {
-      return e;
-    }
-  }
-  throw std::runtime_error("no hop " + std::to_string(from) + " -> " + std::to_string(to));
-}
+using uav_mdp_nav::test::PaperRoom;
+using uav_mdp_nav::test::paperRoom;
 }  // namespace
 
 TEST(PaperRoomPlanning, WithoutTheBeliefErrorEveryHopIsCertain)
 {
-  const PaperRoom room;
+  const PaperRoom& room = paperRoom();
   TransitionEstimatorParams params;
   params.samples = 200;
   params.estimation_error = EstimationErrorParams{};
@@ -54,16 +39,16 @@ TEST(PaperRoomPlanning, WithoutTheBeliefErrorEveryHopIsCertain)
 // so only what holds whatever it picks is asserted: R1 >= R2 >= A* in success, A* <= R2 <= R1 in time.
 TEST(PaperRoomPlanning, PessimisticBeliefErrorGradesTheCrossingsAndTheMdpsAvoidTheWestGap)
 {
-  const PaperRoom room;
+  const PaperRoom& room = paperRoom();
   TransitionEstimatorParams params;
   params.samples = 1000;
   params.estimation_error.position_std_m = 0.08;
   params.estimation_error.correlation_time_s = 3.0;
   const std::vector<HopEstimate> estimates = estimateTransitions(room.field, directedHops(room.roadmap), params);
   // Into the west gap (12), the middle gap (27), the east passage (13): narrower is riskier, beyond the intervals.
-  const HopEstimate& west = find(estimates, 8, 12);
-  const HopEstimate& middle = find(estimates, 9, 27);
-  const HopEstimate& east = find(estimates, 11, 13);
+  const HopEstimate& west = estimateOf(estimates, 8, 12);
+  const HopEstimate& middle = estimateOf(estimates, 9, 27);
+  const HopEstimate& east = estimateOf(estimates, 11, 13);
   EXPECT_LT(west.ci95_high, middle.ci95_low);
   EXPECT_LE(middle.probability, east.probability);
 
