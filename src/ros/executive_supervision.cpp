@@ -180,10 +180,11 @@ geometry_msgs::PoseWithCovarianceStamped ExecutiveSupervision::resetMessage(doub
   // The drone was held still since: the last good belief, with a covariance that covers the stop.
   const core::MissionSupervisorParams& p = supervisor_.params();
   const double position_variance = p.reinit_position_std_m * p.reinit_position_std_m;
-  msg.pose.covariance[0] = std::max(msg.pose.covariance[0], 0.0) + position_variance;
-  msg.pose.covariance[7] = std::max(msg.pose.covariance[7], 0.0) + position_variance;
-  msg.pose.covariance[35] =
-      std::max(msg.pose.covariance[35], 0.0) + p.reinit_heading_std_rad * p.reinit_heading_std_rad;
+  Eigen::Matrix3d covariance = planarCovarianceFromMsg(msg.pose.covariance);
+  covariance(0, 0) = std::max(covariance(0, 0), 0.0) + position_variance;
+  covariance(1, 1) = std::max(covariance(1, 1), 0.0) + position_variance;
+  covariance(2, 2) = std::max(covariance(2, 2), 0.0) + p.reinit_heading_std_rad * p.reinit_heading_std_rad;
+  msg.pose.covariance = planarCovarianceToMsg(covariance);
   return msg;
 }
 
