@@ -177,6 +177,7 @@ uav_add_tool(roadmap_tool src/tools/roadmap_tool.cpp)
 uav_add_tool(localization_eval src/tools/localization_eval.cpp)
 uav_add_tool(plan src/tools/plan.cpp)
 uav_add_tool(evaluate src/tools/evaluate.cpp)
+uav_add_tool(param_docs src/tools/param_docs.cpp)
 
 # ---------------------------------------------------------------- benchmarks (Google Benchmark)
 find_package(benchmark QUIET)
@@ -254,6 +255,8 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_policy_arrows test/unit/core/test_policy_arrows.cpp)
   uav_add_unit_test(test_mission_simulation test/unit/core/test_mission_simulation.cpp)
   uav_add_tool_test(test_evaluate_tool test/unit/tools/test_evaluate_tool.cpp evaluate)
+  uav_add_unit_test(test_param_fields test/unit/core/test_param_fields.cpp)
+  uav_add_tool_test(test_param_docs test/unit/tools/test_param_docs.cpp param_docs)
   # The documentation: README.md at most 300 lines, its docs/ paths and every relative link of the pages resolve,
   # a page per node and tool linked from the README. A Python unittest; rosunit writes the JUnit result.
   set(UAV_DOCS_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_docs.xml)

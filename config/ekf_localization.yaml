@@ -16,6 +16,8 @@ eta_v: 0.1
 eta_w: 0.1
 sigma_v: 0.0141
 sigma_w: 0.0141
+# When eq. 3's noise is drawn: per_step (a fresh draw every step, what the EKF's Q assumes) | per_rollout.
+noise_mode: per_step
 # Mahalanobis gate on each innovation: chi-square quantile with 2 dof (> 0; 9.21 = 99%). Larger ones are outliers.
 gate_chi2: 9.21
 # An input stamped earlier than the filter's time by more than this is stale and dropped with a warning (s, >= 0);

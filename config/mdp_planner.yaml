@@ -55,21 +55,12 @@ ekf_hop_start: fixed              # fixed: the four hop-start stds above as give
 ekf_hop_start_pilot_hops: 100     # measured: hops in the pilot (an evenly spaced subset), > 0
 ekf_hop_start_pilot_rollouts: 50  # measured: rollouts per pilot hop per round, > 0
 ekf_hop_start_pilot_rounds: 3     # measured: at most this many rounds (stops when no std changes by > 10%), > 0
-ekf_eta_v: 0.1                    # the filter's Q of eq. 4 (as config/ekf_localization.yaml), >= 0
-ekf_eta_w: 0.1
-ekf_sigma_v: 0.0141               # m/s, >= 0: motion noise + the readings' own noise
-ekf_sigma_w: 0.0141               # rad/s, >= 0
-ekf_gate_chi2: 9.21               # Mahalanobis gate (chi-square, 2 dof), > 0
 ekf_max_range_m: 4.0              # markers farther away are not observed (m), > 0
 ekf_half_fov_rad: 0.5431895762878278  # half the horizontal field of view (rad): atan2(320, 530), 640 px, f = 530 px
 ekf_max_incidence_rad: 1.396      # markers seen more obliquely are not observed (rad), (0, pi/2]
-# eq. 6 observation noise (the keys and defaults of config/aruco_detector.yaml)
-eta_range_per_m: 0.02             # range std per metre of range (unitless), >= 0
-eta_range_per_rad: 0.03           # range std per radian of incidence (m/rad), >= 0
-sigma_range_m: 0.01               # base range std (m), >= 0
-eta_bearing_per_m: 0.001          # bearing std per metre of range (rad/m), >= 0
-eta_bearing_per_rad: 0.002        # bearing std per radian of incidence (unitless), >= 0
-sigma_bearing_rad: 0.004          # base bearing std (rad), >= 0
+# The filter's Q, gate and time keeping are the EKF node's: its keys under ekf/ (the launch files load
+# config/ekf_localization.yaml there; unset: eq. 4's noise plus the readings' own, sigma 0.0141). eq. 6's observation
+# noise is the detector's: its keys under detector/ (config/aruco_detector.yaml). Both enter the cache key.
 
 # --- motion noise of eq. 4 in the rollouts: std = eta * |u| + sigma
 eta_v: 0.1                    # proportional part for V (unitless), >= 0
@@ -78,19 +69,9 @@ sigma_v: 0.01                 # base std of n_v (m/s), >= 0
 sigma_w: 0.01                 # base std of n_w (rad/s), >= 0
 noise_mode: per_step          # per_step (eq. 3: a draw every step) | per_rollout (Algorithm 1: one per rollout)
 
-# --- the switching controller the rollouts fly (same keys and defaults as config/switching_controller.yaml)
-kp1: 0.5                      # DFL proportional gain along x (1/s^2), > 0
-kp2: 0.5                      # DFL proportional gain along y (1/s^2), > 0
-kd1: 1.4142135623730951       # DFL derivative gain along x (1/s), > 0
-kd2: 1.4142135623730951       # DFL derivative gain along y (1/s), > 0
-min_compensator_speed_mps: 0.02  # floor on |xi|, the DFL compensator state w divides by (m/s), > 0
-heading_gain_radps: 0.5       # K_theta of eq. 9 (rad/s), > 0
-heading_shape: 2.0            # k_theta of eq. 9 (1/rad), > 0
-switch_radius_m: 0.1          # epsilon of eq. 7 (m), > 0
-approach_radius_m: 0.05       # DFL hands over to the heading controller below this (m), in (0, epsilon]
-heading_tolerance_rad: 0.01   # heading error that counts as arrived (rad), > 0
-max_linear_speed_mps: 0.4     # |V| limit (m/s), > 0; also A*'s heuristic speed (distance / this)
-max_angular_speed_radps: 0.5  # |w| limit (rad/s), > 0
+# --- the switching controller the rollouts fly: the switching_controller's keys under controller/ (the launch files
+# load config/switching_controller.yaml there, so the rollouts fly the flown gains and limits; they enter the cache
+# key). Its max_linear_speed_mps is also A*'s heuristic speed.
 
 # --- the MDP
 time_weight: 0.1              # R2's weight of eq. 11 (>= 0; 0 = R1). Each hop costs up to this, so with 0.5 no

@@ -24,8 +24,11 @@ REPO = os.path.dirname(HERE)
 OUT_DIR = os.path.join(REPO, "docs", "evaluation")
 ALGORITHMS = [("astar", "A*"), ("mdp_r1", "MDP-R1"), ("mdp_r2", "MDP-R2")]
 
-# name, map, start, goal, runs (None: --runs), extra flags. paper_room at Table I's settings (5000 rollouts, belief
-# error 0.08 m / 0.02 rad / 3 s, the evaluate defaults). The larger maps are estimated with fewer rollouts (1000; the
+# Table I's belief-error model (pessimistic on purpose, docs/planning_notes.md), passed to every run: evaluate's
+# default is the declaration's 0.05 m / 0.02 rad / 1 s (docs/parameters.md).
+TABLE1_BELIEF_ERROR = ["--belief-position-std", "0.08", "--belief-heading-std", "0.02", "--belief-correlation-time", "3"]
+# name, map, start, goal, runs (None: --runs), extra flags. paper_room at Table I's settings (5000 rollouts, the
+# evaluate default, and TABLE1_BELIEF_ERROR). The larger maps are estimated with fewer rollouts (1000; the
 # warehouse adaptively, at most 1000) to keep the estimate to minutes on 2 cores, and allowed longer missions.
 EXPERIMENTS = [
     ("paper_room 8 → 19", "paper_room", 8, 19, None, []),
@@ -80,7 +83,8 @@ def run_experiment(binary, name, map_name, start, goal, runs, flags, threads):
     out = os.path.join(OUT_DIR, slug(name) + ".json")
     # Paths relative to the repository, so the reports do not name this checkout.
     cmd = ["nice", binary, "--map", os.path.join("maps", map_name + ".yaml"), "--start", str(start),
-           "--goal", str(goal), "--runs", str(runs), "--threads", str(threads), "--json", out] + flags
+           "--goal", str(goal), "--runs", str(runs), "--threads", str(threads), "--json", out]
+    cmd += TABLE1_BELIEF_ERROR + flags
     print("evaluate_tables: " + " ".join(cmd), file=sys.stderr)
     run = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=REPO)
     if run.returncode != 0:

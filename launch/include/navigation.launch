@@ -46,6 +46,10 @@
 
   <node pkg="uav_mdp_nav" type="mdp_planner" name="mdp_planner" output="screen">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/mdp_planner.yaml"/>
+    <!-- The flown nodes' settings, from their own files: the rollouts fly this controller, EKF and detector. -->
+    <rosparam command="load" file="$(find uav_mdp_nav)/config/switching_controller.yaml" ns="controller"/>
+    <rosparam command="load" file="$(find uav_mdp_nav)/config/ekf_localization.yaml" ns="ekf"/>
+    <rosparam command="load" file="$(find uav_mdp_nav)/config/aruco_detector.yaml" ns="detector"/>
     <param name="map_file" value="$(arg map_file)"/>
     <param name="samples" value="$(arg samples)"/>
     <param name="seed" value="$(arg seed)"/>

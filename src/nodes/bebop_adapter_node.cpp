@@ -24,6 +24,7 @@
 #include "uav_mdp_nav/ros/conversions.h"
 #include "uav_mdp_nav/ros/log_throttle.h"
 #include "uav_mdp_nav/ros/node_main.h"
+#include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/param_loading.h"
 
 namespace uav_mdp_nav
@@ -42,41 +43,12 @@ void requestStop(int)
 
 BebopCommandScalingParams loadScalingParams(const ros::NodeHandle& pnh)
 {
-  BebopCommandScalingParams params;
-  loadParam(pnh, "max_tilt_deg", params.max_tilt_deg);
-  loadParam(pnh, "speed_per_tilt_mps_per_deg", params.speed_per_tilt_mps_per_deg);
-  loadParam(pnh, "max_rotation_speed_deg_s", params.max_rotation_speed_deg_s);
-  return requireValid(pnh, params);
+  return loadValidFields<BebopCommandScalingParams>(pnh);
 }
 
 BebopOdometryParams loadOdometryParams(const ros::NodeHandle& pnh)
 {
-  BebopOdometryParams params;
-  std::string twist_frame = "body", yaw_rate_source = "pose_difference";
-  loadParam(pnh, "odom_twist_frame", twist_frame);
-  loadParam(pnh, "yaw_rate_source", yaw_rate_source);
-  loadParam(pnh, "max_odom_gap_s", params.max_gap_s);
-  if (twist_frame != "body" && twist_frame != "odom")
-  {
-    throw ParamError("parameter '" + pnh.resolveName("odom_twist_frame") + "' must be 'body' or 'odom', got '" +
-                     twist_frame + "'");
-  }
-  if (yaw_rate_source != "pose_difference" && yaw_rate_source != "twist")
-  {
-    throw ParamError("parameter '" + pnh.resolveName("yaw_rate_source") +
-                     "' must be 'pose_difference' or 'twist', got '" + yaw_rate_source + "'");
-  }
-  params.twist_frame = twist_frame == "body" ? OdometryTwistFrame::Body : OdometryTwistFrame::Odom;
-  params.yaw_rate_source = yaw_rate_source == "twist" ? YawRateSource::Twist : YawRateSource::PoseDifference;
-  const std::string error = params.validate();
-  if (!error.empty())
-  {
-    // The core names the field max_gap_s; the parameter is max_odom_gap_s.
-    std::ostringstream message;
-    message << pnh.getNamespace() << ": parameter 'max_odom_gap_s' must be finite and > 0, got " << params.max_gap_s;
-    throw ParamError(message.str());
-  }
-  return params;
+  return loadValidFields<BebopOdometryParams>(pnh);
 }
 
 geometry_msgs::Twist toTwist(const BebopCommand& command)

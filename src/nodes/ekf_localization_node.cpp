@@ -30,6 +30,7 @@
 #include "uav_mdp_nav/ros/log_throttle.h"
 #include "uav_mdp_nav/ros/observation_conversions.h"
 #include "uav_mdp_nav/ros/node_main.h"
+#include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/param_loading.h"
 
 namespace uav_mdp_nav
@@ -45,21 +46,7 @@ constexpr double kClockJumpBackS = 1.0;
 
 TimedEkfParams loadTimedEkfParams(const ros::NodeHandle& pnh)
 {
-  TimedEkfParams params;
-  params.ekf.motion_noise = loadMotionNoiseParams(pnh);
-  loadParam(pnh, "gate_chi2", params.ekf.gate_chi2);
-  loadParam(pnh, "stale_tolerance_s", params.stale_tolerance_s);
-  loadParam(pnh, "max_prediction_step_s", params.max_prediction_step_s);
-  params.reading_period_s = 0.25;  // unicycle_sim's 4 Hz (the node's default, not the core's)
-  loadParam(pnh, "reading_period_s", params.reading_period_s);
-  loadParam(pnh, "missed_reading_std_linear_mps", params.missed_reading_std_linear_mps);
-  loadParam(pnh, "missed_reading_std_angular_radps", params.missed_reading_std_angular_radps);
-  const std::string error = params.validate();
-  if (!error.empty())
-  {
-    throw ParamError(pnh.getNamespace() + ": " + error);
-  }
-  return params;
+  return loadValidFields(pnh, localizationNodeFilterDefaults());
 }
 
 geometry_msgs::TransformStamped toTransform(const Pose2D& pose, const ros::Time& stamp, const std::string& parent,

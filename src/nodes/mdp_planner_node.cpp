@@ -40,6 +40,9 @@ using namespace core;  // this file glues the core to ROS
 class MdpPlannerNode
 {
 public:
+  /// The flown nodes' files, loaded whole (launch/include/navigation.launch): their other keys are not ours.
+  static std::vector<std::string> borrowedParamNamespaces() { return {"controller", "ekf", "detector"}; }
+
   MdpPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   {
     std::string map_file, cache_dir;

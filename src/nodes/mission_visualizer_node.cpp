@@ -26,6 +26,7 @@
 #include "uav_mdp_nav/ros/log_throttle.h"
 #include "uav_mdp_nav/ros/map_conversions.h"
 #include "uav_mdp_nav/ros/node_main.h"
+#include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/param_loading.h"
 #include "uav_mdp_nav/ros/visualization_conversions.h"
 
@@ -95,20 +96,7 @@ class MissionVisualizerNode
 public:
   MissionVisualizerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   {
-    TrajectoryDecimatorParams params;
-    int max_poses = static_cast<int>(params.max_poses);
-    loadParam(pnh, "min_distance_m", params.min_distance_m);
-    loadParam(pnh, "min_heading_change_rad", params.min_heading_change_rad);
-    loadParam(pnh, "max_interval_s", params.max_interval_s);
-    loadParam(pnh, "time_jump_back_s", params.time_jump_back_s);
-    loadParam(pnh, "max_poses", max_poses);
-    if (max_poses < 2)
-    {
-      throw ParamError("parameter '" + pnh.resolveName("max_poses") + "' must be >= 2, got " +
-                       std::to_string(max_poses));
-    }
-    params.max_poses = static_cast<std::size_t>(max_poses);
-    params = requireValid(pnh, params);
+    const TrajectoryDecimatorParams params = loadValidFields<TrajectoryDecimatorParams>(pnh);
     double publish_period_s = 0.2;
     loadParam(pnh, "publish_period_s", publish_period_s);
     if (!(publish_period_s >= 0.0))

@@ -17,6 +17,7 @@
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
 #include "uav_mdp_nav/ros/map_conversions.h"
 #include "uav_mdp_nav/ros/node_main.h"
+#include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/param_loading.h"
 
 namespace uav_mdp_nav
@@ -101,27 +102,9 @@ private:
   {
     PrmParams params;
     params.frame_id = frame_id;
-    std::string planner = "prm";
-    int nodes = static_cast<int>(params.node_count), k = static_cast<int>(params.k_nearest),
-        seed = static_cast<int>(params.seed);
-    loadParam(pnh, "prm_planner", planner);
-    loadParam(pnh, "prm_nodes", nodes);
-    loadParam(pnh, "prm_k_nearest", k);
-    loadParam(pnh, "prm_connection_radius_m", params.connection_radius_m);
-    loadParam(pnh, "prm_time_budget_s", params.time_budget_s);
-    loadParam(pnh, "prm_seed", seed);
-    if (nodes < 0 || k < 1 || seed < 0)
-    {
-      throw ParamError("parameters '" + pnh.resolveName("prm_nodes") + "' (>= 0), '" +
-                       pnh.resolveName("prm_k_nearest") + "' (>= 1) and '" + pnh.resolveName("prm_seed") +
-                       "' (>= 0) are out of range");
-    }
+    loadFields(pnh, params);
     try
     {
-      params.planner = parsePlanner(planner);
-      params.node_count = static_cast<std::size_t>(nodes);
-      params.k_nearest = static_cast<unsigned int>(k);
-      params.seed = static_cast<std::uint32_t>(seed);
       params.validate();
     }
     catch (const std::invalid_argument& e)
@@ -129,8 +112,8 @@ private:
       throw ParamError(pnh.getNamespace() + ": " + e.what());
     }
     seedOmplOnce(params.seed);
-    ROS_INFO("roadmap_builder: building a %s roadmap of %zu states (seed %u)", planner.c_str(), params.node_count,
-             params.seed);
+    ROS_INFO("roadmap_builder: building a %s roadmap of %zu states (seed %u)", toString(params.planner),
+             params.node_count, params.seed);
     const PrmResult result = buildPrmRoadmap(map, field, &fcl_checker, params);
     if (result.edges_rejected_by_fcl > 0)
     {

@@ -34,6 +34,7 @@
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/motion/unicycle_simulator.h"
 #include "uav_mdp_nav/ros/conversions.h"
+#include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/param_loading.h"
 #include "uav_mdp_nav/ros/sim_camera.h"
 
@@ -279,23 +280,9 @@ private:
   static SimulatorParams loadSimulatorParams(const ros::NodeHandle& pnh)
   {
     SimulatorParams params;
-    loadParam(pnh, "initial_x", params.initial_pose.x);
-    loadParam(pnh, "initial_y", params.initial_pose.y);
-    loadParam(pnh, "initial_theta", params.initial_pose.theta);
+    loadFields(pnh, params);
     loadStartStateParam(pnh, &params.initial_pose);
-    params.noise = loadMotionNoiseParams(pnh);
-    loadParam(pnh, "reading_noise_linear_mps", params.reading_noise_linear_mps);
-    loadParam(pnh, "reading_noise_angular_radps", params.reading_noise_angular_radps);
-    params.command_timeout_s = loadPositiveParam(pnh, "cmd_vel_timeout_s", params.command_timeout_s);
-    int seed = static_cast<int>(params.seed);
-    loadParam(pnh, "seed", seed);
-    params.seed = static_cast<std::uint64_t>(seed);
-    const std::string error = params.validate();
-    if (!error.empty())
-    {
-      throw ParamError(pnh.getNamespace() + ": " + error);
-    }
-    return params;
+    return requireValid(pnh, params);
   }
 
   void onCommand(const geometry_msgs::Twist::ConstPtr& msg)
@@ -410,6 +397,7 @@ int main(int argc, char** argv)
   try
   {
     uav_mdp_nav::UnicycleSimNode node(nh, pnh);
+    uav_mdp_nav::warnUnknownParams(pnh);
     node.run();
   }
   catch (const uav_mdp_nav::ParamError& e)

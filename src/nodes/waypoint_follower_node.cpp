@@ -29,6 +29,7 @@ namespace
 std::vector<Pose2D> loadWaypoints(const ros::NodeHandle& pnh)
 {
   XmlRpc::XmlRpcValue list;
+  noteKnownParam(pnh, "waypoints");
   if (!pnh.getParam("waypoints", list) || list.getType() != XmlRpc::XmlRpcValue::TypeArray || list.size() == 0)
   {
     throw ParamError("parameter '" + pnh.resolveName("waypoints") + "' must be a non-empty list of [x, y, theta]");

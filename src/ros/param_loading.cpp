@@ -1,13 +1,70 @@
 #include "uav_mdp_nav/ros/param_loading.h"
 
+#include <algorithm>
 #include <cmath>
+#include <mutex>
+#include <set>
 #include <sstream>
 
+#include <ros/console.h>
+#include <ros/this_node.h>
+
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
+#include "uav_mdp_nav/ros/param_fields_ros.h"
 
 namespace uav_mdp_nav
 {
 using namespace core;  // this file glues the core to ROS
+
+namespace
+{
+std::mutex known_params_mutex;
+std::set<std::string> known_params;  // resolved names
+}  // namespace
+
+void noteKnownParam(const ros::NodeHandle& nh, const std::string& name)
+{
+  const std::lock_guard<std::mutex> lock(known_params_mutex);
+  known_params.insert(nh.resolveName(name));
+}
+
+std::vector<std::string> unknownParams(const ros::NodeHandle& nh, const std::vector<std::string>& borrowed)
+{
+  std::vector<std::string> names;
+  if (!nh.getParamNames(names))
+  {
+    return {};
+  }
+  const std::string root = nh.getNamespace() == "/" ? "/" : nh.getNamespace() + "/";
+  std::vector<std::string> unknown;
+  const std::lock_guard<std::mutex> lock(known_params_mutex);
+  for (const std::string& name : names)
+  {
+    if (name.rfind(root, 0) != 0 || known_params.count(name) != 0)
+    {
+      continue;
+    }
+    const std::string relative = name.substr(root.size());
+    const bool is_borrowed =
+        std::any_of(borrowed.begin(), borrowed.end(),
+                    [&relative](const std::string& ns) { return relative.rfind(ns + "/", 0) == 0; });
+    if (!is_borrowed)
+    {
+      unknown.push_back(relative);
+    }
+  }
+  std::sort(unknown.begin(), unknown.end());
+  return unknown;
+}
+
+void warnUnknownParams(const ros::NodeHandle& nh, const std::vector<std::string>& borrowed)
+{
+  for (const std::string& key : unknownParams(nh, borrowed))
+  {
+    ROS_WARN("%s: unknown parameter '%s' (not read by this node: misspelt, or meant for another node?)",
+             ros::this_node::getName().c_str(), nh.resolveName(key).c_str());
+  }
+}
 
 double loadPositiveParam(const ros::NodeHandle& nh, const std::string& name, double default_value)
 {
@@ -24,63 +81,24 @@ double loadPositiveParam(const ros::NodeHandle& nh, const std::string& name, dou
 
 ControllerParams loadControllerParams(const ros::NodeHandle& nh)
 {
-  ControllerParams params;
-  loadParam(nh, "kp1", params.kp1);
-  loadParam(nh, "kp2", params.kp2);
-  loadParam(nh, "kd1", params.kd1);
-  loadParam(nh, "kd2", params.kd2);
-  loadParam(nh, "min_compensator_speed_mps", params.min_compensator_speed_mps);
-  loadParam(nh, "heading_gain_radps", params.heading_gain_radps);
-  loadParam(nh, "heading_shape", params.heading_shape);
-  loadParam(nh, "switch_radius_m", params.switch_radius_m);
-  loadParam(nh, "approach_radius_m", params.approach_radius_m);
-  loadParam(nh, "heading_tolerance_rad", params.heading_tolerance_rad);
-  loadParam(nh, "max_linear_speed_mps", params.max_linear_speed_mps);
-  loadParam(nh, "max_angular_speed_radps", params.max_angular_speed_radps);
-  return requireValid(nh, params);
+  return loadValidFields<ControllerParams>(nh);
 }
 
 MotionNoiseParams loadMotionNoiseParams(const ros::NodeHandle& nh)
 {
-  MotionNoiseParams params;
-  loadParam(nh, "eta_v", params.eta_v);
-  loadParam(nh, "eta_w", params.eta_w);
-  loadParam(nh, "sigma_v", params.sigma_v);
-  loadParam(nh, "sigma_w", params.sigma_w);
-  std::string mode = toString(params.mode);
-  loadParam(nh, "noise_mode", mode);
-  if (!parseNoiseMode(mode, &params.mode))
-  {
-    throw ParamError("parameter '" + nh.resolveName("noise_mode") + "' must be 'per_step' or 'per_rollout', got '" +
-                     mode + "'");
-  }
-  return requireValid(nh, params);
+  return loadValidFields<MotionNoiseParams>(nh);
 }
 
 ObservationNoiseParams loadObservationNoiseParams(const ros::NodeHandle& nh)
 {
-  ObservationNoiseParams params;
-  loadParam(nh, "eta_range_per_m", params.eta_range_per_m);
-  loadParam(nh, "eta_range_per_rad", params.eta_range_per_rad);
-  loadParam(nh, "sigma_range_m", params.sigma_range_m);
-  loadParam(nh, "eta_bearing_per_m", params.eta_bearing_per_m);
-  loadParam(nh, "eta_bearing_per_rad", params.eta_bearing_per_rad);
-  loadParam(nh, "sigma_bearing_rad", params.sigma_bearing_rad);
-  return requireValid(nh, params);
+  return loadValidFields<ObservationNoiseParams>(nh);
 }
 
 ArucoDetectorParams loadArucoDetectorParams(const ros::NodeHandle& nh, const PinholeCamera& camera)
 {
   ArucoDetectorParams params;
   params.camera = camera;
-  params.noise = loadObservationNoiseParams(nh);
-  loadParam(nh, "max_range_m", params.max_range_m);
-  loadParam(nh, "threshold_window_min_px", params.threshold_window_min_px);
-  loadParam(nh, "threshold_window_max_px", params.threshold_window_max_px);
-  loadParam(nh, "threshold_window_step_px", params.threshold_window_step_px);
-  loadParam(nh, "subpixel_corners", params.subpixel_corners);
-  loadParam(nh, "corner_refinement_window_px", params.corner_refinement_window_px);
-  return requireValid(nh, params);
+  return loadValidFields(nh, params);
 }
 
 MarkerMap loadMarkerMapParam(const ros::NodeHandle& nh, const std::string& name, bool required)

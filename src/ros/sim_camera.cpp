@@ -8,6 +8,7 @@
 #include "uav_mdp_nav/MarkerObservationArray.h"
 #include "uav_mdp_nav/core/localization/ideal_observations.h"
 #include "uav_mdp_nav/ros/observation_conversions.h"
+#include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/param_loading.h"
 
 namespace uav_mdp_nav
@@ -29,22 +30,8 @@ SimCamera::SimCamera(ros::NodeHandle nh, const ros::NodeHandle& pnh, const Marke
   loadParam(pnh, "camera_frame", camera_frame_);
 
   CameraRendererParams renderer;
-  PinholeCamera& camera = renderer.camera;
-  loadParam(pnh, "image_width_px", camera.width_px);
-  loadParam(pnh, "image_height_px", camera.height_px);
-  loadParam(pnh, "fx_px", camera.fx_px);
-  loadParam(pnh, "fy_px", camera.fy_px);
-  loadParam(pnh, "cx_px", camera.cx_px);
-  loadParam(pnh, "cy_px", camera.cy_px);
-  loadParam(pnh, "camera_height_m", camera.height_m);
-  if (camera.width_px <= 0 || camera.height_px <= 0)
-  {
-    throw ParamError("parameters '" + pnh.resolveName("image_width_px") + "' and '" +
-                     pnh.resolveName("image_height_px") + "' must be > 0");
-  }
-  loadParam(pnh, "blur_sigma_px", renderer.blur_sigma_px);
-  loadParam(pnh, "pixel_noise_std", renderer.pixel_noise_std);
-  loadParam(pnh, "max_incidence_rad", renderer.max_incidence_rad);
+  const PinholeCamera& camera = renderer.camera;
+  loadFields(pnh, renderer);
   renderer.seed = RandomSource::streamSeed(static_cast<std::uint64_t>(seed), 1);  // not the motion noise's stream
   const std::string error = renderer.validate();
   if (!error.empty())

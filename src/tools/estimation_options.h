@@ -1,14 +1,22 @@
 #pragma once
 
-// The command-line options that `plan` and `evaluate` share: Algorithm 1's sampling, the rollouts' belief-error
-// model, the EKF rollouts' hop start, the transition cache; and the start/goal check before a long estimate.
+// The command-line options that `plan` and `evaluate` share: the declared estimator fields' flags (Algorithm 1's
+// sampling, the rollouts' belief-error model, the EKF rollouts' hop start), the planner's, the transition cache;
+// and the start/goal check before a long estimate.
 #include <cstdio>
+#include <functional>
+#include <list>
+#include <set>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/planning/planner.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
 #include "uav_mdp_nav/core/estimation/roadmap_estimation.h"
@@ -18,70 +26,88 @@ namespace uav_mdp_nav
 {
 namespace tools
 {
-/// --samples, --adaptive, --ci-width, --margin (margin_help: what r also means for the tool).
-inline void addSamplingOptions(CLI::App& app, core::TransitionEstimatorParams& params, const std::string& margin_help)
+/// The flags of declared fields (FieldSpec::flag, common/param_fields.h): an option per field with a flag, its help
+/// the declaration's description, unit and rule; bools are flags; enums take a name, parsed by apply() (after
+/// CLI11's parse) so that a bad one is an error naming the flag. Keys in `excluded` get no option.
+class DeclaredOptions
 {
-  app.add_option("--samples", params.samples, "rollouts per hop (m of Algorithm 1; the maximum with --adaptive)")
-      ->capture_default_str();
-  app.add_flag("--adaptive", params.adaptive, "stop sampling a hop once its 95% interval is narrower than --ci-width");
-  app.add_option("--ci-width", params.adaptive_ci_width, "adaptive mode: target width of the 95% interval")
-      ->capture_default_str();
-  app.add_option("--margin", params.margin_m, margin_help)->capture_default_str();
-}
+public:
+  DeclaredOptions(CLI::App& app, std::set<std::string> excluded = {}) : app_(app), excluded_(std::move(excluded)) {}
+  DeclaredOptions(const DeclaredOptions&) = delete;
+  DeclaredOptions& operator=(const DeclaredOptions&) = delete;
 
-/// --belief-position-std, --belief-heading-std, --belief-correlation-time: the Gauss-Markov belief-error model.
-inline void addBeliefErrorOptions(CLI::App& app, core::EstimationErrorParams& error)
-{
-  app.add_option("--belief-position-std", error.position_std_m,
-                 "estimation-error model of the rollouts: stationary std of the x, y belief error, m (0: off)")
-      ->capture_default_str();
-  app.add_option("--belief-heading-std", error.heading_std_rad,
-                 "estimation-error model of the rollouts: stationary std of the heading belief error, rad (0: off)")
-      ->capture_default_str();
-  app.add_option("--belief-correlation-time", error.correlation_time_s,
-                 "estimation-error model of the rollouts: correlation time of the belief error, s")
-      ->capture_default_str();
-}
+  /// Adds the options of params' declared fields; params must outlive the parse and apply().
+  template <typename Params>
+  void add(Params& params)
+  {
+    visitFields(params, *this);
+  }
 
-/// --ekf-initial-position-std, --ekf-initial-heading-std, --ekf-start-offset-position-std,
-/// --ekf-start-offset-heading-std, --ekf-hop-start, --ekf-warmup: the EKF rollouts' hop start. --ekf-hop-start
-/// is parsed into ekf.hop_start by the check this adds (CLI11 transform), so a bad value fails the parse.
-inline void addEkfStartOptions(CLI::App& app, core::EkfRolloutParams& ekf)
-{
-  app.add_option_function<std::string>(
-         "--ekf-hop-start",
-         [&ekf](const std::string& text)
-         {
-           if (!core::parseHopStartMode(text, &ekf.hop_start))
-           {
-             throw CLI::ValidationError("--ekf-hop-start", "must be fixed or measured, got '" + text + "'");
-           }
-         },
-         "EKF rollouts: fixed (the stds below as given) or measured (a pilot pass of rollouts measures the hop "
-         "start, truth offset and belief error, at the hops' own arrivals; the measured values replace the four "
-         "stds below); default fixed")
-      ->type_name("fixed|measured");
-  app.add_option("--ekf-start-offset-position-std", ekf.start_offset_position_std_m,
-                 "EKF rollouts: std of the true pose's x, y offset from s at the start of a hop (the previous hop's "
-                 "arrival error), m; 0: the truth starts at s")
-      ->capture_default_str();
-  app.add_option("--ekf-start-offset-heading-std", ekf.start_offset_heading_std_rad,
-                 "EKF rollouts: std of the true heading's offset at the start of a hop, rad")
-      ->capture_default_str();
-  app.add_option("--ekf-initial-position-std", ekf.initial_position_std_m,
-                 "EKF rollouts: std of the belief's x, y error at the start of a hop (and the filter's), m")
-      ->capture_default_str();
-  app.add_option("--ekf-initial-heading-std", ekf.initial_heading_std_rad,
-                 "EKF rollouts: std of the belief's heading error at the start of a hop, rad")
-      ->capture_default_str();
-  app.add_option("--ekf-warmup", ekf.warmup_s, "EKF rollouts: hover this long at s before each hop, observing, s")
-      ->capture_default_str();
-}
+  template <typename T>
+  void field(const core::FieldSpec& spec, T& value)
+  {
+    if (spec.flag.empty() || excluded_.count(spec.key) != 0)
+    {
+      return;
+    }
+    std::string help = spec.description;
+    if (!spec.unit.empty())
+    {
+      help += ", " + spec.unit;
+    }
+    if (!spec.ruleText().empty())
+    {
+      help += " (" + spec.ruleText() + ")";
+    }
+    if constexpr (std::is_enum_v<T>)
+    {
+      names_.push_back(core::enumName(value));
+      std::string& name = names_.back();
+      app_.add_option(spec.flag, name, help)->type_name(spec.choices)->capture_default_str();
+      parsers_.push_back(
+          [spec, &name, &value]
+          {
+            if (!core::parseEnumField(spec, name, &value))
+            {
+              throw std::invalid_argument(spec.flag + " must be one of " + spec.choices + ", got '" + name + "'");
+            }
+          });
+    }
+    else if constexpr (std::is_same_v<T, bool>)
+    {
+      app_.add_flag(spec.flag, value, help);
+    }
+    else
+    {
+      app_.add_option(spec.flag, value, help)->capture_default_str();
+    }
+  }
 
-/// --time-weight, --hop-times-only: the planner's options.
-inline void addPlannerOptions(CLI::App& app, core::PlannerParams& planner, bool& hop_times_only)
+  template <typename Params>
+  void group(const std::string& prefix, Params& nested, bool in_estimate = true)
+  {
+    core::visitPrefixed(*this, prefix, nested, in_estimate);
+  }
+
+  /// Parses the enum flags given; throws std::invalid_argument naming the flag.
+  void apply() const
+  {
+    for (const auto& parse : parsers_)
+    {
+      parse();
+    }
+  }
+
+private:
+  CLI::App& app_;
+  std::set<std::string> excluded_;
+  std::list<std::string> names_;  // stable addresses: CLI11 writes into them
+  std::vector<std::function<void()>> parsers_;
+};
+
+/// --hop-times-only: the planner's option that is not a declared field's (--time-weight is).
+inline void addHopTimesOnlyOption(CLI::App& app, bool& hop_times_only)
 {
-  app.add_option("--time-weight", planner.time_weight, "R2's time weight (eq. 11), >= 0")->capture_default_str();
   app.add_flag("--hop-times-only", hop_times_only,
                "the MDPs' time is the hops' alone (the paper's T): do not price the turns in place between them");
 }

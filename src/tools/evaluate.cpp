@@ -315,11 +315,9 @@ int main(int argc, char** argv)
   double noise_eta = std::nan(""), noise_sigma = std::nan("");
   std::string noise_preset = "default";
   TransitionEstimatorParams params;
-  // Table I's settings (docs/table1.md): 5000 rollouts, belief error 0.08 m / 0.02 rad / 3 s.
+  // Table I's 5000 rollouts; the belief-error model's default is the declaration's, like plan's and the planner's
+  // (Table I's 0.08 m / 3 s are flags: scripts/evaluate_tables.py, docs/parameters.md).
   params.samples = 5000;
-  params.estimation_error.position_std_m = 0.08;
-  params.estimation_error.heading_std_rad = 0.02;
-  params.estimation_error.correlation_time_s = 3.0;
   PlannerParams planner_params;
   bool hop_times_only = false;
   MissionConfig mission;
@@ -359,14 +357,17 @@ int main(int argc, char** argv)
       ->capture_default_str();
   app.add_option("--noise-eta", noise_eta, "eta of eq. 4 for V and w (overrides the preset)");
   app.add_option("--noise-sigma", noise_sigma, "sigma of eq. 4 for V (m/s) and w (rad/s) (overrides the preset)");
-  addSamplingOptions(app, params, "r of Algorithm 1 (also the missions' per-hop judgement), m");
+  // --samples, --adaptive, --ci-width, --margin (also the missions' per-hop judgement), --belief-*, --ekf-* (the
+  // hop start, with --belief-aware); the rest of the estimator follows the missions or has a flag of its own.
+  DeclaredOptions estimator_options(
+      app, {"seed", "threads", "dt_s", "time_limit_factor", "belief_model", "ekf_camera_rate_hz"});
+  estimator_options.add(params);
   app.add_option("--estimator-seed", params.seed, "base seed of Algorithm 1's rollouts")->capture_default_str();
-  addBeliefErrorOptions(app, params.estimation_error);
   app.add_flag("--belief-aware", belief_aware,
                "estimate with the EKF inside Algorithm 1's rollouts (BeliefModel::Ekf: readings, ideal observations "
                "of --markers, walls hiding them) instead of the belief-error model above");
-  addEkfStartOptions(app, params.ekf_rollout);  // with --belief-aware
-  addPlannerOptions(app, planner_params, hop_times_only);
+  estimator_options.add(planner_params);  // --time-weight
+  addHopTimesOnlyOption(app, hop_times_only);
   addCacheOptions(app, footprint_radius_m, cache_dir, no_cache);
   app.add_flag("--calibration", calibration, "print the calibration table (always in the JSON) on stderr");
   app.add_flag("--quiet", quiet, "no progress on stderr");
@@ -379,6 +380,7 @@ int main(int argc, char** argv)
 
   try
   {
+    estimator_options.apply();
     const std::vector<PlanningAlgorithm> algorithms = parseAlgorithms(algorithms_text);
     if (roadmap_path.empty())
     {

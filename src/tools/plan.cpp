@@ -122,14 +122,10 @@ int main(int argc, char** argv)
                  "default: unknown, the first turn is free)");
   app.add_option("--goal", goal_id, "goal state id")->required();
   app.add_option("--algorithm", algorithm_name, "astar, mdp_r1, mdp_r2 or all")->capture_default_str();
-  addSamplingOptions(app, params, "r of Algorithm 1: a rollout ending >= r from s' failed, m");
-  app.add_option("--seed", params.seed, "base seed of the rollouts")->capture_default_str();
-  app.add_option("--threads", params.threads, "worker threads (0: every core); results do not depend on it")
-      ->capture_default_str();
-  app.add_option("--dt", params.dt_s, "control and integration step of the rollouts, s")->capture_default_str();
-  app.add_option("--time-limit-factor", params.time_limit_factor, "a rollout may fly this times the nominal time")
-      ->capture_default_str();
-  addPlannerOptions(app, planner_params, hop_times_only);
+  DeclaredOptions estimator_options(app);  // --samples, --margin, --seed, --dt, --belief-*, --ekf-*, ...
+  estimator_options.add(params);
+  estimator_options.add(planner_params);  // --time-weight
+  addHopTimesOnlyOption(app, hop_times_only);
   app.add_option("--noise", noise_preset, "motion noise preset of eq. 4: none, default (eta 0.1, sigma 0.01) or high")
       ->capture_default_str();
   auto* eta = app.add_option("--noise-eta", "eta of eq. 4 for both V and w (overrides the preset)");
@@ -138,19 +134,11 @@ int main(int argc, char** argv)
   auto* sigma_v = app.add_option("--noise-sigma-v", "sigma_v of eq. 4, m/s");
   auto* sigma_w = app.add_option("--noise-sigma-w", "sigma_w of eq. 4, rad/s");
   app.add_option("--noise-mode", noise_mode, "per_step (eq. 3) or per_rollout (Algorithm 1)")->capture_default_str();
-  addBeliefErrorOptions(app, params.estimation_error);
-  std::string belief_model = toString(params.belief_model), markers_path;
+  std::string markers_path;
   bool no_occlusion = false;
   EkfRolloutParams& ekf = params.ekf_rollout;
-  app.add_option("--belief-model", belief_model,
-                 "what the controller acts on in a rollout: gauss_markov (true pose + the error above), exact "
-                 "(true pose) or ekf (the EKF's belief; needs --markers)")
-      ->capture_default_str();
   app.add_option("--markers", markers_path, "marker map YAML (landmarks of the EKF in the rollouts)")
       ->check(CLI::ExistingFile);
-  app.add_option("--camera-rate", ekf.camera_rate_hz, "ekf: ideal marker observations per second, Hz")
-      ->capture_default_str();
-  addEkfStartOptions(app, ekf);
   app.add_flag("--no-occlusion", no_occlusion, "ekf: the map's walls do not hide markers");
   addCacheOptions(app, footprint_radius_m, cache_dir, no_cache);
   app.add_option("--export-mdp", export_mdp_path, "write the complete MDP (R2, or R1 with --algorithm mdp_r1) as JSON");
@@ -175,6 +163,7 @@ int main(int argc, char** argv)
       }
       algorithms = {algorithm};
     }
+    estimator_options.apply();
     applyNoisePreset(noise_preset, &params.noise);
     if (*eta)
     {
@@ -203,10 +192,6 @@ int main(int argc, char** argv)
     if (!(footprint_radius_m > 0.0))
     {
       throw std::invalid_argument("--footprint-radius must be positive");
-    }
-    if (!parseBeliefModel(belief_model, &params.belief_model))
-    {
-      throw std::invalid_argument("--belief-model must be gauss_markov, exact or ekf, got '" + belief_model + "'");
     }
     if (params.belief_model == BeliefModel::Ekf)
     {

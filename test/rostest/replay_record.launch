@@ -20,6 +20,10 @@
   </node>
   <node pkg="uav_mdp_nav" type="mdp_planner" name="mdp_planner">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/mdp_planner.yaml"/>
+    <!-- The flown nodes' settings, from their own files: the rollouts fly this controller, EKF and detector. -->
+    <rosparam command="load" file="$(find uav_mdp_nav)/config/switching_controller.yaml" ns="controller"/>
+    <rosparam command="load" file="$(find uav_mdp_nav)/config/ekf_localization.yaml" ns="ekf"/>
+    <rosparam command="load" file="$(find uav_mdp_nav)/config/aruco_detector.yaml" ns="detector"/>
     <param name="map_file" value="$(find uav_mdp_nav)/maps/paper_room.yaml"/>
     <param name="samples" value="40"/>
     <param name="use_cache" value="false"/>

@@ -2,6 +2,7 @@
 speed) and reading yaw from messages."""
 import math
 import subprocess
+import threading
 import time
 
 import roslib.packages
@@ -35,6 +36,29 @@ def run_node(node_type, *params):
     args = [binary, "__name:=" + name] + ["_%s:=%s" % p for p in params]
     done = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=60)
     return done.returncode, done.stdout.decode(errors="replace")
+
+
+def start_node_briefly(node_type, until, *params, timeout_s=30.0):
+    """Starts a node of this package with private parameters (name, value), reads its output until a line contains
+    `until` (or timeout_s passes), stops it and returns the output so far."""
+    binary = roslib.packages.find_node("uav_mdp_nav", node_type)[0]
+    name = "brief_%s_%d" % (node_type, int(time.time() * 1000) % 100000)
+    args = [binary, "__name:=" + name] + ["_%s:=%s" % p for p in params]
+    process = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    output = []
+    reader = threading.Thread(target=lambda: output.extend(iter(process.stdout.readline, b"")), daemon=True)
+    reader.start()
+    deadline = time.time() + timeout_s
+    while time.time() < deadline and not any(until.encode() in line for line in list(output)):
+        time.sleep(0.1)
+    process.terminate()
+    try:
+        process.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait()
+    reader.join(timeout=5)
+    return b"".join(output).decode(errors="replace")
 
 
 def target_pose(x, y, theta, frame="map"):

@@ -12,7 +12,7 @@ from geometry_msgs.msg import PoseStamped, Twist
 from nav_msgs.msg import Odometry
 from uav_mdp_nav.msg import ControllerStatus
 
-from rostest_helpers import run_node, wait_for
+from rostest_helpers import run_node, start_node_briefly, wait_for
 
 
 def pose_stamped(x, y, frame="map"):
@@ -122,6 +122,14 @@ class BadInputTest(unittest.TestCase):
             code, output = run_node(node_type, (param, value))
             self.assertNotEqual(code, 0, "%s started with %s=%s" % (node_type, param, value))
             self.assertIn(param, output, "%s's error does not name %s: %s" % (node_type, param, output))
+
+    def test_an_unknown_parameter_is_named_in_a_warning(self):
+        # A misspelt gain would otherwise leave the default in place silently.
+        output = start_node_briefly("switching_controller", "unknown parameter", ("kp_1", "0.3"), ("kp2", "0.5"))
+        self.assertIn("unknown parameter", output, output)
+        self.assertIn("kp_1'", output, output)
+        self.assertIn("brief_switching_controller", output, output)  # the node
+        self.assertNotIn("kp2'", output, output)  # a known key is not warned about
 
 
 if __name__ == "__main__":

@@ -4,6 +4,7 @@
 // type is an error rather than a silent default (fuse's loadFromROS habit). Validation is the core's validate().
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <ros/node_handle.h>
 
@@ -22,10 +23,22 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// Records that the parameter `name` of nh is one the node reads (set or not), for warnUnknownParams.
+void noteKnownParam(const ros::NodeHandle& nh, const std::string& name);
+
+/// The parameters under nh's namespace that nothing has read through loadParam (or noted with noteKnownParam),
+/// except those under the sub-namespaces `borrowed` (e.g. "controller": another node's file, read in part), sorted.
+std::vector<std::string> unknownParams(const ros::NodeHandle& nh, const std::vector<std::string>& borrowed = {});
+
+/// ROS_WARNs once per parameter of unknownParams(nh, borrowed), naming it and the node: a misspelt key would
+/// otherwise leave a default in place silently. Call after every parameter is loaded.
+void warnUnknownParams(const ros::NodeHandle& nh, const std::vector<std::string>& borrowed = {});
+
 /// Overrides value with the parameter `name` of nh when it is set; throws ParamError when it has the wrong type.
 template <typename T>
 void loadParam(const ros::NodeHandle& nh, const std::string& name, T& value)
 {
+  noteKnownParam(nh, name);
   if (!nh.hasParam(name))
   {
     return;

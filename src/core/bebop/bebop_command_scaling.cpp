@@ -24,13 +24,7 @@ double clampUnit(double value, bool* saturated)
 
 std::string BebopCommandScalingParams::validate() const
 {
-  // Bounds: the Bebop2 accepts tilts up to a few tens of degrees (45 is far beyond indoor use) and the driver's
-  // dynamic_reconfigure range of the rotation speed ends at 900 deg/s.
-  return FieldCheck("bebop command scaling parameter")
-      .inRange("max_tilt_deg", max_tilt_deg, 0.0, 45.0, true)
-      .positive("speed_per_tilt_mps_per_deg", speed_per_tilt_mps_per_deg)
-      .inRange("max_rotation_speed_deg_s", max_rotation_speed_deg_s, 0.0, 900.0, true)
-      .error();
+  return checkFields("bebop command scaling parameter", *this).error();
 }
 
 double BebopCommandScalingParams::maxYawRateRadps() const

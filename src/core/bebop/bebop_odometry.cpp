@@ -34,9 +34,19 @@ std::string firstNonFinite(const BebopOdometryInput& input)
 }
 }  // namespace
 
+const char* toString(OdometryTwistFrame frame)
+{
+  return frame == OdometryTwistFrame::Body ? "body" : "odom";
+}
+
+const char* toString(YawRateSource source)
+{
+  return source == YawRateSource::PoseDifference ? "pose_difference" : "twist";
+}
+
 std::string BebopOdometryParams::validate() const
 {
-  return FieldCheck("bebop odometry parameter").positive("max_gap_s", max_gap_s).error();
+  return checkFields("bebop odometry parameter", *this).error();
 }
 
 BebopOdometryAdapter::BebopOdometryAdapter(const BebopOdometryParams& params) : params_(params)

@@ -28,32 +28,16 @@ bool parseHopStartMode(const std::string& text, HopStartMode* mode)
 
 std::string HopStartPilotParams::validate() const
 {
-  return FieldCheck("hop start pilot")
-      .positive("max_hops", max_hops)
-      .positive("rollouts_per_hop", rollouts_per_hop)
-      .positive("max_rounds", max_rounds)
-      .nonNegative("relative_tolerance", relative_tolerance)
-      .positive("min_position_std_m", min_position_std_m)
-      .positive("min_heading_std_rad", min_heading_std_rad)
-      .atLeast("min_state_arrivals", min_state_arrivals, 1)
-      .error();
+  return checkFields("hop start pilot", *this).error();
 }
 
 std::string EkfRolloutParams::validate() const
 {
   return FieldCheck("ekf rollout")
       .include(filter.validate())
-      .positive("odometry_rate_hz", odometry_rate_hz)
-      .nonNegative("reading_noise_linear_mps", reading_noise_linear_mps)
-      .nonNegative("reading_noise_angular_radps", reading_noise_angular_radps)
-      .positive("camera_rate_hz", camera_rate_hz)
       .include(observations.validate())
-      .positive("initial_position_std_m", initial_position_std_m)
-      .positive("initial_heading_std_rad", initial_heading_std_rad)
-      .nonNegative("start_offset_position_std_m", start_offset_position_std_m)
-      .nonNegative("start_offset_heading_std_rad", start_offset_heading_std_rad)
+      .include(checkOwnFields("ekf rollout", *this).error())
       .include(hop_start == HopStartMode::Measured ? hop_start_pilot.validate() : std::string())
-      .nonNegative("warmup_s", warmup_s)
       .require(markers != nullptr, "'markers' must be set: belief model ekf needs a marker map")
       .error();
 }

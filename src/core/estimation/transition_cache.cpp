@@ -24,7 +24,7 @@ namespace
 // Bump when the meaning of an estimate changes (the manoeuvre, the rollout, the success test), so that old
 // entries miss instead of being reused.
 constexpr const char* kEstimateModelVersion =
-    "uav_mdp_nav/transition_estimate/4 (turn-then-switching, OU belief, nominal time >= dt)";
+    "uav_mdp_nav/transition_estimate/5 (turn-then-switching, OU belief, nominal time >= dt; declared fields as JSON)";
 constexpr const char* kCacheSchema = "uav_mdp_nav/transition_cache";
 constexpr int kCacheVersion = 1;
 
@@ -58,74 +58,27 @@ double numberOr(const nlohmann::json& json, const char* field, double when_null)
   }
   return requireField<double>(json, field);
 }
-/// Everything of the EKF rollouts that changes a rollout, the marker map's content included. The line of sight
-/// is not hashed: estimateRoadmap derives it from the map (hashed) and walls_hide_markers.
-void addEkfRolloutParams(const EkfRolloutParams& r, StableHash* hash)
+/// The marker map's content, in file order (the order observations are drawn in).
+nlohmann::json markersJson(const MarkerMap* markers)
 {
-  // v2: TimedEkf re-predicts each reading's whole period (it had flown the previous reading's rate over most of it),
-  // so every EKF estimate before it is stale.
-  hash->addString("belief ekf v2");
-  hash->addDouble(r.filter.reading_period_s);
-  hash->addDouble(r.filter.missed_reading_std_linear_mps);
-  hash->addDouble(r.filter.missed_reading_std_angular_radps);
-  const MotionNoiseParams& q = r.filter.ekf.motion_noise;
-  for (double value :
-       {q.eta_v, q.eta_w, q.sigma_v, q.sigma_w, r.filter.ekf.gate_chi2, r.filter.stale_tolerance_s,
-        r.filter.max_prediction_step_s, r.odometry_rate_hz, r.reading_noise_linear_mps, r.reading_noise_angular_radps,
-        r.camera_rate_hz, r.initial_position_std_m, r.initial_heading_std_rad, r.warmup_s})
+  if (markers == nullptr)
   {
-    hash->addDouble(value);
+    return nullptr;  // invalid anyway: estimateRoadmap refuses it before hashing
   }
-  hash->addString(toString(q.mode));
-  const IdealObservationParams& o = r.observations;
-  for (double value : {o.noise.eta_range_per_m, o.noise.eta_range_per_rad, o.noise.sigma_range_m,
-                       o.noise.eta_bearing_per_m, o.noise.eta_bearing_per_rad, o.noise.sigma_bearing_rad, o.max_range_m,
-                       o.half_fov_rad, o.max_incidence_rad, o.occlusion_margin_m})
+  nlohmann::json list = nlohmann::json::array();
+  for (const MarkerPose& m : markers->markers())
   {
-    hash->addDouble(value);
+    list.push_back({m.id, m.x, m.y, m.yaw, m.size_m, m.z ? nlohmann::json(*m.z) : nlohmann::json(nullptr)});
   }
-  hash->addInt(r.walls_hide_markers ? 1 : 0);
-  // Only when not today's start (truth at s, fixed stds), so the keys of those estimates stay what they were.
-  if (r.hop_start != HopStartMode::Fixed || r.start_offset_position_std_m != 0.0 ||
-      r.start_offset_heading_std_rad != 0.0 || r.heading_aimed_by_belief)
+  return {{"dictionary", markers->dictionaryName()}, {"markers", list}};
+}
+
+/// Erases the keys of `json` that start with `prefix`.
+void eraseKeysStartingWith(nlohmann::json* json, const std::string& prefix)
+{
+  for (auto it = json->begin(); it != json->end();)
   {
-    hash->addString("hop start");
-    hash->addString(toString(r.hop_start));
-    hash->addDouble(r.start_offset_position_std_m);
-    hash->addDouble(r.start_offset_heading_std_rad);
-    // Measured starts are always aimed by the belief (withHopStart): keyed so, unlike the first measured ones.
-    hash->addInt(r.heading_aimed_by_belief || r.hop_start == HopStartMode::Measured ? 1 : 0);
-    if (r.hop_start == HopStartMode::Measured)  // the measured values are a function of all this
-    {
-      const HopStartPilotParams& p = r.hop_start_pilot;
-      hash->addInt(p.max_hops);
-      hash->addInt(p.rollouts_per_hop);
-      hash->addInt(p.max_rounds);
-      hash->addString("per state, after the turn");  // measured starts: per arrival state, after the turn in place
-      hash->addInt(p.min_state_arrivals);
-      for (double value : {p.relative_tolerance, p.min_position_std_m, p.min_heading_std_rad})
-      {
-        hash->addDouble(value);
-      }
-    }
-  }
-  hash->addString("markers");
-  if (r.markers == nullptr)
-  {
-    hash->addInt(-1);  // invalid anyway: estimateRoadmap refuses it before hashing
-    return;
-  }
-  hash->addString(r.markers->dictionaryName());
-  hash->addInt(static_cast<std::int64_t>(r.markers->markers().size()));
-  for (const MarkerPose& m : r.markers->markers())  // in file order: it is the order observations are drawn in
-  {
-    hash->addInt(m.id);
-    for (double value : {m.x, m.y, m.yaw, m.size_m})
-    {
-      hash->addDouble(value);
-    }
-    hash->addInt(m.z ? 1 : 0);
-    hash->addDouble(m.z.value_or(0.0));
+    it = it.key().rfind(prefix, 0) == 0 ? json->erase(it) : std::next(it);
   }
 }
 }  // namespace
@@ -181,6 +134,43 @@ std::string readFileBytes(const std::string& path)
   return bytes.str();
 }
 
+nlohmann::json estimateKeyJson(const TransitionEstimatorParams& params)
+{
+  nlohmann::json json = estimateFieldsJson(params);
+  // Fields that a setting makes unused do not split the cache.
+  if (!params.adaptive)
+  {
+    json.erase("adaptive_ci_width");
+    json.erase("adaptive_batch");
+  }
+  // Only gauss_markov reads the belief-error model; exact flies as gauss_markov with the error off.
+  const EstimationErrorParams error =
+      params.belief_model == BeliefModel::GaussMarkov ? params.estimation_error : EstimationErrorParams{};
+  json["belief_position_std_m"] = error.position_std_m;
+  json["belief_heading_std_rad"] = error.heading_std_rad;
+  json["belief_correlation_time_s"] = error.enabled() ? error.correlation_time_s : 0.0;
+  if (params.belief_model == BeliefModel::Exact)
+  {
+    json["belief_model"] = toString(BeliefModel::GaussMarkov);
+  }
+  if (params.belief_model != BeliefModel::Ekf)
+  {
+    for (const char* prefix : {"ekf_", "ekf/", "detector/"})
+    {
+      eraseKeysStartingWith(&json, prefix);
+    }
+  }
+  else
+  {
+    if (params.ekf_rollout.hop_start != HopStartMode::Measured)
+    {
+      eraseKeysStartingWith(&json, "ekf_hop_start_pilot_");
+    }
+    json["ekf_markers"] = markersJson(params.ekf_rollout.markers.get());
+  }
+  return json;
+}
+
 std::uint64_t transitionCacheKey(const std::string& map_yaml_bytes, const OccupancyMap& map, const Roadmap& roadmap,
                                  const TransitionEstimatorParams& params, double footprint_radius_m)
 {
@@ -220,40 +210,8 @@ std::uint64_t transitionCacheKey(const std::string& map_yaml_bytes, const Occupa
   }
 
   hash.addString("estimator");
-  hash.addInt(params.samples);
-  hash.addDouble(params.margin_m);
-  hash.addDouble(params.time_limit_factor);
-  hash.addInt(params.adaptive ? 1 : 0);
-  hash.addDouble(params.adaptive ? params.adaptive_ci_width : 0.0);  // unused when not adaptive
-  hash.addInt(params.adaptive ? params.adaptive_batch : 0);
-  hash.addInt(static_cast<std::int64_t>(params.seed));
-  hash.addDouble(params.dt_s);
+  hash.addString(estimateKeyJson(params).dump());
   hash.addDouble(footprint_radius_m);
-
-  const ControllerParams& c = params.controller;
-  for (double gain : {c.kp1, c.kp2, c.kd1, c.kd2, c.min_compensator_speed_mps, c.heading_gain_radps, c.heading_shape,
-                      c.switch_radius_m, c.approach_radius_m, c.heading_tolerance_rad, c.max_linear_speed_mps,
-                      c.max_angular_speed_radps})
-  {
-    hash.addDouble(gain);
-  }
-  const MotionNoiseParams& n = params.noise;
-  for (double value : {n.eta_v, n.eta_w, n.sigma_v, n.sigma_w})
-  {
-    hash.addDouble(value);
-  }
-  hash.addString(toString(n.mode));
-  // Only GaussMarkov reads estimation_error; Exact flies as GaussMarkov with the error off, so they share keys
-  // (and the keys of these two models are those of the estimates cached before belief_model existed).
-  const EstimationErrorParams e =
-      params.belief_model == BeliefModel::GaussMarkov ? params.estimation_error : EstimationErrorParams{};
-  hash.addDouble(e.position_std_m);
-  hash.addDouble(e.heading_std_rad);
-  hash.addDouble(e.enabled() ? e.correlation_time_s : 0.0);  // irrelevant when off
-  if (params.belief_model == BeliefModel::Ekf)
-  {
-    addEkfRolloutParams(params.ekf_rollout, &hash);
-  }
   return hash.value();
 }
 

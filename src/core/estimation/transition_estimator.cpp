@@ -10,55 +10,17 @@ namespace core
 {
 std::string TransitionEstimatorParams::validate() const
 {
-  std::ostringstream error;
-  if (samples < 1)
-  {
-    error << "transition estimator 'samples' must be >= 1, got " << samples;
-  }
-  else if (!(std::isfinite(margin_m) && margin_m > 0.0))
-  {
-    error << "transition estimator 'margin_m' must be finite and > 0, got " << margin_m;
-  }
-  else if (!(std::isfinite(time_limit_factor) && time_limit_factor >= 1.0))
-  {
-    error << "transition estimator 'time_limit_factor' must be finite and >= 1, got " << time_limit_factor;
-  }
-  else if (adaptive && !(std::isfinite(adaptive_ci_width) && adaptive_ci_width > 0.0 && adaptive_ci_width < 1.0))
-  {
-    error << "transition estimator 'adaptive_ci_width' must be in (0, 1), got " << adaptive_ci_width;
-  }
-  else if (adaptive && adaptive_batch < 1)
-  {
-    error << "transition estimator 'adaptive_batch' must be >= 1, got " << adaptive_batch;
-  }
-  else if (threads < 0)
-  {
-    error << "transition estimator 'threads' must be >= 0 (0: every core), got " << threads;
-  }
-  else if (!(std::isfinite(dt_s) && dt_s > 0.0))
-  {
-    error << "transition estimator 'dt_s' must be finite and > 0, got " << dt_s;
-  }
-  if (!error.str().empty())
-  {
-    return error.str();
-  }
-  const std::string controller_error = controller.validate();
-  if (!controller_error.empty())
-  {
-    return controller_error;
-  }
-  const std::string noise_error = noise.validate();
-  if (!noise_error.empty())
-  {
-    return noise_error;
-  }
-  if (belief_model == BeliefModel::Ekf)
-  {
-    const std::string ekf_error = ekf_rollout.validate();
-    return ekf_error.empty() ? ekf_error : "transition estimator (belief_model ekf): " + ekf_error;
-  }
-  return belief_model == BeliefModel::GaussMarkov ? estimation_error.validate() : std::string();
+  // The nested structs are checked only where they are used: the EKF's only with belief_model ekf, the
+  // belief-error model's only with gauss_markov.
+  const std::string ekf_error = belief_model == BeliefModel::Ekf ? ekf_rollout.validate() : std::string();
+  return FieldCheck("transition estimator")
+      .include(checkOwnFields("transition estimator", *this).error())
+      .require(!adaptive || adaptive_ci_width < 1.0, "'adaptive_ci_width' must be in (0, 1)")
+      .include(controller.validate())
+      .include(noise.validate())
+      .include(ekf_error.empty() ? ekf_error : "transition estimator (belief_model ekf): " + ekf_error)
+      .include(belief_model == BeliefModel::GaussMarkov ? estimation_error.validate() : std::string())
+      .error();
 }
 
 const char* toString(BeliefModel model)

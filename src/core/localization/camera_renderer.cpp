@@ -38,34 +38,9 @@ cv::Point3d toCamera(const Pose2D& pose, double camera_height_m, double x, doubl
 
 std::string CameraRendererParams::validate() const
 {
-  const std::string camera_error = camera.validate();
-  if (!camera_error.empty())
-  {
-    return camera_error;
-  }
-  std::ostringstream error;
-  if (wall_grey < 0 || wall_grey > 255 || floor_grey < 0 || floor_grey > 255)
-  {
-    error << "renderer 'wall_grey' and 'floor_grey' must be in [0, 255], got " << wall_grey << ", " << floor_grey;
-    return error.str();
-  }
-  if (!(std::isfinite(max_incidence_rad) && max_incidence_rad > 0.0 && max_incidence_rad < M_PI / 2))
-  {
-    error << "renderer 'max_incidence_rad' must be in (0, pi/2), got " << max_incidence_rad;
-    return error.str();
-  }
-  const std::pair<const char*, double> non_negative[] = {{"blur_sigma_px", blur_sigma_px},
-                                                         {"pixel_noise_std", pixel_noise_std},
-                                                         {"occlusion_margin_m", occlusion_margin_m}};
-  for (const auto& [name, value] : non_negative)
-  {
-    if (!(std::isfinite(value) && value >= 0.0))
-    {
-      error << "renderer '" << name << "' must be finite and >= 0, got " << value;
-      return error.str();
-    }
-  }
-  return {};
+  return checkFields("renderer", *this)
+      .require(max_incidence_rad < M_PI / 2, "'max_incidence_rad' must be below pi/2")
+      .error();
 }
 
 CameraRenderer::CameraRenderer(const CameraRendererParams& params, const MarkerMap& markers,

@@ -42,18 +42,7 @@ bool isSymmetricPositiveDefinite(const Eigen::Matrix2d& m)
 
 std::string EkfParams::validate() const
 {
-  const std::string noise_error = motion_noise.validate();
-  if (!noise_error.empty())
-  {
-    return noise_error;
-  }
-  if (!(std::isfinite(gate_chi2) && gate_chi2 > 0.0))
-  {
-    std::ostringstream error;
-    error << "ekf 'gate_chi2' must be finite and > 0, got " << gate_chi2;
-    return error.str();
-  }
-  return {};
+  return checkFields("ekf", *this).error();
 }
 
 const char* toString(CorrectionStatus status)

@@ -13,10 +13,7 @@ std::string IdealObservationParams::validate() const
 {
   return FieldCheck("ideal observations")
       .include(noise.validate())
-      .positive("max_range_m", max_range_m)
-      .inRange("half_fov_rad", half_fov_rad, 0.0, M_PI, true)
-      .inRange("max_incidence_rad", max_incidence_rad, 0.0, M_PI / 2, true)
-      .nonNegative("occlusion_margin_m", occlusion_margin_m)
+      .include(checkFields("ideal observations", *this).error())
       .error();
 }
 

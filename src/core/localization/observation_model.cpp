@@ -13,15 +13,7 @@ namespace core
 {
 std::string ObservationNoiseParams::validate() const
 {
-  // Base stds must be > 0: a zero one would make R singular for a marker seen head-on at zero range.
-  return FieldCheck("observation noise parameter")
-      .nonNegative("eta_range_per_m", eta_range_per_m)
-      .nonNegative("eta_range_per_rad", eta_range_per_rad)
-      .positive("sigma_range_m", sigma_range_m)
-      .nonNegative("eta_bearing_per_m", eta_bearing_per_m)
-      .nonNegative("eta_bearing_per_rad", eta_bearing_per_rad)
-      .positive("sigma_bearing_rad", sigma_bearing_rad)
-      .error();
+  return checkFields("observation noise parameter", *this).error();
 }
 
 namespace observation

@@ -18,33 +18,7 @@ constexpr std::size_t kMaxPeriodObservations = 512;
 
 std::string TimedEkfParams::validate() const
 {
-  const std::string ekf_error = ekf.validate();
-  if (!ekf_error.empty())
-  {
-    return ekf_error;
-  }
-  std::ostringstream error;
-  if (!(std::isfinite(stale_tolerance_s) && stale_tolerance_s >= 0.0))
-  {
-    error << "'stale_tolerance_s' must be finite and >= 0, got " << stale_tolerance_s;
-  }
-  else if (!(std::isfinite(max_prediction_step_s) && max_prediction_step_s > 0.0))
-  {
-    error << "'max_prediction_step_s' must be finite and > 0, got " << max_prediction_step_s;
-  }
-  else if (!(std::isfinite(reading_period_s) && reading_period_s >= 0.0))
-  {
-    error << "'reading_period_s' must be finite and >= 0, got " << reading_period_s;
-  }
-  else if (!(std::isfinite(missed_reading_std_linear_mps) && missed_reading_std_linear_mps >= 0.0))
-  {
-    error << "'missed_reading_std_linear_mps' must be finite and >= 0, got " << missed_reading_std_linear_mps;
-  }
-  else if (!(std::isfinite(missed_reading_std_angular_radps) && missed_reading_std_angular_radps >= 0.0))
-  {
-    error << "'missed_reading_std_angular_radps' must be finite and >= 0, got " << missed_reading_std_angular_radps;
-  }
-  return error.str();
+  return checkFields("timed ekf", *this).error();
 }
 
 TimedEkf::TimedEkf(const TimedEkfParams& params) : params_(params), ekf_(params.ekf)

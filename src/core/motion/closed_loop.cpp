@@ -10,20 +10,7 @@ namespace core
 {
 std::string EstimationErrorParams::validate() const
 {
-  std::ostringstream error;
-  if (!(std::isfinite(position_std_m) && position_std_m >= 0.0))
-  {
-    error << "estimation error 'position_std_m' must be finite and >= 0, got " << position_std_m;
-  }
-  else if (!(std::isfinite(heading_std_rad) && heading_std_rad >= 0.0))
-  {
-    error << "estimation error 'heading_std_rad' must be finite and >= 0, got " << heading_std_rad;
-  }
-  else if (!(std::isfinite(correlation_time_s) && correlation_time_s > 0.0))
-  {
-    error << "estimation error 'correlation_time_s' must be finite and > 0, got " << correlation_time_s;
-  }
-  return error.str();
+  return checkFields("estimation error", *this).error();
 }
 
 std::string ClosedLoopConfig::validate() const

@@ -10,19 +10,7 @@ namespace core
 {
 std::string ControllerParams::validate() const
 {
-  return FieldCheck("controller parameter")
-      .positive("kp1", kp1)
-      .positive("kp2", kp2)
-      .positive("kd1", kd1)
-      .positive("kd2", kd2)
-      .positive("min_compensator_speed_mps", min_compensator_speed_mps)
-      .positive("heading_gain_radps", heading_gain_radps)
-      .positive("heading_shape", heading_shape)
-      .positive("switch_radius_m", switch_radius_m)
-      .positive("approach_radius_m", approach_radius_m)
-      .positive("heading_tolerance_rad", heading_tolerance_rad)
-      .positive("max_linear_speed_mps", max_linear_speed_mps)
-      .positive("max_angular_speed_radps", max_angular_speed_radps)
+  return checkFields("controller parameter", *this)
       .require(approach_radius_m <= switch_radius_m, "'approach_radius_m' must not exceed 'switch_radius_m'")
       .require(min_compensator_speed_mps < max_linear_speed_mps,
                "'min_compensator_speed_mps' must be below 'max_linear_speed_mps'")

@@ -8,12 +8,7 @@ namespace core
 {
 std::string MotionNoiseParams::validate() const
 {
-  return FieldCheck("motion noise parameter")
-      .nonNegative("eta_v", eta_v)
-      .nonNegative("eta_w", eta_w)
-      .nonNegative("sigma_v", sigma_v)
-      .nonNegative("sigma_w", sigma_w)
-      .error();
+  return checkFields("motion noise parameter", *this).error();
 }
 
 bool parseNoiseMode(const std::string& text, NoiseMode* mode)

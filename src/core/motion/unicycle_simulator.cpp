@@ -14,10 +14,7 @@ std::string SimulatorParams::validate() const
   return FieldCheck("simulator")
       .require(std::isfinite(initial_pose.x) && std::isfinite(initial_pose.y) && std::isfinite(initial_pose.theta),
                "'initial_pose' must be finite")
-      .include(noise.validate())
-      .nonNegative("reading_noise_linear_mps", reading_noise_linear_mps)
-      .nonNegative("reading_noise_angular_radps", reading_noise_angular_radps)
-      .positive("command_timeout_s", command_timeout_s)
+      .include(checkFields("simulator", *this).error())
       .error();
 }
 

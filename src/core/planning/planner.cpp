@@ -92,11 +92,12 @@ bool parsePlanningAlgorithm(const std::string& text, PlanningAlgorithm* algorith
 std::string PlannerParams::validate() const
 {
   std::ostringstream error;
-  if (!(std::isfinite(time_weight) && time_weight >= 0.0))
+  const std::string field_error = checkFields("planner", *this).error();
+  if (!field_error.empty())
   {
-    error << "planner 'time_weight' must be finite and >= 0, got " << time_weight;
+    return field_error;
   }
-  else if (!(std::isfinite(max_linear_speed_mps) && max_linear_speed_mps > 0.0))
+  if (!(std::isfinite(max_linear_speed_mps) && max_linear_speed_mps > 0.0))
   {
     error << "planner 'max_linear_speed_mps' must be finite and > 0, got " << max_linear_speed_mps;
   }

@@ -143,23 +143,25 @@ private:
 
 }  // namespace
 
+const char* toString(PrmParams::Planner planner)
+{
+  return planner == PrmParams::Planner::Prm ? "prm" : "prmstar";
+}
+
 void PrmParams::validate() const
 {
+  const std::string error = checkFields("PrmParams", *this).error();
+  if (!error.empty())
+  {
+    throw std::invalid_argument(error);
+  }
   if (node_count == 0 && !(time_budget_s > 0.0))
   {
     throw std::invalid_argument("PrmParams: node_count is 0 and time_budget_s <= 0: the build would never stop");
   }
-  if (!std::isfinite(time_budget_s) || time_budget_s < 0.0)
-  {
-    throw std::invalid_argument("PrmParams: time_budget_s must be finite and >= 0");
-  }
   if (planner == Planner::Prm && !(connection_radius_m > 0.0) && k_nearest == 0)
   {
     throw std::invalid_argument("PrmParams: k_nearest must be >= 1 when connection_radius_m is not set");
-  }
-  if (!std::isfinite(connection_radius_m) || connection_radius_m < 0.0)
-  {
-    throw std::invalid_argument("PrmParams: connection_radius_m must be finite and >= 0");
   }
   if (planner == Planner::PrmStar && connection_radius_m > 0.0)
   {

@@ -11,13 +11,7 @@ namespace core
 {
 std::string TrajectoryDecimatorParams::validate() const
 {
-  return FieldCheck("trajectory parameter")
-      .nonNegative("min_distance_m", min_distance_m)
-      .nonNegative("min_heading_change_rad", min_heading_change_rad)
-      .nonNegative("max_interval_s", max_interval_s)
-      .positive("time_jump_back_s", time_jump_back_s)
-      .atLeast("max_poses", static_cast<double>(max_poses), 2.0)
-      .error();
+  return checkFields("trajectory parameter", *this).error();
 }
 
 TrajectoryDecimator::TrajectoryDecimator(const TrajectoryDecimatorParams& params) : params_(params)

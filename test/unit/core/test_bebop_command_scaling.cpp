@@ -265,6 +265,6 @@ TEST(BebopOdometry, GapsRestartTheDifferenceAndBadMessagesAreRejected)
 
   BebopOdometryParams params;
   params.max_gap_s = 0.0;
-  EXPECT_NE(params.validate().find("max_gap_s"), std::string::npos);
+  EXPECT_NE(params.validate().find("'max_odom_gap_s'"), std::string::npos) << params.validate();  // the ROS key
   EXPECT_THROW(BebopOdometryAdapter{params}, std::invalid_argument);
 }

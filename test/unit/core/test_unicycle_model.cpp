@@ -240,7 +240,7 @@ TEST(UnicycleSimulator, ValidationNamesTheField)
 {
   SimulatorParams params;
   params.command_timeout_s = 0.0;
-  EXPECT_NE(params.validate().find("command_timeout_s"), std::string::npos);
+  EXPECT_NE(params.validate().find("'cmd_vel_timeout_s'"), std::string::npos) << params.validate();  // the ROS key
   params.command_timeout_s = 0.5;
   params.initial_pose.theta = INFINITY;
   EXPECT_NE(params.validate().find("initial_pose"), std::string::npos);

@@ -14,6 +14,7 @@
 // loop and drag make the steady speed the quantity a slow planar controller can rely on.
 #include <string>
 
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/common/pose2d.h"
 
 namespace uav_mdp_nav
@@ -39,6 +40,24 @@ struct BebopCommandScalingParams
   /// Yaw rate at angular.z = 1 (rad/s).
   double maxYawRateRadps() const;
 };
+
+/// The declaration of BebopCommandScalingParams' fields (common/param_fields.h): the keys of
+/// config/bebop_adapter.yaml. The bounds: the Bebop2 accepts tilts up to a few tens of degrees (45 is far beyond
+/// indoor use) and the driver's dynamic_reconfigure range of the rotation speed ends at 900 deg/s.
+template <typename Visitor>
+void visitFields(BebopCommandScalingParams& p, Visitor& v)
+{
+  v.field(param("max_tilt_deg", "deg", "the driver's PilotingSettingsMaxTiltCurrent: linear.x = 1 is this pitch")
+              .inRange(0.0, 45.0, true),
+          p.max_tilt_deg);
+  v.field(param("speed_per_tilt_mps_per_deg", "m/s/deg", "steady forward speed per degree of held pitch (measured)")
+              .positive(),
+          p.speed_per_tilt_mps_per_deg);
+  v.field(param("max_rotation_speed_deg_s", "deg/s",
+                "the driver's SpeedSettingsMaxRotationSpeedCurrent: angular.z = 1 is this yaw rate")
+              .inRange(0.0, 900.0, true),
+          p.max_rotation_speed_deg_s);
+}
 
 /// The driver's normalized command: each in [-1, 1].
 struct BebopCommand

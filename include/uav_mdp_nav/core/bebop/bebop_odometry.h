@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/common/pose2d.h"
 
 namespace uav_mdp_nav
@@ -32,6 +33,9 @@ enum class YawRateSource
   Twist,           ///< twist.angular.z as given (a driver that fills it)
 };
 
+const char* toString(OdometryTwistFrame frame);  ///< "body", "odom"
+const char* toString(YawRateSource source);      ///< "pose_difference", "twist"
+
 struct BebopOdometryParams
 {
   OdometryTwistFrame twist_frame = OdometryTwistFrame::Body;
@@ -44,6 +48,19 @@ struct BebopOdometryParams
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
 };
+
+/// The declaration of BebopOdometryParams' fields (common/param_fields.h): the keys of config/bebop_adapter.yaml.
+template <typename Visitor>
+void visitFields(BebopOdometryParams& p, Visitor& v)
+{
+  v.field(param("odom_twist_frame", "", "the frame of the driver's odom twist: body (bebop_autonomy) or odom")
+              .oneOf("body|odom"),
+          p.twist_frame);
+  v.field(param("yaw_rate_source", "", "pose_difference (bebop_autonomy's twist has none) or twist")
+              .oneOf("pose_difference|twist"),
+          p.yaw_rate_source);
+  v.field(param("max_odom_gap_s", "s", "readings further apart are not differenced").positive(), p.max_gap_s);
+}
 
 /// One driver odometry message, planar part.
 struct BebopOdometryInput

@@ -16,6 +16,8 @@ class FieldCheck
 public:
   explicit FieldCheck(std::string context) : context_(std::move(context)) {}
 
+  /// Finite.
+  FieldCheck& finite(const char* field, double value) { return check(std::isfinite(value), field, "finite", value); }
   /// Finite and > 0.
   FieldCheck& positive(const char* field, double value)
   {

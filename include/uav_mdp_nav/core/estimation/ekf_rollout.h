@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/motion/closed_loop.h"
 #include "uav_mdp_nav/core/localization/ideal_observation_sampler.h"
 #include "uav_mdp_nav/core/map/line_of_sight.h"
@@ -25,13 +26,13 @@ namespace uav_mdp_nav
 {
 namespace core
 {
-/// The filter the rollouts run: config/ekf_localization.yaml's defaults (Q of eq. 4 with sigma 0.0141 = the motion
-/// noise plus the readings' own noise, gate 9.21, 0.05 s prediction steps).
+/// The filter the rollouts run when the EKF node's settings are not given (the planner node reads them under ekf/):
+/// the node's defaults (Q of eq. 4 with sigma 0.0141 = the motion noise plus the readings' own noise, gate 9.21,
+/// 0.05 s prediction steps) with readings averaging since the previous one (reading_period_s 0).
 inline TimedEkfParams rolloutFilterDefaults()
 {
-  TimedEkfParams params;
-  params.ekf.motion_noise.sigma_v = 0.0141;
-  params.ekf.motion_noise.sigma_w = 0.0141;
+  TimedEkfParams params = localizationNodeFilterDefaults();
+  params.reading_period_s = 0.0;
   return params;
 }
 
@@ -62,6 +63,30 @@ struct HopStartPilotParams
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
 };
+
+/// The declaration of HopStartPilotParams' fields (common/param_fields.h); the EKF rollouts prefix them with
+/// "ekf_hop_start_pilot_".
+template <typename Visitor>
+void visitFields(HopStartPilotParams& p, Visitor& v)
+{
+  v.field(param("hops", "", "measured hop start: hops in the pilot (an evenly spaced subset)").positive().estimate(),
+          p.max_hops);
+  v.field(param("rollouts", "", "measured hop start: rollouts per pilot hop per round").positive().estimate(),
+          p.rollouts_per_hop);
+  v.field(param("rounds", "", "measured hop start: at most this many rounds").positive().estimate(), p.max_rounds);
+  v.field(param("relative_tolerance", "", "measured hop start: stop when no std changes by more than this fraction")
+              .nonNegative()
+              .estimate(),
+          p.relative_tolerance);
+  v.field(param("min_position_std_m", "m", "floor of the measured position stds").positive().estimate(),
+          p.min_position_std_m);
+  v.field(param("min_heading_std_rad", "rad", "floor of the measured heading stds").positive().estimate(),
+          p.min_heading_std_rad);
+  v.field(param("min_state_arrivals", "", "a state gets its own hop start from this many pilot arrivals")
+              .atLeast(1)
+              .estimate(),
+          p.min_state_arrivals);
+}
 
 /// The hop start at one state (the measured hop start, per state): replaces EkfRolloutParams' stds for hops from it.
 struct StateHopStart
@@ -121,6 +146,67 @@ struct EkfRolloutParams
   /// These settings for the hops from `state`: its hop_start_by_state entry, if it has one.
   EkfRolloutParams atState(int state) const;
 };
+
+/// The declaration of EkfRolloutParams' fields (common/param_fields.h). The filter's Q, gate and time keeping are
+/// the EKF node's keys under "ekf/" (config/ekf_localization.yaml), eq. 6's noise the detector's under "detector/"
+/// (config/aruco_detector.yaml): the rollouts fly the flown nodes' settings. The marker map, the line of sight and
+/// the per-state hop starts are not parameters (the marker map's content enters the cache key by itself).
+template <typename Visitor>
+void visitFields(EkfRolloutParams& p, Visitor& v)
+{
+  v.group("ekf/", p.filter);
+  v.field(param("ekf_odometry_rate_hz", "Hz", "velocity readings per second (the Bebop's optical flow)")
+              .positive()
+              .estimate(),
+          p.odometry_rate_hz);
+  v.field(param("ekf_reading_noise_linear_mps", "m/s", "noise of each reading on top of the motion noise")
+              .nonNegative()
+              .estimate(),
+          p.reading_noise_linear_mps);
+  v.field(param("ekf_reading_noise_angular_radps", "rad/s", "the same for w").nonNegative().estimate(),
+          p.reading_noise_angular_radps);
+  v.field(param("ekf_camera_rate_hz", "Hz", "ideal marker observations per second")
+              .positive()
+              .estimate()
+              .cli("--camera-rate"),
+          p.camera_rate_hz);
+  v.group("ekf_", p.observations);
+  v.group("detector/", p.observations.noise);
+  v.field(param("ekf_initial_position_std_m", "m", "belief x, y error at the start of a hop (and the filter's std)")
+              .positive()
+              .estimate()
+              .cli("--ekf-initial-position-std"),
+          p.initial_position_std_m);
+  v.field(param("ekf_initial_heading_std_rad", "rad", "the same for the heading")
+              .positive()
+              .estimate()
+              .cli("--ekf-initial-heading-std"),
+          p.initial_heading_std_rad);
+  v.field(param("ekf_start_offset_position_std_m", "m", "true x, y offset from s at the start of a hop (0: at s)")
+              .nonNegative()
+              .estimate()
+              .cli("--ekf-start-offset-position-std"),
+          p.start_offset_position_std_m);
+  v.field(param("ekf_start_offset_heading_std_rad", "rad", "the same for the true heading")
+              .nonNegative()
+              .estimate()
+              .cli("--ekf-start-offset-heading-std"),
+          p.start_offset_heading_std_rad);
+  v.field(param("ekf_heading_aimed_by_belief", "", "the turn before a hop ends when the belief faces s'").estimate(),
+          p.heading_aimed_by_belief);
+  v.field(param("ekf_hop_start", "", "fixed (the stds above as given) or measured (by a pilot pass of rollouts)")
+              .oneOf("fixed|measured")
+              .estimate()
+              .cli("--ekf-hop-start"),
+          p.hop_start);
+  v.group("ekf_hop_start_pilot_", p.hop_start_pilot);
+  v.field(param("ekf_warmup_s", "s", "hover this long at s, observing, before each hop")
+              .nonNegative()
+              .estimate()
+              .cli("--ekf-warmup"),
+          p.warmup_s);
+  v.field(param("ekf_walls_hide_markers", "", "the map's walls hide markers").estimate(), p.walls_hide_markers);
+}
 
 /// One EKF rollout's outcome.
 struct EkfRolloutResult

@@ -35,11 +35,16 @@ private:
 /// The bytes of a file; throws std::runtime_error naming it if it cannot be read.
 std::string readFileBytes(const std::string& path);
 
+/// The estimator's parameters that change a rollout, as canonical JSON (keys sorted): every field declared
+/// .estimate() in visitFields(TransitionEstimatorParams&) (the controller, the noise, the belief-error model, the
+/// EKF's and the detector's settings), less those the settings leave unused (adaptive_* when not adaptive, the
+/// belief_* error unless gauss_markov, the EKF's unless ekf, the pilot's unless measured), plus the marker map's
+/// content with belief_model ekf. `threads` is not in it: results do not depend on it.
+nlohmann::json estimateKeyJson(const TransitionEstimatorParams& params);
+
 /// The cache key of an estimate: the map (its YAML bytes and the decoded grid, which covers the image), the
-/// roadmap (positions by id, edges as sorted id pairs: the same graph in another order is the same key) and every
-/// estimator parameter that changes a rollout (samples, margin, seed, noise, controller gains and limits, dt,
-/// time limit factor, adaptive settings, estimation-error model) plus the footprint radius. `threads` is left
-/// out: results do not depend on it.
+/// roadmap (positions by id, edges as sorted id pairs: the same graph in another order is the same key),
+/// estimateKeyJson(params) and the footprint radius.
 std::uint64_t transitionCacheKey(const std::string& map_yaml_bytes, const OccupancyMap& map, const Roadmap& roadmap,
                                  const TransitionEstimatorParams& params, double footprint_radius_m);
 

@@ -13,6 +13,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/common/statistics.h"
 #include "uav_mdp_nav/core/motion/closed_loop.h"
 #include "uav_mdp_nav/core/roadmap/hop.h"
@@ -60,6 +61,61 @@ struct TransitionEstimatorParams
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
 };
+
+/// The declaration of TransitionEstimatorParams' fields (common/param_fields.h): the keys of config/mdp_planner.yaml,
+/// the flags of plan and evaluate. The controller is the switching_controller's, read under "controller/"
+/// (config/switching_controller.yaml); the belief-error model's keys start with "belief_".
+template <typename Visitor>
+void visitFields(TransitionEstimatorParams& p, Visitor& v)
+{
+  v.field(param("samples", "", "rollouts per directed hop (m of Algorithm 1; the maximum in adaptive mode)")
+              .atLeast(1)
+              .estimate()
+              .cli("--samples"),
+          p.samples);
+  v.field(param("margin_m", "m", "r of Algorithm 1: a rollout ending >= r from s' failed")
+              .positive()
+              .estimate()
+              .cli("--margin"),
+          p.margin_m);
+  v.field(param("seed", "", "base seed: same seed, map, roadmap and parameters give the same estimate")
+              .estimate()
+              .cli("--seed"),
+          p.seed);
+  v.field(param("threads", "", "worker threads, 0 = every core; the estimate does not depend on it")
+              .atLeast(0)
+              .cli("--threads"),
+          p.threads);
+  v.field(param("dt_s", "s", "control and integration step of the rollouts").positive().estimate().cli("--dt"), p.dt_s);
+  v.field(param("time_limit_factor", "", "a rollout may fly this many times the hop's noise-free time")
+              .atLeast(1.0)
+              .estimate()
+              .cli("--time-limit-factor"),
+          p.time_limit_factor);
+  v.field(param("adaptive", "",
+                "sample a hop in batches until its 95% Wilson interval is narrower than "
+                "adaptive_ci_width")
+              .estimate()
+              .cli("--adaptive"),
+          p.adaptive);
+  v.field(param("adaptive_ci_width", "", "adaptive mode: target width of the 95% interval, in (0, 1)")
+              .inRange(0.0, 1.0, true)
+              .estimate()
+              .cli("--ci-width"),
+          p.adaptive_ci_width);
+  v.field(param("adaptive_batch", "", "adaptive mode: rollouts per batch").atLeast(1).estimate(), p.adaptive_batch);
+  v.group("controller/", p.controller);
+  v.group("", p.noise);
+  v.group("belief_", p.estimation_error);
+  v.field(param("belief_model", "",
+                "what the controller acts on in a rollout: gauss_markov (true pose + the "
+                "belief_* error), exact (true pose) or ekf (the EKF's belief)")
+              .oneOf("gauss_markov|exact|ekf")
+              .estimate()
+              .cli("--belief-model"),
+          p.belief_model);
+  v.group("", p.ekf_rollout);
+}
 
 /// The Markov manoeuvre of a hop (errata E14): the executive turns the drone in place to face s', then flies the
 /// switching controller to s', arriving with that heading. So a rollout starts at s facing s', whatever came

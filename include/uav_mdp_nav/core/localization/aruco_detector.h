@@ -6,6 +6,7 @@
 #include <opencv2/aruco.hpp>
 #include <opencv2/core.hpp>
 
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/localization/marker_map.h"
 #include "uav_mdp_nav/core/localization/observation_model.h"
 #include "uav_mdp_nav/core/localization/pinhole_camera.h"
@@ -39,6 +40,25 @@ struct ArucoDetectorParams
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
 };
+
+/// The declaration of ArucoDetectorParams' fields (common/param_fields.h): the keys of config/aruco_detector.yaml.
+/// The camera comes from camera_info, the distortion too; the noise is eq. 6's. The threshold windows' relation is
+/// checked by validate().
+template <typename Visitor>
+void visitFields(ArucoDetectorParams& p, Visitor& v)
+{
+  v.group("", p.noise);
+  v.field(param("max_range_m", "m", "markers estimated farther away are dropped").positive().estimate(), p.max_range_m);
+  v.field(param("threshold_window_min_px", "px", "smallest adaptive-threshold window (odd, >= 3)").atLeast(3),
+          p.threshold_window_min_px);
+  v.field(param("threshold_window_max_px", "px", "largest adaptive-threshold window"), p.threshold_window_max_px);
+  v.field(param("threshold_window_step_px", "px", "step between threshold windows").atLeast(1),
+          p.threshold_window_step_px);
+  v.field(param("subpixel_corners", "", "refine corners to sub-pixel (needed for cm-level range beyond ~2 m)"),
+          p.subpixel_corners);
+  v.field(param("corner_refinement_window_px", "px", "half-size of the sub-pixel corner search window").atLeast(1),
+          p.corner_refinement_window_px);
+}
 
 /// The result of one frame.
 struct MarkerDetections

@@ -7,6 +7,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/map/line_of_sight.h"
 #include "uav_mdp_nav/core/localization/marker_map.h"
 #include "uav_mdp_nav/core/localization/pinhole_camera.h"
@@ -33,6 +34,25 @@ struct CameraRendererParams
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
 };
+
+/// The declaration of CameraRendererParams' fields (common/param_fields.h): the simulator's camera keys. The seed
+/// is derived from the simulator's.
+template <typename Visitor>
+void visitFields(CameraRendererParams& p, Visitor& v)
+{
+  v.group("", p.camera);
+  v.field(param("wall_grey", "", "background grey above the horizon").inRange(0, 255), p.wall_grey);
+  v.field(param("floor_grey", "", "background grey below the horizon").inRange(0, 255), p.floor_grey);
+  v.field(param("max_incidence_rad", "rad", "markers seen more obliquely are not drawn (< pi/2)")
+              .inRange(0.0, M_PI / 2, true),
+          p.max_incidence_rad);
+  v.field(param("blur_sigma_px", "px", "Gaussian blur of the frame (0: none)").nonNegative(), p.blur_sigma_px);
+  v.field(param("pixel_noise_std", "", "additive Gaussian grey-level noise (0: none)").nonNegative(),
+          p.pixel_noise_std);
+  v.field(
+      param("occlusion_margin_m", "m", "the line of sight is tested to this far in front of the marker").nonNegative(),
+      p.occlusion_margin_m);
+}
 
 /// Renders what the front camera sees: a grey room with each visible marker drawn from its ArUco bitmap (white
 /// quiet zone included) by a perspective warp of only its bounding rectangle.

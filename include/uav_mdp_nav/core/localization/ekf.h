@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/localization/observation_model.h"
 #include "uav_mdp_nav/core/common/pose2d.h"
 #include "uav_mdp_nav/core/motion/unicycle_model.h"
@@ -22,6 +23,17 @@ struct EkfParams
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
 };
+
+/// The declaration of EkfParams' fields (common/param_fields.h): the keys of config/ekf_localization.yaml.
+template <typename Visitor>
+void visitFields(EkfParams& p, Visitor& v)
+{
+  v.group("", p.motion_noise);
+  v.field(param("gate_chi2", "", "Mahalanobis gate on each innovation (chi-square, 2 dof; 9.21 = 99%)")
+              .positive()
+              .estimate(),
+          p.gate_chi2);
+}
 
 /// What became of one correction.
 enum class CorrectionStatus

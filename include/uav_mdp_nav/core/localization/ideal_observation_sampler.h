@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/map/line_of_sight.h"
 #include "uav_mdp_nav/core/localization/marker_map.h"
 #include "uav_mdp_nav/core/localization/observation_model.h"
@@ -31,6 +32,24 @@ struct IdealObservationParams
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
 };
+
+/// The declaration of IdealObservationParams' own fields (common/param_fields.h). The noise is not in it: its owner
+/// places it (the EKF rollouts read it from the detector's keys).
+template <typename Visitor>
+void visitFields(IdealObservationParams& p, Visitor& v)
+{
+  v.field(param("max_range_m", "m", "markers farther away are not observed").positive().estimate(), p.max_range_m);
+  v.field(param("half_fov_rad", "rad", "half the horizontal field of view").inRange(0.0, M_PI, true).estimate(),
+          p.half_fov_rad);
+  v.field(param("max_incidence_rad", "rad", "markers seen more obliquely are not observed")
+              .inRange(0.0, M_PI / 2, true)
+              .estimate(),
+          p.max_incidence_rad);
+  v.field(param("occlusion_margin_m", "m", "the line of sight is tested to this far in front of the marker")
+              .nonNegative()
+              .estimate(),
+          p.occlusion_margin_m);
+}
 
 /// Replaces *observations by eq. 5 (corrected bearing) with eq. 6 noise for every marker whose centre is inside
 /// the field of view, within max_range_m, seen at most max_incidence_rad off its normal and (when line_of_sight is

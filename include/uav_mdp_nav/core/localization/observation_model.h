@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/common/pose2d.h"
 
 namespace uav_mdp_nav
@@ -23,6 +24,23 @@ struct ObservationNoiseParams
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
 };
+
+/// The declaration of ObservationNoiseParams' fields (common/param_fields.h): the keys of config/aruco_detector.yaml.
+/// The base stds must be > 0: a zero one would make R singular for a marker seen head-on at zero range.
+template <typename Visitor>
+void visitFields(ObservationNoiseParams& p, Visitor& v)
+{
+  v.field(param("eta_range_per_m", "", "eq. 6: range std per metre of range").nonNegative().estimate(),
+          p.eta_range_per_m);
+  v.field(param("eta_range_per_rad", "m/rad", "eq. 6: range std per radian of incidence").nonNegative().estimate(),
+          p.eta_range_per_rad);
+  v.field(param("sigma_range_m", "m", "eq. 6: base range std").positive().estimate(), p.sigma_range_m);
+  v.field(param("eta_bearing_per_m", "rad/m", "eq. 6: bearing std per metre of range").nonNegative().estimate(),
+          p.eta_bearing_per_m);
+  v.field(param("eta_bearing_per_rad", "", "eq. 6: bearing std per radian of incidence").nonNegative().estimate(),
+          p.eta_bearing_per_rad);
+  v.field(param("sigma_bearing_rad", "rad", "eq. 6: base bearing std").positive().estimate(), p.sigma_bearing_rad);
+}
 
 /// One marker seen from the drone: the measurement z of eq. 5 and its covariance R of eq. 6.
 struct MarkerObservation

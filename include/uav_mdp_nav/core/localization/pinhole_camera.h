@@ -4,6 +4,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "uav_mdp_nav/core/common/param_fields.h"
+
 namespace uav_mdp_nav
 {
 namespace core
@@ -24,6 +26,20 @@ struct PinholeCamera
   /// The 3x3 intrinsic matrix K (CV_64F).
   cv::Matx33d cameraMatrix() const { return {fx_px, 0.0, cx_px, 0.0, fy_px, cy_px, 0.0, 0.0, 1.0}; }
 };
+
+/// The declaration of PinholeCamera's fields (common/param_fields.h): the simulator's camera keys (the detector takes
+/// its camera from camera_info, the height from camera_height_m).
+template <typename Visitor>
+void visitFields(PinholeCamera& p, Visitor& v)
+{
+  v.field(param("image_width_px", "px", "image width").atLeast(1), p.width_px);
+  v.field(param("image_height_px", "px", "image height").atLeast(1), p.height_px);
+  v.field(param("fx_px", "px", "focal length along x").positive(), p.fx_px);
+  v.field(param("fy_px", "px", "focal length along y").positive(), p.fy_px);
+  v.field(param("cx_px", "px", "principal point x").finite(), p.cx_px);
+  v.field(param("cy_px", "px", "principal point y").finite(), p.cy_px);
+  v.field(param("camera_height_m", "m", "camera height above the floor").finite(), p.height_m);
+}
 
 }  // namespace core
 }  // namespace uav_mdp_nav

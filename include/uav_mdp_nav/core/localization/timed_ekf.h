@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/localization/ekf.h"
 
 namespace uav_mdp_nav
@@ -32,6 +33,43 @@ struct TimedEkfParams
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
 };
+
+/// The declaration of TimedEkfParams' fields (common/param_fields.h): the keys of config/ekf_localization.yaml.
+template <typename Visitor>
+void visitFields(TimedEkfParams& p, Visitor& v)
+{
+  v.group("", p.ekf);
+  v.field(param("stale_tolerance_s", "s", "an input older than the filter by more than this is dropped")
+              .nonNegative()
+              .estimate(),
+          p.stale_tolerance_s);
+  v.field(param("max_prediction_step_s", "s", "longer predictions are split into steps of at most this")
+              .positive()
+              .estimate(),
+          p.max_prediction_step_s);
+  v.field(param("reading_period_s", "s", "the period one velocity reading averages over (0: since the previous one)")
+              .nonNegative()
+              .estimate(),
+          p.reading_period_s);
+  v.field(param("missed_reading_std_linear_mps", "m/s", "velocity error held over the motion of lost readings")
+              .nonNegative()
+              .estimate(),
+          p.missed_reading_std_linear_mps);
+  v.field(param("missed_reading_std_angular_radps", "rad/s", "the same for w").nonNegative().estimate(),
+          p.missed_reading_std_angular_radps);
+}
+
+/// The ekf_localization node's defaults (config/ekf_localization.yaml shows them): Q of eq. 4 with the velocity
+/// readings' own noise added (unicycle_sim's 0.02 held over 0.25 s is 0.01 in eq. 3's units: sigma = hypot(0.01,
+/// 0.01) = 0.0141), each reading averaging over unicycle_sim's 4 Hz period.
+inline TimedEkfParams localizationNodeFilterDefaults()
+{
+  TimedEkfParams params;
+  params.ekf.motion_noise.sigma_v = 0.0141;
+  params.ekf.motion_noise.sigma_w = 0.0141;
+  params.reading_period_s = 0.25;
+  return params;
+}
 
 /// Outcome of a stamped correction.
 struct TimedCorrectionResult

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "uav_mdp_nav/core/common/angles.h"
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/common/pose2d.h"
 #include "uav_mdp_nav/core/common/random.h"
 
@@ -27,6 +28,30 @@ struct EstimationErrorParams
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
 };
+
+/// The declaration of EstimationErrorParams' fields (common/param_fields.h); the estimator's group prefixes them
+/// with "belief_" (belief_position_std_m, ...).
+template <typename Visitor>
+void visitFields(EstimationErrorParams& p, Visitor& v)
+{
+  v.field(param("position_std_m", "m",
+                "belief-error model: stationary std of the x and y error (0 with the "
+                "heading's: off)")
+              .nonNegative()
+              .estimate()
+              .cli("--belief-position-std"),
+          p.position_std_m);
+  v.field(param("heading_std_rad", "rad", "belief-error model: stationary std of the heading error")
+              .nonNegative()
+              .estimate()
+              .cli("--belief-heading-std"),
+          p.heading_std_rad);
+  v.field(param("correlation_time_s", "s", "belief-error model: correlation time of the error")
+              .positive()
+              .estimate()
+              .cli("--belief-correlation-time"),
+          p.correlation_time_s);
+}
 
 /// What the planner assumes: somewhat above the EKF's measured belief error on paper_room (position RMSE ~3 cm,
 /// heading ~0.008 rad, docs/localization_notes.md), with a 1 s correlation time.

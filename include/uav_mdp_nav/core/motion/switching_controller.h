@@ -5,6 +5,7 @@
 #include <string>
 
 #include "uav_mdp_nav/core/common/angles.h"
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/common/pose2d.h"
 
 namespace uav_mdp_nav
@@ -39,6 +40,43 @@ struct ControllerParams
   /// Empty when valid, otherwise a message naming the bad field and its value.
   std::string validate() const;
 };
+
+/// The declaration of ControllerParams' fields (common/param_fields.h): the keys of config/switching_controller.yaml.
+template <typename Visitor>
+void visitFields(ControllerParams& p, Visitor& v)
+{
+  v.field(param("kp1", "1/s^2", "DFL proportional gain along x, eq. 19").positive().estimate(), p.kp1);
+  v.field(param("kp2", "1/s^2", "DFL proportional gain along y, eq. 19").positive().estimate(), p.kp2);
+  v.field(param("kd1", "1/s", "DFL derivative gain along x, eq. 19").positive().estimate(), p.kd1);
+  v.field(param("kd2", "1/s", "DFL derivative gain along y, eq. 19").positive().estimate(), p.kd2);
+  v.field(param("min_compensator_speed_mps", "m/s",
+                "floor on |xi|, the DFL compensator state w divides by (eq. 18); below max_linear_speed_mps")
+              .positive()
+              .estimate(),
+          p.min_compensator_speed_mps);
+  v.field(param("heading_gain_radps", "rad/s", "K_theta of eq. 9: the largest yaw rate the heading law asks for")
+              .positive()
+              .estimate(),
+          p.heading_gain_radps);
+  v.field(param("heading_shape", "1/rad", "k_theta of eq. 9: slope of the tanh").positive().estimate(),
+          p.heading_shape);
+  v.field(param("switch_radius_m", "m", "epsilon of eq. 7: beyond it DFL always drives").positive().estimate(),
+          p.switch_radius_m);
+  v.field(param("approach_radius_m", "m",
+                "DFL hands over to the heading law below this (<= switch_radius_m; the band is hysteresis)")
+              .positive()
+              .estimate(),
+          p.approach_radius_m);
+  v.field(param("heading_tolerance_rad", "rad", "heading error below which the target counts as reached")
+              .positive()
+              .estimate(),
+          p.heading_tolerance_rad);
+  v.field(
+      param("max_linear_speed_mps", "m/s", "|V| limit (Sec. III-C); also A*'s heuristic speed").positive().estimate(),
+      p.max_linear_speed_mps);
+  v.field(param("max_angular_speed_radps", "rad/s", "|w| limit (Sec. III-C)").positive().estimate(),
+          p.max_angular_speed_radps);
+}
 
 /// Which law produced a command (eq. 7), or why there is none.
 enum class ControlMode : std::uint8_t

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "uav_mdp_nav/core/common/angles.h"
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/common/pose2d.h"
 #include "uav_mdp_nav/core/common/random.h"
 
@@ -36,6 +37,20 @@ struct MotionNoiseParams
 /// Parses "per_step" / "per_rollout"; returns false on anything else.
 bool parseNoiseMode(const std::string& text, NoiseMode* mode);
 const char* toString(NoiseMode mode);
+
+/// The declaration of MotionNoiseParams' fields (common/param_fields.h).
+template <typename Visitor>
+void visitFields(MotionNoiseParams& p, Visitor& v)
+{
+  v.field(param("eta_v", "", "eq. 4: std(n_v) grows by this per m/s of |V|").nonNegative().estimate(), p.eta_v);
+  v.field(param("eta_w", "", "eq. 4: std(n_w) grows by this per rad/s of |w|").nonNegative().estimate(), p.eta_w);
+  v.field(param("sigma_v", "m/s", "eq. 4: base std of n_v").nonNegative().estimate(), p.sigma_v);
+  v.field(param("sigma_w", "rad/s", "eq. 4: base std of n_w").nonNegative().estimate(), p.sigma_w);
+  v.field(param("noise_mode", "", "per_step (eq. 3: a draw every step) or per_rollout (one per rollout)")
+              .oneOf("per_step|per_rollout")
+              .estimate(),
+          p.mode);
+}
 
 /// The unicycle kinematics of eq. 3 and its Jacobians. One model serves the simulator, the EKF and the Monte
 /// Carlo rollouts (docs/style.md 3).

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <string>
 
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/common/pose2d.h"
 #include "uav_mdp_nav/core/common/random.h"
 #include "uav_mdp_nav/core/motion/unicycle_model.h"
@@ -26,6 +27,23 @@ struct SimulatorParams
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
 };
+
+/// The declaration of SimulatorParams' fields (common/param_fields.h): the keys of config/unicycle_sim.yaml.
+template <typename Visitor>
+void visitFields(SimulatorParams& p, Visitor& v)
+{
+  v.field(param("initial_x", "m", "initial pose in the map frame"), p.initial_pose.x);
+  v.field(param("initial_y", "m", "initial pose in the map frame"), p.initial_pose.y);
+  v.field(param("initial_theta", "rad", "initial heading"), p.initial_pose.theta);
+  v.group("", p.noise);
+  v.field(param("reading_noise_linear_mps", "m/s", "noise of each velocity reading on top of the motion noise")
+              .nonNegative(),
+          p.reading_noise_linear_mps);
+  v.field(param("reading_noise_angular_radps", "rad/s", "the same for w").nonNegative(), p.reading_noise_angular_radps);
+  v.field(param("cmd_vel_timeout_s", "s", "a command older than this is replaced by zero velocity").positive(),
+          p.command_timeout_s);
+  v.field(param("seed", "", "seed of the motion and reading noise"), p.seed);
+}
 
 /// A velocity reading: the mean velocity really flown since the previous reading, plus reading noise.
 struct VelocityReading

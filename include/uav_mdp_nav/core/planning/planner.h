@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/planning/arrival_heading_mdp.h"
 #include "uav_mdp_nav/core/planning/mdp_model.h"
 #include "uav_mdp_nav/core/planning/policy_iteration.h"
@@ -52,6 +53,21 @@ struct PlannerParams
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
 };
+
+/// The declaration of PlannerParams' fields (common/param_fields.h): the keys of config/mdp_planner.yaml. The
+/// heuristic speed, the controller and its step are the estimator's (copied, not parameters).
+template <typename Visitor>
+void visitFields(PlannerParams& p, Visitor& v)
+{
+  v.field(param("time_weight", "", "R2's time weight of eq. 11 (0 = R1); each hop costs up to this")
+              .nonNegative()
+              .cli("--time-weight"),
+          p.time_weight);
+  v.field(param("price_turns", "",
+                "the MDPs' time includes the turn in place at every state (false: the hops' "
+                "times alone, the paper's T)"),
+          p.price_turns);
+}
 
 /// One answer, in roadmap ids.
 struct PlanResult

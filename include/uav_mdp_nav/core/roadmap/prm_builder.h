@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
 
 namespace uav_mdp_nav
@@ -35,6 +36,28 @@ struct PrmParams
   /// @throws std::invalid_argument naming the bad value.
   void validate() const;
 };
+
+const char* toString(PrmParams::Planner planner);  ///< "prm", "prmstar"
+
+/// The declaration of PrmParams' fields (common/param_fields.h): the prm_* keys of config/roadmap_builder.yaml.
+/// The edge step, the FCL check and the frame are not parameters of the node.
+template <typename Visitor>
+void visitFields(PrmParams& p, Visitor& v)
+{
+  v.field(param("prm_planner", "", "prm (k nearest or a fixed radius) or prmstar (k grows with log n)")
+              .oneOf("prm|prmstar"),
+          p.planner);
+  v.field(param("prm_nodes", "", "stop once the roadmap holds this many states (0: the time budget only)"),
+          p.node_count);
+  v.field(param("prm_k_nearest", "", "prm: connect each new state to up to k nearest (>= 1 without a radius)"),
+          p.k_nearest);
+  v.field(param("prm_connection_radius_m", "m", "prm: > 0 connects to every state within this radius instead")
+              .nonNegative(),
+          p.connection_radius_m);
+  v.field(param("prm_time_budget_s", "s", "> 0: stop after this long even if prm_nodes is not reached").nonNegative(),
+          p.time_budget_s);
+  v.field(param("prm_seed", "", "same seed, map and parameters give the same roadmap"), p.seed);
+}
 
 /// Outcome of a build.
 struct PrmResult

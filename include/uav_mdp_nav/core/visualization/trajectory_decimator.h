@@ -7,6 +7,7 @@
 #include <deque>
 #include <string>
 
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/common/pose2d.h"
 
 namespace uav_mdp_nav
@@ -24,6 +25,22 @@ struct TrajectoryDecimatorParams
   /// Empty when valid, else a message naming the field.
   std::string validate() const;
 };
+
+/// The declaration of TrajectoryDecimatorParams' fields (common/param_fields.h): the keys of
+/// config/mission_visualizer.yaml.
+template <typename Visitor>
+void visitFields(TrajectoryDecimatorParams& p, Visitor& v)
+{
+  v.field(
+      param("min_distance_m", "m", "keep a pose once the drone moved this far from the last kept one").nonNegative(),
+      p.min_distance_m);
+  v.field(param("min_heading_change_rad", "rad", "... or turned this much").nonNegative(), p.min_heading_change_rad);
+  v.field(param("max_interval_s", "s", "... or this much time passed (0: never by time alone)").nonNegative(),
+          p.max_interval_s);
+  v.field(param("time_jump_back_s", "s", "a stamp this much older than the newest restarts the trajectory").positive(),
+          p.time_jump_back_s);
+  v.field(param("max_poses", "", "the oldest poses are dropped beyond this").atLeast(2), p.max_poses);
+}
 
 /// A kept pose and its time (s, any epoch: the caller's clock).
 struct StampedPose2D

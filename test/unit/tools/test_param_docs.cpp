@@ -1,0 +1,103 @@
+// param_docs: the declarations as JSON, and the node pages' parameter tables generated from them: the shipped
+// pages agree with the declarations, and an edited table or a page without markers is reported.
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tool_runner.h"
+
+namespace
+{
+using uav_mdp_nav::test::runTool;
+using uav_mdp_nav::test::ToolRun;
+
+const std::string kSource = UAV_SOURCE_DIR;
+
+/// A copy of the repository's docs/nodes under a fresh temporary directory (tests may run in parallel).
+std::string copyOfNodePages(const std::string& name)
+{
+  const auto dir = std::filesystem::temp_directory_path() / ("param_docs_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "docs");
+  std::filesystem::copy(kSource + "/docs/nodes", dir / "docs" / "nodes");
+  return dir.string();
+}
+
+std::string readText(const std::string& path)
+{
+  std::ifstream file(path);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+TEST(ParamDocs, JsonListsEveryDeclaredNodeWithItsFields)
+{
+  const ToolRun run = runTool("param_docs", "");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json nodes = nlohmann::json::parse(run.out);
+  for (const char* node : {"switching_controller", "ekf_localization", "aruco_detector", "unicycle_sim", "mdp_planner",
+                           "roadmap_builder", "mission_visualizer", "bebop_adapter"})
+  {
+    ASSERT_TRUE(nodes.contains(node)) << node;
+    EXPECT_GE(nodes[node].size(), 3u) << node;
+  }
+  EXPECT_FALSE(nodes.contains("mission_executive"));
+  bool found = false;
+  for (const nlohmann::json& field : nodes["mdp_planner"])
+  {
+    if (field["key"] == "controller/kp1")
+    {
+      found = true;
+      EXPECT_EQ(field["default"].get<double>(), 0.5);
+      EXPECT_TRUE(field["estimate"].get<bool>());
+    }
+  }
+  EXPECT_TRUE(found) << nodes["mdp_planner"].dump();
+}
+
+TEST(ParamDocs, TheShippedNodePagesAgreeWithTheDeclarations)
+{
+  const ToolRun run = runTool("param_docs", "--check-docs " + kSource);
+  EXPECT_EQ(run.exit_code, 0) << run.err << "\nrun: param_docs --write-docs " << kSource;
+}
+
+TEST(ParamDocs, AnEditedTableIsReportedAndRewritten)
+{
+  const std::string repo = copyOfNodePages("edited");
+  const std::string page = repo + "/docs/nodes/switching_controller.md";
+  std::string text = readText(page);
+  const std::string row = "| `kp1` | `0.5` |";
+  ASSERT_NE(text.find(row), std::string::npos) << text;
+  text.replace(text.find(row), row.size(), "| `kp1` | `0.3` |");
+  std::ofstream(page) << text;
+
+  const ToolRun check = runTool("param_docs", "--check-docs " + repo);
+  EXPECT_EQ(check.exit_code, 1);
+  EXPECT_NE(check.err.find("switching_controller.md"), std::string::npos) << check.err;
+  EXPECT_EQ(check.err.find("ekf_localization.md"), std::string::npos) << check.err;
+
+  const ToolRun write = runTool("param_docs", "--write-docs " + repo);
+  EXPECT_EQ(write.exit_code, 0) << write.err;
+  EXPECT_NE(readText(page).find(row), std::string::npos);
+  EXPECT_EQ(runTool("param_docs", "--check-docs " + repo).exit_code, 0);
+  std::filesystem::remove_all(repo);
+}
+
+TEST(ParamDocs, APageWithoutItsMarkersIsAnError)
+{
+  const std::string repo = copyOfNodePages("markers");
+  std::ofstream(repo + "/docs/nodes/roadmap_builder.md") << "# roadmap_builder\n\nno table\n";
+  const ToolRun check = runTool("param_docs", "--check-docs " + repo);
+  EXPECT_EQ(check.exit_code, 2);
+  EXPECT_NE(check.err.find("roadmap_builder.md"), std::string::npos) << check.err;
+  EXPECT_NE(check.err.find("parameters:begin roadmap_builder"), std::string::npos) << check.err;
+  std::filesystem::remove_all(repo);
+}
+}  // namespace
