@@ -40,13 +40,14 @@ public:
     {
       throw ParamError("parameter '" + pnh.resolveName("map_file") + "' is required (a map_server YAML file)");
     }
+    const PrmParams prm = loadPrmParams(pnh, frame_id);  // read even with a roadmap file: its keys are ours
 
     const auto start = std::chrono::steady_clock::now();
     const OccupancyMap map = OccupancyMap::loadFromYaml(map_file);
     const DistanceFieldChecker field(map, footprint_radius_m);
     const FclCollisionChecker fcl_checker(map, footprint_radius_m);
-    core::Roadmap roadmap = roadmap_file.empty() ? buildRoadmap(pnh, map, field, fcl_checker, frame_id)
-                                                 : loadRoadmap(roadmap_file, fcl_checker);
+    core::Roadmap roadmap =
+        roadmap_file.empty() ? buildRoadmap(prm, map, field, fcl_checker) : loadRoadmap(roadmap_file, fcl_checker);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!save_roadmap_file.empty())
     {
@@ -96,9 +97,7 @@ private:
     return roadmap;
   }
 
-  static core::Roadmap buildRoadmap(const ros::NodeHandle& pnh, const OccupancyMap& map,
-                                    const DistanceFieldChecker& field, const FclCollisionChecker& fcl_checker,
-                                    const std::string& frame_id)
+  static PrmParams loadPrmParams(const ros::NodeHandle& pnh, const std::string& frame_id)
   {
     PrmParams params;
     params.frame_id = frame_id;
@@ -111,6 +110,12 @@ private:
     {
       throw ParamError(pnh.getNamespace() + ": " + e.what());
     }
+    return params;
+  }
+
+  static core::Roadmap buildRoadmap(const PrmParams& params, const OccupancyMap& map, const DistanceFieldChecker& field,
+                                    const FclCollisionChecker& fcl_checker)
+  {
     seedOmplOnce(params.seed);
     ROS_INFO("roadmap_builder: building a %s roadmap of %zu states (seed %u)", toString(params.planner),
              params.node_count, params.seed);

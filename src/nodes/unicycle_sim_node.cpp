@@ -192,6 +192,8 @@ private:
   {
     std::string map_file;
     loadParam(pnh, "map_file", map_file);
+    // Ground truth for tests and evaluation: the disc footprint against the map's cells (FCL, exact).
+    const double footprint_radius_m = loadPositiveParam(pnh, "footprint_radius_m", 0.25);
     LineOfSightFn line_of_sight;
     if (!map_file.empty())
     {
@@ -206,13 +208,6 @@ private:
       const OccupancyMap* map = occupancy_map_.get();
       line_of_sight = [map](double x0, double y0, double x1, double y1)
       { return lineOfSightFree(*map, x0, y0, x1, y1); };
-      // Ground truth for tests and evaluation: the disc footprint against the map's cells (FCL, exact).
-      double footprint_radius_m = 0.25;
-      loadParam(pnh, "footprint_radius_m", footprint_radius_m);
-      if (!(std::isfinite(footprint_radius_m) && footprint_radius_m > 0.0))
-      {
-        throw ParamError("parameter '" + pnh.resolveName("footprint_radius_m") + "' must be finite and > 0");
-      }
       collision_checker_ = std::make_unique<FclCollisionChecker>(*occupancy_map_, footprint_radius_m);
       collision_pub_ = nh_.advertise<std_msgs::Bool>("ground_truth/collision", 1, true);
       std_msgs::Bool no;
@@ -220,14 +215,15 @@ private:
       collision_pub_.publish(no);
     }
     const MarkerMap markers = loadMarkerMapParam(pnh, "marker_map_file", false);
+    int seed = 1;
+    loadParam(pnh, "seed", seed);
+    const SimCamera::Settings camera = SimCamera::loadSettings(pnh, seed);  // read even without a camera
     if (markers.markers().empty())
     {
       ROS_INFO("unicycle_sim: no marker_map_file: no camera");
       return;
     }
-    int seed = 1;
-    loadParam(pnh, "seed", seed);
-    camera_ = std::make_unique<SimCamera>(nh_, pnh, markers, line_of_sight, seed);
+    camera_ = std::make_unique<SimCamera>(nh_, camera, markers, line_of_sight);
     blackout_sub_ = nh_.subscribe("sim/camera_blackout", 10, &UnicycleSimNode::onBlackout, this);
   }
 

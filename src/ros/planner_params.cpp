@@ -12,6 +12,7 @@ core::TransitionEstimatorParams loadTransitionEstimatorParams(const ros::NodeHan
 {
   core::TransitionEstimatorParams params;
   loadFields(nh, params);
+  noteKnownParam(nh, "marker_map_file");  // read with belief_model ekf only
   if (params.belief_model == core::BeliefModel::Ekf)
   {
     params.ekf_rollout.markers =

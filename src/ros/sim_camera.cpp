@@ -15,33 +15,41 @@ namespace uav_mdp_nav
 {
 using namespace core;  // this file glues the core to ROS
 
-SimCamera::SimCamera(ros::NodeHandle nh, const ros::NodeHandle& pnh, const MarkerMap& markers,
-                     LineOfSightFn line_of_sight, int seed)
-  : nh_(nh), markers_(markers), line_of_sight_(std::move(line_of_sight))
+SimCamera::Settings SimCamera::loadSettings(const ros::NodeHandle& pnh, int seed)
 {
-  rate_hz_ = loadPositiveParam(pnh, "camera_rate_hz", rate_hz_);
-  loadParam(pnh, "publish_images", publish_images_);
-  loadParam(pnh, "publish_ideal_observations", publish_ideal_observations_);
-  if (publish_images_ == publish_ideal_observations_)
+  Settings settings;
+  settings.rate_hz = loadPositiveParam(pnh, "camera_rate_hz", settings.rate_hz);
+  loadParam(pnh, "publish_images", settings.publish_images);
+  loadParam(pnh, "publish_ideal_observations", settings.publish_ideal_observations);
+  if (settings.publish_images == settings.publish_ideal_observations)
   {
     throw ParamError("parameters '" + pnh.resolveName("publish_images") + "' and '" +
                      pnh.resolveName("publish_ideal_observations") + "': exactly one must be true");
   }
-  loadParam(pnh, "camera_frame", camera_frame_);
-
-  CameraRendererParams renderer;
-  const PinholeCamera& camera = renderer.camera;
-  loadFields(pnh, renderer);
-  renderer.seed = RandomSource::streamSeed(static_cast<std::uint64_t>(seed), 1);  // not the motion noise's stream
-  const std::string error = renderer.validate();
-  if (!error.empty())
-  {
-    throw ParamError(pnh.getNamespace() + ": " + error);
-  }
+  loadParam(pnh, "camera_frame", settings.camera_frame);
+  loadFields(pnh, settings.renderer);
+  settings.renderer.seed = RandomSource::streamSeed(static_cast<std::uint64_t>(seed), 1);  // not the motion noise's
+  settings.renderer = requireValid(pnh, settings.renderer);
   // Ideal observations: the detector's field of view, range limit and eq. 6 noise, without the image.
-  ideal_params_ = loadArucoDetectorParams(pnh, camera);
-  ideal_rng_ = RandomSource(RandomSource::streamSeed(static_cast<std::uint64_t>(seed), 2));
-  renderer_.emplace(renderer, markers_, line_of_sight_);
+  settings.ideal = loadArucoDetectorParams(pnh, settings.renderer.camera);
+  settings.ideal_seed = RandomSource::streamSeed(static_cast<std::uint64_t>(seed), 2);
+  return settings;
+}
+
+SimCamera::SimCamera(ros::NodeHandle nh, const Settings& settings, const MarkerMap& markers,
+                     LineOfSightFn line_of_sight)
+  : nh_(nh),
+    publish_images_(settings.publish_images),
+    publish_ideal_observations_(settings.publish_ideal_observations),
+    rate_hz_(settings.rate_hz),
+    camera_frame_(settings.camera_frame),
+    markers_(markers),
+    line_of_sight_(std::move(line_of_sight))
+{
+  const PinholeCamera& camera = settings.renderer.camera;
+  ideal_params_ = settings.ideal;
+  ideal_rng_ = RandomSource(settings.ideal_seed);
+  renderer_.emplace(settings.renderer, markers_, line_of_sight_);
 
   camera_info_ = cameraInfo(camera);
   if (publish_images_)

@@ -8,9 +8,11 @@
 // A blackout (setBlackoutUntil: fault injection) renders frames with no marker (a uniform grey image, or empty
 // observation arrays) until the given sim time. Parameters: the camera keys of config/unicycle_sim.yaml.
 #include <condition_variable>
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -38,10 +40,24 @@ public:
     std::vector<double> render_ms;
   };
 
-  /// Reads the camera parameters from pnh (throws ParamError naming one); line_of_sight may be empty (nothing
-  /// hides markers). Starts the camera thread.
-  SimCamera(ros::NodeHandle nh, const ros::NodeHandle& pnh, const core::MarkerMap& markers,
-            core::LineOfSightFn line_of_sight, int seed);
+  /// The camera's parameters: rate, output, frame, the renderer's (camera and image) and the ideal observations'.
+  struct Settings
+  {
+    double rate_hz = 30.0;
+    bool publish_images = true;
+    bool publish_ideal_observations = false;
+    std::string camera_frame = "camera";
+    core::CameraRendererParams renderer;  ///< its seed derived from the simulator's
+    core::ArucoDetectorParams ideal;
+    std::uint64_t ideal_seed = 0;
+  };
+  /// Reads and validates the camera parameters from pnh (throws ParamError naming one), seeds from `seed`. The
+  /// simulator reads them with or without a camera, so that the keys of its file are known either way.
+  static Settings loadSettings(const ros::NodeHandle& pnh, int seed);
+
+  /// line_of_sight may be empty (nothing hides markers). Starts the camera thread.
+  SimCamera(ros::NodeHandle nh, const Settings& settings, const core::MarkerMap& markers,
+            core::LineOfSightFn line_of_sight);
   ~SimCamera();
   SimCamera(const SimCamera&) = delete;
   SimCamera& operator=(const SimCamera&) = delete;
