@@ -127,6 +127,7 @@ void loadStartStateParam(const ros::NodeHandle& nh, Pose2D* initial)
 {
   int start_state = -1;
   loadParam(nh, "start_state", start_state);
+  noteKnownParam(nh, "roadmap_file");  // read with start_state >= 0 only
   if (start_state < 0)
   {
     return;
