@@ -14,30 +14,17 @@ namespace core
 {
 std::string ArucoDetectorParams::validate() const
 {
-  std::string error = camera.validate();
-  if (error.empty())
-  {
-    error = noise.validate();
-  }
+  const std::string error = FieldCheck("detector")
+                                .include(camera.validate())
+                                .include(checkFields("detector", *this).error())
+                                .require(threshold_window_max_px >= threshold_window_min_px,
+                                         "'threshold_window_max_px' must be >= 'threshold_window_min_px'")
+                                .error();
   if (!error.empty())
   {
     return error;
   }
   std::ostringstream message;
-  if (!(std::isfinite(max_range_m) && max_range_m > 0.0))
-  {
-    message << "detector 'max_range_m' must be finite and > 0, got " << max_range_m;
-    return message.str();
-  }
-  if (threshold_window_min_px < 3 || threshold_window_max_px < threshold_window_min_px ||
-      threshold_window_step_px <= 0 || corner_refinement_window_px < 1)
-  {
-    message << "detector threshold windows must satisfy 3 <= 'threshold_window_min_px' <= 'threshold_window_max_px' "
-               "and 'threshold_window_step_px' > 0, and 'corner_refinement_window_px' >= 1, got "
-            << threshold_window_min_px << ", " << threshold_window_max_px << ", " << threshold_window_step_px << ", "
-            << corner_refinement_window_px;
-    return message.str();
-  }
   const std::size_t n = distortion_coefficients.size();
   if (n != 0 && n != 4 && n != 5 && n != 8)
   {
