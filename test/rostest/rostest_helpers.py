@@ -32,7 +32,8 @@ def run_node(node_type, *params):
     exit by itself within 60 s (a node refusing to start)."""
     binary = roslib.packages.find_node("uav_mdp_nav", node_type)[0]
     # A fresh node name each run: private parameters set on the command line stay on the parameter server.
-    name = "bad_%s_%s_%d" % (node_type, "_".join(p[0] for p in params), int(time.time() * 1000) % 100000)
+    name = "bad_%s_%s_%d" % (node_type, "_".join(p[0].replace("/", "_") for p in params),
+                              int(time.time() * 1000) % 100000)
     args = [binary, "__name:=" + name] + ["_%s:=%s" % p for p in params]
     done = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=60)
     return done.returncode, done.stdout.decode(errors="replace")

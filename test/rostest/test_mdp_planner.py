@@ -183,6 +183,20 @@ class MdpPlannerTest(unittest.TestCase):
         self.assertNotEqual(code, 0)
         self.assertIn("start_offset_position_std_m", output)
 
+    def test_the_flown_nodes_settings_are_read_from_their_namespaces(self):
+        # The rollouts' controller is read under controller/ (switching_controller.yaml), the EKF's under ekf/
+        # (ekf_localization.yaml): an invalid value there stops the planner, naming it.
+        code, output = run_node("mdp_planner", ("map_file", os.path.join(MAPS, "paper_room.yaml")),
+                                ("controller/kp1", "-0.3"))
+        self.assertNotEqual(code, 0, output)
+        self.assertIn("'kp1'", output)
+        code, output = run_node("mdp_planner", ("map_file", os.path.join(MAPS, "paper_room.yaml")),
+                                ("belief_model", "ekf"),
+                                ("marker_map_file", os.path.join(MAPS, "paper_room_markers.yaml")),
+                                ("ekf/gate_chi2", "0.0"))
+        self.assertNotEqual(code, 0, output)
+        self.assertIn("'gate_chi2'", output)
+
     def test_ekf_belief_model_plans(self):
         rospy.wait_for_service("/ekf/plan", timeout=120)
         plan = plan_client("/ekf/plan")
