@@ -54,10 +54,16 @@ ekf_hop_start: fixed              # fixed: the four hop-start stds above as give
                                   # error), iterated to a fixed point, and the estimate uses those (logged)
 ekf_hop_start_pilot_hops: 100     # measured: hops in the pilot (an evenly spaced subset), > 0
 ekf_hop_start_pilot_rollouts: 50  # measured: rollouts per pilot hop per round, > 0
-ekf_hop_start_pilot_rounds: 3     # measured: at most this many rounds (stops when no std changes by > 10%), > 0
+ekf_hop_start_pilot_rounds: 3     # measured: at most this many rounds ...
+ekf_hop_start_pilot_relative_tolerance: 0.1  # ... or until no measured std changes by more than this fraction, >= 0
+ekf_hop_start_pilot_min_position_std_m: 0.002  # floor of the measured position stds (m), > 0
+ekf_hop_start_pilot_min_heading_std_rad: 0.001  # floor of the measured heading stds (rad), > 0
+ekf_hop_start_pilot_min_state_arrivals: 50  # a state gets its own hop start from this many pilot arrivals, >= 1
+ekf_heading_aimed_by_belief: false  # the turn before a hop ends when the belief faces s' (the measured hop start sets it)
 ekf_max_range_m: 4.0              # markers farther away are not observed (m), > 0
 ekf_half_fov_rad: 0.5431895762878278  # half the horizontal field of view (rad): atan2(320, 530), 640 px, f = 530 px
 ekf_max_incidence_rad: 1.396      # markers seen more obliquely are not observed (rad), (0, pi/2]
+ekf_occlusion_margin_m: 0.1       # the line of sight is tested to this far in front of a marker (m), >= 0
 # The filter's Q, gate and time keeping are the EKF node's: its keys under ekf/ (the launch files load
 # config/ekf_localization.yaml there; unset: eq. 4's noise plus the readings' own, sigma 0.0141). eq. 6's observation
 # noise is the detector's: its keys under detector/ (config/aruco_detector.yaml). Both enter the cache key.

@@ -85,6 +85,12 @@ blur_sigma_px: 0.5
 pixel_noise_std: 2.0
 # Markers seen more obliquely than this off their normal are not drawn (rad, about 80 degrees).
 max_incidence_rad: 1.396
+# Background grey levels of the rendered room above and below the horizon ([0, 255]).
+wall_grey: 140
+floor_grey: 100
+# The line of sight to a marker is tested to a point this far in front of it, so its own wall does not hide it
+# (m, >= 0).
+occlusion_margin_m: 0.1
 # Ideal observations only (publish_ideal_observations): markers farther than this are not observed (m, > 0), and
 # the eq. 6 noise they are sampled with (std = eta_d * range + eta_phi * |incidence| + sigma; see
 # config/aruco_detector.yaml for the meaning of each).

@@ -33,11 +33,17 @@ std::string HopStartPilotParams::validate() const
 
 std::string EkfRolloutParams::validate() const
 {
+  // The nested structs under the keys the planner reads them by (visitFields(EkfRolloutParams&)).
+  const std::string pilot_error =
+      hop_start == HopStartMode::Measured
+          ? checkFieldsUnder("hop start pilot", "ekf_hop_start_pilot_", hop_start_pilot).error()
+          : std::string();
   return FieldCheck("ekf rollout")
-      .include(filter.validate())
-      .include(observations.validate())
+      .include(checkFieldsUnder("ekf", "ekf/", filter).error())
+      .include(observations.noise.validate())
+      .include(checkFieldsUnder("ideal observations", "ekf_", observations).error())
       .include(checkOwnFields("ekf rollout", *this).error())
-      .include(hop_start == HopStartMode::Measured ? hop_start_pilot.validate() : std::string())
+      .include(pilot_error)
       .require(markers != nullptr, "'markers' must be set: belief model ekf needs a marker map")
       .error();
 }

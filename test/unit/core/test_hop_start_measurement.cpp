@@ -348,25 +348,25 @@ TEST(HopStart, ValidationNamesTheField)
   expectNamed("start_offset_heading_std_rad",
               [](auto& p) { p.start_offset_heading_std_rad = std::numeric_limits<double>::infinity(); });
   auto measured = [](auto& p) { p.hop_start = HopStartMode::Measured; };
-  expectNamed("max_hops",
+  expectNamed("ekf_hop_start_pilot_hops",  // the key the planner reads
               [&](auto& p)
               {
                 measured(p);
                 p.hop_start_pilot.max_hops = 0;
               });
-  expectNamed("rollouts_per_hop",
+  expectNamed("ekf_hop_start_pilot_rollouts",
               [&](auto& p)
               {
                 measured(p);
                 p.hop_start_pilot.rollouts_per_hop = -1;
               });
-  expectNamed("relative_tolerance",
+  expectNamed("ekf_hop_start_pilot_relative_tolerance",
               [&](auto& p)
               {
                 measured(p);
                 p.hop_start_pilot.relative_tolerance = std::nan("");
               });
-  expectNamed("min_position_std_m",
+  expectNamed("ekf_hop_start_pilot_min_position_std_m",
               [&](auto& p)
               {
                 measured(p);

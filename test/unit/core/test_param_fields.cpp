@@ -9,12 +9,19 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "uav_mdp_nav/core/bebop/bebop_command_scaling.h"
+#include "uav_mdp_nav/core/bebop/bebop_odometry.h"
 #include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/estimation/transition_cache.h"
 #include "uav_mdp_nav/core/estimation/transition_estimator.h"
 #include "uav_mdp_nav/core/localization/aruco_detector.h"
+#include "uav_mdp_nav/core/localization/camera_renderer.h"
 #include "uav_mdp_nav/core/localization/timed_ekf.h"
 #include "uav_mdp_nav/core/motion/switching_controller.h"
+#include "uav_mdp_nav/core/motion/unicycle_simulator.h"
+#include "uav_mdp_nav/core/planning/planner.h"
+#include "uav_mdp_nav/core/roadmap/prm_builder.h"
+#include "uav_mdp_nav/core/visualization/trajectory_decimator.h"
 
 namespace
 {
@@ -170,9 +177,10 @@ std::map<std::string, YAML::Node> yamlKeys(const std::string& file)
   return keys;
 }
 
-/// Every key of `declared` (those starting with prefix, prefix removed) is in the file with the declared default.
+/// Every key of `declared` (those starting with prefix, prefix removed) is in the file, with the declared default
+/// when check_values.
 void expectFileHoldsTheDeclaredDefaults(const std::map<std::string, nlohmann::json>& declared,
-                                        const std::string& prefix, const std::string& file)
+                                        const std::string& prefix, const std::string& file, bool check_values = true)
 {
   const std::map<std::string, YAML::Node> keys = yamlKeys(file);
   int checked = 0;
@@ -184,17 +192,33 @@ void expectFileHoldsTheDeclaredDefaults(const std::map<std::string, nlohmann::js
     }
     const std::string key = declared_key.substr(prefix.size());
     ++checked;
-    ASSERT_TRUE(keys.count(key)) << file << " lacks '" << key << "'";
+    if (keys.count(key) == 0)
+    {
+      ADD_FAILURE() << file << " lacks '" << key << "'";
+      continue;
+    }
+    if (!check_values)
+    {
+      continue;
+    }
     if (value.is_number_float())
     {
       EXPECT_DOUBLE_EQ(keys.at(key).as<double>(), value.get<double>()) << file << ": " << key;
+    }
+    else if (value.is_number_integer())
+    {
+      EXPECT_EQ(keys.at(key).as<long long>(), value.get<long long>()) << file << ": " << key;
+    }
+    else if (value.is_boolean())
+    {
+      EXPECT_EQ(keys.at(key).as<bool>(), value.get<bool>()) << file << ": " << key;
     }
     else if (value.is_string())
     {
       EXPECT_EQ(keys.at(key).as<std::string>(), value.get<std::string>()) << file << ": " << key;
     }
   }
-  EXPECT_GT(checked, 4) << prefix << " " << file;
+  EXPECT_GE(checked, 2) << prefix << " " << file;
 }
 
 // What the planner loads under controller/, ekf/ and detector/ is the flown nodes' own files; those hold every such
@@ -212,6 +236,41 @@ TEST(ParamFields, ThePlannersBorrowedKeysAreTheFlownNodesFiles)
     EXPECT_EQ(declaredDefaults(ControllerParams{}).count(key), 0u) << "mdp_planner.yaml repeats controller key " << key;
     EXPECT_EQ(key.find('/'), std::string::npos) << key;
   }
+}
+
+// Each node's shipped file documents every declared key of its own (no '/': those are borrowed; a file may set a
+// value other than the built-in default, e.g. roadmap_builder's 300 states).
+TEST(ParamFields, EveryShippedConfigDocumentsItsDeclaredKeys)
+{
+  auto own = [](std::map<std::string, nlohmann::json> declared)
+  {
+    for (auto it = declared.begin(); it != declared.end();)
+    {
+      it = it->first.find('/') != std::string::npos ? declared.erase(it) : std::next(it);
+    }
+    return declared;
+  };
+  auto merged = [](std::map<std::string, nlohmann::json> a, const std::map<std::string, nlohmann::json>& b)
+  {
+    a.insert(b.begin(), b.end());
+    return a;
+  };
+  expectFileHoldsTheDeclaredDefaults(declaredDefaults(ControllerParams{}), "", "switching_controller.yaml", false);
+  expectFileHoldsTheDeclaredDefaults(declaredDefaults(localizationNodeFilterDefaults()), "", "ekf_localization.yaml",
+                                     false);
+  expectFileHoldsTheDeclaredDefaults(declaredDefaults(ArucoDetectorParams{}), "", "aruco_detector.yaml", false);
+  expectFileHoldsTheDeclaredDefaults(
+      merged(declaredDefaults(SimulatorParams{}), declaredDefaults(CameraRendererParams{})), "", "unicycle_sim.yaml",
+      false);
+  expectFileHoldsTheDeclaredDefaults(
+      own(merged(declaredDefaults(TransitionEstimatorParams{}), declaredDefaults(PlannerParams{}))), "",
+      "mdp_planner.yaml", false);
+  expectFileHoldsTheDeclaredDefaults(declaredDefaults(PrmParams{}), "", "roadmap_builder.yaml", false);
+  expectFileHoldsTheDeclaredDefaults(declaredDefaults(TrajectoryDecimatorParams{}), "", "mission_visualizer.yaml",
+                                     false);
+  expectFileHoldsTheDeclaredDefaults(
+      merged(declaredDefaults(BebopCommandScalingParams{}), declaredDefaults(BebopOdometryParams{})), "",
+      "bebop_adapter.yaml", false);
 }
 
 // The belief-error model has one default, the declaration's: the planner's file repeats it.

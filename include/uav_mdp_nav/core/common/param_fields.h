@@ -349,6 +349,17 @@ FieldCheck checkFields(const std::string& context, const Params& params)
   return validator.check();
 }
 
+/// checkFields with the keys prefixed as the owner's group places them, so that a nested struct's messages name the
+/// ROS key ('ekf_hop_start_pilot_hops'); nested groups inside it are checked by their validate().
+template <typename Params>
+FieldCheck checkFieldsUnder(const std::string& context, const std::string& prefix, const Params& params)
+{
+  detail::FieldValidator validator(context, true);
+  PrefixedVisitor<detail::FieldValidator> prefixed(validator, prefix, true);
+  visitFields(const_cast<Params&>(params), prefixed);  // the validator only reads
+  return validator.check();
+}
+
 /// The declared rules of params' own fields only (nested structs not visited): for a validate() that checks its
 /// nested structs itself, under conditions.
 template <typename Params>

@@ -98,7 +98,7 @@ void visitFields(TransitionEstimatorParams& p, Visitor& v)
               .estimate()
               .cli("--adaptive"),
           p.adaptive);
-  v.field(param("adaptive_ci_width", "", "adaptive mode: target width of the 95% interval, in (0, 1)")
+  v.field(param("adaptive_ci_width", "", "adaptive mode: target width of the 95% interval, below 1")
               .inRange(0.0, 1.0, true)
               .estimate()
               .cli("--ci-width"),
