@@ -39,8 +39,6 @@ using namespace core;  // this file glues the core to ROS
 
 namespace
 {
-/// Index of (x, y, yaw) in the 6x6 (x, y, z, roll, pitch, yaw) covariance of geometry_msgs/PoseWithCovariance.
-constexpr int kPoseCovarianceIndex[3] = {0, 1, 5};
 /// The clock going back more than this means time restarted, not that an input is late.
 constexpr double kClockJumpBackS = 1.0;
 
@@ -159,15 +157,18 @@ private:
     reportInputProblem("cmd_vel", filter_.addVelocityCommand(ros::Time::now().toSec(), fromMsg(*msg)));
   }
 
-  void reportInputProblem(const char* topic, const std::string& problem) const
+  void reportInputProblem(const char* topic, const TimedInputResult& result) const
   {
-    if (problem.find("stale") != std::string::npos)
+    switch (result.status)
     {
-      UAV_WARN_THROTTLE(2.0, "ekf_localization: dropped %s: %s", topic, problem.c_str());
-    }
-    else if (!problem.empty())
-    {
-      UAV_ERROR_THROTTLE(1.0, "ekf_localization: rejected %s: %s", topic, problem.c_str());
+      case TimedInputStatus::Used:
+        break;
+      case TimedInputStatus::Stale:
+        UAV_WARN_THROTTLE(2.0, "ekf_localization: dropped %s: %s", topic, result.reason.c_str());
+        break;
+      case TimedInputStatus::Invalid:
+        UAV_ERROR_THROTTLE(1.0, "ekf_localization: rejected %s: %s", topic, result.reason.c_str());
+        break;
     }
   }
 
@@ -193,7 +194,7 @@ private:
         continue;
       }
       const TimedCorrectionResult result = filter_.correct(stamp_s, fromMsg(o), {marker->x, marker->y});
-      if (result.stale)
+      if (result.stale())
       {
         UAV_WARN_THROTTLE(2.0, "ekf_localization: dropped observation of marker %u: %s", o.id,
                           result.correction.reason.c_str());
@@ -226,14 +227,7 @@ private:
     {
       problem = "pose.pose.orientation: " + problem;
     }
-    Eigen::Matrix3d covariance;
-    for (int row = 0; row < 3; ++row)
-    {
-      for (int col = 0; col < 3; ++col)
-      {
-        covariance(row, col) = msg->pose.covariance[6 * kPoseCovarianceIndex[row] + kPoseCovarianceIndex[col]];
-      }
-    }
+    const Eigen::Matrix3d covariance = planarCovarianceFromMsg(msg->pose.covariance);
     const Pose2D pose = fromMsg(msg->pose.pose);
     // The filter's time restarts at the message's stamp (now, when unstamped as rviz may send it).
     const double stamp_s = msg->header.stamp.isZero() ? ros::Time::now().toSec() : msg->header.stamp.toSec();
@@ -286,13 +280,7 @@ private:
     msg.header.stamp = stamp;
     msg.header.frame_id = map_frame_;
     msg.pose.pose = toMsg(belief.pose());
-    for (int row = 0; row < 3; ++row)
-    {
-      for (int col = 0; col < 3; ++col)
-      {
-        msg.pose.covariance[6 * kPoseCovarianceIndex[row] + kPoseCovarianceIndex[col]] = belief.covariance()(row, col);
-      }
-    }
+    msg.pose.covariance = planarCovarianceToMsg(belief.covariance());
     belief_pub_.publish(msg);
   }
 

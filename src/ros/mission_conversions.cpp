@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "uav_mdp_nav/ros/conversions.h"
+
 namespace uav_mdp_nav
 {
 const char* outcomeName(std::uint32_t outcome)
@@ -62,6 +64,39 @@ std::uint32_t outcomeOf(core::FollowerAbort kind, bool before_flight)
   return uav_mdp_nav::NavigateToStateResult::FAILURE;
 }
 
+std::uint32_t outcomeOf(core::MissionEnd end)
+{
+  using Result = uav_mdp_nav::NavigateToStateResult;
+  switch (end)
+  {
+    case core::MissionEnd::Succeeded:
+      return Result::SUCCESS;
+    case core::MissionEnd::Canceled:
+      return Result::CANCELED;
+    case core::MissionEnd::InvalidGoal:
+      return Result::INVALID_GOAL;
+    case core::MissionEnd::InvalidStart:
+      return Result::INVALID_START;
+    case core::MissionEnd::NoPlan:
+      return Result::NO_PLAN;
+    case core::MissionEnd::NotReady:
+      return Result::NOT_READY;
+    case core::MissionEnd::OffRoadmap:
+      return Result::OFF_ROADMAP;
+    case core::MissionEnd::MissedHops:
+      return Result::MISSED_HOPS;
+    case core::MissionEnd::LostLocalization:
+      return Result::LOST_LOCALIZATION;
+    case core::MissionEnd::Collision:
+      return Result::COLLISION;
+    case core::MissionEnd::Timeout:
+      return Result::TIMEOUT;
+    case core::MissionEnd::None:
+      break;
+  }
+  return Result::FAILURE;
+}
+
 std::uint8_t statusPhase(core::FollowerPhase phase)
 {
   switch (phase)
@@ -92,7 +127,7 @@ const char* missionPhaseName(std::uint8_t phase)
 /// Square root of the larger eigenvalue of the (x, y) block of a ROS 6x6 pose covariance.
 double positionStd(const boost::array<double, 36>& c)
 {
-  const double a = c[0], b = c[1], d = c[7];
+  const double a = c[poseCovarianceIndex(0, 0)], b = c[poseCovarianceIndex(0, 1)], d = c[poseCovarianceIndex(1, 1)];
   const double largest = 0.5 * (a + d) + std::sqrt(0.25 * (a - d) * (a - d) + b * b);
   return std::isfinite(largest) && largest >= 0.0 ? std::sqrt(largest) : std::numeric_limits<double>::infinity();
 }

@@ -21,12 +21,10 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "estimation_options.h"
 #include "progress_bar.h"
+#include "uav_mdp_nav/core/common/parallel.h"
 #include "uav_mdp_nav/core/map/footprint_collision.h"
 #include "uav_mdp_nav/core/localization/marker_map.h"
 #include "uav_mdp_nav/core/evaluation/mission_simulation.h"
@@ -343,11 +341,11 @@ int main(int argc, char** argv)
       ->capture_default_str();
   app.add_option("--max-mission-time", mission.max_mission_time_s, "a mission not done by then is a timeout, s")
       ->capture_default_str();
-  app.add_option("--max-position-std", mission.max_position_std_m,
-                 "lost localization: belief position std above this, m")
+  app.add_option("--max-position-std", mission.supervisor.max_position_std_m,
+                 "the supervisor holds while the belief's position std is above this, m")
       ->capture_default_str();
-  app.add_option("--max-time-without-correction", mission.max_time_without_correction_s,
-                 "lost localization: no accepted marker correction for this long, s")
+  app.add_option("--recovery-timeout", mission.supervisor.localization_recovery_timeout_s,
+                 "lost localization: a hold longer than this, s")
       ->capture_default_str();
   app.add_flag("--initial-belief-error", mission.initial_belief_error,
                "start the EKF off the true pose by an error drawn from its initial covariance (0.1 m, 0.1 rad)");
@@ -487,43 +485,35 @@ int main(int argc, char** argv)
     ProgressBar mission_progress("flying", "missions");
     std::atomic<std::size_t> done{0};
     const auto start_time = std::chrono::steady_clock::now();
-    tbb::task_arena arena(threads > 0 ? threads : tbb::this_task_arena::max_concurrency());
-    arena.execute(
-        [&]
-        {
-          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks.size(), 1),
-                            [&](const tbb::blocked_range<std::size_t>& range)
-                            {
-                              for (std::size_t t = range.begin(); t < range.end(); ++t)
-                              {
-                                Evaluation& e = evaluations[tasks[t].first];
-                                const int run = tasks[t].second;
-                                MissionStepHook hook;
-                                if (run == inject_fault_run)
-                                {
-                                  hook = [](double time_s)
-                                  {
-                                    if (time_s >= 1.0)
-                                    {
-                                      throw std::runtime_error("injected by --inject-fault");
-                                    }
-                                  };
-                                }
-                                MissionConfig config = mission;
-                                if (run == trajectory_run)  // one mission to look into, step by step
-                                {
-                                  config.record_trajectory = true;
-                                  config.record_period_s = config.dt_s;
-                                }
-                                e.results[run] = runMission(config, e.mission, world, e.seeds[run], hook);
-                                const std::size_t finished = ++done;
-                                if (!quiet)
-                                {
-                                  mission_progress(finished, tasks.size());
-                                }
-                              }
-                            });
-        });
+    parallelFor(tasks.size(), threads,
+                [&](std::size_t t)
+                {
+                  Evaluation& e = evaluations[tasks[t].first];
+                  const int run = tasks[t].second;
+                  MissionStepHook hook;
+                  if (run == inject_fault_run)
+                  {
+                    hook = [](double time_s)
+                    {
+                      if (time_s >= 1.0)
+                      {
+                        throw std::runtime_error("injected by --inject-fault");
+                      }
+                    };
+                  }
+                  MissionConfig config = mission;
+                  if (run == trajectory_run)  // one mission to look into, step by step
+                  {
+                    config.record_trajectory = true;
+                    config.record_period_s = config.dt_s;
+                  }
+                  e.results[run] = runMission(config, e.mission, world, e.seeds[run], hook);
+                  const std::size_t finished = ++done;
+                  if (!quiet)
+                  {
+                    mission_progress(finished, tasks.size());
+                  }
+                });
     const double flying_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
 
     json report = {
@@ -565,8 +555,10 @@ int main(int argc, char** argv)
             {"sigma_w", params.noise.sigma_w}}}}},
         {"mission",
          {{"max_mission_time_s", mission.max_mission_time_s},
-          {"max_position_std_m", mission.max_position_std_m},
-          {"max_time_without_correction_s", mission.max_time_without_correction_s},
+          {"max_position_std_m", mission.supervisor.max_position_std_m},
+          {"localization_recovery_timeout_s", mission.supervisor.localization_recovery_timeout_s},
+          {"min_hop_timeout_s", mission.supervisor.follower.min_hop_timeout_s},
+          {"final_settle_s", mission.supervisor.final_settle_s},
           {"camera_period_s", mission.camera_period_s},
           {"initial_belief_error", mission.initial_belief_error},
           {"dt_s", mission.dt_s},

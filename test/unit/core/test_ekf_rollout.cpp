@@ -17,6 +17,7 @@
 #include "uav_mdp_nav/core/estimation/transition_estimator.h"
 
 #include "estimator_test_support.h"
+#include "paper_room.h"
 
 namespace
 {
@@ -41,17 +42,6 @@ TransitionEstimatorParams ekfParams(std::shared_ptr<const MarkerMap> markers)
   return params;
 }
 
-const HopEstimate& find(const std::vector<HopEstimate>& estimates, int from, int to)
-{
-  for (const HopEstimate& e : estimates)
-  {
-    if (e.from == from && e.to == to)
-    {
-      return e;
-    }
-  }
-  throw std::runtime_error("no hop " + std::to_string(from) + " -> " + std::to_string(to));
-}
 }  // namespace
 
 TEST(EkfRollout, BeliefModelNamesRoundTrip)
@@ -103,9 +93,9 @@ TEST(EkfRollout, ExtrapolatedPoseIsTheExtrapolatedFiltersMeanBitForBit)
 // alone, on 3,000 random poses of paper_room (walls hiding markers), the same observations bit for bit.
 TEST(EkfRollout, IdealObservationPreTestsChangeNothing)
 {
-  const std::string maps = std::string(UAV_SOURCE_DIR) + "/maps/";
-  const OccupancyMap map = OccupancyMap::loadFromYaml(maps + "paper_room.yaml");
-  const MarkerMap markers = MarkerMap::loadYaml(maps + "paper_room_markers.yaml");
+  const uav_mdp_nav::test::PaperRoom& room = uav_mdp_nav::test::paperRoom();
+  const OccupancyMap& map = room.map;
+  const MarkerMap& markers = *room.markers;
   const LineOfSightFn line_of_sight = mapLineOfSight(map);
   const IdealObservationParams params;
   RandomSource poses(3);
@@ -262,10 +252,10 @@ TEST(EkfRollout, WarmUpHoversAtTheStartAndChangesTheRollouts)
 // graded by their width: the west gap below the 1.1 m middle one, beyond the intervals.
 TEST(EkfRollout, PaperRoomBlindTheWestGapIsBelowTheMiddleGapWithMarkersBothAreSafe)
 {
-  const std::string maps = std::string(UAV_SOURCE_DIR) + "/maps/";
-  const OccupancyMap map = OccupancyMap::loadFromYaml(maps + "paper_room.yaml");
-  const DistanceFieldChecker field(map);
-  const Roadmap roadmap = Roadmap::load(maps + "paper_room_roadmap.yaml");
+  const uav_mdp_nav::test::PaperRoom& room = uav_mdp_nav::test::paperRoom();
+  const OccupancyMap& map = room.map;
+  const DistanceFieldChecker& field = room.field;
+  const Roadmap& roadmap = room.roadmap;
   std::vector<Hop> hops;
   for (const Hop& h : directedHops(roadmap))
   {
@@ -282,15 +272,14 @@ TEST(EkfRollout, PaperRoomBlindTheWestGapIsBelowTheMiddleGapWithMarkersBothAreSa
   blind.ekf_rollout.initial_heading_std_rad = 0.03;
   const std::vector<HopEstimate> estimates = estimateTransitions(field, hops, blind);
   // Both hops of a crossing count: successes of the pair out of 2 x samples.
-  const int west = find(estimates, 8, 12).successes + find(estimates, 12, 14).successes;
-  const int middle = find(estimates, 9, 27).successes + find(estimates, 27, 16).successes;
+  const int west = estimateOf(estimates, 8, 12).successes + estimateOf(estimates, 12, 14).successes;
+  const int middle = estimateOf(estimates, 9, 27).successes + estimateOf(estimates, 27, 16).successes;
   double west_low, west_high, middle_low, middle_high;
   wilsonInterval(west, 2 * blind.samples, 1.96, &west_low, &west_high);
   wilsonInterval(middle, 2 * blind.samples, 1.96, &middle_low, &middle_high);
   EXPECT_LT(west_high, middle_low) << "west " << west << ", middle " << middle << " of " << 2 * blind.samples;
 
-  TransitionEstimatorParams seeing =
-      ekfParams(std::make_shared<const MarkerMap>(MarkerMap::loadYaml(maps + "paper_room_markers.yaml")));
+  TransitionEstimatorParams seeing = ekfParams(room.markers);
   seeing.samples = 300;
   seeing.ekf_rollout.line_of_sight = mapLineOfSight(map);
   const std::vector<HopEstimate> seen = estimateTransitions(field, hops, seeing);
@@ -298,7 +287,7 @@ TEST(EkfRollout, PaperRoomBlindTheWestGapIsBelowTheMiddleGapWithMarkersBothAreSa
   {
     EXPECT_GE(e.probability, 0.98) << e.from << " -> " << e.to;
   }
-  EXPECT_GT(find(seen, 8, 12).probability, find(estimates, 8, 12).probability);
+  EXPECT_GT(estimateOf(seen, 8, 12).probability, estimateOf(estimates, 8, 12).probability);
 }
 
 TEST(EkfRollout, ValidationNamesTheField)
