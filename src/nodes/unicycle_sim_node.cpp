@@ -34,6 +34,7 @@
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/motion/unicycle_simulator.h"
 #include "uav_mdp_nav/ros/conversions.h"
+#include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/param_loading.h"
 #include "uav_mdp_nav/ros/sim_camera.h"
 
@@ -191,6 +192,8 @@ private:
   {
     std::string map_file;
     loadParam(pnh, "map_file", map_file);
+    // Ground truth for tests and evaluation: the disc footprint against the map's cells (FCL, exact).
+    const double footprint_radius_m = loadPositiveParam(pnh, "footprint_radius_m", 0.25);
     LineOfSightFn line_of_sight;
     if (!map_file.empty())
     {
@@ -205,13 +208,6 @@ private:
       const OccupancyMap* map = occupancy_map_.get();
       line_of_sight = [map](double x0, double y0, double x1, double y1)
       { return lineOfSightFree(*map, x0, y0, x1, y1); };
-      // Ground truth for tests and evaluation: the disc footprint against the map's cells (FCL, exact).
-      double footprint_radius_m = 0.25;
-      loadParam(pnh, "footprint_radius_m", footprint_radius_m);
-      if (!(std::isfinite(footprint_radius_m) && footprint_radius_m > 0.0))
-      {
-        throw ParamError("parameter '" + pnh.resolveName("footprint_radius_m") + "' must be finite and > 0");
-      }
       collision_checker_ = std::make_unique<FclCollisionChecker>(*occupancy_map_, footprint_radius_m);
       collision_pub_ = nh_.advertise<std_msgs::Bool>("ground_truth/collision", 1, true);
       std_msgs::Bool no;
@@ -219,14 +215,15 @@ private:
       collision_pub_.publish(no);
     }
     const MarkerMap markers = loadMarkerMapParam(pnh, "marker_map_file", false);
+    int seed = 1;
+    loadParam(pnh, "seed", seed);
+    const SimCamera::Settings camera = SimCamera::loadSettings(pnh, seed);  // read even without a camera
     if (markers.markers().empty())
     {
       ROS_INFO("unicycle_sim: no marker_map_file: no camera");
       return;
     }
-    int seed = 1;
-    loadParam(pnh, "seed", seed);
-    camera_ = std::make_unique<SimCamera>(nh_, pnh, markers, line_of_sight, seed);
+    camera_ = std::make_unique<SimCamera>(nh_, camera, markers, line_of_sight);
     blackout_sub_ = nh_.subscribe("sim/camera_blackout", 10, &UnicycleSimNode::onBlackout, this);
   }
 
@@ -279,23 +276,9 @@ private:
   static SimulatorParams loadSimulatorParams(const ros::NodeHandle& pnh)
   {
     SimulatorParams params;
-    loadParam(pnh, "initial_x", params.initial_pose.x);
-    loadParam(pnh, "initial_y", params.initial_pose.y);
-    loadParam(pnh, "initial_theta", params.initial_pose.theta);
+    loadFields(pnh, params);
     loadStartStateParam(pnh, &params.initial_pose);
-    params.noise = loadMotionNoiseParams(pnh);
-    loadParam(pnh, "reading_noise_linear_mps", params.reading_noise_linear_mps);
-    loadParam(pnh, "reading_noise_angular_radps", params.reading_noise_angular_radps);
-    params.command_timeout_s = loadPositiveParam(pnh, "cmd_vel_timeout_s", params.command_timeout_s);
-    int seed = static_cast<int>(params.seed);
-    loadParam(pnh, "seed", seed);
-    params.seed = static_cast<std::uint64_t>(seed);
-    const std::string error = params.validate();
-    if (!error.empty())
-    {
-      throw ParamError(pnh.getNamespace() + ": " + error);
-    }
-    return params;
+    return requireValid(pnh, params);
   }
 
   void onCommand(const geometry_msgs::Twist::ConstPtr& msg)
@@ -410,6 +393,7 @@ int main(int argc, char** argv)
   try
   {
     uav_mdp_nav::UnicycleSimNode node(nh, pnh);
+    uav_mdp_nav::warnUnknownParams(pnh);
     node.run();
   }
   catch (const uav_mdp_nav::ParamError& e)
