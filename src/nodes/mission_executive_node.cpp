@@ -370,7 +370,7 @@ private:
 }  // namespace uav_mdp_nav
 
 // Not runNode: Ctrl-C must stop the drone, which needs ROS still up, so the node installs its own SIGINT handler
-// and shuts ROS down itself after the stop went out.
+// and shuts ROS down itself after the stop went out. Like runNode it warns on private parameters it did not read.
 int main(int argc, char** argv)
 {
   ros::init(argc, argv, "mission_executive", ros::init_options::NoSigintHandler);
@@ -380,6 +380,7 @@ int main(int argc, char** argv)
   try
   {
     uav_mdp_nav::MissionExecutiveNode node(nh, pnh);
+    uav_mdp_nav::warnUnknownParams(pnh);
     ros::AsyncSpinner spinner(2);
     spinner.start();
     while (!uav_mdp_nav::g_sigint && ros::ok())

@@ -2,6 +2,7 @@
 
 #include "uav_mdp_nav/core/common/field_check.h"
 #include "uav_mdp_nav/core/planning/planner.h"
+#include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/param_loading.h"
 
 namespace uav_mdp_nav
@@ -39,20 +40,7 @@ ExecutiveParams loadExecutiveParams(const ros::NodeHandle& pnh)
   loadParam(pnh, "map_file", p.map_file);
   loadParam(pnh, "collision_topic", p.collision_topic);
   loadParam(pnh, "map_frame", p.map_frame);
-  core::MissionSupervisorParams& s = p.supervisor;
-  loadParam(pnh, "belief_timeout_s", s.belief_timeout_s);
-  loadParam(pnh, "max_position_std_m", s.max_position_std_m);
-  loadParam(pnh, "max_belief_jump_m", s.max_belief_jump_m);
-  loadParam(pnh, "localization_recovery_timeout_s", s.localization_recovery_timeout_s);
-  loadParam(pnh, "reinitialize_localization", s.reinitialize_localization);
-  loadParam(pnh, "reinit_position_std_m", s.reinit_position_std_m);
-  loadParam(pnh, "reinit_heading_std_rad", s.reinit_heading_std_rad);
-  loadParam(pnh, "final_settle_s", s.final_settle_s);
-  loadParam(pnh, "max_mission_time_s", s.max_mission_time_s);
-  loadParam(pnh, "attach_radius_m", s.follower.attach_radius_m);
-  loadParam(pnh, "hop_time_factor", s.follower.hop_time_factor);
-  loadParam(pnh, "min_hop_timeout_s", s.follower.min_hop_timeout_s);
-  loadParam(pnh, "max_reattachments", s.follower.max_reattachments);
+  loadFields(pnh, p.supervisor);  // the declared supervision settings (core/mission/mission_supervisor.h)
   return requireValid(pnh, p);
 }
 

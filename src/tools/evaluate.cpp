@@ -339,14 +339,11 @@ int main(int argc, char** argv)
                "times slower)");
   app.add_option("--start-heading", start_heading, "the drone's true heading at the start state, rad")
       ->capture_default_str();
+  // The simulation's own horizon (MissionConfig's; the supervisor's max_mission_time_s stays the executive's 0).
   app.add_option("--max-mission-time", mission.max_mission_time_s, "a mission not done by then is a timeout, s")
       ->capture_default_str();
-  app.add_option("--max-position-std", mission.supervisor.max_position_std_m,
-                 "the supervisor holds while the belief's position std is above this, m")
-      ->capture_default_str();
-  app.add_option("--recovery-timeout", mission.supervisor.localization_recovery_timeout_s,
-                 "lost localization: a hold longer than this, s")
-      ->capture_default_str();
+  DeclaredOptions supervisor_options(app);  // --max-position-std, --recovery-timeout
+  supervisor_options.add(mission.supervisor);
   app.add_flag("--initial-belief-error", mission.initial_belief_error,
                "start the EKF off the true pose by an error drawn from its initial covariance (0.1 m, 0.1 rad)");
   app.add_option("--noise", noise_preset,
@@ -379,6 +376,7 @@ int main(int argc, char** argv)
   try
   {
     estimator_options.apply();
+    supervisor_options.apply();
     const std::vector<PlanningAlgorithm> algorithms = parseAlgorithms(algorithms_text);
     if (roadmap_path.empty())
     {

@@ -19,6 +19,7 @@
 #include "uav_mdp_nav/core/localization/aruco_detector.h"
 #include "uav_mdp_nav/core/localization/camera_renderer.h"
 #include "uav_mdp_nav/core/localization/timed_ekf.h"
+#include "uav_mdp_nav/core/mission/mission_supervisor.h"
 #include "uav_mdp_nav/core/motion/switching_controller.h"
 #include "uav_mdp_nav/core/motion/unicycle_simulator.h"
 #include "uav_mdp_nav/core/planning/planner.h"
@@ -41,8 +42,7 @@ void append(json& docs, const Params& params)
 }
 
 /// Per node, the declared fields of the params structs it loads, with the defaults it starts from. The nodes' own
-/// settings (rates, topics, frames) are documented by hand above the table. mission_executive is not here: its
-/// parameters are not declared yet.
+/// settings (rates, topics, frames) are documented by hand above the table.
 json nodeDeclarations()
 {
   json nodes = json::object();
@@ -57,6 +57,7 @@ json nodeDeclarations()
   append(nodes["mission_visualizer"], TrajectoryDecimatorParams{});
   append(nodes["bebop_adapter"], BebopCommandScalingParams{});
   append(nodes["bebop_adapter"], BebopOdometryParams{});
+  append(nodes["mission_executive"], MissionSupervisorParams{});
   return nodes;
 }
 

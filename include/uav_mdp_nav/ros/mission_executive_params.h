@@ -10,7 +10,7 @@
 namespace uav_mdp_nav
 {
 /// The executive's settings (config/mission_executive.yaml documents each): its ROS I/O here, the supervision
-/// rules in `supervisor` (core MissionSupervisorParams, loaded from the same flat keys).
+/// rules in `supervisor` (core MissionSupervisorParams, its declared fields loaded from the same flat keys).
 struct ExecutiveParams
 {
   std::string default_algorithm = "mdp_r1";
@@ -30,7 +30,8 @@ struct ExecutiveParams
   std::string validate() const;
 };
 
-/// Loads every key of config/mission_executive.yaml that is set and validates; throws ParamError naming the key.
+/// Loads every key of config/mission_executive.yaml that is set (the node's own by hand, the supervisor's declared
+/// fields through loadFields) and validates; throws ParamError naming the key.
 ExecutiveParams loadExecutiveParams(const ros::NodeHandle& pnh);
 
 }  // namespace uav_mdp_nav

@@ -4,20 +4,13 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "uav_mdp_nav/core/common/field_check.h"
-
 namespace uav_mdp_nav
 {
 namespace core
 {
 std::string LocalizationHoldParams::validate() const
 {
-  return FieldCheck("localization hold")
-      .positive("recovery_timeout_s", recovery_timeout_s)
-      .positive("reset_confirm_radius_m", reset_confirm_radius_m)
-      .nonNegative("reset_settle_s", reset_settle_s)
-      .positive("reset_retry_s", reset_retry_s)
-      .error();
+  return checkFields("localization hold", *this).error();
 }
 
 const char* toString(HoldAction action)

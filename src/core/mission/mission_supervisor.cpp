@@ -4,25 +4,13 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "uav_mdp_nav/core/common/field_check.h"
-
 namespace uav_mdp_nav
 {
 namespace core
 {
 std::string MissionSupervisorParams::validate() const
 {
-  return FieldCheck("mission supervisor")
-      .include(follower.validate())
-      .positive("belief_timeout_s", belief_timeout_s)
-      .positive("max_position_std_m", max_position_std_m)
-      .positive("max_belief_jump_m", max_belief_jump_m)
-      .positive("localization_recovery_timeout_s", localization_recovery_timeout_s)
-      .positive("reinit_position_std_m", reinit_position_std_m)
-      .positive("reinit_heading_std_rad", reinit_heading_std_rad)
-      .nonNegative("final_settle_s", final_settle_s)
-      .nonNegative("max_mission_time_s", max_mission_time_s)
-      .error();
+  return checkFields("mission supervisor parameter", *this).error();
 }
 
 LocalizationHoldParams MissionSupervisorParams::holdParams() const

@@ -5,8 +5,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "uav_mdp_nav/core/common/field_check.h"
-
 namespace uav_mdp_nav
 {
 namespace core
@@ -19,12 +17,7 @@ constexpr double kFallbackSpeedMps = 0.2;
 
 std::string PolicyFollowerParams::validate() const
 {
-  return FieldCheck("policy follower")
-      .positive("attach_radius_m", attach_radius_m)
-      .atLeast("hop_time_factor", hop_time_factor, 1.0)
-      .positive("min_hop_timeout_s", min_hop_timeout_s)
-      .atLeast("max_reattachments", max_reattachments, 0)
-      .error();
+  return checkFields("policy follower parameter", *this).error();
 }
 
 const char* toString(FollowerPhase phase)

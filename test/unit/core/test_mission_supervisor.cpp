@@ -71,39 +71,28 @@ long stepOf(const std::vector<EventRecord>& events, SupervisorEvent event)
 TEST(MissionSupervisorParams, TheShippedYamlRepeatsEveryDefaultAndListsNoOtherSupervisionKey)
 {
   const YAML::Node yaml = YAML::LoadFile(std::string(UAV_SOURCE_DIR) + "/config/mission_executive.yaml");
-  const MissionSupervisorParams d;
-  const std::map<std::string, double> defaults = {
-      {"attach_radius_m", d.follower.attach_radius_m},
-      {"hop_time_factor", d.follower.hop_time_factor},
-      {"min_hop_timeout_s", d.follower.min_hop_timeout_s},
-      {"max_reattachments", d.follower.max_reattachments},
-      {"belief_timeout_s", d.belief_timeout_s},
-      {"max_position_std_m", d.max_position_std_m},
-      {"max_belief_jump_m", d.max_belief_jump_m},
-      {"localization_recovery_timeout_s", d.localization_recovery_timeout_s},
-      {"reinitialize_localization", d.reinitialize_localization ? 1.0 : 0.0},
-      {"reinit_position_std_m", d.reinit_position_std_m},
-      {"reinit_heading_std_rad", d.reinit_heading_std_rad},
-      {"final_settle_s", d.final_settle_s},
-      {"max_mission_time_s", d.max_mission_time_s},
-  };
+  // Every declared supervision key (the follower's among them, flat) with the core default.
+  const nlohmann::json defaults = fieldsJson(MissionSupervisorParams{});
+  ASSERT_EQ(defaults.size(), 13u) << defaults.dump();
+  ASSERT_TRUE(defaults.contains("attach_radius_m")) << defaults.dump();
   // The node's own keys (ROS I/O: rates, wall-time waits, frames, the goal inputs), loaded by
   // ros/mission_executive_params.h; every other key of the file must be a supervisor field.
   const std::set<std::string> node_keys = {"default_algorithm",  "update_rate_hz", "status_rate_hz",
                                            "startup_timeout_s",  "plan_timeout_s", "plan_retry_period_s",
                                            "goal_snap_radius_m", "map_file",       "footprint_radius_m",
                                            "collision_topic",    "map_frame"};
-  for (const auto& [key, value] : defaults)
+  for (const auto& [key, value] : defaults.items())
   {
     ASSERT_TRUE(yaml[key]) << "config/mission_executive.yaml lacks the supervisor key '" << key << "'";
-    const double shipped =
-        key == "reinitialize_localization" ? (yaml[key].as<bool>() ? 1.0 : 0.0) : yaml[key].as<double>();
-    EXPECT_EQ(shipped, value) << "config/mission_executive.yaml's " << key << " differs from MissionSupervisorParams";
+    const double shipped = value.is_boolean() ? (yaml[key].as<bool>() ? 1.0 : 0.0) : yaml[key].as<double>();
+    const double declared = value.is_boolean() ? (value.get<bool>() ? 1.0 : 0.0) : value.get<double>();
+    EXPECT_EQ(shipped, declared) << "config/mission_executive.yaml's " << key
+                                 << " differs from MissionSupervisorParams";
   }
   for (const auto& entry : yaml)
   {
     const std::string key = entry.first.as<std::string>();
-    EXPECT_TRUE(defaults.count(key) || node_keys.count(key)) << "unknown key '" << key << "'";
+    EXPECT_TRUE(defaults.contains(key) || node_keys.count(key)) << "unknown key '" << key << "'";
   }
 }
 
@@ -117,6 +106,15 @@ TEST(MissionSupervisorParams, ValidateNamesTheBadField)
   p.follower.min_hop_timeout_s = 0.0;
   EXPECT_NE(p.validate().find("min_hop_timeout_s"), std::string::npos) << p.validate();
   EXPECT_THROW(MissionSupervisor{p}, std::invalid_argument);
+  p = {};
+  p.belief_timeout_s = 0.0;
+  EXPECT_EQ(p.validate(), "mission supervisor parameter 'belief_timeout_s' must be finite and > 0, got 0");
+  p = {};
+  p.follower.max_reattachments = -1;
+  EXPECT_NE(p.validate().find("'max_reattachments' must be >= 0"), std::string::npos) << p.validate();
+  p = {};
+  p.follower.hop_time_factor = 0.5;
+  EXPECT_NE(p.validate().find("'hop_time_factor' must be >= 1"), std::string::npos) << p.validate();
   p = {};
   p.reinit_position_std_m = 0.1;
   EXPECT_DOUBLE_EQ(p.holdParams().reset_confirm_radius_m, 0.3);

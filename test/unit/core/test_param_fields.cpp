@@ -17,6 +17,7 @@
 #include "uav_mdp_nav/core/localization/aruco_detector.h"
 #include "uav_mdp_nav/core/localization/camera_renderer.h"
 #include "uav_mdp_nav/core/localization/timed_ekf.h"
+#include "uav_mdp_nav/core/mission/mission_supervisor.h"
 #include "uav_mdp_nav/core/motion/switching_controller.h"
 #include "uav_mdp_nav/core/motion/unicycle_simulator.h"
 #include "uav_mdp_nav/core/planning/planner.h"
@@ -271,6 +272,8 @@ TEST(ParamFields, EveryShippedConfigDocumentsItsDeclaredKeys)
   expectFileHoldsTheDeclaredDefaults(
       merged(declaredDefaults(BebopCommandScalingParams{}), declaredDefaults(BebopOdometryParams{})), "",
       "bebop_adapter.yaml", false);
+  // The executive's file repeats the supervisor's defaults (test_mission_supervisor checks it lists nothing else).
+  expectFileHoldsTheDeclaredDefaults(declaredDefaults(MissionSupervisorParams{}), "", "mission_executive.yaml");
 }
 
 // The belief-error model has one default, the declaration's: the planner's file repeats it.

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -43,12 +44,22 @@ TEST(ParamDocs, JsonListsEveryDeclaredNodeWithItsFields)
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const nlohmann::json nodes = nlohmann::json::parse(run.out);
   for (const char* node : {"switching_controller", "ekf_localization", "aruco_detector", "unicycle_sim", "mdp_planner",
-                           "roadmap_builder", "mission_visualizer", "bebop_adapter"})
+                           "roadmap_builder", "mission_visualizer", "bebop_adapter", "mission_executive"})
   {
     ASSERT_TRUE(nodes.contains(node)) << node;
     EXPECT_GE(nodes[node].size(), 3u) << node;
   }
-  EXPECT_FALSE(nodes.contains("mission_executive"));
+  // The supervisor's flat keys, the follower's among them, with the core defaults.
+  std::map<std::string, nlohmann::json> executive;
+  for (const nlohmann::json& field : nodes["mission_executive"])
+  {
+    executive[field["key"].get<std::string>()] = field;
+  }
+  ASSERT_EQ(executive.count("min_hop_timeout_s"), 1u) << nodes["mission_executive"].dump();
+  EXPECT_EQ(executive["min_hop_timeout_s"]["default"].get<double>(), 30.0);
+  EXPECT_EQ(executive["localization_recovery_timeout_s"]["flag"], "--recovery-timeout");
+  EXPECT_EQ(executive["max_reattachments"]["rule"], ">= 0");
+  EXPECT_EQ(executive.count("update_rate_hz"), 0u) << "the node's own settings are documented by hand";
   bool found = false;
   for (const nlohmann::json& field : nodes["mdp_planner"])
   {

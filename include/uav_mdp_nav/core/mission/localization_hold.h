@@ -6,24 +6,42 @@
 #include <limits>
 #include <string>
 
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/common/pose2d.h"
 
 namespace uav_mdp_nav
 {
 namespace core
 {
-/// Settings of the hold; defaults are the executive's shipped ones.
+/// Settings of the hold (declared in visitFields below). Not parameters of a node: MissionSupervisorParams::
+/// holdParams() derives them from the supervisor's.
 struct LocalizationHoldParams
 {
-  double recovery_timeout_s = 30.0;     ///< a hold longer than this gives up
-  bool reinitialize = true;             ///< after a gap or a jump, reset the localizer to the last good belief
-  double reset_confirm_radius_m = 0.6;  ///< a belief this close to the reset pose confirms the reset ...
-  double reset_settle_s = 0.2;          ///< ... when received at least this long after it was sent
-  double reset_retry_s = 2.0;           ///< an unconfirmed reset is sent again after this long
+  double recovery_timeout_s = 30.0;
+  bool reinitialize = true;
+  double reset_confirm_radius_m = 0.6;
+  double reset_settle_s = 0.2;
+  double reset_retry_s = 2.0;
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
 };
+
+/// The hold's declared fields: their rules validate it.
+template <typename Visitor>
+void visitFields(LocalizationHoldParams& p, Visitor& v)
+{
+  v.field(param("recovery_timeout_s", "s", "a hold longer than this gives up").positive(), p.recovery_timeout_s);
+  v.field(param("reinitialize", "", "after a gap or a jump, reset the localizer to the last good belief"),
+          p.reinitialize);
+  v.field(
+      param("reset_confirm_radius_m", "m", "a belief this close to the reset pose confirms the reset ...").positive(),
+      p.reset_confirm_radius_m);
+  v.field(param("reset_settle_s", "s", "... when received at least this long after it was sent").nonNegative(),
+          p.reset_settle_s);
+  v.field(param("reset_retry_s", "s", "an unconfirmed reset is sent again after this long").positive(),
+          p.reset_retry_s);
+}
 
 /// What the executive must do at this step.
 enum class HoldAction

@@ -21,25 +21,62 @@ namespace uav_mdp_nav
 {
 namespace core
 {
-/// Every supervision setting; config/mission_executive.yaml repeats these defaults (test_mission_supervisor).
+/// Every supervision setting (declared in visitFields below); config/mission_executive.yaml repeats these defaults
+/// (test_mission_supervisor).
 struct MissionSupervisorParams
 {
-  PolicyFollowerParams follower;    ///< attach radius, hop timeouts, re-attachments
-  double belief_timeout_s = 1.0;    ///< a belief older than this (by receipt) is stale: hold and reset
-  double max_position_std_m = 0.5;  ///< a belief more uncertain than this: hold
-  double max_belief_jump_m = 1.0;   ///< a belief that jumps farther: the localizer restarted, hold and reset
-  double localization_recovery_timeout_s = 30.0;  ///< a hold longer than this: LostLocalization
-  bool reinitialize_localization = true;          ///< after a stale or jumping belief, reset to the last good belief
-  double reinit_position_std_m = 0.2;             ///< the reset's added position std; 3x it confirms the reset
-  double reinit_heading_std_rad = 0.1;            ///< the reset's added heading std
-  double final_settle_s = 2.0;                    ///< at the goal, ARRIVED must hold this long before success
-  double max_mission_time_s = 0.0;                ///< a longer flight ends Timeout (0: no limit)
+  PolicyFollowerParams follower;
+  double belief_timeout_s = 1.0;
+  double max_position_std_m = 0.5;
+  double max_belief_jump_m = 1.0;
+  double localization_recovery_timeout_s = 30.0;
+  bool reinitialize_localization = true;
+  double reinit_position_std_m = 0.2;
+  double reinit_heading_std_rad = 0.1;
+  double final_settle_s = 2.0;
+  double max_mission_time_s = 0.0;
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
   /// The hold's settings: a reset is confirmed by a belief within 3 reinit_position_std_m of it.
   LocalizationHoldParams holdParams() const;
 };
+
+/// The supervisor's declared fields (docs/parameters.md): mission_executive's flat keys, the follower's among them
+/// (a group without prefix); evaluate's --max-position-std and --recovery-timeout.
+template <typename Visitor>
+void visitFields(MissionSupervisorParams& p, Visitor& v)
+{
+  v.field(param("belief_timeout_s", "s", "a belief older than this (by receipt) stops the drone: HOLDING").positive(),
+          p.belief_timeout_s);
+  v.field(param("max_position_std_m", "m", "a belief position std above this stops the drone: HOLDING")
+              .positive()
+              .cli("--max-position-std"),
+          p.max_position_std_m);
+  v.field(param("max_belief_jump_m", "m",
+                "a belief jumping farther between two messages means the localizer restarted: HOLDING and a reset")
+              .positive(),
+          p.max_belief_jump_m);
+  v.field(param("localization_recovery_timeout_s", "s",
+                "a hold longer than this aborts LOST_LOCALIZATION, whatever it waits for")
+              .positive()
+              .cli("--recovery-timeout"),
+          p.localization_recovery_timeout_s);
+  v.field(param("reinitialize_localization", "",
+                "after a stale or jumping belief, publish initialpose = the last good belief"),
+          p.reinitialize_localization);
+  v.field(param("reinit_position_std_m", "m",
+                "std added to the reset's position variances; a belief within 3x it confirms the reset")
+              .positive(),
+          p.reinit_position_std_m);
+  v.field(param("reinit_heading_std_rad", "rad", "std added to the reset's heading variance").positive(),
+          p.reinit_heading_std_rad);
+  v.field(param("final_settle_s", "s", "ARRIVED must hold this long at the goal before SUCCESS").nonNegative(),
+          p.final_settle_s);
+  v.field(param("max_mission_time_s", "s", "abort TIMEOUT beyond this flight time; 0 = no limit").nonNegative(),
+          p.max_mission_time_s);
+  v.group("", p.follower);
+}
 
 /// What the driver must do after a step.
 enum class SupervisorCommand

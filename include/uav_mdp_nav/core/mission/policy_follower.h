@@ -7,6 +7,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/common/pose2d.h"
 #include "uav_mdp_nav/core/roadmap/hop.h"
 
@@ -14,17 +15,36 @@ namespace uav_mdp_nav
 {
 namespace core
 {
-/// Settings of the follower; defaults are the shipped ones.
+/// Settings of the follower; defaults are the shipped ones (declared in visitFields below).
 struct PolicyFollowerParams
 {
-  double attach_radius_m = 0.6;     ///< the belief must be this close to a state to attach to it
-  double hop_time_factor = 3.0;     ///< a hop (or turn) not done in factor x its nominal time has missed
-  double min_hop_timeout_s = 30.0;  ///< ... but never before this long (config/mission_executive.yaml says why)
-  int max_reattachments = 5;        ///< more missed hops than this in one mission: abort
+  double attach_radius_m = 0.6;
+  double hop_time_factor = 3.0;
+  double min_hop_timeout_s = 30.0;
+  int max_reattachments = 5;
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
 };
+
+/// The follower's declared fields (docs/parameters.md); mission_executive reads them under these flat keys.
+template <typename Visitor>
+void visitFields(PolicyFollowerParams& p, Visitor& v)
+{
+  v.field(param("attach_radius_m", "m", "the belief must be within this of a state to start or re-attach").positive(),
+          p.attach_radius_m);
+  v.field(param("hop_time_factor", "",
+                "a hop not done in this x (its nominal time + the turn before it, from the plan) has missed")
+              .atLeast(1.0),
+          p.hop_time_factor);
+  v.field(param("min_hop_timeout_s", "s",
+                "a turn not done in this has missed, and nothing misses before it (a first turn in place with no "
+                "marker in view, then a correction, took 23 s)")
+              .positive(),
+          p.min_hop_timeout_s);
+  v.field(param("max_reattachments", "", "more missed turns/hops than this abort MISSED_HOPS").atLeast(0),
+          p.max_reattachments);
+}
 
 /// Where the follower is in a mission.
 enum class FollowerPhase
