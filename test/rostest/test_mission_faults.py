@@ -21,7 +21,7 @@ from std_msgs.msg import Bool, Float64
 from uav_mdp_nav.msg import NavigateToStateAction, NavigateToStateGoal
 
 from mission_helpers import MissionObserver, outcome_name
-from rostest_helpers import run_node, target_pose, wait_for
+from rostest_helpers import run_node, start_node_briefly, target_pose, wait_for
 
 REACHED_M = 0.2
 
@@ -143,6 +143,16 @@ class MissionFaultsTest(unittest.TestCase):
                                 ("start_state", "99"), ("roadmap_file", maps + "paper_room_roadmap.yaml"))
         self.assertNotEqual(code, 0, output)
         self.assertIn("99 is not a state", output)
+
+    def test_7_an_unknown_parameter_is_named_in_a_warning(self):
+        # A misspelt supervision key would otherwise leave the default in place silently; the declared keys (the
+        # follower's among them) and the node's own are read, so they are not warned about.
+        output = start_node_briefly("mission_executive", "unknown parameter", ("attach_radius", "0.5"),
+                                    ("attach_radius_m", "0.5"), ("min_hop_timeout_s", "20.0"),
+                                    ("update_rate_hz", "10.0"))
+        warned = [line for line in output.splitlines() if "unknown parameter" in line]
+        self.assertEqual(len(warned), 1, output)
+        self.assertIn("/attach_radius'", warned[0], output)
 
 
 if __name__ == "__main__":
