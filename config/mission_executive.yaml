@@ -40,8 +40,9 @@ reinit_heading_std_rad: 0.1
 
 # A pose goal is taken to the nearest roadmap state within goal_snap_radius_m (m, > 0), else INVALID_GOAL.
 goal_snap_radius_m: 1.0
-# At the goal, the controller must report ARRIVED continuously for this long (s, >= 0) before SUCCESS: a marker
-# correction just after arrival moves the belief, and the drone should fly it out first.
+# At the goal, a settle window of this length (s, >= 0) opens at the first ARRIVED; SUCCESS when ARRIVED holds at its
+# end: a marker correction just after arrival moves the belief and is flown out within the window, and a hover that
+# drifts in and out of the controller's tolerance does not restart it (a window ending without ARRIVED reopens).
 final_settle_s: 2.0
 # With map_file (a map_server YAML; empty: no check), a pose goal where the footprint collides is INVALID_GOAL.
 # The footprint radius is footprint_radius_m (m, >= 0; 0 = the roadmap message's).

@@ -276,7 +276,7 @@ void MissionSupervisor::setTargetCommand(const Pose2D& target)
 {
   step_.command = SupervisorCommand::SetTarget;
   step_.target = target;
-  arrived_ = false;  // ARRIVED must be reported for the new target
+  settle_open_ = false;  // ARRIVED must be reported for the new target
 }
 
 const SupervisorStep& MissionSupervisor::start(int goal_state, double goal_heading_rad, double time_s)
@@ -415,20 +415,31 @@ const SupervisorStep& MissionSupervisor::step(double time_s, bool arrived, bool 
     }
   }
 
-  // At the goal, ARRIVED must hold for final_settle_s: a marker correction right after arrival moves the belief,
-  // and the controller should fly that correction before the mission counts as done.
-  if (!arrived)
-  {
-    arrived_ = false;
-  }
-  else if (!arrived_)
-  {
-    arrived_ = true;
-    arrived_since_s_ = time_s;
-  }
+  // At the goal, a settle window of final_settle_s opens at the first ARRIVED and succeeds if ARRIVED holds at its
+  // end: a marker correction right after arrival moves the belief and is flown out within the window, while a
+  // hover that drifts in and out of the controller's tolerance does not restart it. A window that ends without
+  // ARRIVED opens again at the next one.
   const FollowerPhase phase = follower_->output().phase;
-  const bool settled =
-      arrived && (phase != FollowerPhase::FinalAlign || time_s - arrived_since_s_ >= params_.final_settle_s);
+  bool settled = arrived;
+  if (phase == FollowerPhase::FinalAlign)
+  {
+    const bool window_over = settle_open_ && time_s - settle_start_s_ >= params_.final_settle_s;
+    settled = window_over && arrived;
+    if (!settle_open_ && arrived)
+    {
+      settle_open_ = true;
+      settle_start_s_ = time_s;
+      settled = params_.final_settle_s <= 0.0;
+    }
+    else if (window_over && !arrived)
+    {
+      settle_open_ = false;
+    }
+  }
+  else
+  {
+    settle_open_ = false;
+  }
   before_ = follower_->output();
   follower_->update(belief_, settled, time_s);
   return followed(before_);

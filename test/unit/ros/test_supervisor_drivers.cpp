@@ -134,10 +134,15 @@ TEST(SupervisorDrivers, ACorrectionRightAfterArrivalIsFlownBeforeSuccess)
   Script script;
   script.goal_correction_m = 0.1;
   expectSameDecisions(MissionSupervisorParams{}, script, MissionEnd::Succeeded);
-  // The success waits for the settle after the correction was flown out, not after the first arrival.
+  // The correction is flown out within the settle window, so the success comes when the window ends with ARRIVED
+  // again; with no window the mission would have ended at the first arrival, before the correction.
   const std::vector<EventRecord> corrected = flyInProcess(MissionSupervisorParams{}, script);
   const std::vector<EventRecord> clean = flyInProcess(MissionSupervisorParams{}, Script{});
-  EXPECT_GT(corrected.back().step, clean.back().step + 4) << describe(corrected) << "\n" << describe(clean);
+  EXPECT_GE(corrected.back().step, clean.back().step) << describe(corrected) << "\n" << describe(clean);
+  MissionSupervisorParams no_window;
+  no_window.final_settle_s = 0.0;
+  const std::vector<EventRecord> unsettled = flyInProcess(no_window, script);
+  EXPECT_LT(unsettled.back().step + 9, corrected.back().step) << describe(unsettled) << "\n" << describe(corrected);
 }
 
 TEST(SupervisorDrivers, ACollisionEndsBoth)

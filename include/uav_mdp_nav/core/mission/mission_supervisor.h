@@ -71,7 +71,8 @@ void visitFields(MissionSupervisorParams& p, Visitor& v)
           p.reinit_position_std_m);
   v.field(param("reinit_heading_std_rad", "rad", "std added to the reset's heading variance").positive(),
           p.reinit_heading_std_rad);
-  v.field(param("final_settle_s", "s", "ARRIVED must hold this long at the goal before SUCCESS").nonNegative(),
+  v.field(param("final_settle_s", "s", "settle window at the goal: ARRIVED at its start and at its end before SUCCESS")
+              .nonNegative(),
           p.final_settle_s);
   v.field(param("max_mission_time_s", "s", "abort TIMEOUT beyond this flight time; 0 = no limit").nonNegative(),
           p.max_mission_time_s);
@@ -202,8 +203,8 @@ private:
   bool collided_ = false;
   double flight_start_s_ = 0.0;
   int reattach_base_ = 0;
-  bool arrived_ = false;
-  double arrived_since_s_ = 0.0;
+  bool settle_open_ = false;
+  double settle_start_s_ = 0.0;
 
   bool has_belief_ = false;
   Pose2D belief_;
