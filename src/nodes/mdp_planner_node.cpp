@@ -47,27 +47,17 @@ public:
 
   MdpPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   {
-    std::string map_file, cache_dir;
-    bool use_cache = true;
-    loadParam(pnh, "map_file", map_file);
-    loadParam(pnh, "cache_dir", cache_dir);
-    loadParam(pnh, "use_cache", use_cache);
-    loadParam(pnh, "footprint_radius_m", footprint_radius_m_);
-    if (map_file.empty())
-    {
-      throw ParamError("parameter '" + pnh.resolveName("map_file") + "' is required (a map_server YAML file)");
-    }
-    if (!(footprint_radius_m_ >= 0.0))
-    {
-      throw ParamError("parameter '" + pnh.resolveName("footprint_radius_m") + "' must be >= 0 (0: the roadmap's)");
-    }
+    const PlannerNodeParams settings = loadPlannerNodeParams(pnh);
+    const std::string& map_file = settings.map_file;
+    footprint_radius_m_ = settings.footprint_radius_m;
     estimator_params_ = loadTransitionEstimatorParams(pnh);
     planner_params_ = loadPlannerParams(pnh, estimator_params_);
     map_yaml_bytes_ = readFileBytes(map_file);
     map_ = std::make_unique<OccupancyMap>(OccupancyMap::loadFromYaml(map_file));
-    if (use_cache)
+    if (settings.use_cache)
     {
-      cache_ = std::make_unique<TransitionCache>(cache_dir.empty() ? defaultTransitionCacheDir() : cache_dir);
+      cache_ = std::make_unique<TransitionCache>(settings.cache_dir.empty() ? defaultTransitionCacheDir()
+                                                                            : settings.cache_dir);
     }
     if (estimator_params_.belief_model == BeliefModel::Ekf)
     {

@@ -8,6 +8,18 @@
 
 namespace uav_mdp_nav
 {
+std::string PlannerNodeParams::validate() const
+{
+  return core::checkFields("mdp_planner parameter", *this)
+      .require(!map_file.empty(), "'map_file' is required (a map_server YAML file)")
+      .error();
+}
+
+PlannerNodeParams loadPlannerNodeParams(const ros::NodeHandle& nh)
+{
+  return loadValidFields<PlannerNodeParams>(nh);
+}
+
 core::TransitionEstimatorParams loadTransitionEstimatorParams(const ros::NodeHandle& nh)
 {
   core::TransitionEstimatorParams params;

@@ -25,6 +25,8 @@
 #include "uav_mdp_nav/core/planning/planner.h"
 #include "uav_mdp_nav/core/roadmap/prm_builder.h"
 #include "uav_mdp_nav/core/visualization/trajectory_decimator.h"
+#include "uav_mdp_nav/ros/mission_executive_params.h"
+#include "uav_mdp_nav/ros/planner_params.h"
 
 namespace
 {
@@ -41,8 +43,8 @@ void append(json& docs, const Params& params)
   }
 }
 
-/// Per node, the declared fields of the params structs it loads, with the defaults it starts from. The nodes' own
-/// settings (rates, topics, frames) are documented by hand above the table.
+/// Per node, the declared fields of the params structs it loads (its own settings among them), with the defaults it
+/// starts from.
 json nodeDeclarations()
 {
   json nodes = json::object();
@@ -51,13 +53,14 @@ json nodeDeclarations()
   append(nodes["aruco_detector"], ArucoDetectorParams{});
   append(nodes["unicycle_sim"], SimulatorParams{});
   append(nodes["unicycle_sim"], CameraRendererParams{});
+  append(nodes["mdp_planner"], uav_mdp_nav::PlannerNodeParams{});
   append(nodes["mdp_planner"], TransitionEstimatorParams{});
   append(nodes["mdp_planner"], PlannerParams{});
   append(nodes["roadmap_builder"], PrmParams{});
   append(nodes["mission_visualizer"], TrajectoryDecimatorParams{});
   append(nodes["bebop_adapter"], BebopCommandScalingParams{});
   append(nodes["bebop_adapter"], BebopOdometryParams{});
-  append(nodes["mission_executive"], MissionSupervisorParams{});
+  append(nodes["mission_executive"], uav_mdp_nav::ExecutiveParams{});
   return nodes;
 }
 
@@ -79,9 +82,15 @@ std::string cell(const std::string& text)
   return escaped;
 }
 
+/// A string as it is (an empty one as "", which a Markdown code span cannot show), anything else as JSON.
 std::string defaultText(const json& value)
 {
-  return value.is_string() ? value.get<std::string>() : value.dump();
+  if (!value.is_string())
+  {
+    return value.dump();
+  }
+  const std::string text = value.get<std::string>();
+  return text.empty() ? "\"\"" : text;
 }
 
 /// The Markdown table of one node's declarations; the planner's says which fields enter the transition estimate.

@@ -1,16 +1,21 @@
 #pragma once
 
-// mission_executive's parameters (config/mission_executive.yaml documents each key with its unit and default).
+// mission_executive's parameters, declared once (docs/parameters.md; config/mission_executive.yaml holds each key).
+// ROS-free but for the loader's declaration, so that param_docs documents them.
 #include <string>
 
-#include <ros/node_handle.h>
-
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/mission/mission_supervisor.h"
+
+namespace ros
+{
+class NodeHandle;
+}
 
 namespace uav_mdp_nav
 {
-/// The executive's settings (config/mission_executive.yaml documents each): its ROS I/O here, the supervision
-/// rules in `supervisor` (core MissionSupervisorParams, its declared fields loaded from the same flat keys).
+/// The executive's settings: its ROS I/O here, the supervision rules in `supervisor` (core MissionSupervisorParams,
+/// declared under the same flat keys).
 struct ExecutiveParams
 {
   std::string default_algorithm = "mdp_r1";
@@ -20,8 +25,8 @@ struct ExecutiveParams
   double plan_timeout_s = 600.0;     // wall time
   double plan_retry_period_s = 2.0;  // wall time
   double goal_snap_radius_m = 1.0;
-  double footprint_radius_m = 0.0;  // 0: the roadmap message's
   std::string map_file;
+  double footprint_radius_m = 0.0;  // 0: the roadmap message's
   std::string collision_topic = "ground_truth/collision";
   std::string map_frame = "map";
   core::MissionSupervisorParams supervisor;
@@ -30,8 +35,43 @@ struct ExecutiveParams
   std::string validate() const;
 };
 
-/// Loads every key of config/mission_executive.yaml that is set (the node's own by hand, the supervisor's declared
-/// fields through loadFields) and validates; throws ParamError naming the key.
+template <typename Visitor>
+void visitFields(ExecutiveParams& p, Visitor& v)
+{
+  using core::param;
+  v.field(param("default_algorithm", "",
+                "algorithm of a goal whose `algorithm` is empty, and of `move_base` / `move_base_simple` goals: "
+                "`astar`, `mdp_r1` or `mdp_r2`"),
+          p.default_algorithm);
+  v.field(param("update_rate_hz", "Hz", "rate of the follow loop and of feedback (sim time)").positive(),
+          p.update_rate_hz);
+  v.field(param("status_rate_hz", "Hz", "rate of `mission/status` (wall time, so it runs before sim time starts)")
+              .positive(),
+          p.status_rate_hz);
+  v.field(param("startup_timeout_s", "s",
+                "wall time to wait for the roadmap, a fresh certain belief and the controller before NOT_READY")
+              .positive(),
+          p.startup_timeout_s);
+  v.field(param("plan_timeout_s", "s", "wall time to keep retrying the plan service before NOT_READY").positive(),
+          p.plan_timeout_s);
+  v.field(param("plan_retry_period_s", "s", "wall time between plan retries").positive(), p.plan_retry_period_s);
+  v.field(param("goal_snap_radius_m", "m", "a pose goal is taken to the nearest state within this, else INVALID_GOAL")
+              .positive(),
+          p.goal_snap_radius_m);
+  v.field(param("map_file", "",
+                "map_server YAML: a pose goal where the footprint collides is INVALID_GOAL; empty: no "
+                "check"),
+          p.map_file);
+  v.field(param("footprint_radius_m", "m", "footprint for that check; 0 = the roadmap message's").nonNegative(),
+          p.footprint_radius_m);
+  v.field(
+      param("collision_topic", "", "`std_msgs/Bool` topic reporting a collision; empty: not subscribed (a real drone)"),
+      p.collision_topic);
+  v.field(param("map_frame", "", "frame of beliefs, goals and targets"), p.map_frame);
+  v.group("", p.supervisor);  // the supervision settings under the same flat keys
+}
+
+/// Every declared key that is set overrides its default, then validate(); throws ParamError naming the key.
 ExecutiveParams loadExecutiveParams(const ros::NodeHandle& pnh);
 
 }  // namespace uav_mdp_nav

@@ -1,14 +1,55 @@
 #pragma once
 
-// Parameters of the mdp_planner node (config/mdp_planner.yaml documents each): the transition estimator's and
-// the planner's, defaults from the core structs, validated by the core's validate().
-#include <ros/node_handle.h>
+// Parameters of the mdp_planner node (config/mdp_planner.yaml documents each): its own settings, declared here, and
+// the transition estimator's and the planner's, defaults from the core structs, validated by the core's validate().
+// ROS-free but for the loaders' declarations, so that param_docs documents them.
+#include <string>
 
-#include "uav_mdp_nav/core/planning/planner.h"
+#include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/estimation/transition_estimator.h"
+#include "uav_mdp_nav/core/planning/planner.h"
+
+namespace ros
+{
+class NodeHandle;
+}
 
 namespace uav_mdp_nav
 {
+/// The node's own settings: the map and the transition cache's place.
+struct PlannerNodeParams
+{
+  std::string map_file;
+  double footprint_radius_m = 0.0;  // 0: the roadmap message's
+  bool use_cache = true;
+  std::string cache_dir;  // empty: defaultTransitionCacheDir()
+
+  /// Empty when valid, otherwise a message naming the bad field.
+  std::string validate() const;
+};
+
+template <typename Visitor>
+void visitFields(PlannerNodeParams& p, Visitor& v)
+{
+  using core::param;
+  v.field(param("map_file", "",
+                "map_server YAML of the roadmap's map, the file `roadmap_builder` loads; required (set by the launch "
+                "files)"),
+          p.map_file);
+  v.field(param("footprint_radius_m", "m", "the drone's disc radius; 0 = the roadmap message's `footprint_radius_m`")
+              .nonNegative(),
+          p.footprint_radius_m);
+  v.field(param("use_cache", "", "false: estimate every time, neither read nor write the cache"), p.use_cache);
+  v.field(param("cache_dir", "",
+                "cache directory; empty = `$ROS_HOME/uav_mdp_nav/transition_cache` (`~/.ros/...` under roslaunch), "
+                "`~/.cache/uav_mdp_nav/transition_cache` without `ROS_HOME`"),
+          p.cache_dir);
+}
+
+/// Every declared key of PlannerNodeParams that is set overrides its default, then validate(); throws ParamError
+/// naming the parameter.
+PlannerNodeParams loadPlannerNodeParams(const ros::NodeHandle& nh);
+
 /// Every field declared by visitFields(TransitionEstimatorParams&) from nh: Algorithm 1's settings, the motion
 /// noise, the belief_* error model, belief_model, the controller under controller/ (the switching_controller's
 /// keys), with belief_model ekf the EKF rollouts' ekf_* keys, the filter's under ekf/ (the ekf_localization's) and

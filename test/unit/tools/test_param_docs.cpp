@@ -59,18 +59,24 @@ TEST(ParamDocs, JsonListsEveryDeclaredNodeWithItsFields)
   EXPECT_EQ(executive["min_hop_timeout_s"]["default"].get<double>(), 30.0);
   EXPECT_EQ(executive["localization_recovery_timeout_s"]["flag"], "--recovery-timeout");
   EXPECT_EQ(executive["max_reattachments"]["rule"], ">= 0");
-  EXPECT_EQ(executive.count("update_rate_hz"), 0u) << "the node's own settings are documented by hand";
-  bool found = false;
+  // The node's own settings, declared with the supervisor's.
+  ASSERT_EQ(executive.count("update_rate_hz"), 1u) << nodes["mission_executive"].dump();
+  EXPECT_EQ(executive["update_rate_hz"]["default"].get<double>(), 10.0);
+  EXPECT_EQ(executive["update_rate_hz"]["rule"], "finite and > 0");
+  EXPECT_EQ(executive["collision_topic"]["default"], "ground_truth/collision");
+  EXPECT_EQ(executive["footprint_radius_m"]["rule"], "finite and >= 0");
+  std::map<std::string, nlohmann::json> planner;
   for (const nlohmann::json& field : nodes["mdp_planner"])
   {
-    if (field["key"] == "controller/kp1")
-    {
-      found = true;
-      EXPECT_EQ(field["default"].get<double>(), 0.5);
-      EXPECT_TRUE(field["estimate"].get<bool>());
-    }
+    planner[field["key"].get<std::string>()] = field;
   }
-  EXPECT_TRUE(found) << nodes["mdp_planner"].dump();
+  ASSERT_EQ(planner.count("controller/kp1"), 1u) << nodes["mdp_planner"].dump();
+  EXPECT_EQ(planner["controller/kp1"]["default"].get<double>(), 0.5);
+  EXPECT_TRUE(planner["controller/kp1"]["estimate"].get<bool>());
+  ASSERT_EQ(planner.count("use_cache"), 1u) << nodes["mdp_planner"].dump();
+  EXPECT_EQ(planner["use_cache"]["type"], "bool");
+  EXPECT_TRUE(planner["use_cache"]["default"].get<bool>());
+  EXPECT_FALSE(planner["cache_dir"]["estimate"].get<bool>());
 }
 
 TEST(ParamDocs, TheShippedNodePagesAgreeWithTheDeclarations)
