@@ -27,6 +27,7 @@
 #include "uav_mdp_nav/core/localization/timed_ekf.h"
 #include "uav_mdp_nav/core/motion/unicycle_model.h"
 #include "uav_mdp_nav/ros/conversions.h"
+#include "uav_mdp_nav/ros/ekf_localization_params.h"
 #include "uav_mdp_nav/ros/log_throttle.h"
 #include "uav_mdp_nav/ros/observation_conversions.h"
 #include "uav_mdp_nav/ros/node_main.h"
@@ -67,28 +68,11 @@ public:
   EkfLocalizationNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(nh), markers_(loadMarkerMapParam(pnh, "marker_map_file", true)), filter_(loadTimedEkfParams(pnh))
   {
-    loadParam(pnh, "prediction_source", prediction_source_);
-    if (prediction_source_ != "odom" && prediction_source_ != "cmd_vel")
-    {
-      throw ParamError("parameter '" + pnh.resolveName("prediction_source") + "' must be 'odom' or 'cmd_vel', got '" +
-                       prediction_source_ + "'");
-    }
-    publish_rate_hz_ = loadPositiveParam(pnh, "publish_rate_hz", publish_rate_hz_);
-    max_prediction_only_s_ = loadPositiveParam(pnh, "max_prediction_only_s", max_prediction_only_s_);
-    loadParam(pnh, "map_frame", map_frame_);
-    loadParam(pnh, "odom_frame", odom_frame_);
-    loadParam(pnh, "base_frame", base_frame_);
-    loadParam(pnh, "publish_odom_tf", publish_odom_tf_);
-    loadParam(pnh, "publish_map_odom_tf", publish_map_odom_tf_);
-
-    Pose2D initial;
-    loadParam(pnh, "initial_x", initial.x);
-    loadParam(pnh, "initial_y", initial.y);
-    loadParam(pnh, "initial_theta", initial.theta);
+    settings_ = loadValidFields<EkfNodeParams>(pnh);
+    Pose2D initial{settings_.initial_x, settings_.initial_y, settings_.initial_theta};
     loadStartStateParam(pnh, &initial);
-    const Eigen::Vector3d sigma(loadPositiveParam(pnh, "initial_sigma_x_m", 0.1),
-                                loadPositiveParam(pnh, "initial_sigma_y_m", 0.1),
-                                loadPositiveParam(pnh, "initial_sigma_theta_rad", 0.1));
+    const Eigen::Vector3d sigma(settings_.initial_sigma_x_m, settings_.initial_sigma_y_m,
+                                settings_.initial_sigma_theta_rad);
     const std::string error = filter_.initialize(initial, sigma.cwiseProduct(sigma).asDiagonal());
     if (!error.empty())
     {
@@ -97,16 +81,16 @@ public:
 
     belief_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("belief", 10);
     odom_sub_ = nh_.subscribe("odom", 20, &EkfLocalizationNode::onOdometry, this);
-    if (prediction_source_ == "cmd_vel")
+    if (settings_.prediction_source == "cmd_vel")
     {
       cmd_sub_ = nh_.subscribe("cmd_vel", 20, &EkfLocalizationNode::onCommand, this);
     }
     observations_sub_ = nh_.subscribe("markers/observations", 20, &EkfLocalizationNode::onObservations, this);
     initial_pose_sub_ = nh_.subscribe("initialpose", 1, &EkfLocalizationNode::onInitialPose, this);
-    timer_ = nh_.createTimer(ros::Duration(1.0 / publish_rate_hz_), &EkfLocalizationNode::onTimer, this);
+    timer_ = nh_.createTimer(ros::Duration(1.0 / settings_.publish_rate_hz), &EkfLocalizationNode::onTimer, this);
     ROS_INFO("ekf_localization: %zu markers, prediction from %s, start (%.2f, %.2f, %.2f), belief at %.0f Hz",
-             markers_.markers().size(), prediction_source_.c_str(), initial.x, initial.y, initial.theta,
-             publish_rate_hz_);
+             markers_.markers().size(), settings_.prediction_source.c_str(), initial.x, initial.y, initial.theta,
+             settings_.publish_rate_hz);
   }
 
 private:
@@ -135,11 +119,12 @@ private:
     odom_velocity_ = fromMsg(msg->twist.twist);
     odom_stamp_s_ = stamp_s;
     has_odom_ = true;
-    if (publish_odom_tf_)
+    if (settings_.publish_odom_tf)
     {
-      tf_broadcaster_.sendTransform(toTransform(odom_pose_, msg->header.stamp, odom_frame_, base_frame_));
+      tf_broadcaster_.sendTransform(
+          toTransform(odom_pose_, msg->header.stamp, settings_.odom_frame, settings_.base_frame));
     }
-    if (prediction_source_ == "odom")
+    if (settings_.prediction_source == "odom")
     {
       reportInputProblem("odom", filter_.addVelocityReading(stamp_s, odom_velocity_));
     }
@@ -219,9 +204,9 @@ private:
     {
       problem = "non-finite pose.pose." + problem;
     }
-    else if (!msg->header.frame_id.empty() && msg->header.frame_id != map_frame_)
+    else if (!msg->header.frame_id.empty() && msg->header.frame_id != settings_.map_frame)
     {
-      problem = "frame '" + msg->header.frame_id + "', expected '" + map_frame_ + "'";
+      problem = "frame '" + msg->header.frame_id + "', expected '" + settings_.map_frame + "'";
     }
     else if (!(problem = checkQuaternion(msg->pose.pose.orientation)).empty())
     {
@@ -263,13 +248,13 @@ private:
     }
     const EkfLocalizer belief = filter_.extrapolatedTo(now_s);
     publishBelief(belief, now);
-    if (publish_map_odom_tf_ && has_odom_)
+    if (settings_.publish_map_odom_tf && has_odom_)
     {
       // odom -> base_link at now: the last odom pose dead-reckoned on with its velocity (the odom is at 4 Hz).
       const Pose2D odom_to_base =
           unicycle::propagate(odom_pose_, odom_velocity_, std::max(0.0, std::min(now_s - odom_stamp_s_, 1.0)));
       tf_broadcaster_.sendTransform(
-          toTransform(compose(belief.pose(), inverse(odom_to_base)), now, map_frame_, odom_frame_));
+          toTransform(compose(belief.pose(), inverse(odom_to_base)), now, settings_.map_frame, settings_.odom_frame));
     }
     warnWithoutCorrections(now_s);
   }
@@ -278,7 +263,7 @@ private:
   {
     geometry_msgs::PoseWithCovarianceStamped msg;
     msg.header.stamp = stamp;
-    msg.header.frame_id = map_frame_;
+    msg.header.frame_id = settings_.map_frame;
     msg.pose.pose = toMsg(belief.pose());
     msg.pose.covariance = planarCovarianceToMsg(belief.covariance());
     belief_pub_.publish(msg);
@@ -291,13 +276,13 @@ private:
       prediction_only_since_s_ = now_s;
     }
     const double since_s = std::max(*prediction_only_since_s_, filter_.lastCorrectionTime().value_or(-1e300));
-    const bool long_without = now_s - since_s > max_prediction_only_s_;
+    const bool long_without = now_s - since_s > settings_.max_prediction_only_s;
     if (long_without && !warned_prediction_only_)
     {
       ROS_WARN(
           "ekf_localization: no marker correction for %.1f s (max_prediction_only_s %.1f): prediction only, the "
           "covariance grows",
-          now_s - since_s, max_prediction_only_s_);
+          now_s - since_s, settings_.max_prediction_only_s);
     }
     else if (!long_without && warned_prediction_only_)
     {
@@ -322,10 +307,7 @@ private:
   std::optional<double> prediction_only_since_s_;
   bool warned_prediction_only_ = false;
 
-  std::string prediction_source_ = "odom";
-  double publish_rate_hz_ = 20.0, max_prediction_only_s_ = 5.0;
-  std::string map_frame_ = "map", odom_frame_ = "odom", base_frame_ = "base_link";
-  bool publish_odom_tf_ = true, publish_map_odom_tf_ = true;
+  EkfNodeParams settings_;
 };
 }  // namespace uav_mdp_nav
 

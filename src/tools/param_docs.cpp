@@ -25,6 +25,7 @@
 #include "uav_mdp_nav/core/planning/planner.h"
 #include "uav_mdp_nav/core/roadmap/prm_builder.h"
 #include "uav_mdp_nav/core/visualization/trajectory_decimator.h"
+#include "uav_mdp_nav/ros/ekf_localization_params.h"
 #include "uav_mdp_nav/ros/mission_executive_params.h"
 #include "uav_mdp_nav/ros/planner_params.h"
 
@@ -49,6 +50,7 @@ json nodeDeclarations()
 {
   json nodes = json::object();
   append(nodes["switching_controller"], ControllerParams{});
+  append(nodes["ekf_localization"], uav_mdp_nav::EkfNodeParams{});
   append(nodes["ekf_localization"], localizationNodeFilterDefaults());
   append(nodes["aruco_detector"], ArucoDetectorParams{});
   append(nodes["unicycle_sim"], SimulatorParams{});

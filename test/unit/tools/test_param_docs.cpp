@@ -77,6 +77,15 @@ TEST(ParamDocs, JsonListsEveryDeclaredNodeWithItsFields)
   EXPECT_EQ(planner["use_cache"]["type"], "bool");
   EXPECT_TRUE(planner["use_cache"]["default"].get<bool>());
   EXPECT_FALSE(planner["cache_dir"]["estimate"].get<bool>());
+  std::map<std::string, nlohmann::json> ekf;
+  for (const nlohmann::json& field : nodes["ekf_localization"])
+  {
+    ekf[field["key"].get<std::string>()] = field;
+  }
+  ASSERT_EQ(ekf.count("publish_rate_hz"), 1u) << nodes["ekf_localization"].dump();
+  EXPECT_EQ(ekf["publish_rate_hz"]["default"].get<double>(), 20.0);
+  EXPECT_EQ(ekf["base_frame"]["default"], "base_link");
+  EXPECT_EQ(ekf.count("eta_v"), 1u) << "the filter's declarations follow the node's own";
 }
 
 TEST(ParamDocs, TheShippedNodePagesAgreeWithTheDeclarations)
