@@ -37,6 +37,7 @@
 #include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/param_loading.h"
 #include "uav_mdp_nav/ros/sim_camera.h"
+#include "uav_mdp_nav/ros/unicycle_sim_params.h"
 
 namespace uav_mdp_nav
 {
@@ -47,20 +48,13 @@ class UnicycleSimNode
 public:
   UnicycleSimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), simulator_(loadSimulatorParams(pnh))
   {
-    sim_rate_hz_ = loadPositiveParam(pnh, "sim_rate_hz", 100.0);
-    odom_rate_hz_ = loadPositiveParam(pnh, "odom_rate_hz", 4.0);
-    ground_truth_rate_hz_ = loadPositiveParam(pnh, "ground_truth_rate_hz", 50.0);
-    real_time_factor_ = loadPositiveParam(pnh, "real_time_factor", 1.0);
-    loadParam(pnh, "map_frame", map_frame_);
-    loadParam(pnh, "odom_frame", odom_frame_);
-    loadParam(pnh, "base_frame", base_frame_);
-    loadParam(pnh, "ground_truth_frame", ground_truth_frame_);
-    loadParam(pnh, "publish_ground_truth_tf", publish_ground_truth_tf_);
+    settings_ = loadValidFields<SimNodeParams>(pnh);
     nh_.param("/use_sim_time", use_sim_time_, false);
-    if (!use_sim_time_ && real_time_factor_ != 1.0)
+    if (!use_sim_time_ && settings_.real_time_factor != 1.0)
     {
-      ROS_WARN("real_time_factor %.2f ignored: it needs use_sim_time (wall time cannot be sped up)", real_time_factor_);
-      real_time_factor_ = 1.0;
+      ROS_WARN("real_time_factor %.2f ignored: it needs use_sim_time (wall time cannot be sped up)",
+               settings_.real_time_factor);
+      settings_.real_time_factor = 1.0;
     }
 
     ground_truth_pub_ = nh_.advertise<nav_msgs::Odometry>("ground_truth/odom", 10);
@@ -70,19 +64,18 @@ public:
       clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
     }
     cmd_sub_ = nh_.subscribe("cmd_vel", 10, &UnicycleSimNode::onCommand, this);
-    report_period_s_ = loadPositiveParam(pnh, "report_period_s", report_period_s_);
     setUpMapAndCamera(pnh);
     const Pose2D& start = simulator_.pose();
     ROS_INFO("unicycle_sim: start (%.2f, %.2f, %.2f), %.0f Hz integration, odom %.1f Hz, %s, real-time factor %.1f",
-             start.x, start.y, start.theta, sim_rate_hz_, odom_rate_hz_, use_sim_time_ ? "sim time" : "wall time",
-             real_time_factor_);
+             start.x, start.y, start.theta, settings_.sim_rate_hz, settings_.odom_rate_hz,
+             use_sim_time_ ? "sim time" : "wall time", settings_.real_time_factor);
   }
 
   /// Integrates until shutdown; callbacks run on an AsyncSpinner thread, rendering on the camera thread.
   void run()
   {
-    const double dt = 1.0 / sim_rate_hz_;
-    ros::WallRate rate(sim_rate_hz_ * real_time_factor_);
+    const double dt = 1.0 / settings_.sim_rate_hz;
+    ros::WallRate rate(settings_.sim_rate_hz * settings_.real_time_factor);
     double time_s = use_sim_time_ ? 0.0 : ros::WallTime::now().toSec();
     double next_odom_s = time_s, next_ground_truth_s = time_s, next_frame_s = time_s;
     LoopReport report{ros::WallTime::now(), time_s};
@@ -112,12 +105,12 @@ public:
       }
       if (time_s >= next_ground_truth_s)
       {
-        next_ground_truth_s += 1.0 / ground_truth_rate_hz_;
+        next_ground_truth_s += 1.0 / settings_.ground_truth_rate_hz;
         publishGroundTruth(stamp);
       }
       if (time_s >= next_odom_s)
       {
-        next_odom_s += 1.0 / odom_rate_hz_;
+        next_odom_s += 1.0 / settings_.odom_rate_hz;
         publishVelocityReading(stamp);
       }
       checkCollision(time_s);
@@ -131,7 +124,7 @@ public:
         }
         camera_->requestFrame(pose, stamp);
       }
-      report.update(time_s, real_time_factor_, report_period_s_, *this);
+      report.update(time_s, settings_.real_time_factor, settings_.report_period_s, *this);
       rate.sleep();
     }
   }
@@ -184,16 +177,15 @@ private:
 
     static double nominalGapMs(const UnicycleSimNode& node)
     {
-      return 1000.0 / (node.sim_rate_hz_ * node.real_time_factor_);
+      return 1000.0 / (node.settings_.sim_rate_hz * node.settings_.real_time_factor);
     }
   };
 
   void setUpMapAndCamera(const ros::NodeHandle& pnh)
   {
-    std::string map_file;
-    loadParam(pnh, "map_file", map_file);
+    const std::string& map_file = settings_.map_file;
     // Ground truth for tests and evaluation: the disc footprint against the map's cells (FCL, exact).
-    const double footprint_radius_m = loadPositiveParam(pnh, "footprint_radius_m", 0.25);
+    const double footprint_radius_m = settings_.footprint_radius_m;
     LineOfSightFn line_of_sight;
     if (!map_file.empty())
     {
@@ -317,16 +309,16 @@ private:
     }
     command_was_fresh_ = !timed_out;
     msg.header.stamp = stamp;
-    msg.header.frame_id = map_frame_;
-    msg.child_frame_id = base_frame_;
+    msg.header.frame_id = settings_.map_frame;
+    msg.child_frame_id = settings_.base_frame;
     msg.twist.twist = toMsg(command);
     ground_truth_pub_.publish(msg);
 
-    if (publish_ground_truth_tf_)
+    if (settings_.publish_ground_truth_tf)
     {
       geometry_msgs::TransformStamped tf;
       tf.header = msg.header;
-      tf.child_frame_id = ground_truth_frame_;
+      tf.child_frame_id = settings_.ground_truth_frame;
       tf.transform.translation.x = msg.pose.pose.position.x;
       tf.transform.translation.y = msg.pose.pose.position.y;
       tf.transform.rotation = msg.pose.pose.orientation;
@@ -348,8 +340,8 @@ private:
     dead_reckoned_ = unicycle::propagate(dead_reckoned_, reading.velocity, reading.period_s);
     nav_msgs::Odometry msg;
     msg.header.stamp = stamp;
-    msg.header.frame_id = odom_frame_;
-    msg.child_frame_id = base_frame_;
+    msg.header.frame_id = settings_.odom_frame;
+    msg.child_frame_id = settings_.base_frame;
     msg.pose.pose = toMsg(dead_reckoned_);
     msg.twist.twist = toMsg(reading.velocity);
     odom_pub_.publish(msg);
@@ -365,12 +357,9 @@ private:
   double now_s_ = 0.0;
   Pose2D dead_reckoned_;
 
-  double sim_rate_hz_ = 100.0, odom_rate_hz_ = 4.0, ground_truth_rate_hz_ = 50.0, real_time_factor_ = 1.0;
-  bool use_sim_time_ = false, publish_ground_truth_tf_ = true;
+  SimNodeParams settings_;
+  bool use_sim_time_ = false;
   bool command_was_fresh_ = false, warned_no_command_ = false;
-  std::string map_frame_ = "map", odom_frame_ = "odom", base_frame_ = "base_link";
-  std::string ground_truth_frame_ = "base_link_ground_truth";
-  double report_period_s_ = 30.0;
 
   // The map (only with map_file): walls hide markers, and the footprint checker reports collisions.
   std::unique_ptr<OccupancyMap> occupancy_map_;

@@ -28,6 +28,7 @@
 #include "uav_mdp_nav/ros/ekf_localization_params.h"
 #include "uav_mdp_nav/ros/mission_executive_params.h"
 #include "uav_mdp_nav/ros/planner_params.h"
+#include "uav_mdp_nav/ros/unicycle_sim_params.h"
 
 namespace
 {
@@ -53,6 +54,7 @@ json nodeDeclarations()
   append(nodes["ekf_localization"], uav_mdp_nav::EkfNodeParams{});
   append(nodes["ekf_localization"], localizationNodeFilterDefaults());
   append(nodes["aruco_detector"], ArucoDetectorParams{});
+  append(nodes["unicycle_sim"], uav_mdp_nav::SimNodeParams{});
   append(nodes["unicycle_sim"], SimulatorParams{});
   append(nodes["unicycle_sim"], CameraRendererParams{});
   append(nodes["mdp_planner"], uav_mdp_nav::PlannerNodeParams{});

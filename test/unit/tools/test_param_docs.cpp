@@ -86,6 +86,15 @@ TEST(ParamDocs, JsonListsEveryDeclaredNodeWithItsFields)
   EXPECT_EQ(ekf["publish_rate_hz"]["default"].get<double>(), 20.0);
   EXPECT_EQ(ekf["base_frame"]["default"], "base_link");
   EXPECT_EQ(ekf.count("eta_v"), 1u) << "the filter's declarations follow the node's own";
+  std::map<std::string, nlohmann::json> sim;
+  for (const nlohmann::json& field : nodes["unicycle_sim"])
+  {
+    sim[field["key"].get<std::string>()] = field;
+  }
+  ASSERT_EQ(sim.count("sim_rate_hz"), 1u) << nodes["unicycle_sim"].dump();
+  EXPECT_EQ(sim["sim_rate_hz"]["default"].get<double>(), 100.0);
+  EXPECT_EQ(sim["footprint_radius_m"]["default"].get<double>(), 0.25);
+  EXPECT_EQ(sim["ground_truth_frame"]["default"], "base_link_ground_truth");
 }
 
 TEST(ParamDocs, TheShippedNodePagesAgreeWithTheDeclarations)
