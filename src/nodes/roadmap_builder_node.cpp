@@ -19,6 +19,7 @@
 #include "uav_mdp_nav/ros/node_main.h"
 #include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/param_loading.h"
+#include "uav_mdp_nav/ros/roadmap_builder_params.h"
 
 namespace uav_mdp_nav
 {
@@ -29,17 +30,12 @@ class RoadmapBuilderNode
 public:
   RoadmapBuilderNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   {
-    std::string map_file, roadmap_file, save_roadmap_file, frame_id = "map";
-    double footprint_radius_m = kDefaultFootprintRadiusM;
-    loadParam(pnh, "map_file", map_file);
-    loadParam(pnh, "roadmap_file", roadmap_file);
-    loadParam(pnh, "save_roadmap_file", save_roadmap_file);
-    loadParam(pnh, "frame_id", frame_id);
-    footprint_radius_m = loadPositiveParam(pnh, "footprint_radius_m", footprint_radius_m);
-    if (map_file.empty())
-    {
-      throw ParamError("parameter '" + pnh.resolveName("map_file") + "' is required (a map_server YAML file)");
-    }
+    const RoadmapBuilderParams settings = loadValidFields<RoadmapBuilderParams>(pnh);
+    const std::string& map_file = settings.map_file;
+    const std::string& roadmap_file = settings.roadmap_file;
+    const std::string& save_roadmap_file = settings.save_roadmap_file;
+    const std::string& frame_id = settings.frame_id;
+    const double footprint_radius_m = settings.footprint_radius_m;
     const PrmParams prm = loadPrmParams(pnh, frame_id);  // read even with a roadmap file: its keys are ours
 
     const auto start = std::chrono::steady_clock::now();

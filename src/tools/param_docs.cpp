@@ -28,6 +28,7 @@
 #include "uav_mdp_nav/ros/ekf_localization_params.h"
 #include "uav_mdp_nav/ros/mission_executive_params.h"
 #include "uav_mdp_nav/ros/planner_params.h"
+#include "uav_mdp_nav/ros/roadmap_builder_params.h"
 #include "uav_mdp_nav/ros/unicycle_sim_params.h"
 
 namespace
@@ -60,6 +61,7 @@ json nodeDeclarations()
   append(nodes["mdp_planner"], uav_mdp_nav::PlannerNodeParams{});
   append(nodes["mdp_planner"], TransitionEstimatorParams{});
   append(nodes["mdp_planner"], PlannerParams{});
+  append(nodes["roadmap_builder"], uav_mdp_nav::RoadmapBuilderParams{});
   append(nodes["roadmap_builder"], PrmParams{});
   append(nodes["mission_visualizer"], TrajectoryDecimatorParams{});
   append(nodes["bebop_adapter"], BebopCommandScalingParams{});

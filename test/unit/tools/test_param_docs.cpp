@@ -38,6 +38,17 @@ std::string readText(const std::string& path)
   return text.str();
 }
 
+/// One node's declarations by key.
+std::map<std::string, nlohmann::json> fieldsByKey(const nlohmann::json& docs)
+{
+  std::map<std::string, nlohmann::json> fields;
+  for (const nlohmann::json& field : docs)
+  {
+    fields[field["key"].get<std::string>()] = field;
+  }
+  return fields;
+}
+
 TEST(ParamDocs, JsonListsEveryDeclaredNodeWithItsFields)
 {
   const ToolRun run = runTool("param_docs", "");
@@ -50,11 +61,7 @@ TEST(ParamDocs, JsonListsEveryDeclaredNodeWithItsFields)
     EXPECT_GE(nodes[node].size(), 3u) << node;
   }
   // The supervisor's flat keys, the follower's among them, with the core defaults.
-  std::map<std::string, nlohmann::json> executive;
-  for (const nlohmann::json& field : nodes["mission_executive"])
-  {
-    executive[field["key"].get<std::string>()] = field;
-  }
+  std::map<std::string, nlohmann::json> executive = fieldsByKey(nodes["mission_executive"]);
   ASSERT_EQ(executive.count("min_hop_timeout_s"), 1u) << nodes["mission_executive"].dump();
   EXPECT_EQ(executive["min_hop_timeout_s"]["default"].get<double>(), 30.0);
   EXPECT_EQ(executive["localization_recovery_timeout_s"]["flag"], "--recovery-timeout");
@@ -65,11 +72,7 @@ TEST(ParamDocs, JsonListsEveryDeclaredNodeWithItsFields)
   EXPECT_EQ(executive["update_rate_hz"]["rule"], "finite and > 0");
   EXPECT_EQ(executive["collision_topic"]["default"], "ground_truth/collision");
   EXPECT_EQ(executive["footprint_radius_m"]["rule"], "finite and >= 0");
-  std::map<std::string, nlohmann::json> planner;
-  for (const nlohmann::json& field : nodes["mdp_planner"])
-  {
-    planner[field["key"].get<std::string>()] = field;
-  }
+  std::map<std::string, nlohmann::json> planner = fieldsByKey(nodes["mdp_planner"]);
   ASSERT_EQ(planner.count("controller/kp1"), 1u) << nodes["mdp_planner"].dump();
   EXPECT_EQ(planner["controller/kp1"]["default"].get<double>(), 0.5);
   EXPECT_TRUE(planner["controller/kp1"]["estimate"].get<bool>());
@@ -77,24 +80,20 @@ TEST(ParamDocs, JsonListsEveryDeclaredNodeWithItsFields)
   EXPECT_EQ(planner["use_cache"]["type"], "bool");
   EXPECT_TRUE(planner["use_cache"]["default"].get<bool>());
   EXPECT_FALSE(planner["cache_dir"]["estimate"].get<bool>());
-  std::map<std::string, nlohmann::json> ekf;
-  for (const nlohmann::json& field : nodes["ekf_localization"])
-  {
-    ekf[field["key"].get<std::string>()] = field;
-  }
+  std::map<std::string, nlohmann::json> ekf = fieldsByKey(nodes["ekf_localization"]);
   ASSERT_EQ(ekf.count("publish_rate_hz"), 1u) << nodes["ekf_localization"].dump();
   EXPECT_EQ(ekf["publish_rate_hz"]["default"].get<double>(), 20.0);
   EXPECT_EQ(ekf["base_frame"]["default"], "base_link");
   EXPECT_EQ(ekf.count("eta_v"), 1u) << "the filter's declarations follow the node's own";
-  std::map<std::string, nlohmann::json> sim;
-  for (const nlohmann::json& field : nodes["unicycle_sim"])
-  {
-    sim[field["key"].get<std::string>()] = field;
-  }
+  std::map<std::string, nlohmann::json> sim = fieldsByKey(nodes["unicycle_sim"]);
   ASSERT_EQ(sim.count("sim_rate_hz"), 1u) << nodes["unicycle_sim"].dump();
   EXPECT_EQ(sim["sim_rate_hz"]["default"].get<double>(), 100.0);
   EXPECT_EQ(sim["footprint_radius_m"]["default"].get<double>(), 0.25);
   EXPECT_EQ(sim["ground_truth_frame"]["default"], "base_link_ground_truth");
+  std::map<std::string, nlohmann::json> builder = fieldsByKey(nodes["roadmap_builder"]);
+  ASSERT_EQ(builder.count("footprint_radius_m"), 1u) << nodes["roadmap_builder"].dump();
+  EXPECT_EQ(builder["footprint_radius_m"]["default"].get<double>(), 0.25);
+  EXPECT_EQ(builder["frame_id"]["default"], "map");
 }
 
 TEST(ParamDocs, TheShippedNodePagesAgreeWithTheDeclarations)
