@@ -21,6 +21,7 @@
 
 #include "uav_mdp_nav/core/bebop/bebop_command_scaling.h"
 #include "uav_mdp_nav/core/bebop/bebop_odometry.h"
+#include "uav_mdp_nav/ros/bebop_adapter_params.h"
 #include "uav_mdp_nav/ros/conversions.h"
 #include "uav_mdp_nav/ros/log_throttle.h"
 #include "uav_mdp_nav/ros/node_main.h"
@@ -73,14 +74,7 @@ public:
   BebopAdapterNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(nh), scaling_(loadScalingParams(pnh)), odometry_(loadOdometryParams(pnh))
   {
-    command_rate_hz_ = loadPositiveParam(pnh, "command_rate_hz", command_rate_hz_);
-    cmd_vel_timeout_s_ = loadPositiveParam(pnh, "cmd_vel_timeout_s", cmd_vel_timeout_s_);
-    takeoff_wait_s_ = loadPositiveParam(pnh, "takeoff_wait_s", takeoff_wait_s_);
-    stats_period_s_ = loadPositiveParam(pnh, "stats_period_s", stats_period_s_);
-    loadParam(pnh, "auto_takeoff", auto_takeoff_);
-    loadParam(pnh, "land_on_shutdown", land_on_shutdown_);
-    loadParam(pnh, "odom_frame", odom_frame_);
-    loadParam(pnh, "base_frame", base_frame_);
+    settings_ = loadValidFields<BebopAdapterParams>(pnh);
 
     bebop_cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("bebop/cmd_vel", 1);
     takeoff_pub_ = nh_.advertise<std_msgs::Empty>("bebop/takeoff", 1);
@@ -90,8 +84,10 @@ public:
     bebop_odom_sub_ = nh_.subscribe("bebop/odom", 20, &BebopAdapterNode::onBebopOdometry, this);
     // Wall time: the drone and its driver live in it, and a stalled /clock must not stall the hover command.
     start_ = ros::WallTime::now();
-    command_timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / command_rate_hz_), &BebopAdapterNode::onTimer, this);
-    stats_timer_ = nh_.createWallTimer(ros::WallDuration(stats_period_s_), &BebopAdapterNode::onStatsTimer, this);
+    command_timer_ =
+        nh_.createWallTimer(ros::WallDuration(1.0 / settings_.command_rate_hz), &BebopAdapterNode::onTimer, this);
+    stats_timer_ =
+        nh_.createWallTimer(ros::WallDuration(settings_.stats_period_s), &BebopAdapterNode::onStatsTimer, this);
     std::signal(SIGINT, requestStop);
     std::signal(SIGTERM, requestStop);
 
@@ -101,8 +97,8 @@ public:
         "(%.2f rad/s) at angular.z 1; %s at %.0f Hz, hover after %.2f s without cmd_vel; auto_takeoff %s, "
         "land_on_shutdown %s",
         p.max_tilt_deg, p.speed_per_tilt_mps_per_deg, p.fullTiltSpeedMps(), p.max_rotation_speed_deg_s,
-        p.maxYawRateRadps(), bebop_cmd_pub_.getTopic().c_str(), command_rate_hz_, cmd_vel_timeout_s_,
-        auto_takeoff_ ? "true" : "false", land_on_shutdown_ ? "true" : "false");
+        p.maxYawRateRadps(), bebop_cmd_pub_.getTopic().c_str(), settings_.command_rate_hz, settings_.cmd_vel_timeout_s,
+        settings_.auto_takeoff ? "true" : "false", settings_.land_on_shutdown ? "true" : "false");
   }
 
 private:
@@ -171,8 +167,8 @@ private:
     }
     nav_msgs::Odometry out;
     out.header.stamp = msg->header.stamp;
-    out.header.frame_id = odom_frame_;
-    out.child_frame_id = base_frame_;
+    out.header.frame_id = settings_.odom_frame;
+    out.child_frame_id = settings_.base_frame;
     out.pose.pose = toMsg(result.reading->pose);
     out.twist.twist = toMsg(result.reading->velocity);
     out.twist.twist.linear.y = result.reading->lateral_speed_mps;  // for inspection; the unicycle EKF ignores it
@@ -187,12 +183,13 @@ private:
       stopAndShutdown();
       return;
     }
-    if (auto_takeoff_ && !takeoff_done_)
+    if (settings_.auto_takeoff && !takeoff_done_)
     {
       tryTakeoff();
     }
     BebopCommand command;  // zero: the Bebop hovers
-    const bool fresh = has_command_ && (ros::WallTime::now() - last_command_time_).toSec() <= cmd_vel_timeout_s_;
+    const bool fresh =
+        has_command_ && (ros::WallTime::now() - last_command_time_).toSec() <= settings_.cmd_vel_timeout_s;
     if (fresh)
     {
       command = command_;
@@ -201,7 +198,7 @@ private:
     {
       ++stats_.timeouts;
       ROS_WARN("bebop_adapter: no cmd_vel for %.2f s (cmd_vel_timeout_s): sending the zero command (hover)",
-               cmd_vel_timeout_s_);
+               settings_.cmd_vel_timeout_s);
     }
     if (fresh && timed_out_)
     {
@@ -219,11 +216,11 @@ private:
       takeoff_done_ = true;
       ROS_WARN("bebop_adapter: auto_takeoff: sent %s", takeoff_pub_.getTopic().c_str());
     }
-    else if ((ros::WallTime::now() - start_).toSec() > takeoff_wait_s_)
+    else if ((ros::WallTime::now() - start_).toSec() > settings_.takeoff_wait_s)
     {
       takeoff_done_ = true;  // a take-off long after the start would surprise whoever stands near the drone
       ROS_ERROR("bebop_adapter: auto_takeoff: nobody subscribes %s after %.0f s (takeoff_wait_s): not taking off",
-                takeoff_pub_.getTopic().c_str(), takeoff_wait_s_);
+                takeoff_pub_.getTopic().c_str(), settings_.takeoff_wait_s);
     }
   }
 
@@ -231,7 +228,7 @@ private:
   {
     command_timer_.stop();
     bebop_cmd_pub_.publish(toTwist(BebopCommand{}));
-    if (land_on_shutdown_)
+    if (settings_.land_on_shutdown)
     {
       land_pub_.publish(std_msgs::Empty());
       ROS_WARN("bebop_adapter: shutting down: sent the zero command and %s", land_pub_.getTopic().c_str());
@@ -251,7 +248,7 @@ private:
     ROS_INFO(
         "bebop_adapter: last %.0f s: %d cmd_vel, %.1f%% saturated (forward %.1f%%, yaw %.1f%%), %d rejected, "
         "%d timeouts to hover; bebop/odom %d in, %d out",
-        stats_period_s_, stats_.commands, percent(stats_.saturated), percent(stats_.forward_saturated),
+        settings_.stats_period_s, stats_.commands, percent(stats_.saturated), percent(stats_.forward_saturated),
         percent(stats_.yaw_saturated), stats_.rejected, stats_.timeouts, stats_.odom_in, stats_.odom_out);
     stats_ = AdapterStats{};
   }
@@ -268,9 +265,7 @@ private:
   bool has_command_ = false, timed_out_ = false, takeoff_done_ = false;
   AdapterStats stats_;
 
-  double command_rate_hz_ = 20.0, cmd_vel_timeout_s_ = 0.5, takeoff_wait_s_ = 10.0, stats_period_s_ = 30.0;
-  bool auto_takeoff_ = false, land_on_shutdown_ = true;
-  std::string odom_frame_ = "odom", base_frame_ = "base_link";
+  BebopAdapterParams settings_;
 };
 }  // namespace uav_mdp_nav
 

@@ -25,6 +25,7 @@
 #include "uav_mdp_nav/core/planning/planner.h"
 #include "uav_mdp_nav/core/roadmap/prm_builder.h"
 #include "uav_mdp_nav/core/visualization/trajectory_decimator.h"
+#include "uav_mdp_nav/ros/bebop_adapter_params.h"
 #include "uav_mdp_nav/ros/ekf_localization_params.h"
 #include "uav_mdp_nav/ros/mission_executive_params.h"
 #include "uav_mdp_nav/ros/planner_params.h"
@@ -64,6 +65,7 @@ json nodeDeclarations()
   append(nodes["roadmap_builder"], uav_mdp_nav::RoadmapBuilderParams{});
   append(nodes["roadmap_builder"], PrmParams{});
   append(nodes["mission_visualizer"], TrajectoryDecimatorParams{});
+  append(nodes["bebop_adapter"], uav_mdp_nav::BebopAdapterParams{});
   append(nodes["bebop_adapter"], BebopCommandScalingParams{});
   append(nodes["bebop_adapter"], BebopOdometryParams{});
   append(nodes["mission_executive"], uav_mdp_nav::ExecutiveParams{});

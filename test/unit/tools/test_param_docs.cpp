@@ -94,6 +94,10 @@ TEST(ParamDocs, JsonListsEveryDeclaredNodeWithItsFields)
   ASSERT_EQ(builder.count("footprint_radius_m"), 1u) << nodes["roadmap_builder"].dump();
   EXPECT_EQ(builder["footprint_radius_m"]["default"].get<double>(), 0.25);
   EXPECT_EQ(builder["frame_id"]["default"], "map");
+  std::map<std::string, nlohmann::json> bebop = fieldsByKey(nodes["bebop_adapter"]);
+  ASSERT_EQ(bebop.count("command_rate_hz"), 1u) << nodes["bebop_adapter"].dump();
+  EXPECT_EQ(bebop["command_rate_hz"]["default"].get<double>(), 20.0);
+  EXPECT_TRUE(bebop["land_on_shutdown"]["default"].get<bool>());
 }
 
 TEST(ParamDocs, TheShippedNodePagesAgreeWithTheDeclarations)

@@ -1,0 +1,53 @@
+#pragma once
+
+// bebop_adapter's own settings, declared once (docs/parameters.md; config/bebop_adapter.yaml holds each key): the
+// command stream, take-off and landing, the statistics line and the odometry's frames. The command scaling's and the
+// odometry's are core BebopCommandScalingParams and BebopOdometryParams. ROS-free, so that param_docs documents them.
+#include <string>
+
+#include "uav_mdp_nav/core/common/param_fields.h"
+
+namespace uav_mdp_nav
+{
+struct BebopAdapterParams
+{
+  double command_rate_hz = 20.0;   // wall time
+  double cmd_vel_timeout_s = 0.5;  // wall time
+  bool auto_takeoff = false;
+  double takeoff_wait_s = 10.0;
+  bool land_on_shutdown = true;
+  double stats_period_s = 30.0;  // wall time
+  std::string odom_frame = "odom";
+  std::string base_frame = "base_link";
+
+  /// Empty when valid, otherwise a message naming the bad field.
+  std::string validate() const { return core::checkFields("bebop_adapter parameter", *this).error(); }
+};
+
+template <typename Visitor>
+void visitFields(BebopAdapterParams& p, Visitor& v)
+{
+  using core::param;
+  v.field(param("command_rate_hz", "Hz",
+                "rate of `bebop/cmd_vel` (wall time); above 5 Hz because of the driver's 0.2 s timeout")
+              .positive(),
+          p.command_rate_hz);
+  v.field(param("cmd_vel_timeout_s", "s",
+                "a `cmd_vel` older than this (wall time), none yet, or one with a NaN/inf field is replaced by the "
+                "zero command")
+              .positive(),
+          p.cmd_vel_timeout_s);
+  v.field(param("auto_takeoff", "", "send `bebop/takeoff` once the driver subscribes to it"), p.auto_takeoff);
+  v.field(param("takeoff_wait_s", "s", "`auto_takeoff` only within this long of the start, else never").positive(),
+          p.takeoff_wait_s);
+  v.field(
+      param("land_on_shutdown", "", "on Ctrl-C send the zero command, then `bebop/land`; false: only the zero command"),
+      p.land_on_shutdown);
+  v.field(param("stats_period_s", "s", "period of the statistics line (wall time)").positive(), p.stats_period_s);
+  v.field(param("odom_frame", "",
+                "frame_id of our `odom` (REP-105); `ekf_localization` publishes `odom_frame` -> `base_frame` from it"),
+          p.odom_frame);
+  v.field(param("base_frame", "", "child_frame_id of our `odom`"), p.base_frame);
+}
+
+}  // namespace uav_mdp_nav
