@@ -25,6 +25,7 @@
 #include "uav_mdp_nav/ros/conversions.h"
 #include "uav_mdp_nav/ros/log_throttle.h"
 #include "uav_mdp_nav/ros/map_conversions.h"
+#include "uav_mdp_nav/ros/mission_visualizer_params.h"
 #include "uav_mdp_nav/ros/node_main.h"
 #include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/param_loading.h"
@@ -97,18 +98,8 @@ public:
   MissionVisualizerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   {
     const TrajectoryDecimatorParams params = loadValidFields<TrajectoryDecimatorParams>(pnh);
-    double publish_period_s = 0.2;
-    loadParam(pnh, "publish_period_s", publish_period_s);
-    if (!(publish_period_s >= 0.0))
-    {
-      throw ParamError("parameter '" + pnh.resolveName("publish_period_s") + "' must be >= 0");
-    }
-    republish_delay_s_ = loadPositiveParam(pnh, "republish_delay_s", republish_delay_s_);
-    loadParam(pnh, "frame_id", frame_id_);
-    loadParam(pnh, "policy_height_m", policy_height_m_);
-    double marker_height_m = 1.0, marker_thickness_m = 0.05;
-    loadParam(pnh, "marker_default_height_m", marker_height_m);
-    marker_thickness_m = loadPositiveParam(pnh, "marker_thickness_m", marker_thickness_m);
+    settings_ = loadValidFields<MissionVisualizerParams>(pnh);
+    const double publish_period_s = settings_.publish_period_s;
     const MarkerMap marker_map = loadMarkerMapParam(pnh, "marker_map_file", false);
 
     ground_truth_.reset(
@@ -116,7 +107,8 @@ public:
     belief_.reset(new TrajectoryChannel(nh, "visualization/trajectory/belief", "belief", params, publish_period_s));
     aruco_pub_ = nh.advertise<visualization_msgs::MarkerArray>("visualization/aruco_markers", 1, true);
     policy_pub_ = nh.advertise<visualization_msgs::MarkerArray>("visualization/policy", 1, true);
-    aruco_markers_ = arucoMarkersMsg(marker_map, frame_id_, marker_height_m, marker_thickness_m);
+    aruco_markers_ = arucoMarkersMsg(marker_map, settings_.frame_id, settings_.marker_default_height_m,
+                                     settings_.marker_thickness_m);
     aruco_pub_.publish(aruco_markers_);
 
     ground_truth_sub_ = nh.subscribe("ground_truth/odom", 50, &MissionVisualizerNode::onGroundTruth, this);
@@ -125,7 +117,7 @@ public:
     policy_sub_ = nh.subscribe("policy", 1, &MissionVisualizerNode::onPolicy, this);
     ROS_INFO("mission_visualizer: %zu ArUco markers, trajectories every %.3f m / %.2f rad / %.1f s, frame '%s'",
              marker_map.markers().size(), params.min_distance_m, params.min_heading_change_rad, params.max_interval_s,
-             frame_id_.c_str());
+             settings_.frame_id.c_str());
   }
 
 private:
@@ -150,7 +142,7 @@ private:
     try
     {
       roadmap_ = std::make_unique<core::Roadmap>(fromMsg(*msg));
-      roadmap_->setFrameId(msg->header.frame_id.empty() ? frame_id_ : msg->header.frame_id);
+      roadmap_->setFrameId(msg->header.frame_id.empty() ? settings_.frame_id : msg->header.frame_id);
     }
     catch (const std::exception& e)
     {
@@ -191,7 +183,7 @@ private:
       ROS_WARN("mission_visualizer: policy state ids not in the roadmap, skipped: %s",
                describeIds(new_unknown).c_str());
     }
-    policy_markers_ = policyMarkersMsg(arrows, roadmap_->frameId(), policy_height_m_);
+    policy_markers_ = policyMarkersMsg(arrows, roadmap_->frameId(), settings_.policy_height_m);
     policy_pub_.publish(policy_markers_);
   }
 
@@ -200,7 +192,7 @@ private:
   void scheduleRepublish()
   {
     republish_timer_ = ros::NodeHandle().createWallTimer(
-        ros::WallDuration(republish_delay_s_),
+        ros::WallDuration(settings_.republish_delay_s),
         [this](const ros::WallTimerEvent&)
         {
           aruco_pub_.publish(aruco_markers_);
@@ -212,9 +204,7 @@ private:
         true);
   }
 
-  std::string frame_id_ = "map";
-  double policy_height_m_ = 0.05;
-  double republish_delay_s_ = 1.0;
+  MissionVisualizerParams settings_;
   std::unique_ptr<TrajectoryChannel> ground_truth_, belief_;
   std::unique_ptr<core::Roadmap> roadmap_;
   uav_mdp_nav::Policy::ConstPtr policy_;

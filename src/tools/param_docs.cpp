@@ -28,6 +28,7 @@
 #include "uav_mdp_nav/ros/bebop_adapter_params.h"
 #include "uav_mdp_nav/ros/ekf_localization_params.h"
 #include "uav_mdp_nav/ros/mission_executive_params.h"
+#include "uav_mdp_nav/ros/mission_visualizer_params.h"
 #include "uav_mdp_nav/ros/planner_params.h"
 #include "uav_mdp_nav/ros/roadmap_builder_params.h"
 #include "uav_mdp_nav/ros/unicycle_sim_params.h"
@@ -64,6 +65,7 @@ json nodeDeclarations()
   append(nodes["mdp_planner"], PlannerParams{});
   append(nodes["roadmap_builder"], uav_mdp_nav::RoadmapBuilderParams{});
   append(nodes["roadmap_builder"], PrmParams{});
+  append(nodes["mission_visualizer"], uav_mdp_nav::MissionVisualizerParams{});
   append(nodes["mission_visualizer"], TrajectoryDecimatorParams{});
   append(nodes["bebop_adapter"], uav_mdp_nav::BebopAdapterParams{});
   append(nodes["bebop_adapter"], BebopCommandScalingParams{});

@@ -98,6 +98,9 @@ TEST(ParamDocs, JsonListsEveryDeclaredNodeWithItsFields)
   ASSERT_EQ(bebop.count("command_rate_hz"), 1u) << nodes["bebop_adapter"].dump();
   EXPECT_EQ(bebop["command_rate_hz"]["default"].get<double>(), 20.0);
   EXPECT_TRUE(bebop["land_on_shutdown"]["default"].get<bool>());
+  std::map<std::string, nlohmann::json> visualizer = fieldsByKey(nodes["mission_visualizer"]);
+  ASSERT_EQ(visualizer.count("publish_period_s"), 1u) << nodes["mission_visualizer"].dump();
+  EXPECT_EQ(visualizer["publish_period_s"]["rule"], "finite and >= 0");
 }
 
 TEST(ParamDocs, TheShippedNodePagesAgreeWithTheDeclarations)
