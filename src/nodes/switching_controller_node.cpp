@@ -22,7 +22,9 @@
 #include "uav_mdp_nav/core/motion/switching_controller.h"
 #include "uav_mdp_nav/ros/conversions.h"
 #include "uav_mdp_nav/ros/node_main.h"
+#include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/param_loading.h"
+#include "uav_mdp_nav/ros/switching_controller_params.h"
 
 namespace uav_mdp_nav
 {
@@ -38,11 +40,7 @@ public:
     try
     {
       controller_.emplace(loadControllerParams(pnh));
-      control_rate_hz_ = loadPositiveParam(pnh, "control_rate_hz", control_rate_hz_);
-      pose_timeout_s_ = loadPositiveParam(pnh, "pose_timeout_s", pose_timeout_s_);
-      loadParam(pnh, "pose_topic", pose_topic_);
-      loadParam(pnh, "pose_type", pose_type_);
-      loadParam(pnh, "world_frame", world_frame_);
+      settings_ = loadValidFields<SwitchingControllerNodeParams>(pnh);
     }
     catch (const ParamError& e)
     {
@@ -50,25 +48,20 @@ public:
       stopBeforeExit();
       throw;
     }
-    if (pose_type_ == "odometry")
+    if (settings_.pose_type == "odometry")
     {
-      pose_sub_ = nh_.subscribe(pose_topic_, 10, &SwitchingControllerNode::onOdometry, this);
+      pose_sub_ = nh_.subscribe(settings_.pose_topic, 10, &SwitchingControllerNode::onOdometry, this);
     }
-    else if (pose_type_ == "pose_with_covariance")
+    else  // pose_with_covariance (validated)
     {
-      pose_sub_ = nh_.subscribe(pose_topic_, 10, &SwitchingControllerNode::onPoseWithCovariance, this);
-    }
-    else
-    {
-      stopBeforeExit();
-      throw ParamError("parameter '" + pnh.resolveName("pose_type") +
-                       "' must be 'odometry' or 'pose_with_covariance', got '" + pose_type_ + "'");
+      pose_sub_ = nh_.subscribe(settings_.pose_topic, 10, &SwitchingControllerNode::onPoseWithCovariance, this);
     }
     target_sub_ = nh_.subscribe("controller/target", 10, &SwitchingControllerNode::onTarget, this);
     stop_sub_ = nh_.subscribe("controller/stop", 10, &SwitchingControllerNode::onStop, this);
-    timer_ = nh_.createTimer(ros::Duration(1.0 / control_rate_hz_), &SwitchingControllerNode::onTimer, this);
-    ROS_INFO("switching_controller: pose from %s (%s), %.0f Hz, epsilon %.3f m", nh_.resolveName(pose_topic_).c_str(),
-             pose_type_.c_str(), control_rate_hz_, controller_->params().switch_radius_m);
+    timer_ = nh_.createTimer(ros::Duration(1.0 / settings_.control_rate_hz), &SwitchingControllerNode::onTimer, this);
+    ROS_INFO("switching_controller: pose from %s (%s), %.0f Hz, epsilon %.3f m",
+             nh_.resolveName(settings_.pose_topic).c_str(), settings_.pose_type.c_str(), settings_.control_rate_hz,
+             controller_->params().switch_radius_m);
   }
 
 private:
@@ -94,11 +87,12 @@ private:
     std::string problem = firstNonFiniteField(pose);
     if (!problem.empty())
     {
-      problem = "pose on " + pose_topic_ + " has non-finite " + problem;
+      problem = "pose on " + settings_.pose_topic + " has non-finite " + problem;
     }
-    else if (!header.frame_id.empty() && header.frame_id != world_frame_)
+    else if (!header.frame_id.empty() && header.frame_id != settings_.world_frame)
     {
-      problem = "pose on " + pose_topic_ + " is in frame '" + header.frame_id + "', expected '" + world_frame_ + "'";
+      problem = "pose on " + settings_.pose_topic + " is in frame '" + header.frame_id + "', expected '" +
+                settings_.world_frame + "'";
     }
     else
     {
@@ -124,9 +118,9 @@ private:
     {
       problem = "rejected target with non-finite " + problem;
     }
-    else if (!msg->header.frame_id.empty() && msg->header.frame_id != world_frame_)
+    else if (!msg->header.frame_id.empty() && msg->header.frame_id != settings_.world_frame)
     {
-      problem = "rejected target in frame '" + msg->header.frame_id + "', expected '" + world_frame_ + "'";
+      problem = "rejected target in frame '" + msg->header.frame_id + "', expected '" + settings_.world_frame + "'";
     }
     else if (!(problem = checkQuaternion(msg->pose.orientation)).empty())
     {
@@ -171,13 +165,13 @@ private:
     }
     if (!has_pose_)
     {
-      return "no pose received on " + pose_topic_ + " yet";
+      return "no pose received on " + settings_.pose_topic + " yet";
     }
     const double age_s = (now - pose_time_).toSec();
-    if (age_s > pose_timeout_s_)
+    if (age_s > settings_.pose_timeout_s)
     {
-      return "pose on " + pose_topic_ + " is stale (" + std::to_string(age_s) + " s old, pose_timeout_s " +
-             std::to_string(pose_timeout_s_) + ")";
+      return "pose on " + settings_.pose_topic + " is stale (" + std::to_string(age_s) + " s old, pose_timeout_s " +
+             std::to_string(settings_.pose_timeout_s) + ")";
     }
     return {};
   }
@@ -188,7 +182,7 @@ private:
     const ros::Time now = event.current_real;
     uav_mdp_nav::ControllerStatus status;
     status.header.stamp = now;
-    status.header.frame_id = world_frame_;
+    status.header.frame_id = settings_.world_frame;
     status.target.x = controller_->target().x;
     status.target.y = controller_->target().y;
     status.target.theta = controller_->target().theta;
@@ -212,9 +206,9 @@ private:
     {
       // dt from the timer (sim or wall time); bounded so a hiccup does not integrate the compensator wildly.
       double dt = (event.current_real - event.last_real).toSec();
-      if (!(dt > 0.0) || dt > 5.0 / control_rate_hz_)
+      if (!(dt > 0.0) || dt > 5.0 / settings_.control_rate_hz)
       {
-        dt = 1.0 / control_rate_hz_;
+        dt = 1.0 / settings_.control_rate_hz;
       }
       const ControlOutput out = controller_->update(pose_, dt);
       status.mode = static_cast<uint8_t>(out.mode);
@@ -256,11 +250,7 @@ private:
   std::string pose_problem_, target_problem_, last_reason_, stop_reason_;
   ControlMode last_mode_ = ControlMode::Idle;
 
-  double control_rate_hz_ = 20.0;
-  double pose_timeout_s_ = 0.5;
-  std::string pose_topic_ = "ground_truth/odom";
-  std::string pose_type_ = "odometry";
-  std::string world_frame_ = "map";
+  SwitchingControllerNodeParams settings_;
 };
 }  // namespace uav_mdp_nav
 

@@ -31,6 +31,7 @@
 #include "uav_mdp_nav/ros/mission_visualizer_params.h"
 #include "uav_mdp_nav/ros/planner_params.h"
 #include "uav_mdp_nav/ros/roadmap_builder_params.h"
+#include "uav_mdp_nav/ros/switching_controller_params.h"
 #include "uav_mdp_nav/ros/unicycle_sim_params.h"
 
 namespace
@@ -53,6 +54,7 @@ void append(json& docs, const Params& params)
 json nodeDeclarations()
 {
   json nodes = json::object();
+  append(nodes["switching_controller"], uav_mdp_nav::SwitchingControllerNodeParams{});
   append(nodes["switching_controller"], ControllerParams{});
   append(nodes["ekf_localization"], uav_mdp_nav::EkfNodeParams{});
   append(nodes["ekf_localization"], localizationNodeFilterDefaults());

@@ -101,6 +101,10 @@ TEST(ParamDocs, JsonListsEveryDeclaredNodeWithItsFields)
   std::map<std::string, nlohmann::json> visualizer = fieldsByKey(nodes["mission_visualizer"]);
   ASSERT_EQ(visualizer.count("publish_period_s"), 1u) << nodes["mission_visualizer"].dump();
   EXPECT_EQ(visualizer["publish_period_s"]["rule"], "finite and >= 0");
+  std::map<std::string, nlohmann::json> controller = fieldsByKey(nodes["switching_controller"]);
+  ASSERT_EQ(controller.count("pose_timeout_s"), 1u) << nodes["switching_controller"].dump();
+  EXPECT_EQ(controller["pose_timeout_s"]["default"].get<double>(), 0.5);
+  EXPECT_EQ(controller["pose_type"]["default"], "odometry");
 }
 
 TEST(ParamDocs, TheShippedNodePagesAgreeWithTheDeclarations)
