@@ -23,8 +23,10 @@
 #include "uav_mdp_nav/MarkerObservationArray.h"
 #include "uav_mdp_nav/core/localization/aruco_detector.h"
 #include "uav_mdp_nav/core/localization/localization_flight.h"
+#include "uav_mdp_nav/ros/aruco_detector_node_params.h"
 #include "uav_mdp_nav/ros/log_throttle.h"
 #include "uav_mdp_nav/ros/observation_conversions.h"
+#include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/node_main.h"
 #include "uav_mdp_nav/ros/param_loading.h"
 
@@ -116,17 +118,17 @@ public:
   ArucoDetectorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(nh), image_transport_(nh), markers_(loadMarkerMapParam(pnh, "marker_map_file", true))
   {
-    loadParam(pnh, "camera_height_m", camera_height_m_);
+    settings_ = loadValidFields<ArucoDetectorNodeParams>(pnh);
     // Validated now with a default camera, so a bad value stops the node at start, not at the first camera_info.
     PinholeCamera placeholder;
-    placeholder.height_m = camera_height_m_;
+    placeholder.height_m = settings_.camera_height_m;
     params_ = loadArucoDetectorParams(pnh, placeholder);
-    stats_period_s_ = loadPositiveParam(pnh, "stats_period_s", stats_period_s_);
 
     observations_pub_ = nh_.advertise<uav_mdp_nav::MarkerObservationArray>("markers/observations", 10);
     info_sub_ = nh_.subscribe("camera/camera_info", 1, &ArucoDetectorNode::onCameraInfo, this);
     image_sub_ = image_transport_.subscribe("camera/image_raw", 2, &ArucoDetectorNode::onImage, this);
-    stats_timer_ = nh_.createWallTimer(ros::WallDuration(stats_period_s_), &ArucoDetectorNode::onStatsTimer, this);
+    stats_timer_ =
+        nh_.createWallTimer(ros::WallDuration(settings_.stats_period_s), &ArucoDetectorNode::onStatsTimer, this);
     ROS_INFO("aruco_detector: %zu markers (%s) from %s, max range %.1f m", markers_.markers().size(),
              markers_.dictionaryName().c_str(), pnh.param<std::string>("marker_map_file", "").c_str(),
              params_.max_range_m);
@@ -138,7 +140,7 @@ private:
     PinholeCamera camera;
     std::vector<double> distortion;
     std::string note;
-    std::string problem = cameraFromInfo(*msg, camera_height_m_, &camera);
+    std::string problem = cameraFromInfo(*msg, settings_.camera_height_m, &camera);
     if (problem.empty())
     {
       problem = distortionFromInfo(*msg, &distortion, &note);
@@ -264,7 +266,7 @@ private:
       return;
     }
     ROS_INFO("aruco_detector: %zu frames in the last %.0f s, processing per frame median %.2f ms, p99 %.2f ms",
-             frame_ms_.size(), stats_period_s_, percentile(frame_ms_, 50.0), percentile(frame_ms_, 99.0));
+             frame_ms_.size(), settings_.stats_period_s, percentile(frame_ms_, 50.0), percentile(frame_ms_, 99.0));
     frame_ms_.clear();
   }
 
@@ -278,8 +280,7 @@ private:
   const MarkerMap markers_;  // before detector_, which keeps a reference to it
   ArucoDetectorParams params_;
   std::optional<ArucoDetector> detector_;
-  double camera_height_m_ = PinholeCamera().height_m;
-  double stats_period_s_ = 30.0;
+  ArucoDetectorNodeParams settings_;
   std::string rejected_camera_info_;  // why the latest invalid camera_info was ignored, for the waiting warning
   std::set<int> reported_unknown_ids_;
   std::vector<double> frame_ms_;

@@ -17,6 +17,8 @@
 #include "uav_mdp_nav/core/motion/switching_controller.h"
 #include "uav_mdp_nav/ros/conversions.h"
 #include "uav_mdp_nav/ros/node_main.h"
+#include "uav_mdp_nav/ros/param_fields_ros.h"
+#include "uav_mdp_nav/ros/waypoint_follower_params.h"
 #include "uav_mdp_nav/ros/param_loading.h"
 
 namespace uav_mdp_nav
@@ -67,10 +69,7 @@ class WaypointFollowerNode
 public:
   WaypointFollowerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), waypoints_(loadWaypoints(pnh))
   {
-    settle_time_s_ = loadPositiveParam(pnh, "settle_time_s", settle_time_s_);
-    waypoint_timeout_s_ = loadPositiveParam(pnh, "waypoint_timeout_s", waypoint_timeout_s_);
-    loadParam(pnh, "world_frame", world_frame_);
-    loadParam(pnh, "summary_file", summary_file_);
+    settings_ = loadValidFields<WaypointFollowerParams>(pnh);
     target_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("controller/target", 1, true);
     status_sub_ = nh_.subscribe("controller/status", 10, &WaypointFollowerNode::onStatus, this);
     truth_sub_ = nh_.subscribe("ground_truth/odom", 10, &WaypointFollowerNode::onGroundTruth, this);
@@ -98,7 +97,7 @@ private:
   {
     geometry_msgs::PoseStamped target;
     target.header.stamp = ros::Time::now();
-    target.header.frame_id = world_frame_;
+    target.header.frame_id = settings_.world_frame;
     target.pose = toMsg(waypoints_[current_]);
     target_pub_.publish(target);
     sent_time_ = ros::Time::now();
@@ -136,8 +135,8 @@ private:
     {
       arrived_since_ = ros::Time();
     }
-    const bool settled = arrived && (now - arrived_since_).toSec() >= settle_time_s_;
-    const bool timed_out = (now - sent_time_).toSec() > waypoint_timeout_s_;
+    const bool settled = arrived && (now - arrived_since_).toSec() >= settings_.settle_time_s;
+    const bool timed_out = (now - sent_time_).toSec() > settings_.waypoint_timeout_s;
     if (!settled && !timed_out)
     {
       return;
@@ -183,9 +182,9 @@ private:
                   outcomes_.size(), worst_position, worst_heading);
     text << line;
     ROS_INFO_STREAM("waypoint_follower: final errors\n" << text.str());
-    if (!summary_file_.empty())
+    if (!settings_.summary_file.empty())
     {
-      std::ofstream(summary_file_) << text.str();
+      std::ofstream(settings_.summary_file) << text.str();
     }
   }
 
@@ -200,8 +199,7 @@ private:
   size_t current_ = 0;
   ros::Time sent_time_, arrived_since_;
   std::vector<Outcome> outcomes_;
-  double settle_time_s_ = 0.5, waypoint_timeout_s_ = 90.0;
-  std::string world_frame_ = "map", summary_file_;
+  WaypointFollowerParams settings_;
 };
 }  // namespace uav_mdp_nav
 

@@ -18,15 +18,7 @@ using namespace core;  // this file glues the core to ROS
 SimCamera::Settings SimCamera::loadSettings(const ros::NodeHandle& pnh, int seed)
 {
   Settings settings;
-  settings.rate_hz = loadPositiveParam(pnh, "camera_rate_hz", settings.rate_hz);
-  loadParam(pnh, "publish_images", settings.publish_images);
-  loadParam(pnh, "publish_ideal_observations", settings.publish_ideal_observations);
-  if (settings.publish_images == settings.publish_ideal_observations)
-  {
-    throw ParamError("parameters '" + pnh.resolveName("publish_images") + "' and '" +
-                     pnh.resolveName("publish_ideal_observations") + "': exactly one must be true");
-  }
-  loadParam(pnh, "camera_frame", settings.camera_frame);
+  settings.output = loadValidFields<SimCameraParams>(pnh);
   loadFields(pnh, settings.renderer);
   settings.renderer.seed = RandomSource::streamSeed(static_cast<std::uint64_t>(seed), 1);  // not the motion noise's
   settings.renderer = requireValid(pnh, settings.renderer);
@@ -39,10 +31,10 @@ SimCamera::Settings SimCamera::loadSettings(const ros::NodeHandle& pnh, int seed
 SimCamera::SimCamera(ros::NodeHandle nh, const Settings& settings, const MarkerMap& markers,
                      LineOfSightFn line_of_sight)
   : nh_(nh),
-    publish_images_(settings.publish_images),
-    publish_ideal_observations_(settings.publish_ideal_observations),
-    rate_hz_(settings.rate_hz),
-    camera_frame_(settings.camera_frame),
+    publish_images_(settings.output.publish_images),
+    publish_ideal_observations_(settings.output.publish_ideal_observations),
+    rate_hz_(settings.output.rate_hz),
+    camera_frame_(settings.output.camera_frame),
     markers_(markers),
     line_of_sight_(std::move(line_of_sight))
 {

@@ -28,7 +28,10 @@
 #include "uav_mdp_nav/ros/bebop_adapter_params.h"
 #include "uav_mdp_nav/ros/ekf_localization_params.h"
 #include "uav_mdp_nav/ros/mission_executive_params.h"
+#include "uav_mdp_nav/ros/aruco_detector_node_params.h"
 #include "uav_mdp_nav/ros/mission_visualizer_params.h"
+#include "uav_mdp_nav/ros/sim_camera_params.h"
+#include "uav_mdp_nav/ros/waypoint_follower_params.h"
 #include "uav_mdp_nav/ros/planner_params.h"
 #include "uav_mdp_nav/ros/roadmap_builder_params.h"
 #include "uav_mdp_nav/ros/switching_controller_params.h"
@@ -58,8 +61,11 @@ json nodeDeclarations()
   append(nodes["switching_controller"], ControllerParams{});
   append(nodes["ekf_localization"], uav_mdp_nav::EkfNodeParams{});
   append(nodes["ekf_localization"], localizationNodeFilterDefaults());
+  append(nodes["aruco_detector"], uav_mdp_nav::ArucoDetectorNodeParams{});
   append(nodes["aruco_detector"], ArucoDetectorParams{});
+  append(nodes["waypoint_follower"], uav_mdp_nav::WaypointFollowerParams{});
   append(nodes["unicycle_sim"], uav_mdp_nav::SimNodeParams{});
+  append(nodes["unicycle_sim"], uav_mdp_nav::SimCameraParams{});
   append(nodes["unicycle_sim"], SimulatorParams{});
   append(nodes["unicycle_sim"], CameraRendererParams{});
   append(nodes["mdp_planner"], uav_mdp_nav::PlannerNodeParams{});

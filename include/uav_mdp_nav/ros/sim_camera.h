@@ -26,6 +26,7 @@
 #include "uav_mdp_nav/core/localization/marker_map.h"
 #include "uav_mdp_nav/core/common/pose2d.h"
 #include "uav_mdp_nav/core/common/random.h"
+#include "uav_mdp_nav/ros/sim_camera_params.h"
 
 namespace uav_mdp_nav
 {
@@ -43,10 +44,7 @@ public:
   /// The camera's parameters: rate, output, frame, the renderer's (camera and image) and the ideal observations'.
   struct Settings
   {
-    double rate_hz = 30.0;
-    bool publish_images = true;
-    bool publish_ideal_observations = false;
-    std::string camera_frame = "camera";
+    SimCameraParams output;               ///< rate, what a frame publishes, frame id
     core::CameraRendererParams renderer;  ///< its seed derived from the simulator's
     core::ArucoDetectorParams ideal;
     std::uint64_t ideal_seed = 0;
