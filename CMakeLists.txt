@@ -274,11 +274,8 @@ if(CATKIN_ENABLE_TESTING)
 
   # ROS glue tests (message conversions, parameter loading; no master needed either).
   function(uav_add_ros_unit_test name)
-    catkin_add_gtest(${name} ${ARGN})
-    target_link_libraries(${name} uav_mdp_nav_ros ${GTEST_MAIN_LIBRARIES})
-    target_compile_options(${name} PRIVATE ${UAV_WARNINGS})
-    target_compile_definitions(${name} PRIVATE UAV_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test/support)
+    uav_add_unit_test(${name} ${ARGN})
+    target_link_libraries(${name} uav_mdp_nav_ros)
   endfunction()
   uav_add_ros_unit_test(test_ros_conversions test/unit/ros/test_ros_conversions.cpp)
   uav_add_ros_unit_test(test_plan_conversions test/unit/ros/test_plan_conversions.cpp)
