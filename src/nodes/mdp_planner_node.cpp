@@ -183,7 +183,7 @@ private:
     {
       ROS_WARN("mdp_planner: %s", warning.c_str());
     }
-    auto planner = std::make_shared<const Planner>(roadmap, estimate.estimates, planner_params_);
+    auto planner = std::make_shared<const Planner>(roadmap, estimate.estimates, planner_params_, estimate.phase_risks);
     if (estimate.from_cache)
     {
       ROS_INFO("mdp_planner: transition estimate read from the cache %s", estimate.cache_file.c_str());

@@ -178,7 +178,7 @@ json summaryJson(const Evaluation& e)
               {"message", e.plan.message},
               {"path", e.plan.path},
               {"edge_probabilities", e.plan.hop_probabilities},
-              {"predicted_success_probability", e.plan.path_success_probability},
+              {"predicted_success_probability", e.plan.predicted_success_probability},
               {"path_nominal_time_s", e.plan.path_nominal_time_s},
               {"path_turn_time_s", e.plan.path_turn_time_s},
               {"runs", 0}};
@@ -446,7 +446,7 @@ int main(int argc, char** argv)
     {
       std::cerr << "evaluate: " << measuredHopStartText(estimate) << std::endl;
     }
-    const Planner planner(roadmap, estimate.estimates, planner_params);
+    const Planner planner(roadmap, estimate.estimates, planner_params, estimate.phase_risks);
 
     std::vector<Evaluation> evaluations;
     for (PlanningAlgorithm algorithm : algorithms)

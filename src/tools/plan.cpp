@@ -227,7 +227,7 @@ int main(int argc, char** argv)
       saveRoadmapWithTransitions(write_transitions_path, roadmap, estimate.estimates);
     }
 
-    const Planner planner(roadmap, estimate.estimates, planner_params);
+    const Planner planner(roadmap, estimate.estimates, planner_params, estimate.phase_risks);
     nlohmann::json report = {
         {"map", map_path},
         {"roadmap", roadmap_path},

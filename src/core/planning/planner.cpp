@@ -127,10 +127,12 @@ const PlannerParams& validated(const PlannerParams& params)
 }
 }  // namespace
 
-Planner::Planner(const Roadmap& roadmap, const std::vector<HopEstimate>& estimates, const PlannerParams& params)
+Planner::Planner(const Roadmap& roadmap, const std::vector<HopEstimate>& estimates, const PlannerParams& params,
+                 const PhaseRisks& risks)
   : roadmap_(roadmap),
     estimates_(estimates),
     params_(validated(params)),
+    risks_(risks),
     graph_(buildTransitionGraph(roadmap, estimates)),
     turns_(params.controller, params.control_dt_s)
 {
@@ -173,6 +175,7 @@ PlanResult Planner::plan(int start_id, int goal_id, PlanningAlgorithm algorithm,
   result.algorithm = algorithm;
   result.start_id = start_id;
   result.goal_id = goal_id;
+  result.predicted_success_probability = result.worth_flying ? result.path_success_probability : 0.0;
   return result;
 }
 

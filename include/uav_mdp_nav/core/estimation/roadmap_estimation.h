@@ -11,6 +11,7 @@
 #include "uav_mdp_nav/core/map/footprint_collision.h"
 #include "uav_mdp_nav/core/estimation/hop_start_measurement.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
+#include "uav_mdp_nav/core/roadmap/phase_risk.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
 #include "uav_mdp_nav/core/estimation/transition_cache.h"
 #include "uav_mdp_nav/core/estimation/transition_estimator.h"
@@ -22,6 +23,7 @@ namespace core
 struct RoadmapEstimate
 {
   std::vector<HopEstimate> estimates;  ///< one per directedHops(roadmap), same order
+  PhaseRisks phase_risks;              ///< the turns in place and the final alignment (empty: not estimated)
   std::uint64_t cache_key = 0;
   bool from_cache = false;
   std::string cache_file;  ///< empty without a cache

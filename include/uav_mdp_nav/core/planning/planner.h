@@ -11,6 +11,7 @@
 #include "uav_mdp_nav/core/planning/arrival_heading_mdp.h"
 #include "uav_mdp_nav/core/planning/mdp_model.h"
 #include "uav_mdp_nav/core/planning/policy_iteration.h"
+#include "uav_mdp_nav/core/roadmap/phase_risk.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
 #include "uav_mdp_nav/core/planning/roadmap_graph.h"
 #include "uav_mdp_nav/core/estimation/transition_estimator.h"
@@ -102,6 +103,9 @@ struct PlanResult
   /// re-attachment may face anywhere). The mission supervisor's hop timeout is based on their sum.
   std::vector<double> policy_hop_time_s;
   std::vector<double> policy_turn_time_s;
+  /// What the plan sells: P(the mission reaches the goal and settles), following the policy from the start with
+  /// every phase the planner models. What evaluate compares with the measured success.
+  double predicted_success_probability = 0.0;
   double value_at_start = 0.0;  ///< V(start); for A*, the path's nominal time
   double solve_time_s = 0.0;
   int iterations = 0;  ///< policy improvements (MDP) or expanded states (A*)
@@ -112,7 +116,9 @@ class Planner
 {
 public:
   /// Throws std::invalid_argument when an estimate is not a roadmap hop or the params are invalid.
-  Planner(const Roadmap& roadmap, const std::vector<HopEstimate>& estimates, const PlannerParams& params = {});
+  /// `risks`: the turns in place and the final alignment to price (empty: every phase succeeds).
+  Planner(const Roadmap& roadmap, const std::vector<HopEstimate>& estimates, const PlannerParams& params = {},
+          const PhaseRisks& risks = {});
 
   /// Throws PlanningError naming the id when start or goal is not a state, or the goal cannot be reached (A*: no
   /// hop path; MDP: no path of hops with p > 0). start_heading_rad: the drone's heading at the start (prices the
@@ -130,6 +136,7 @@ public:
   const std::vector<HopEstimate>& estimates() const { return estimates_; }
   const std::vector<HopEstimate>& unflyableHops() const { return graph_.unflyable_hops; }
   const PlannerParams& params() const { return params_; }
+  const PhaseRisks& phaseRisks() const { return risks_; }
 
   /// A*'s heuristic from a roadmap state to the goal, s: Euclidean distance / max_linear_speed_mps.
   double heuristicTime(int from_id, int goal_id) const;
@@ -145,6 +152,7 @@ private:
   Roadmap roadmap_;
   std::vector<HopEstimate> estimates_;
   PlannerParams params_;
+  PhaseRisks risks_;
   RoadmapTransitionGraph graph_;
   std::vector<PlanarPoint> positions_;  ///< per graph state
   TurnTimeTable turns_;

@@ -20,6 +20,13 @@ struct Hop
   double to_x = 0.0, to_y = 0.0;
 };
 
+/// Missed rollouts of a hop that the supervisor re-attached to `state` (the nearest state to the belief).
+struct ReattachCount
+{
+  int state = -1;
+  int count = 0;
+};
+
 /// The estimate for one hop.
 struct HopEstimate
 {
@@ -27,8 +34,12 @@ struct HopEstimate
   int to = 0;
   int samples = 0;
   int successes = 0;
-  int collisions = 0;  ///< the footprint hit an obstacle
-  int misses = 0;      ///< no collision, but ended >= margin from s'
+  int collisions = 0;         ///< the footprint hit an obstacle
+  int misses = 0;             ///< no collision, but ended >= margin from s'
+  int lost_localization = 0;  ///< the supervisor's hold would have given up during the hop
+  int timeouts = 0;           ///< not arrived within the supervisor's hop timeout
+  /// Where the misses re-attached (counts sum to at most misses; the rest found no state to attach to).
+  std::vector<ReattachCount> reattached;
   double probability = 0.0;
   double ci95_low = 0.0, ci95_high = 1.0;  ///< Wilson score interval
   double mean_time_s = 0.0;                ///< mean traverse time of the successful rollouts (NaN if none)
