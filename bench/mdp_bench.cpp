@@ -1,6 +1,6 @@
 // MDP solvers and A* on random geometric roadmaps of 1,000 and 10,000 states (~10 hops per state): policy
 // iteration with each policy evaluator (also at 100,000 states), value iteration, and A* with and without the
-// Euclidean heuristic. Figures and the commands that produced them: docs/mdp_notes.md, docs/benchmarks.md.
+// Euclidean heuristic. Figures and the commands that produced them: docs/mdp.md, docs/benchmarks.md.
 #include <map>
 #include <memory>
 

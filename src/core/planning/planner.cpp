@@ -277,7 +277,7 @@ PlanResult Planner::planMdp(int start, int goal, PlanningAlgorithm algorithm, do
     result.value_at_start = solution.value[start];
   }
   const PolicyPath path = followPolicy(solution.policy, start, goal);
-  if (path.end != PathEnd::ReachedGoal)  // proven not to happen for R1 and for R2 with V > 0 (docs/mdp_notes.md)
+  if (path.end != PathEnd::ReachedGoal)  // proven not to happen for R1 and for R2 with V > 0 (docs/mdp.md)
   {
     throw std::logic_error(std::string("policy from start state ") + std::to_string(graph_.index.idOf(start)) +
                            " does not reach the goal: " + toString(path.end));

@@ -1,4 +1,4 @@
-// The MDP of docs/mdp_notes.md and its solvers: R1 against brute force, the three solvers against each other, R2
+// The MDP of docs/mdp.md and its solvers: R1 against brute force, the three solvers against each other, R2
 // between A* and R1, no loops with our rewards (and loops with eq. 10 read literally), JSON export, bad input.
 #include <algorithm>
 #include <cmath>
@@ -305,7 +305,7 @@ TEST(MdpSolver, R2TradesSuccessForExpectedTimeOnRandomGraphs)
   }
   EXPECT_GT(differing, 50);
   EXPECT_GT(positive_value, 500);
-  // Recorded in docs/mdp_notes.md: the nominal time is not longer in the large majority of differing cases.
+  // Recorded in docs/mdp.md: the nominal time is not longer in the large majority of differing cases.
   EXPECT_GT(nominal_time_not_longer, differing * 8 / 10);
   std::cout << starts << " start states. R2 differs from R1 on " << differing
             << " start states; nominal time not longer on " << nominal_time_not_longer << "; V2 > 0 on "
@@ -333,7 +333,7 @@ TEST(MdpSolver, R2CanPickALongerNominalPath)
 TEST(MdpSolver, R2CrashesOnPurposeWhenTheGoalIsNotWorthIt)
 {
   // FAIL is worth 0 and R2 charges time on success only. Where every way to the goal is worth < 0, the best
-  // policy is the cheapest way to fail: here, shuttling along two hops that almost surely fail (docs/mdp_notes.md).
+  // policy is the cheapest way to fail: here, shuttling along two hops that almost surely fail (docs/mdp.md).
   TransitionGraph graph(3);
   graph.addEdge(0, 2, 1.0, 10.0);  // the goal: 1 - 2 * 10 / 10 = -1
   graph.addEdge(0, 1, 0.1, 1.0);

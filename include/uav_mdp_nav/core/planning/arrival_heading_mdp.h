@@ -4,7 +4,7 @@
 // the hop (the Markov manoeuvre), so the time of going s -> s' depends on the heading it arrived at s with, i.e.
 // on the state before s: not Markov in s. Its states here are (the state, the hop it arrived by), where it is
 // Markov again: the hop p(s, s') is unchanged (it starts facing s' whatever came before), and T(s, s') gains the
-// turn from the arrival heading (docs/mdp_notes.md, "Turns in place").
+// turn from the arrival heading (docs/mdp.md, "Turns in place").
 #include <vector>
 
 #include "uav_mdp_nav/core/planning/mdp_model.h"

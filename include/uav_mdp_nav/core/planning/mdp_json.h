@@ -10,7 +10,7 @@ namespace uav_mdp_nav
 {
 namespace core
 {
-/// The complete MDP as JSON (schema "uav_mdp_nav/mdp" version 1, documented in docs/mdp_notes.md): every state
+/// The complete MDP as JSON (schema "uav_mdp_nav/mdp" version 1, documented in docs/mdp.md): every state
 /// with FAIL named, every action with both outcomes (probability, reward), discount, terminal states, and the
 /// reward's name and parameters.
 nlohmann::json mdpToJson(const MdpModel& model);

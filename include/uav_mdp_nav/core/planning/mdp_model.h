@@ -9,7 +9,7 @@ namespace uav_mdp_nav
 {
 namespace core
 {
-/// The reward paid on a hop's success outcome (docs/mdp_notes.md explains each).
+/// The reward paid on a hop's success outcome (docs/mdp.md explains each).
 enum class RewardKind
 {
   R1GoalReached,      ///< eq. 10 as we read it: 1 on arriving at the goal, else 0. gamma = 1: V = P(reach goal)
@@ -32,7 +32,7 @@ struct MdpParams
   std::string validate() const;
 };
 
-/// The exact MDP of docs/mdp_notes.md over a transition graph: states 0..N-1 and FAIL (= N); the goal and FAIL are
+/// The exact MDP of docs/mdp.md over a transition graph: states 0..N-1 and FAIL (= N); the goal and FAIL are
 /// terminal with value 0; at s != g the action "go to s'" (one per hop) reaches s' with p(s,s') and earns the
 /// success reward, or reaches FAIL with 1 - p and earns 0.
 class MdpModel

@@ -1,7 +1,7 @@
 #pragma once
 
 // The planning facade over an estimated roadmap: A* (the paper's baseline), MDP-R1 and MDP-R2 (Sec. II-A, III-A,
-// eqs. 1-2, 10-11 as made exact in docs/mdp_notes.md), answering in roadmap ids.
+// eqs. 1-2, 10-11 as made exact in docs/mdp.md), answering in roadmap ids.
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -77,7 +77,7 @@ struct PlanResult
   int start_id = -1;
   int goal_id = -1;
   /// False only for R2 when V(start) <= 0: every way to the goal costs more than it earns, so R2's optimum is the
-  /// cheapest way to *fail* (docs/mdp_notes.md, caveat). Then path and policy are empty and `message` says so.
+  /// cheapest way to *fail* (docs/mdp.md, caveat). Then path and policy are empty and `message` says so.
   bool worth_flying = true;
   std::string message;
 

@@ -9,7 +9,7 @@ namespace uav_mdp_nav
 {
 namespace core
 {
-/// How policy iteration evaluates a policy (measured in bench/mdp_bench.cpp, figures in docs/mdp_notes.md).
+/// How policy iteration evaluates a policy (measured in bench/mdp_bench.cpp, figures in docs/mdp.md).
 enum class PolicyEvaluationMethod
 {
   GaussSeidel,  ///< sweeps in successors-first order to a tolerance (default: the faster on our graphs); if the
