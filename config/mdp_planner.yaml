@@ -80,8 +80,10 @@ noise_mode: per_step          # per_step (eq. 3: a draw every step) | per_rollou
 # key). Its max_linear_speed_mps is also A*'s heuristic speed.
 
 # --- the MDP
-time_weight: 0.1              # R2's weight of eq. 11 (>= 0; 0 = R1). Each hop costs up to this, so with 0.5 no
-                              # 5-8 hop route of paper_room is worth flying (the plan request then fails, saying so)
-price_turns: true             # the MDPs' time includes the turn in place at every state (timed with the controller
-                              # above; a state remembers the hop it arrived by): R2 trades it, R1 breaks ties with it
-                              # (safest, then fastest). false: the hops' times alone, the paper's T of eq. 11
+time_half_life_s: 120.0       # R2's time half-life, s (> 0): R2 maximises E[success * 2^(-T / this)], so a route
+                              # this much slower must be twice as likely to arrive. Never refuses a reachable goal
+                              # (docs/mdp.md, "Choosing the half-life")
+price_turns: true             # A* and the MDPs time the turn in place at every state (with the controller above)
+                              # and price its risk by its size (a state remembers the hop it arrived by): R2 trades
+                              # it, R1 breaks ties with it (safest, then fastest), A* minimises hop + turn time.
+                              # false: the hops' times alone, the paper's T of eq. 11

@@ -50,6 +50,9 @@ map_file: ""
 footprint_radius_m: 0.0
 # Abort TIMEOUT when a flight takes longer than this (s, >= 0; 0 = no limit).
 max_mission_time_s: 0.0
+# Refuse (NO_PLAN, the message naming this option and both numbers) a plan whose predicted success is below this
+# ([0, 1]; 0 = off: every plan flies). Explicit: R2 itself never refuses a reachable goal (docs/mdp.md).
+min_success_probability: 0.0
 # std_msgs/Bool topic that reports a collision (true: abort COLLISION). The simulator publishes
 # ground_truth/collision; nothing publishes it on a real drone. Empty: not subscribed.
 collision_topic: ground_truth/collision

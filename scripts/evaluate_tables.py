@@ -218,9 +218,11 @@ def settings_text(report):
     else:
         belief = "belief-error model %.2f m / %.2f rad / %.0f s" % (
             err["position_std_m"], err["heading_std_rad"], err["correlation_time_s"])
-    return ("%s rollouts per hop%s, %s, margin %.2f m, R2 time weight %g, noise eta %.2f / sigma %.2f, "
+    r2 = ("R2 time half-life %g s" % e["time_half_life_s"] if "time_half_life_s" in e
+          else "R2 time weight %g" % e["time_weight"])
+    return ("%s rollouts per hop%s, %s, margin %.2f m, %s, noise eta %.2f / sigma %.2f, "
             "observations %s" % (e["samples"], " (adaptive)" if e["adaptive"] else "", belief, e["margin_m"],
-                                 e["time_weight"], e["noise"]["eta_v"], e["noise"]["sigma_v"],
+                                 r2, e["noise"]["eta_v"], e["noise"]["sigma_v"],
                                  report["observations"]))
 
 

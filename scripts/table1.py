@@ -81,7 +81,7 @@ def main():
     parser.add_argument("--plan", default=default_plan_binary(), help="the plan tool")
     parser.add_argument("--samples", type=int, default=5000, help="rollouts per hop (>= 200)")
     parser.add_argument("--seeds", default="1,2,3", help="estimator seeds; the table shows the first")
-    parser.add_argument("--time-weight", type=float, default=0.1, help="R2's time weight")
+    parser.add_argument("--time-half-life", type=float, default=120.0, help="R2's time half-life, s")
     # The belief error: pessimistic about the EKF (RMSE 3.6 cm, but NEES ~17 and a detector range bias that
     # persists while the same markers are in view), hence above the planning default of 0.05 m / 1 s.
     parser.add_argument("--belief-position-std", type=float, default=0.08)
@@ -99,7 +99,7 @@ def main():
     flags = ["--map", os.path.join(REPO, "maps", "paper_room.yaml"),
              "--roadmap", os.path.join(REPO, "maps", "paper_room_roadmap.yaml"),
              "--algorithm", "all", "--json", "--quiet",
-             "--samples", str(args.samples), "--time-weight", str(args.time_weight),
+             "--samples", str(args.samples), "--time-half-life", str(args.time_half_life),
              "--belief-position-std", str(args.belief_position_std),
              "--belief-heading-std", str(args.belief_heading_std),
              "--belief-correlation-time", str(args.belief_correlation_time)]
@@ -135,9 +135,9 @@ def main():
         "time = the noise-free closed-loop time of the path's hops." % (seeds[0], ", ".join(map(str, seeds))),
         "Settings: %d rollouts per directed hop, default motion noise (eta 0.1, sigma 0.01, per step), "
         "estimation-error model on with %.3g m / %.3g rad stationary std and %.3g s correlation time, "
-        "margin 0.2 m, footprint 0.25 m, R2 time weight %.3g." % (
+        "margin 0.2 m, footprint 0.25 m, R2 time half-life %.3g s." % (
             args.samples, args.belief_position_std, args.belief_heading_std, args.belief_correlation_time,
-            args.time_weight),
+            args.time_half_life),
         "",
         "| experiment | algorithm | path (state ids) | crosses the wall by | predicted success | same path "
         "| nominal time (s) |",

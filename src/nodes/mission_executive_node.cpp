@@ -259,7 +259,8 @@ private:
                                                                  std::to_string(goal.goal_state) + " (" +
                                                                  algorithm_text + ")");
     PlanCall call = callPlanner(
-        plan_client_, &srv, params_.plan_timeout_s, params_.plan_retry_period_s, [&] { return pollWait(m, &ending); },
+        plan_client_, &srv, params_.plan_timeout_s, params_.plan_retry_period_s,
+        params_.supervisor.min_success_probability, [&] { return pollWait(m, &ending); },
         [&](const std::string& why) { reporter_.setPhase(uav_mdp_nav::MissionStatus::PLANNING, why); });
     if (call.interrupted || !call.fly)
     {

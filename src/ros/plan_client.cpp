@@ -16,7 +16,8 @@ uav_mdp_nav::Plan planRequest(int start_state, int goal_state, const std::string
 }
 
 PlanCall callPlanner(ros::ServiceClient& client, uav_mdp_nav::Plan* srv, double timeout_s, double retry_period_s,
-                     const std::function<bool()>& keep_waiting, const std::function<void(const std::string&)>& on_retry)
+                     double min_success_probability, const std::function<bool()>& keep_waiting,
+                     const std::function<void(const std::string&)>& on_retry)
 {
   PlanCall call;
   const ros::WallTime start = ros::WallTime::now();
@@ -27,12 +28,23 @@ PlanCall callPlanner(ros::ServiceClient& client, uav_mdp_nav::Plan* srv, double 
     {
       call.reply = fromMsg(srv->response);
       const core::PlanReplyDecision decision = core::decidePlanReply(call.reply.status);
+      const std::string refusal =
+          decision.fly ? core::minSuccessRefusal(call.reply.predicted_success_probability, min_success_probability)
+                       : "";
+      if (decision.fly && refusal.empty())
+      {
+        ROS_INFO(
+            "mission_executive: %s plan of %zu states: predicted success %.3f in %.1f s (nominal %.1f s + %.1f s "
+            "of turns)",
+            srv->request.algorithm.c_str(), call.reply.path.size(), call.reply.predicted_success_probability,
+            call.reply.predicted_time_s, call.reply.path_nominal_time_s, call.reply.path_turn_time_s);
+        call.fly = true;
+        return call;
+      }
       if (decision.fly)
       {
-        ROS_INFO("mission_executive: %s plan of %zu states: predicted success %.3f, nominal %.1f s + %.1f s of turns",
-                 srv->request.algorithm.c_str(), call.reply.path.size(), call.reply.path_success_probability,
-                 call.reply.path_nominal_time_s, call.reply.path_turn_time_s);
-        call.fly = true;
+        call.end = core::MissionEnd::NoPlan;
+        call.message = "mission_executive: " + refusal;
         return call;
       }
       if (!decision.retry)

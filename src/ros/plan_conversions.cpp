@@ -41,6 +41,8 @@ void toResponse(const core::PlanResult& result, uav_mdp_nav::Plan::Response* res
   response->path_success_probability = result.path_success_probability;
   response->path_nominal_time_s = result.path_nominal_time_s;
   response->path_turn_time_s = result.path_turn_time_s;
+  response->predicted_success_probability = result.predicted_success_probability;
+  response->predicted_time_s = result.predicted_time_s;
   response->policy_states.assign(result.policy_states.begin(), result.policy_states.end());
   response->policy_next.assign(result.policy_next.begin(), result.policy_next.end());
   response->value = result.value_at_start;
@@ -87,6 +89,8 @@ core::PlanReply fromMsg(const uav_mdp_nav::Plan::Response& response)
   reply.path_success_probability = response.path_success_probability;
   reply.path_nominal_time_s = response.path_nominal_time_s;
   reply.path_turn_time_s = response.path_turn_time_s;
+  reply.predicted_success_probability = response.predicted_success_probability;
+  reply.predicted_time_s = response.predicted_time_s;
   for (std::size_t i = 0; i < n; ++i)
   {
     const int from = response.policy_states[i];

@@ -179,6 +179,7 @@ json summaryJson(const Evaluation& e)
               {"path", e.plan.path},
               {"edge_probabilities", e.plan.hop_probabilities},
               {"predicted_success_probability", e.plan.predicted_success_probability},
+              {"predicted_time_s", finiteOrNull(e.plan.predicted_time_s)},
               {"path_nominal_time_s", e.plan.path_nominal_time_s},
               {"path_turn_time_s", e.plan.path_turn_time_s},
               {"runs", 0}};
@@ -361,7 +362,7 @@ int main(int argc, char** argv)
   app.add_flag("--belief-aware", belief_aware,
                "estimate with the EKF inside Algorithm 1's rollouts (BeliefModel::Ekf: readings, ideal observations "
                "of --markers, walls hiding them) instead of the belief-error model above");
-  estimator_options.add(planner_params);  // --time-weight
+  estimator_options.add(planner_params);  // --time-half-life
   addHopTimesOnlyOption(app, hop_times_only);
   addCacheOptions(app, footprint_radius_m, cache_dir, no_cache);
   app.add_flag("--calibration", calibration, "print the calibration table (always in the JSON) on stderr");
@@ -452,6 +453,13 @@ int main(int argc, char** argv)
     for (PlanningAlgorithm algorithm : algorithms)
     {
       Evaluation e{algorithm, planner.plan(start_id, goal_id, algorithm, start_heading), false, {}, {}, {}};
+      const std::string refusal =
+          minSuccessRefusal(e.plan.predicted_success_probability, mission.supervisor.min_success_probability);
+      if (!refusal.empty())  // the executive's rule (--min-success)
+      {
+        e.plan.worth_flying = false;
+        e.plan.message = refusal;
+      }
       if (!e.plan.worth_flying)
       {
         std::cerr << "evaluate: " << toString(algorithm) << ": " << e.plan.message << " (not flown)" << std::endl;
@@ -538,7 +546,7 @@ int main(int argc, char** argv)
            {{"position_std_m", params.estimation_error.position_std_m},
             {"heading_std_rad", params.estimation_error.heading_std_rad},
             {"correlation_time_s", params.estimation_error.correlation_time_s}}},
-          {"time_weight", planner_params.time_weight},
+          {"time_half_life_s", planner_params.time_half_life_s},
           {"turns_priced", planner_params.price_turns},
           {"belief_model", toString(params.belief_model)},
           {"ekf_rollout", belief_aware ? json{{"initial_position_std_m", params.ekf_rollout.initial_position_std_m},

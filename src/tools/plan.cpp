@@ -60,6 +60,8 @@ nlohmann::json resultToJson(const PlanResult& result)
           {"path_success_probability", result.path_success_probability},
           {"path_nominal_time_s", result.path_nominal_time_s},
           {"path_turn_time_s", result.path_turn_time_s},
+          {"predicted_success_probability", result.predicted_success_probability},
+          {"predicted_time_s", finiteOrNull(result.predicted_time_s)},
           {"value_at_start", finiteOrNull(result.value_at_start)},
           {"policy", policy},
           {"policy_values", values},
@@ -79,8 +81,9 @@ void printSummary(const PlanResult& result)
   {
     std::cout << (k ? "-" : "") << result.path[k];
   }
-  std::printf("  success %.4f  nominal %.1f s + turns %.1f s  (solved in %.3f ms)\n", result.path_success_probability,
-              result.path_nominal_time_s, result.path_turn_time_s, 1e3 * result.solve_time_s);
+  std::printf("  success %.4f  nominal %.1f s + turns %.1f s  predicted %.4f in %.1f s  (solved in %.3f ms)\n",
+              result.path_success_probability, result.path_nominal_time_s, result.path_turn_time_s,
+              result.predicted_success_probability, result.predicted_time_s, 1e3 * result.solve_time_s);
 }
 
 /// The estimator's settings from the flags; "none" / "default" / "high" presets for eq. 4's motion noise.
@@ -124,7 +127,7 @@ int main(int argc, char** argv)
   app.add_option("--algorithm", algorithm_name, "astar, mdp_r1, mdp_r2 or all")->capture_default_str();
   DeclaredOptions estimator_options(app);  // --samples, --margin, --seed, --dt, --belief-*, --ekf-*, ...
   estimator_options.add(params);
-  estimator_options.add(planner_params);  // --time-weight
+  estimator_options.add(planner_params);  // --time-half-life
   addHopTimesOnlyOption(app, hop_times_only);
   app.add_option("--noise", noise_preset, "motion noise preset of eq. 4: none, default (eta 0.1, sigma 0.01) or high")
       ->capture_default_str();

@@ -26,9 +26,10 @@ struct PlanCall
 uav_mdp_nav::Plan planRequest(int start_state, int goal_state, const std::string& algorithm, double start_heading_rad);
 
 /// keep_waiting: sleeps a short poll and returns false when the mission must end (a cancel, a newer goal).
-/// on_retry: told why the call is repeated (status text). Logs the plan it flies.
+/// on_retry: told why the call is repeated (status text). Logs the plan it flies; a plan predicted below
+/// min_success_probability ends the mission NoPlan (core::minSuccessRefusal).
 PlanCall callPlanner(ros::ServiceClient& client, uav_mdp_nav::Plan* srv, double timeout_s, double retry_period_s,
-                     const std::function<bool()>& keep_waiting,
+                     double min_success_probability, const std::function<bool()>& keep_waiting,
                      const std::function<void(const std::string&)>& on_retry);
 
 }  // namespace uav_mdp_nav

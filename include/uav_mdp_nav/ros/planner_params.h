@@ -57,7 +57,7 @@ PlannerNodeParams loadPlannerNodeParams(const ros::NodeHandle& nh);
 /// Throws ParamError naming the parameter.
 core::TransitionEstimatorParams loadTransitionEstimatorParams(const ros::NodeHandle& nh);
 
-/// time_weight and price_turns from nh; the estimator's controller bounds A*'s heuristic and times the turns in
+/// time_half_life_s and price_turns from nh; the estimator's controller bounds A*'s heuristic and times the turns in
 /// place. Throws ParamError naming the parameter.
 core::PlannerParams loadPlannerParams(const ros::NodeHandle& nh, const core::TransitionEstimatorParams& estimator);
 

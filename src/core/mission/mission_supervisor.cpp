@@ -106,6 +106,18 @@ PlanReplyDecision decidePlanReply(PlannerStatus status)
   return decision;
 }
 
+std::string minSuccessRefusal(double predicted_success_probability, double min_success_probability)
+{
+  if (!(predicted_success_probability < min_success_probability))
+  {
+    return "";
+  }
+  std::ostringstream why;
+  why << "the plan's predicted success " << predicted_success_probability << " is below min_success_probability "
+      << min_success_probability << ": not flown";
+  return why.str();
+}
+
 namespace
 {
 const MissionSupervisorParams& validated(const MissionSupervisorParams& params)

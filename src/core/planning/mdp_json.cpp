@@ -16,6 +16,10 @@ nlohmann::json mdpToJson(const MdpModel& model)
   {
     reward["time_weight"] = params.time_weight;
   }
+  if (params.reward == RewardKind::R2TimeDiscounted)
+  {
+    reward["time_half_life_s"] = params.time_half_life_s;
+  }
 
   nlohmann::json states = nlohmann::json::array();
   for (int state = 0; state < model.numStates(); ++state)
@@ -23,15 +27,23 @@ nlohmann::json mdpToJson(const MdpModel& model)
     nlohmann::json actions = nlohmann::json::array();
     for (const MdpModel::Action& action : model.actions(state))
     {
+      nlohmann::json outcomes = nlohmann::json::array();
+      outcomes.push_back({{"state", action.next_state},
+                          {"probability", action.success_probability},
+                          {"reward", action.success_reward}});
+      double fail_probability = 1.0 - action.success_probability;
+      for (const MdpModel::Miss& miss : action.misses)
+      {
+        outcomes.push_back({{"state", miss.next_state}, {"probability", miss.probability}, {"reward", miss.reward}});
+        fail_probability -= miss.probability;
+      }
+      outcomes.push_back({{"state", fail}, {"probability", fail_probability}, {"reward", 0.0}});
       actions.push_back({
           {"name", "go_to_" + std::to_string(action.next_state)},
           {"target", action.next_state},
           {"nominal_time_s", action.nominal_time_s},
-          {"outcomes",
-           {{{"state", action.next_state},
-             {"probability", action.success_probability},
-             {"reward", action.success_reward}},
-            {{"state", fail}, {"probability", 1.0 - action.success_probability}, {"reward", 0.0}}}},
+          {"discount", action.discount},
+          {"outcomes", outcomes},
       });
     }
     states.push_back({{"id", state},

@@ -19,6 +19,8 @@ const char* toString(RewardKind kind)
   {
     case RewardKind::R1GoalReached:
       return "R1_goal_reached";
+    case RewardKind::R2TimeDiscounted:
+      return "R2_time_discounted";
     case RewardKind::R2TimePenalized:
       return "R2_time_penalized";
     case RewardKind::Eq10LiteralPerHop:
@@ -35,6 +37,7 @@ std::string MdpParams::validate() const
       .inRange("discount", discount, 0.0, 1.0, /*low_open=*/true)
       .nonNegative("time_weight", time_weight)
       .nonNegative("max_time_s", max_time_s)
+      .positive("time_half_life_s", time_half_life_s)
       .error();
 }
 
@@ -66,8 +69,14 @@ MdpModel::MdpModel(const TransitionGraph& graph, int goal, const MdpParams& para
     }
     for (const TransitionEdge& edge : graph.out_edges[state])
     {
-      actions_[state].push_back(
-          {edge.to, edge.success_probability, edge.nominal_time_s, successReward(edge.to, edge.nominal_time_s)});
+      std::vector<Miss> misses;
+      for (const MissOutcome& miss : edge.misses)
+      {
+        misses.push_back({miss.state, miss.probability, missReward(miss.state, edge.nominal_time_s)});
+      }
+      actions_[state].push_back({edge.to, edge.success_probability, edge.nominal_time_s,
+                                 successReward(edge.to, edge.nominal_time_s), actionDiscount(edge.nominal_time_s),
+                                 std::move(misses)});
     }
     std::sort(actions_[state].begin(), actions_[state].end(),
               [](const Action& a, const Action& b) { return a.next_state < b.next_state; });
@@ -82,6 +91,13 @@ MdpModel::MdpModel(const TransitionGraph& graph, int goal, const MdpParams& para
       if (action.success_probability > 0.0)
       {
         predecessors[action.next_state].push_back(state);
+      }
+      for (const Miss& miss : action.misses)
+      {
+        if (miss.probability > 0.0)
+        {
+          predecessors[miss.next_state].push_back(state);
+        }
       }
     }
   }
@@ -110,6 +126,8 @@ double MdpModel::successReward(int next_state, double nominal_time_s) const
   {
     case RewardKind::R1GoalReached:
       return at_goal;  // eq. 10, paid only on arrival
+    case RewardKind::R2TimeDiscounted:
+      return at_goal * actionDiscount(nominal_time_s) / params_.discount;  // 1, discounted by the hop's own time
     case RewardKind::R2TimePenalized:
       // eq. 11 as a cost: MaxT - T orders hops the same way, but a cost per hop is what keeps loops from paying.
       return at_goal - params_.time_weight * nominal_time_s / max_nominal_time_s_;
@@ -119,6 +137,24 @@ double MdpModel::successReward(int next_state, double nominal_time_s) const
       return max_nominal_time_s_ - nominal_time_s;  // eq. 11 literally
   }
   return 0.0;
+}
+
+double MdpModel::missReward(int next_state, double nominal_time_s) const
+{
+  // A miss re-attached to the goal arrives there too: the rewards paid on arrival only are paid; the per-hop
+  // literal readings pay on the success outcome alone.
+  const bool arrival_reward =
+      params_.reward == RewardKind::R1GoalReached || params_.reward == RewardKind::R2TimeDiscounted;
+  return arrival_reward && next_state == goal_ ? successReward(next_state, nominal_time_s) : 0.0;
+}
+
+double MdpModel::actionDiscount(double nominal_time_s) const
+{
+  if (params_.reward != RewardKind::R2TimeDiscounted)
+  {
+    return params_.discount;
+  }
+  return params_.discount * std::exp(-std::log(2.0) / params_.time_half_life_s * nominal_time_s);
 }
 
 int MdpModel::actionIndex(int state, int next_state) const

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <queue>
 #include <sstream>
 #include <utility>
@@ -143,6 +144,44 @@ Planner::Planner(const Roadmap& roadmap, const std::vector<HopEstimate>& estimat
   }
 }
 
+TransitionGraph Planner::unknownHeadingGraph(int goal, double goal_heading_rad) const
+{
+  TransitionGraph priced = graph_.graph;
+  for (int s = 0; s < priced.num_states; ++s)
+  {
+    const double turn_p = risks_.turn.successProbability(graph_.index.idOf(s), std::nan(""));
+    for (TransitionEdge& edge : priced.out_edges[s])
+    {
+      edge.success_probability *= turn_p;
+      for (MissOutcome& miss : edge.misses)
+      {
+        miss.probability *= turn_p;
+      }
+      if (edge.to == goal)
+      {
+        const double hop_heading =
+            std::atan2(positions_[goal].y - positions_[s].y, positions_[goal].x - positions_[s].x);
+        const double goal_turn_rad =
+            std::isnan(goal_heading_rad) ? 0.0 : std::remainder(goal_heading_rad - hop_heading, 2.0 * M_PI);
+        edge.success_probability *= risks_.final_align.successProbability(graph_.index.idOf(goal), goal_turn_rad);
+      }
+    }
+  }
+  return priced;
+}
+
+ArrivalHeadingGraph Planner::arrivalHeadingGraph(int start, int goal, double start_heading_rad,
+                                                 double goal_heading_rad) const
+{
+  PhasePricing pricing;
+  pricing.turn_success = [this](int state, double turn_rad)
+  { return risks_.turn.successProbability(graph_.index.idOf(state), turn_rad); };
+  pricing.final_align_success = [this](int state, double turn_rad)
+  { return risks_.final_align.successProbability(graph_.index.idOf(state), turn_rad); };
+  pricing.goal_heading_rad = goal_heading_rad;
+  return buildArrivalHeadingGraph(graph_.graph, positions_, start, start_heading_rad, goal, turns_, pricing);
+}
+
 double Planner::heuristicTime(int from_id, int goal_id) const
 {
   const RoadmapNode& from = roadmap_.node(from_id);
@@ -160,7 +199,8 @@ int Planner::indexOrThrow(int id, const char* role) const
   return index;
 }
 
-PlanResult Planner::plan(int start_id, int goal_id, PlanningAlgorithm algorithm, double start_heading_rad) const
+PlanResult Planner::plan(int start_id, int goal_id, PlanningAlgorithm algorithm, double start_heading_rad,
+                         double goal_heading_rad) const
 {
   const int start = indexOrThrow(start_id, "start");
   const int goal = indexOrThrow(goal_id, "goal");
@@ -168,40 +208,80 @@ PlanResult Planner::plan(int start_id, int goal_id, PlanningAlgorithm algorithm,
   {
     throw PlanningError("start heading must be finite (or NaN: unknown), got " + std::to_string(start_heading_rad));
   }
+  if (std::isinf(goal_heading_rad))
+  {
+    throw PlanningError("goal heading must be finite (or NaN: the last hop's), got " +
+                        std::to_string(goal_heading_rad));
+  }
   const auto clock = std::chrono::steady_clock::now();
-  PlanResult result = algorithm == PlanningAlgorithm::Astar ? planAstar(start, goal, start_heading_rad)
-                                                            : planMdp(start, goal, algorithm, start_heading_rad);
+  PlanResult result = algorithm == PlanningAlgorithm::Astar
+                          ? planAstar(start, goal, start_heading_rad, goal_heading_rad)
+                          : planMdp(start, goal, algorithm, start_heading_rad, goal_heading_rad);
   result.solve_time_s = secondsSince(clock);
   result.algorithm = algorithm;
   result.start_id = start_id;
   result.goal_id = goal_id;
-  result.predicted_success_probability = result.worth_flying ? result.path_success_probability : 0.0;
   return result;
 }
 
-PlanResult Planner::planAstar(int start, int goal, double start_heading_rad) const
+PlanResult Planner::planAstar(int start, int goal, double start_heading_rad, double goal_heading_rad) const
 {
   const int goal_id = graph_.index.idOf(goal);
-  const AstarResult astar =
-      astarShortestTime(graph_.graph, start, goal,
-                        [this, goal_id](int state) { return heuristicTime(graph_.index.idOf(state), goal_id); });
+  const auto heuristic = [this, goal_id](int state) { return heuristicTime(graph_.index.idOf(state), goal_id); };
+  const AstarResult astar = astarShortestTime(graph_.graph, start, goal, heuristic);
   if (!astar.found)
   {
     throw PlanningError("goal state " + std::to_string(goal_id) + " is unreachable from start state " +
                         std::to_string(graph_.index.idOf(start)) + " (no roadmap path)");
   }
   PlanResult result;
+  std::vector<int> route = astar.path;
+  result.value_at_start = astar.nominal_time_s;
+  result.iterations = astar.expanded_states;
+  std::unique_ptr<ArrivalHeadingGraph> derived;
+  if (params_.price_turns && start != goal)
+  {
+    // The same clock as the MDPs: the least hop + turn (+ final turn) time, on the arrival-heading graph. Turns
+    // add time >= 0, so the Euclidean bound stays admissible.
+    derived =
+        std::make_unique<ArrivalHeadingGraph>(arrivalHeadingGraph(start, goal, start_heading_rad, goal_heading_rad));
+    const ArrivalHeadingGraph& d = *derived;
+    const AstarResult timed =
+        astarShortestTime(d.graph, d.start, d.goal, [&d, &heuristic](int state) { return heuristic(d.state[state]); });
+    std::vector<int> timed_route;
+    std::vector<char> visited(graph_.index.size(), 0);
+    for (int state : timed.path)
+    {
+      timed_route.push_back(d.state[state]);
+      if (visited[d.state[state]])
+      {
+        timed_route.clear();  // a turn-avoiding loop through a state: a per-state policy cannot fly it
+        break;
+      }
+      visited[d.state[state]] = 1;
+    }
+    if (!timed_route.empty())
+    {
+      route = timed_route;
+      result.value_at_start = timed.nominal_time_s;
+      result.iterations += timed.expanded_states;
+    }
+    else
+    {
+      result.message = "the least hop + turn time route revisits a state; flying the least hop time route";
+    }
+  }
   std::vector<double> time_to_goal;
   Policy next;
   leastTimeTree(graph_.graph, goal, &time_to_goal, &next);
-  for (std::size_t k = 0; k + 1 < astar.path.size(); ++k)  // ties: the tree may differ; the A* path wins
+  for (std::size_t k = 0; k + 1 < route.size(); ++k)  // ties and turns: the tree may differ; the route wins
   {
-    next[astar.path[k]] = astar.path[k + 1];
+    next[route[k]] = route[k + 1];
   }
-  fillPolicy(next, goal, time_to_goal, &result);
-  fillPath(astar.path, start_heading_rad, &result);
-  result.value_at_start = result.path_nominal_time_s;
-  result.iterations = astar.expanded_states;
+  const TransitionGraph priced = unknownHeadingGraph(goal, goal_heading_rad);
+  fillPolicy(priced, next, goal, time_to_goal, &result);
+  fillPath(route, start_heading_rad, &result);
+  fillPrediction(next, start, route, derived.get(), &result);
   return result;
 }
 
@@ -211,90 +291,87 @@ MdpModel Planner::mdpModel(int goal_id, PlanningAlgorithm algorithm) const
   {
     throw std::invalid_argument("A* has no MDP: ask for mdp_r1 or mdp_r2");
   }
-  MdpParams mdp;
-  mdp.reward = algorithm == PlanningAlgorithm::MdpR1 ? RewardKind::R1GoalReached : RewardKind::R2TimePenalized;
-  mdp.time_weight = params_.time_weight;
-  return MdpModel(graph_.graph, indexOrThrow(goal_id, "goal"), mdp);
+  const int goal = indexOrThrow(goal_id, "goal");
+  return MdpModel(unknownHeadingGraph(goal, std::nan("")), goal, mdpParams(algorithm));
 }
 
-MdpSolution Planner::solve(const TransitionGraph& graph, int goal, PlanningAlgorithm algorithm, double max_time_s) const
+MdpParams Planner::mdpParams(PlanningAlgorithm algorithm) const
+{
+  MdpParams mdp;
+  mdp.reward = algorithm == PlanningAlgorithm::MdpR1 ? RewardKind::R1GoalReached : RewardKind::R2TimeDiscounted;
+  mdp.time_half_life_s = params_.time_half_life_s;
+  return mdp;
+}
+
+MdpSolution Planner::solve(const TransitionGraph& graph, int goal, PlanningAlgorithm algorithm) const
 {
   if (algorithm == PlanningAlgorithm::MdpR1)
   {
     return solveSafestThenFastest(graph, goal, params_.policy_iteration);
   }
-  MdpParams mdp;
-  mdp.reward = RewardKind::R2TimePenalized;
-  mdp.time_weight = params_.time_weight;
-  mdp.max_time_s = max_time_s;  // the roadmap's MaxT, also on the arrival-heading graph: the same weight per second
-  return solvePolicyIteration(MdpModel(graph, goal, mdp), params_.policy_iteration);
+  return solvePolicyIteration(MdpModel(graph, goal, mdpParams(algorithm)), params_.policy_iteration);
 }
 
-PlanResult Planner::planMdp(int start, int goal, PlanningAlgorithm algorithm, double start_heading_rad) const
+PlanResult Planner::planMdp(int start, int goal, PlanningAlgorithm algorithm, double start_heading_rad,
+                            double goal_heading_rad) const
 {
-  const MdpModel model = mdpModel(graph_.index.idOf(goal), algorithm);
-  if (!model.goalReachable(start))
+  if (!MdpModel(graph_.graph, goal, mdpParams(PlanningAlgorithm::MdpR1)).goalReachable(start))
   {
     throw PlanningError("goal state " + std::to_string(graph_.index.idOf(goal)) + " is unreachable from start state " +
                         std::to_string(graph_.index.idOf(start)) + " (no path of hops with success probability > 0)");
   }
-  // Every state's policy on the roadmap graph (hop times only: after a missed hop the heading is anyone's guess);
-  // then, with turns priced, the start's route from the arrival-heading MDP overrides it on the route's states.
-  MdpSolution solution = solve(graph_.graph, goal, algorithm, model.maxNominalTime());
+  // Every state's policy on the roadmap graph, heading unknown (what is flown after a miss); then, with turns
+  // priced, the start's route from the arrival-heading MDP overrides it on the route's states.
+  const TransitionGraph priced_graph = unknownHeadingGraph(goal, goal_heading_rad);
+  MdpSolution solution = solve(priced_graph, goal, algorithm);
   PlanResult result;
   result.iterations = solution.iterations;
   result.value_at_start = solution.value[start];
   std::vector<int> route;
+  std::unique_ptr<ArrivalHeadingGraph> derived;
   if (params_.price_turns && start != goal)
   {
-    const ArrivalHeadingGraph derived =
-        buildArrivalHeadingGraph(graph_.graph, positions_, start, start_heading_rad, goal, turns_);
-    const MdpSolution priced = solve(derived.graph, derived.goal, algorithm, model.maxNominalTime());
+    derived =
+        std::make_unique<ArrivalHeadingGraph>(arrivalHeadingGraph(start, goal, start_heading_rad, goal_heading_rad));
+    const MdpSolution priced = solve(derived->graph, derived->goal, algorithm);
     result.iterations += priced.iterations;
-    result.value_at_start = priced.value[derived.start];
-    route = arrivalHeadingRoute(derived, priced.policy);
-    for (int d = derived.start; !route.empty() && d != derived.goal; d = priced.policy[d])
+    result.value_at_start = priced.value[derived->start];
+    route = arrivalHeadingRoute(*derived, priced.policy);
+    for (int d = derived->start; !route.empty() && d != derived->goal; d = priced.policy[d])
     {
-      solution.policy[derived.state[d]] = derived.state[priced.policy[d]];
-      solution.value[derived.state[d]] = priced.value[d];
+      solution.policy[derived->state[d]] = derived->state[priced.policy[d]];
+      solution.value[derived->state[d]] = priced.value[d];
+    }
+    if (route.empty())
+    {
+      // Only if the arrival-heading policy revisits a state (never seen): fly the roadmap graph's policy instead.
+      result.message = "the turn-priced route revisits a state; flying the hop-time policy";
+      result.value_at_start = solution.value[start];
     }
   }
-  if (algorithm == PlanningAlgorithm::MdpR2 && start != goal && !(result.value_at_start > 0.0))
-  {
-    std::ostringstream message;
-    message << "no plan worth flying: the R2 value at start state " << graph_.index.idOf(start) << " is "
-            << result.value_at_start << " <= 0 (time_weight " << params_.time_weight
-            << "): every way to the goal costs more than it earns, and R2's optimum is to fail cheaply; fly "
-               "mdp_r1 or lower time_weight";
-    result.worth_flying = false;
-    result.message = message.str();
-    return result;
-  }
-  if (params_.price_turns && start != goal && route.empty())
-  {
-    // Only if the arrival-heading policy revisits a state (never seen): fly the roadmap graph's policy instead.
-    result.message = "the turn-priced route revisits a state; flying the hop-time policy";
-    result.value_at_start = solution.value[start];
-  }
   const PolicyPath path = followPolicy(solution.policy, start, goal);
-  if (path.end != PathEnd::ReachedGoal)  // proven not to happen for R1 and for R2 with V > 0 (docs/mdp.md)
+  if (path.end != PathEnd::ReachedGoal)
   {
-    throw std::logic_error(std::string("policy from start state ") + std::to_string(graph_.index.idOf(start)) +
-                           " does not reach the goal: " + toString(path.end));
+    // Proven not to happen without misses (docs/mdp.md); with them a policy may count on a miss to get on.
+    result.message = std::string("the policy's path from start state ") + std::to_string(graph_.index.idOf(start)) +
+                     " does not reach the goal when every hop arrives (" + toString(path.end) +
+                     "): it counts on re-attachments";
   }
-  fillPolicy(solution.policy, goal, solution.value, &result);
+  fillPolicy(priced_graph, solution.policy, goal, solution.value, &result);
   fillPath(path.states, start_heading_rad, &result);
+  fillPrediction(solution.policy, start, route.empty() ? path.states : route, derived.get(), &result);
   return result;
 }
 
-void Planner::fillPolicy(const Policy& policy, int goal, const std::vector<double>& values, PlanResult* result) const
+void Planner::fillPolicy(const TransitionGraph& graph, const Policy& policy, int goal,
+                         const std::vector<double>& values, PlanResult* result) const
 {
   TurnTimeFn turn_time_s;
   if (params_.price_turns)
   {
     turn_time_s = [this](int from, int via, int to) { return turnTimeAt(positions_, from, via, to, turns_); };
   }
-  const PolicyOutcomes outcomes = policyOutcomes(graph_.graph, policy, goal, turn_time_s);
+  const PolicyOutcomes outcomes = policyOutcomes(graph, policy, goal, turn_time_s);
   for (int s = 0; s < graph_.index.size(); ++s)
   {
     result->policy_states.push_back(graph_.index.idOf(s));
@@ -331,6 +408,32 @@ void Planner::fillPolicy(const Policy& policy, int goal, const std::vector<doubl
       result->policy_turn_time_s[s] = half_turn_s;
     }
   }
+}
+
+void Planner::fillPrediction(const Policy& policy, int start, const std::vector<int>& route,
+                             const ArrivalHeadingGraph* derived, PlanResult* result) const
+{
+  if (derived == nullptr)  // no turns priced (or start == goal): the roadmap-level outcomes
+  {
+    result->predicted_success_probability = result->policy_success_probability[start];
+    result->predicted_time_s = result->policy_time_to_goal_s[start];
+    return;
+  }
+  // The per-state policy as flown: arriving by a hop on the route, heading known; re-attached, heading unknown.
+  const Policy induced = inducedPolicy(*derived, policy);
+  const PolicyOutcomes outcomes = policyOutcomes(derived->graph, induced, derived->goal);
+  std::size_t k = 0;
+  for (int d = derived->start; d >= 0 && k < route.size() && derived->state[d] == route[k]; d = induced[d], ++k)
+  {
+    result->policy_success_probability[route[k]] = outcomes.success_probability[d];
+    result->policy_time_to_goal_s[route[k]] = outcomes.time_to_goal_s[d];
+    if (d == derived->goal)
+    {
+      break;
+    }
+  }
+  result->predicted_success_probability = outcomes.success_probability[derived->start];
+  result->predicted_time_s = outcomes.time_to_goal_s[derived->start];
 }
 
 void Planner::fillPath(const std::vector<int>& index_path, double start_heading_rad, PlanResult* result) const

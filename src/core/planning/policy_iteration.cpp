@@ -19,14 +19,23 @@ namespace
 {
 constexpr double kImprovementMargin = 1e-12;
 
-/// A policy as one deterministic hop per state: v(s) = reward + factor * v(successor), successor -1 for none.
+/// A state's miss outcomes under the policy: v(s) gains factor * v(state) for each.
+struct ChainMiss
+{
+  int state;
+  double factor;  ///< d * p_m
+};
+
+/// A policy as one hop per state: v(s) = reward + factor * v(successor) + the misses' terms, successor -1 for
+/// none. The successor orders the sweeps and finds the improper cycles (of certain hops, which have no misses).
 struct PolicyChain
 {
   std::vector<int> successor;      ///< next state when the hop can succeed (p > 0), else -1
-  std::vector<double> reward;      ///< p * R: the expected immediate reward
-  std::vector<double> factor;      ///< gamma * p
+  std::vector<double> reward;      ///< p * R + sum p_m R_m: the expected immediate reward
+  std::vector<double> factor;      ///< d * p
   std::vector<double> raw_reward;  ///< R on success, for the improper-cycle test
   std::vector<char> certain;       ///< p == 1
+  std::vector<std::vector<ChainMiss>> misses;
 };
 
 PolicyChain makeChain(const MdpModel& model, const Policy& policy)
@@ -44,6 +53,7 @@ PolicyChain makeChain(const MdpModel& model, const Policy& policy)
   chain.factor.assign(n, 0.0);
   chain.raw_reward.assign(n, 0.0);
   chain.certain.assign(n, 0);
+  chain.misses.assign(n, {});
   for (int state = 0; state < n; ++state)
   {
     if (policy[state] < 0)
@@ -58,29 +68,33 @@ PolicyChain makeChain(const MdpModel& model, const Policy& policy)
       throw std::invalid_argument(error.str());
     }
     const MdpModel::Action& action = model.actions(state)[index];
+    for (const MdpModel::Miss& miss : action.misses)
+    {
+      if (miss.probability > 0.0)
+      {
+        chain.reward[state] += miss.probability * miss.reward;
+        chain.misses[state].push_back({miss.next_state, action.discount * miss.probability});
+      }
+    }
     if (action.success_probability <= 0.0)
     {
-      continue;  // the hop surely fails: value 0
+      continue;  // the hop surely does not arrive: only its misses count
     }
     chain.successor[state] = action.next_state;
-    chain.reward[state] = action.success_probability * action.success_reward;
-    chain.factor[state] = model.params().discount * action.success_probability;
+    chain.reward[state] += action.success_probability * action.success_reward;
+    chain.factor[state] = action.discount * action.success_probability;
     chain.raw_reward[state] = action.success_reward;
-    chain.certain[state] = action.success_probability >= 1.0 ? 1 : 0;
+    chain.certain[state] = action.success_probability >= 1.0 && action.discount >= 1.0 ? 1 : 0;
   }
   return chain;
 }
 
 /// With gamma = 1, fixes the values of cycles of certain hops (never terminating) and of the states that lead
 /// into an infinite one. Returns the mask of fixed states; their values are written into `value`.
-std::vector<char> fixImproperStates(const PolicyChain& chain, double discount, std::vector<double>& value)
+std::vector<char> fixImproperStates(const PolicyChain& chain, std::vector<double>& value)
 {
   const int n = static_cast<int>(chain.successor.size());
   std::vector<char> fixed(n, 0);
-  if (discount < 1.0)
-  {
-    return fixed;  // every cycle contracts
-  }
   std::vector<char> mark(n, 0);  // 0 unvisited, 1 on the current walk, 2 done
   std::vector<int> walk;
   for (int start = 0; start < n; ++start)
@@ -207,7 +221,11 @@ bool solveGaussSeidel(const PolicyChain& chain, const std::vector<int>& order, c
     for (int state : order)
     {
       const int next = chain.successor[state];
-      const double updated = chain.reward[state] + (next >= 0 ? chain.factor[state] * value[next] : 0.0);
+      double updated = chain.reward[state] + (next >= 0 ? chain.factor[state] * value[next] : 0.0);
+      for (const ChainMiss& miss : chain.misses[state])
+      {
+        updated += miss.factor * value[miss.state];
+      }
       largest_change = std::max(largest_change, std::abs(updated - value[state]));
       value[state] = updated;
     }
@@ -246,6 +264,17 @@ void solveSparseLu(const PolicyChain& chain, const std::vector<int>& unknowns, c
     {
       rhs[row] += chain.factor[state] * value[next];  // a zero-reward certain cycle: finite, known
     }
+    for (const ChainMiss& miss : chain.misses[state])
+    {
+      if (row_of[miss.state] >= 0)
+      {
+        entries.emplace_back(row, row_of[miss.state], -miss.factor);
+      }
+      else
+      {
+        rhs[row] += miss.factor * value[miss.state];
+      }
+    }
   }
   Eigen::SparseMatrix<double> system(m, m);
   system.setFromTriplets(entries.begin(), entries.end());
@@ -277,7 +306,7 @@ std::vector<double> evaluatePolicy(const MdpModel& model, const Policy& policy, 
 {
   const PolicyChain chain = makeChain(model, policy);
   std::vector<double> value(model.numStates(), 0.0);
-  std::vector<char> fixed = fixImproperStates(chain, model.params().discount, value);
+  std::vector<char> fixed = fixImproperStates(chain, value);
   const std::vector<int> order = successorsFirstOrder(chain, fixed, value);
   if (options.evaluation == PolicyEvaluationMethod::SparseLu)
   {
@@ -314,12 +343,13 @@ MdpSolution solvePolicyIteration(const MdpModel& model, const PolicyIterationOpt
       }
       const auto& actions = model.actions(state);
       const int current = model.actionIndex(state, solution.policy[state]);
-      int best = current;
-      double best_value = model.actionValue(actions[current], solution.value);
+      int best = current;  // -1 where only misses lead to the goal (no most probable path): worth 0 until improved
+      double best_value = current >= 0 ? model.actionValue(actions[current], solution.value) : 0.0;
       for (int index = 0; index < static_cast<int>(actions.size()); ++index)
       {
         const double candidate = model.actionValue(actions[index], solution.value);
-        if (index != current && candidate > best_value + kImprovementMargin)
+        // Relative below 1: R2's values can be tiny (a short half-life), and must still be ordered.
+        if (index != current && candidate > best_value + kImprovementMargin * std::min(1.0, std::abs(best_value)))
         {
           best = index;
           best_value = candidate;
@@ -345,19 +375,20 @@ MdpSolution solveSafestThenFastest(const TransitionGraph& graph, int goal, const
 {
   MdpParams safest;
   safest.reward = RewardKind::R1GoalReached;
-  MdpSolution solution = solvePolicyIteration(MdpModel(graph, goal, safest), options);
+  const MdpModel r1(graph, goal, safest);
+  MdpSolution solution = solvePolicyIteration(r1, options);
 
   // Keep only the V-greedy hops; among them every proper policy reaches the goal with probability V, and a
   // policy circling certain hops costs infinite time, so minimizing time picks a proper one.
   TransitionGraph greedy(graph.num_states);
   for (int s = 0; s < graph.num_states; ++s)
   {
-    for (const TransitionEdge& edge : graph.out_edges[s])
+    for (const TransitionEdge& edge : s == goal ? std::vector<TransitionEdge>{} : graph.out_edges[s])
     {
-      const double q = edge.success_probability * ((edge.to == goal ? 1.0 : 0.0) + solution.value[edge.to]);
-      if (s != goal && q > 0.0 && q >= solution.value[s] - kImprovementMargin)
+      const double q = r1.actionValue(r1.actions(s)[r1.actionIndex(s, edge.to)], solution.value);
+      if (q > 0.0 && q >= solution.value[s] - kImprovementMargin)
       {
-        greedy.addEdge(s, edge.to, edge.success_probability, edge.nominal_time_s);
+        greedy.addEdge(s, edge.to, edge.success_probability, edge.nominal_time_s, edge.misses);
       }
     }
   }

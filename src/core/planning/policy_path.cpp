@@ -1,5 +1,7 @@
 #include "uav_mdp_nav/core/planning/policy_path.h"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -151,64 +153,98 @@ PolicyOutcomes policyOutcomes(const TransitionGraph& graph, const Policy& policy
     throw std::invalid_argument(error.str());
   }
   constexpr double kNever = std::numeric_limits<double>::infinity();
+  // The policy's hop per state (nullptr: no action) and the turn flown at its target before the next hop.
+  std::vector<const TransitionEdge*> hop(n, nullptr);
+  std::vector<double> turn_after(n, 0.0);
+  std::vector<std::vector<int>> predecessors(n);
+  for (int s = 0; s < n; ++s)
+  {
+    const int to = policy[s];
+    if (s == goal || to < 0 || to >= n)
+    {
+      continue;
+    }
+    hop[s] = &requireEdge(graph, s, to);
+    predecessors[to].push_back(s);
+    if (turn_time_s && to != goal && policy[to] >= 0)
+    {
+      turn_after[s] = turn_time_s(s, to, policy[to]);  // facing policy[to] at `to` before its hop
+    }
+  }
+  // Successors first (back from the goal along the policy's hops), the rest after: without misses one sweep is
+  // exact and the second confirms it; misses that lead back take more.
+  std::vector<int> order{goal};
+  std::vector<char> placed(n, 0);
+  placed[goal] = 1;
+  for (std::size_t k = 0; k < order.size(); ++k)
+  {
+    for (int from : predecessors[order[k]])
+    {
+      if (!placed[from])
+      {
+        placed[from] = 1;
+        order.push_back(from);
+      }
+    }
+  }
+  for (int s = 0; s < n; ++s)
+  {
+    if (!placed[s])
+    {
+      order.push_back(s);
+    }
+  }
+
   PolicyOutcomes out;
   out.success_probability.assign(n, 0.0);
   out.time_to_goal_s.assign(n, kNever);
-  enum : char
-  {
-    Unknown,
-    OnStack,
-    Done
-  };
-  std::vector<char> mark(n, Unknown);
   out.success_probability[goal] = 1.0;
   out.time_to_goal_s[goal] = 0.0;
-  mark[goal] = Done;
-  std::vector<int> chain;
-  for (int s0 = 0; s0 < n; ++s0)
+  constexpr double kTolerance = 1e-13;
+  constexpr int kMaxSweeps = 100000;
+  for (int sweep = 0; sweep < kMaxSweeps; ++sweep)
   {
-    // Walk the policy until a state with a known value (or a dead end / loop), then fill the chain backwards.
-    chain.clear();
-    int s = s0;
-    while (s >= 0 && s < n && mark[s] == Unknown)
+    double largest_change = 0.0;
+    for (int s : order)
     {
-      mark[s] = OnStack;
-      chain.push_back(s);
-      s = policy[s];
-    }
-    // The state after the chain: Done (use its value), OnStack (a loop: never arrives), or no action.
-    double p = 0.0, t = kNever;
-    if (s >= 0 && s < n && mark[s] == Done)
-    {
-      p = out.success_probability[s];
-      t = out.time_to_goal_s[s];
-    }
-    for (auto it = chain.rbegin(); it != chain.rend(); ++it)
-    {
-      const int from = *it;
-      const int to = policy[from];
-      if (to >= 0 && to < n && p > 0.0)
+      const TransitionEdge* edge = hop[s];
+      if (edge == nullptr)
       {
-        const TransitionEdge& edge = requireEdge(graph, from, to);
-        p *= edge.success_probability;
-        t += edge.nominal_time_s;
-        if (turn_time_s && to != goal && policy[to] >= 0)
+        continue;
+      }
+      // P(s) = p P(s') + sum p_m P(m); E[T | success] weighs each outcome's time by its share of P(s).
+      double p = edge->success_probability * out.success_probability[edge->to];
+      for (const MissOutcome& miss : edge->misses)
+      {
+        p += miss.probability * out.success_probability[miss.state];
+      }
+      double t = kNever;
+      if (p > 0.0)
+      {
+        const double arrive_share = edge->success_probability * out.success_probability[edge->to] / p;
+        t = arrive_share > 0.0 ? arrive_share * ((out.time_to_goal_s[edge->to] + edge->nominal_time_s) + turn_after[s])
+                               : 0.0;
+        for (const MissOutcome& miss : edge->misses)
         {
-          t += turn_time_s(from, to, policy[to]);  // facing policy[to] at `to` before its hop
+          const double share = miss.probability * out.success_probability[miss.state] / p;
+          t += share > 0.0 ? share * (out.time_to_goal_s[miss.state] + edge->nominal_time_s) : 0.0;
         }
       }
-      else if (to >= 0 && to < n)
+      largest_change = std::max(largest_change, std::abs(p - out.success_probability[s]));
+      if (std::isfinite(t) && std::isfinite(out.time_to_goal_s[s]))
       {
-        requireEdge(graph, from, to);  // a policy hop must be an edge even where it leads nowhere
+        largest_change = std::max(largest_change, std::abs(t - out.time_to_goal_s[s]) / (1.0 + std::abs(t)));
       }
-      if (!(p > 0.0))
+      else if (std::isfinite(t) != std::isfinite(out.time_to_goal_s[s]))
       {
-        p = 0.0;
-        t = kNever;
+        largest_change = std::max(largest_change, 1.0);
       }
-      out.success_probability[from] = p;
-      out.time_to_goal_s[from] = t;
-      mark[from] = Done;
+      out.success_probability[s] = p;
+      out.time_to_goal_s[s] = t;
+    }
+    if (largest_change <= kTolerance)
+    {
+      break;
     }
   }
   return out;

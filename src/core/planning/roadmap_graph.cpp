@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace uav_mdp_nav
 {
@@ -47,7 +48,23 @@ RoadmapTransitionGraph buildTransitionGraph(const Roadmap& roadmap, const std::v
       result.unflyable_hops.push_back(estimate);
       continue;
     }
-    result.graph.addEdge(from, to, estimate.probability, estimate.nominal_time_s);
+    std::vector<MissOutcome> misses;
+    for (const ReattachCount& reattached : estimate.reattached)
+    {
+      const int state = result.index.indexOf(reattached.state);
+      if (state < 0 || reattached.count < 0 || estimate.samples <= 0)
+      {
+        throw std::invalid_argument("transition estimate " + hop + ": re-attachment to state " +
+                                    std::to_string(reattached.state) + " (count " + std::to_string(reattached.count) +
+                                    ", samples " + std::to_string(estimate.samples) +
+                                    ") needs a roadmap state, a count >= 0 and samples > 0");
+      }
+      if (reattached.count > 0)
+      {
+        misses.push_back({state, static_cast<double>(reattached.count) / estimate.samples});
+      }
+    }
+    result.graph.addEdge(from, to, estimate.probability, estimate.nominal_time_s, std::move(misses));
   }
   result.graph.throwIfInvalid();
   return result;

@@ -4,13 +4,15 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 namespace uav_mdp_nav
 {
 namespace core
 {
-void TransitionGraph::addEdge(int from, int to, double success_probability, double nominal_time_s)
+void TransitionGraph::addEdge(int from, int to, double success_probability, double nominal_time_s,
+                              std::vector<MissOutcome> misses)
 {
   if (from < 0 || from >= num_states || from >= static_cast<int>(out_edges.size()))
   {
@@ -18,7 +20,7 @@ void TransitionGraph::addEdge(int from, int to, double success_probability, doub
     error << "edge (" << from << " -> " << to << "): 'from' state " << from << " is not in [0, " << num_states << ")";
     throw std::invalid_argument(error.str());
   }
-  out_edges[from].push_back({to, success_probability, nominal_time_s});
+  out_edges[from].push_back({to, success_probability, nominal_time_s, std::move(misses)});
 }
 
 std::string TransitionGraph::validate() const
@@ -71,6 +73,24 @@ std::string TransitionGraph::validate() const
       if (!(std::isfinite(edge.nominal_time_s) && edge.nominal_time_s > 0.0))
       {
         edgeError() << "'nominal_time_s' must be finite and > 0, got " << edge.nominal_time_s;
+        return error.str();
+      }
+      for (const MissOutcome& miss : edge.misses)
+      {
+        if (miss.state < 0 || miss.state >= num_states)
+        {
+          edgeError() << "miss 'state' " << miss.state << " is not in [0, " << num_states << ")";
+          return error.str();
+        }
+        if (!(miss.probability >= 0.0 && miss.probability <= 1.0))
+        {
+          edgeError() << "miss 'probability' must be in [0, 1], got " << miss.probability;
+          return error.str();
+        }
+      }
+      if (!(edge.continueProbability() <= 1.0 + 1e-12))
+      {
+        edgeError() << "success and miss probabilities sum to " << edge.continueProbability() << " > 1";
         return error.str();
       }
     }

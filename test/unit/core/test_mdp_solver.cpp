@@ -312,6 +312,77 @@ TEST(MdpSolver, R2TradesSuccessForExpectedTimeOnRandomGraphs)
             << positive_value << "; V2 <= 0 and looping on " << crash_loops << "\n";
 }
 
+TEST(MdpSolver, DiscountedR2AnswersEveryReachableStartOnRandomGraphs)
+{
+  // R2 as the planner flies it: V = E[success * 2^(-T / h)]. Every hop only discounts, the goal pays 1, so V > 0
+  // wherever the goal is reachable and the policy's path reaches it (the cost form above can be < 0 and loop).
+  // Its value is the path's P * 2^(-T / h), its success between the fastest path's and R1's.
+  RandomSource rng(4243);
+  int starts = 0;
+  for (int trial = 0; trial < kRandomGraphs; ++trial)
+  {
+    const TransitionGraph graph = test::randomSmallGraph(rng);
+    const int goal = graph.num_states - 1;
+    const MdpModel r1_model(graph, goal, r1Params());
+    const MdpSolution r1 = solvePolicyIteration(r1_model);
+    for (double half_life : {0.5, 5.0, 500.0})
+    {
+      MdpParams params;
+      params.reward = RewardKind::R2TimeDiscounted;
+      params.time_half_life_s = half_life;
+      const MdpModel model(graph, goal, params);
+      const MdpSolution r2 = solvePolicyIteration(model);
+      const MdpSolution r2_value_iteration = solveValueIteration(model);
+      for (int start = 0; start < goal; ++start)
+      {
+        if (!r1_model.goalReachable(start) || r1.value[start] <= 0.0)
+        {
+          continue;
+        }
+        SCOPED_TRACE("trial " + std::to_string(trial) + " start " + std::to_string(start));
+        ++starts;
+        EXPECT_GT(r2.value[start], 0.0);
+        EXPECT_NEAR(r2_value_iteration.value[start], r2.value[start], 1e-6);
+        const PolicyPath path = followPolicy(r2.policy, start, goal);
+        ASSERT_EQ(path.end, PathEnd::ReachedGoal);
+        const double success = pathSuccessProbability(graph, path.states);
+        EXPECT_NEAR(r2.value[start], success * std::exp2(-pathNominalTime(graph, path.states) / half_life), 1e-12);
+        EXPECT_LE(success, r1.value[start] + 1e-12);
+      }
+    }
+  }
+  EXPECT_GT(starts, 1500);
+}
+
+TEST(MdpSolver, AMissReattachesAndThePolicyGoesOnFromThere)
+{
+  // 0 -> 2 arrives with 0.5, misses into 1 with 0.4 (0.1 fails); 1 -> 2 arrives with 0.9. R1's V(0) counts the
+  // miss: 0.5 + 0.4 * 0.9 = 0.86, above the direct hop's 0.5 and the route via 1 (0 -> 1 p 0.8: 0.72).
+  TransitionGraph graph(3);
+  graph.addEdge(0, 2, 0.5, 1.0, {{1, 0.4}});
+  graph.addEdge(0, 1, 0.8, 1.0);
+  graph.addEdge(1, 2, 0.9, 1.0);
+  const MdpModel model(graph, 2, r1Params());
+  for (const PolicyIterationOptions& options :
+       {evaluation(PolicyEvaluationMethod::GaussSeidel), evaluation(PolicyEvaluationMethod::SparseLu)})
+  {
+    const MdpSolution r1 = solvePolicyIteration(model, options);
+    EXPECT_EQ(r1.policy, (Policy{2, 2, -1}));
+    EXPECT_NEAR(r1.value[0], 0.86, 1e-12);
+  }
+  const PolicyOutcomes outcomes = policyOutcomes(graph, Policy{2, 2, -1}, 2);
+  EXPECT_NEAR(outcomes.success_probability[0], 0.86, 1e-12);
+  // E[T | success]: 0.5 of 0.86 arrive in 1 s, 0.36 of it in 1 + 1 s.
+  EXPECT_NEAR(outcomes.time_to_goal_s[0], (0.5 * 1.0 + 0.36 * 2.0) / 0.86, 1e-12);
+  // A miss into a state that is not one, or probabilities above 1, are named.
+  TransitionGraph bad(3);
+  bad.addEdge(0, 2, 0.7, 1.0, {{1, 0.4}});
+  EXPECT_NE(bad.validate().find("sum to"), std::string::npos) << bad.validate();
+  TransitionGraph nowhere(3);
+  nowhere.addEdge(0, 2, 0.5, 1.0, {{7, 0.1}});
+  EXPECT_NE(nowhere.validate().find("miss 'state' 7"), std::string::npos) << nowhere.validate();
+}
+
 TEST(MdpSolver, R2CanPickALongerNominalPath)
 {
   // A: 0 -> 1 (p 1, 10 s) -> 3 (p 0.5, 1 s): success 0.5, nominal 11 s, success-weighted 10.5 s.

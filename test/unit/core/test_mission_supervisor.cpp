@@ -73,7 +73,7 @@ TEST(MissionSupervisorParams, TheShippedYamlRepeatsEveryDefaultAndListsNoOtherSu
   const YAML::Node yaml = YAML::LoadFile(std::string(UAV_SOURCE_DIR) + "/config/mission_executive.yaml");
   // Every declared supervision key (the follower's among them, flat) with the core default.
   const nlohmann::json defaults = fieldsJson(MissionSupervisorParams{});
-  ASSERT_EQ(defaults.size(), 13u) << defaults.dump();
+  ASSERT_EQ(defaults.size(), 14u) << defaults.dump();
   ASSERT_TRUE(defaults.contains("attach_radius_m")) << defaults.dump();
   // The node's own keys (ROS I/O: rates, wall-time waits, frames, the goal inputs), loaded by
   // ros/mission_executive_params.h; every other key of the file must be a supervisor field.
@@ -200,6 +200,19 @@ TEST(MissionSupervisor, PlannerRepliesAreDecidedOnTheStatus)
   EXPECT_EQ(decidePlanReply(PlannerStatus::Unreachable).end, MissionEnd::NoPlan);
   EXPECT_EQ(decidePlanReply(PlannerStatus::NotWorthFlying).end, MissionEnd::NoPlan);
   EXPECT_EQ(decidePlanReply(PlannerStatus::BadAlgorithm).end, MissionEnd::NoPlan);
+}
+
+TEST(MissionSupervisor, APlanPredictedBelowTheMinimumSuccessIsRefusedNamingTheOption)
+{
+  EXPECT_EQ(minSuccessRefusal(0.2, 0.0), "");  // the default: off
+  EXPECT_EQ(minSuccessRefusal(0.9, 0.9), "");  // at the threshold it flies
+  const std::string why = minSuccessRefusal(0.62, 0.8);
+  EXPECT_NE(why.find("min_success_probability"), std::string::npos) << why;
+  EXPECT_NE(why.find("0.62"), std::string::npos) << why;
+  EXPECT_NE(why.find("0.8"), std::string::npos) << why;
+  MissionSupervisorParams params;
+  params.min_success_probability = 1.5;
+  EXPECT_NE(params.validate().find("min_success_probability"), std::string::npos) << params.validate();
 }
 
 TEST(MissionSupervisor, StartingOffTheRoadmapIsInvalidStart)

@@ -52,7 +52,7 @@ TEST(PaperRoomPlanning, PessimisticBeliefErrorGradesTheCrossingsAndTheMdpsAvoidT
   EXPECT_LT(west.ci95_high, middle.ci95_low);
   EXPECT_LE(middle.probability, east.probability);
 
-  const Planner planner(room.roadmap, estimates);  // time_weight 0.1
+  const Planner planner(room.roadmap, estimates);  // R2 with the default half-life
   auto crosses = [](const PlanResult& result, int state)
   { return std::find(result.path.begin(), result.path.end(), state) != result.path.end(); };
   for (const auto& [start, goal] : {std::pair<int, int>{10, 14}, {8, 19}})

@@ -130,8 +130,8 @@ TEST(Planner, TableOneAstarShortRiskyR1SafestR2Between)
 {
   const TableOne table;
   PlannerParams params;
-  params.time_weight = 0.5;    // on this small graph; the default 0.1 is set for routes of 5-8 hops
-  params.price_turns = false;  // the paper's T: the hops' times (here with a turn allowance) alone
+  params.time_half_life_s = 5.0;  // 40 beats 30 (6.4 s faster, p 0.72 vs 0.98) below 14.5 s, 20 above 1.7 s
+  params.price_turns = false;     // the paper's T: the hops' times (here with a turn allowance) alone
   const Planner planner(table.roadmap, table.estimates, params);
   const PlanResult astar = planner.plan(10, 50, PlanningAlgorithm::Astar);
   const PlanResult r1 = planner.plan(10, 50, PlanningAlgorithm::MdpR1);
@@ -199,46 +199,45 @@ TEST(Planner, TableOneAstarShortRiskyR1SafestR2Between)
               0.99, 1e-12);
 }
 
-TEST(Planner, RaisingTheTimeWeightTradesSuccessForTime)
+TEST(Planner, ShorteningTheHalfLifeTradesSuccessForTime)
 {
   const TableOne table;
   PlannerParams params;
-  params.time_weight = 0.0;  // R2 with no time cost is R1
+  params.price_turns = false;
+  params.time_half_life_s = 1e9;  // time almost free: R2 is R1
   EXPECT_EQ(Planner(table.roadmap, table.estimates, params).plan(10, 50, PlanningAlgorithm::MdpR2).path,
             (std::vector<int>{10, 30, 50}));
   double previous_p = 2.0, previous_time = 1e9;
   int routes = 0;
-  for (double weight = 0.0; weight <= 1.0; weight += 0.05)
+  for (double half_life = 1e4; half_life >= 0.1; half_life /= 1.5)
   {
-    params.time_weight = weight;
+    params.time_half_life_s = half_life;
     const PlanResult r2 = Planner(table.roadmap, table.estimates, params).plan(10, 50, PlanningAlgorithm::MdpR2);
-    if (!r2.worth_flying)
-    {
-      break;
-    }
-    EXPECT_LE(r2.path_success_probability, previous_p) << "weight " << weight;
-    EXPECT_LE(r2.path_nominal_time_s, previous_time) << "weight " << weight;
+    ASSERT_TRUE(r2.worth_flying) << "half-life " << half_life;
+    EXPECT_GT(r2.value_at_start, 0.0) << "half-life " << half_life;
+    EXPECT_LE(r2.path_success_probability, previous_p) << "half-life " << half_life;
+    EXPECT_LE(r2.path_nominal_time_s, previous_time) << "half-life " << half_life;
     routes += r2.path_success_probability < previous_p ? 1 : 0;
     previous_p = r2.path_success_probability;
     previous_time = r2.path_nominal_time_s;
   }
-  EXPECT_GE(routes, 2);  // the safe route, then the middle one
+  EXPECT_EQ(routes, 3);  // the safe route, the middle one, then A*'s
+  EXPECT_NEAR(previous_p, 0.36, 1e-12);
 }
 
-TEST(Planner, R2ThatIsNotWorthFlyingSaysSoInsteadOfLooping)
+TEST(Planner, R2AnswersEvenWhenTimeIsDear)
 {
+  // The time cost of eq. 11 made every route worth < 0 here (time_weight 5) and R2 refused; the discount keeps
+  // V = E[success * 2^(-T / h)] > 0 for any half-life, so R2 flies the fastest route instead.
   const TableOne table;
   PlannerParams params;
-  params.time_weight = 5.0;
-  const PlanResult r2 = Planner(table.roadmap, table.estimates, params).plan(10, 50, PlanningAlgorithm::MdpR2);
-  EXPECT_FALSE(r2.worth_flying);
-  EXPECT_LE(r2.value_at_start, 0.0);
-  EXPECT_TRUE(r2.path.empty());
-  EXPECT_TRUE(r2.policy_next.empty());
-  EXPECT_NE(r2.message.find("no plan worth flying"), std::string::npos) << r2.message;
-  EXPECT_NE(r2.message.find("start state 10"), std::string::npos) << r2.message;
-  // R1 from the same start still flies.
-  EXPECT_TRUE(Planner(table.roadmap, table.estimates, params).plan(10, 50, PlanningAlgorithm::MdpR1).worth_flying);
+  params.time_half_life_s = 0.05;
+  const Planner planner(table.roadmap, table.estimates, params);
+  const PlanResult r2 = planner.plan(10, 50, PlanningAlgorithm::MdpR2);
+  EXPECT_TRUE(r2.worth_flying);
+  EXPECT_GT(r2.value_at_start, 0.0);
+  EXPECT_EQ(r2.path, planner.plan(10, 50, PlanningAlgorithm::Astar).path);
+  EXPECT_TRUE(r2.message.empty()) << r2.message;
 }
 
 TEST(Planner, UnknownOrUnreachableStatesAreNamed)
@@ -262,8 +261,8 @@ TEST(Planner, UnknownOrUnreachableStatesAreNamed)
   EXPECT_EQ(parsed, PlanningAlgorithm::MdpR2);
   EXPECT_FALSE(parsePlanningAlgorithm("dijkstra", &parsed));
   PlannerParams bad;
-  bad.time_weight = -1;
-  expectErrorNaming([&] { Planner(table.roadmap, table.estimates, bad); }, "time_weight");
+  bad.time_half_life_s = 0.0;
+  expectErrorNaming([&] { Planner(table.roadmap, table.estimates, bad); }, "time_half_life_s");
 }
 
 // A*'s heuristic, distance / V_max, must be a lower bound on the nominal time, which the closed loop measures
@@ -289,11 +288,19 @@ TEST(Planner, EuclideanOverMaxSpeedIsAdmissibleForTheClosedLoopsNominalTimes)
   {
     estimates.push_back(estimate(hop.from, hop.to, 1.0, nominalTraverseTime(hop, params)));
   }
-  const Planner planner(roadmap, estimates);
+  PlannerParams hop_time_only;
+  hop_time_only.price_turns = false;
+  const Planner planner(roadmap, estimates, hop_time_only);
+  // On the MDPs' clock (turns priced) A* minimises hop + turn time: never more than the hop-time route's.
+  const Planner timed(roadmap, estimates);
   for (int start : {0, 3, 22})
   {
     const PlanResult astar = planner.plan(start, 15, PlanningAlgorithm::Astar);
     const int index = planner.index().indexOf(start);
     EXPECT_NEAR(astar.path_nominal_time_s, astar.policy_values[index], 1e-9);
+    const PlanResult turned = timed.plan(start, 15, PlanningAlgorithm::Astar);
+    EXPECT_NEAR(turned.value_at_start, turned.path_nominal_time_s + turned.path_turn_time_s, 1e-9);
+    EXPECT_LE(turned.value_at_start, astar.path_nominal_time_s + astar.path_turn_time_s + 1e-9);
+    EXPECT_GE(turned.path_nominal_time_s, astar.path_nominal_time_s - 1e-9);
   }
 }

@@ -88,8 +88,9 @@ TEST(PlanTool, WritesTransitionsAndTheMdp)
   std::ifstream mdp_file(dir + "/mdp.json");
   const nlohmann::json mdp = nlohmann::json::parse(mdp_file);
   EXPECT_EQ(mdp["schema"], "uav_mdp_nav/mdp");
-  EXPECT_EQ(mdp["num_states"].get<int>(), 29);  // 28 states + FAIL
-  EXPECT_EQ(mdp["reward"]["name"], "R2_time_penalized");
+  EXPECT_EQ(mdp["num_states"].get<int>(), 29);             // 28 states + FAIL
+  EXPECT_EQ(mdp["reward"]["name"], "R2_time_discounted");  // R2 as the planner solves it
+  EXPECT_EQ(mdp["reward"]["time_half_life_s"].get<double>(), 120.0);
   std::ifstream roadmap_file(dir + "/rm.yaml");
   const std::string text((std::istreambuf_iterator<char>(roadmap_file)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("transitions:"), std::string::npos);
@@ -108,13 +109,17 @@ TEST(PlanTool, BadRequestsNameTheProblem)
   run = runPlan("--start 0 --goal 15 --belief-position-std -1 --no-cache");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("position_std_m"), std::string::npos) << run.err;
-  // R2 with a time weight no route pays for: said clearly, no looping policy.
-  run = runPlan("--start 0 --goal 24 --algorithm mdp_r2 --time-weight 2 --json --no-cache");
+  run = runPlan("--start 0 --goal 15 --time-half-life 0 --no-cache");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("time_half_life_s"), std::string::npos) << run.err;
+  // R2 however dear time is: it still answers a reachable goal (the time cost of eq. 11 refused it).
+  run = runPlan("--start 0 --goal 24 --algorithm mdp_r2 --time-half-life 1 --json --no-cache");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const nlohmann::json report = nlohmann::json::parse(run.out);
-  EXPECT_FALSE(report["worth_flying"].get<bool>());
-  EXPECT_TRUE(report["path"].empty());
-  EXPECT_NE(report["message"].get<std::string>().find("no plan worth flying"), std::string::npos);
+  EXPECT_TRUE(report["worth_flying"].get<bool>());
+  EXPECT_EQ(report["path"].front(), 0);
+  EXPECT_EQ(report["path"].back(), 24);
+  EXPECT_GT(report["predicted_success_probability"].get<double>(), 0.0);
 }
 
 TEST(PlanTool, EkfBeliefModelWithTheMarkerMap)

@@ -35,6 +35,8 @@ struct MissionSupervisorParams
   double reinit_heading_std_rad = 0.1;
   double final_settle_s = 2.0;
   double max_mission_time_s = 0.0;
+  /// A plan predicted to succeed below this is not flown (minSuccessRefusal); 0: every plan flies.
+  double min_success_probability = 0.0;
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
@@ -76,6 +78,11 @@ void visitFields(MissionSupervisorParams& p, Visitor& v)
           p.final_settle_s);
   v.field(param("max_mission_time_s", "s", "abort TIMEOUT beyond this flight time; 0 = no limit").nonNegative(),
           p.max_mission_time_s);
+  v.field(param("min_success_probability", "",
+                "refuse (NO_PLAN) a plan whose predicted success is below this; 0 = fly every plan")
+              .inRange(0.0, 1.0)
+              .cli("--min-success"),
+          p.min_success_probability);
   v.group("", p.follower);
 }
 
@@ -141,6 +148,9 @@ struct PlanReplyDecision
 };
 /// Decides on the status alone, never on the message.
 PlanReplyDecision decidePlanReply(PlannerStatus status);
+/// The minimum-success rule for a plan the planner answered: empty when it may fly, otherwise why not, naming
+/// min_success_probability and both numbers. Every driver (the executive, evaluate) applies it.
+std::string minSuccessRefusal(double predicted_success_probability, double min_success_probability);
 
 class MissionSupervisor
 {

@@ -20,7 +20,7 @@ enum class PlannerStatus
   BadStart,        ///< the start state is not a roadmap state
   BadGoal,         ///< the goal state is not a roadmap state
   Unreachable,     ///< no path of hops with p > 0 (A*: no hop path) leads to the goal
-  NotWorthFlying,  ///< R2's V(start) <= 0: every way to the goal costs more than it earns
+  NotWorthFlying,  ///< not sent by the planner (R2 answers every reachable goal); ends the mission as NoPlan
 };
 const char* toString(PlannerStatus status);
 /// The status of a number (srv/Plan.srv's constant); false when it is none of them.
@@ -34,6 +34,8 @@ struct PlanReply
   double path_success_probability = 0.0;
   double path_nominal_time_s = 0.0;
   double path_turn_time_s = 0.0;
+  double predicted_success_probability = 0.0;  ///< PlanResult's: what the min_success_probability rule compares
+  double predicted_time_s = 0.0;
   FlightPlan plan;  ///< states are the caller's (the reply carries ids only)
   /// Per state, following the policy: P(reach the goal) and the nominal time to it (reports).
   std::unordered_map<int, double> success_probability;

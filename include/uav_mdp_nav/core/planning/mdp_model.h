@@ -12,8 +12,11 @@ namespace core
 /// The reward paid on a hop's success outcome (docs/mdp.md explains each).
 enum class RewardKind
 {
-  R1GoalReached,      ///< eq. 10 as we read it: 1 on arriving at the goal, else 0. gamma = 1: V = P(reach goal)
-  R2TimePenalized,    ///< eq. 11 as we read it: [s' = g] - time_weight * T(s,s') / MaxT
+  R1GoalReached,  ///< eq. 10 as we read it: 1 on arriving at the goal, else 0. gamma = 1: V = P(reach goal)
+  /// R2, the planner's: 1 on arriving at the goal, every hop discounting what follows by exp(-lambda T(s,s')),
+  /// lambda = ln 2 / time_half_life_s. V = E[success * exp(-lambda T)] > 0 wherever the goal is reachable.
+  R2TimeDiscounted,
+  R2TimePenalized,    ///< eq. 11 as a cost: [s' = g] - time_weight * T(s,s') / MaxT (R1's tie-break; can be < 0)
   Eq10LiteralPerHop,  ///< eq. 10 read literally: 1 on every hop. Circling pays; kept to show it (not for planning)
   Eq11LiteralPerHop,  ///< eq. 11 read literally: MaxT - T(s,s') on every hop. Circling pays too
 };
@@ -22,9 +25,11 @@ const char* toString(RewardKind kind);
 /// The MDP's parameters. Defaults are the ones we plan with.
 struct MdpParams
 {
-  RewardKind reward = RewardKind::R2TimePenalized;
-  double time_weight = 0.5;  ///< R2 only: >= 0; 0 gives R1
-  double discount = 1.0;     ///< gamma of eq. 1, in (0, 1]
+  RewardKind reward = RewardKind::R2TimeDiscounted;
+  double time_weight = 0.5;  ///< R2TimePenalized only: >= 0; 0 gives R1
+  /// R2TimeDiscounted only, s, > 0: a route this much slower is worth half as much (lambda = ln 2 / this).
+  double time_half_life_s = 120.0;
+  double discount = 1.0;  ///< gamma of eq. 1, in (0, 1]
   /// MaxT of eq. 11 (R2's time normalizer), s, >= 0; 0: the graph's largest hop time. Set it to solve a derived
   /// graph (arrival_heading_mdp.h, whose hop times include turns) with the roadmap's own MaxT.
   double max_time_s = 0.0;
@@ -34,10 +39,18 @@ struct MdpParams
 
 /// The exact MDP of docs/mdp.md over a transition graph: states 0..N-1 and FAIL (= N); the goal and FAIL are
 /// terminal with value 0; at s != g the action "go to s'" (one per hop) reaches s' with p(s,s') and earns the
-/// success reward, or reaches FAIL with 1 - p and earns 0.
+/// success reward, re-attaches to the state of each miss with its probability (earning the goal's reward if that
+/// is the goal), or reaches FAIL with the rest and earns 0.
 class MdpModel
 {
 public:
+  /// A miss outcome of an action: the state it re-attaches to, with its probability and reward.
+  struct Miss
+  {
+    int next_state;
+    double probability;
+    double reward;
+  };
   /// One action "go to next_state"; actions of a state are sorted by next_state (the tie-break order).
   struct Action
   {
@@ -45,6 +58,8 @@ public:
     double success_probability;
     double nominal_time_s;
     double success_reward;
+    double discount;  ///< what the value after the hop is multiplied by: gamma (R2TimeDiscounted: * exp(-lambda T))
+    std::vector<Miss> misses;
   };
 
   /// Builds the model; throws std::invalid_argument naming the bad edge, field or goal.
@@ -64,14 +79,18 @@ public:
   bool goalReachable(int state) const { return goal_reachable_[state] != 0; }
 
   /// Expected return of taking `action` and then collecting `value` (eq. 1's sum): FAIL and its reward are 0, so
-  /// Q = p (R + gamma V(s')). A zero-probability hop is worth 0 whatever V(s') is (even infinite).
+  /// Q = p (R + d V(s')) + sum over misses of p_m (R_m + d V(m)). A zero-probability outcome is worth 0 whatever
+  /// the value after it is (even infinite).
   double actionValue(const Action& action, const std::vector<double>& value) const
   {
-    if (action.success_probability <= 0.0)
+    double q = action.success_probability > 0.0
+                   ? action.success_probability * (action.success_reward + action.discount * value[action.next_state])
+                   : 0.0;
+    for (const Miss& miss : action.misses)
     {
-      return 0.0;
+      q += miss.probability > 0.0 ? miss.probability * (miss.reward + action.discount * value[miss.next_state]) : 0.0;
     }
-    return action.success_probability * (action.success_reward + params_.discount * value[action.next_state]);
+    return q;
   }
 
   /// Index of the action of `state` that goes to `next_state`, or -1.
@@ -79,6 +98,8 @@ public:
 
 private:
   double successReward(int next_state, double nominal_time_s) const;
+  double missReward(int next_state, double nominal_time_s) const;
+  double actionDiscount(double nominal_time_s) const;
 
   int num_states_;
   int goal_;

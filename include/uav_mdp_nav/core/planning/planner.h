@@ -1,7 +1,8 @@
 #pragma once
 
 // The planning facade over an estimated roadmap: A* (the paper's baseline), MDP-R1 and MDP-R2 (Sec. II-A, III-A,
-// eqs. 1-2, 10-11 as made exact in docs/mdp.md), answering in roadmap ids.
+// eqs. 1-2, 10-11 as made exact in docs/mdp.md), answering in roadmap ids. The three share one clock: the hops'
+// times and the turns in place (and the final alignment), so their predicted success and time compare.
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -23,9 +24,9 @@ namespace core
 {
 enum class PlanningAlgorithm
 {
-  Astar,  ///< least nominal time, ignoring p (Table I's baseline)
-  MdpR1,  ///< policy iteration with R1: the largest probability of reaching the goal
-  MdpR2,  ///< policy iteration with R2: probability traded against time (time_weight)
+  Astar,  ///< least nominal hop + turn time, ignoring p (Table I's baseline on the MDPs' clock)
+  MdpR1,  ///< policy iteration with R1: the largest probability of reaching the goal, then the least time
+  MdpR2,  ///< policy iteration with R2: the largest E[success * exp(-lambda T)] (time_half_life_s)
 };
 const char* toString(PlanningAlgorithm algorithm);
 /// Parses "astar" / "mdp_r1" / "mdp_r2"; false on anything else.
@@ -40,14 +41,15 @@ public:
 
 struct PlannerParams
 {
-  /// R2's weight of eq. 11 (MdpParams::time_weight), >= 0. 0.1, not MdpParams' 0.5: every hop costs up to the
-  /// weight, and with 0.5 no 5-8 hop route of paper_room is worth flying (V2 <= 0 from every start).
-  double time_weight = 0.1;
+  /// R2's time half-life, s (MdpParams::time_half_life_s, > 0): a route this much slower must be twice as likely
+  /// to arrive to be preferred. The default's evidence is in docs/mdp.md ("Choosing the half-life").
+  double time_half_life_s = 120.0;
   double max_linear_speed_mps = 0.4;  ///< A*'s heuristic: Euclidean distance / this (a lower bound on time)
   PolicyIterationOptions policy_iteration;
-  /// Price the turn in place at every state into the MDPs' time (arrival_heading_mdp.h): R2 trades it against
-  /// safety, R1 breaks its ties with it, policy_time_to_goal_s counts it. false: the hops' times only (the paper's
-  /// T of eq. 11). A* stays the paper's baseline either way: least hop time.
+  /// Plan on the arrival-heading graph (arrival_heading_mdp.h): the turn in place at every state is timed and its
+  /// risk (PhaseRisks::turn) priced by its size; R2 trades it against safety, R1 breaks its ties with it, A*
+  /// minimises hop + turn time. false: the hops' times only (the paper's T of eq. 11) and every turn's risk that of
+  /// an unknown heading (the worst bin).
   bool price_turns = true;
   ControllerParams controller;  ///< what the turns are timed with: the hops' controller (the estimator's)
   double control_dt_s = 0.05;   ///< its control step, s
@@ -60,13 +62,15 @@ struct PlannerParams
 template <typename Visitor>
 void visitFields(PlannerParams& p, Visitor& v)
 {
-  v.field(param("time_weight", "", "R2's time weight of eq. 11 (0 = R1); each hop costs up to this")
-              .nonNegative()
-              .cli("--time-weight"),
-          p.time_weight);
+  v.field(param("time_half_life_s", "s",
+                "R2's time half-life: it maximises E[success * 2^(-T / this)], so a route this much slower "
+                "must be twice as likely to arrive")
+              .positive()
+              .cli("--time-half-life"),
+          p.time_half_life_s);
   v.field(param("price_turns", "",
-                "the MDPs' time includes the turn in place at every state (false: the hops' "
-                "times alone, the paper's T)"),
+                "A* and the MDPs time the turn in place at every state and price its risk by its size "
+                "(false: the hops' times alone, the paper's T)"),
           p.price_turns);
 }
 
@@ -76,8 +80,9 @@ struct PlanResult
   PlanningAlgorithm algorithm = PlanningAlgorithm::Astar;
   int start_id = -1;
   int goal_id = -1;
-  /// False only for R2 when V(start) <= 0: every way to the goal costs more than it earns, so R2's optimum is the
-  /// cheapest way to *fail* (docs/mdp.md, caveat). Then path and policy are empty and `message` says so.
+  /// True for every reachable goal (R2's value is > 0 wherever the goal is reachable, docs/mdp.md); false only
+  /// for a plan a caller refuses (mission_simulation's and the executive's min_success_probability), with an
+  /// empty path and `message` saying why.
   bool worth_flying = true;
   std::string message;
 
@@ -94,8 +99,10 @@ struct PlanResult
   std::vector<int> policy_next;
   /// Per policy state: V(s) for the MDPs; the least nominal time to the goal (s) for A* (+inf where none).
   std::vector<double> policy_values;
-  /// Per policy state, following the policy (policyOutcomes): P(reach the goal) and the nominal time to it (s,
-  /// +inf where it never arrives). What the executive reports as predicted success and time left.
+  /// Per policy state, following the policy with every outcome (arrive, miss and re-attach, fail; the turns' and
+  /// the final alignment's risks): P(reach the goal) and E[time to it | reached] (s, +inf where it never arrives).
+  /// On the route's states with the heading it arrives with, elsewhere with the heading unknown. What the
+  /// executive reports as predicted success and time left.
   std::vector<double> policy_success_probability;
   std::vector<double> policy_time_to_goal_s;
   /// Per policy state: the noise-free time of its hop to policy_next (NaN: none), and of the turn in place
@@ -106,6 +113,8 @@ struct PlanResult
   /// What the plan sells: P(the mission reaches the goal and settles), following the policy from the start with
   /// every phase the planner models. What evaluate compares with the measured success.
   double predicted_success_probability = 0.0;
+  /// E[time to the goal | it is reached] from the start, s: hops, turns in place and the final alignment.
+  double predicted_time_s = 0.0;
   double value_at_start = 0.0;  ///< V(start); for A*, the path's nominal time
   double solve_time_s = 0.0;
   int iterations = 0;  ///< policy improvements (MDP) or expanded states (A*)
@@ -122,9 +131,11 @@ public:
 
   /// Throws PlanningError naming the id when start or goal is not a state, or the goal cannot be reached (A*: no
   /// hop path; MDP: no path of hops with p > 0). start_heading_rad: the drone's heading at the start (prices the
-  /// first turn); NaN: unknown, the first turn is free.
+  /// first turn); NaN: unknown, the first turn is free. goal_heading_rad: the heading asked for at the goal (its
+  /// final turn is timed and priced); NaN: the last hop's.
   PlanResult plan(int start_id, int goal_id, PlanningAlgorithm algorithm,
-                  double start_heading_rad = std::numeric_limits<double>::quiet_NaN()) const;
+                  double start_heading_rad = std::numeric_limits<double>::quiet_NaN(),
+                  double goal_heading_rad = std::numeric_limits<double>::quiet_NaN()) const;
 
   /// The MDP solved for `algorithm` (R1 or R2) and goal, e.g. for mdp_json.h. Throws PlanningError for an
   /// unknown goal, std::invalid_argument for A* (it has no MDP).
@@ -143,11 +154,22 @@ public:
 
 private:
   int indexOrThrow(int id, const char* role) const;
-  PlanResult planAstar(int start, int goal, double start_heading_rad) const;
-  PlanResult planMdp(int start, int goal, PlanningAlgorithm algorithm, double start_heading_rad) const;
-  MdpSolution solve(const TransitionGraph& graph, int goal, PlanningAlgorithm algorithm, double max_time_s) const;
+  ArrivalHeadingGraph arrivalHeadingGraph(int start, int goal, double start_heading_rad, double goal_heading_rad) const;
+  PlanResult planAstar(int start, int goal, double start_heading_rad, double goal_heading_rad) const;
+  PlanResult planMdp(int start, int goal, PlanningAlgorithm algorithm, double start_heading_rad,
+                     double goal_heading_rad) const;
+  MdpParams mdpParams(PlanningAlgorithm algorithm) const;
+  MdpSolution solve(const TransitionGraph& graph, int goal, PlanningAlgorithm algorithm) const;
+  /// graph_.graph priced for a heading unknown at every state (the NaN turn's risk) and for the final alignment
+  /// into `goal` (heading goal_heading_rad, NaN: the hop's).
+  TransitionGraph unknownHeadingGraph(int goal, double goal_heading_rad) const;
   void fillPath(const std::vector<int>& index_path, double start_heading_rad, PlanResult* result) const;
-  void fillPolicy(const Policy& policy, int goal, const std::vector<double>& values, PlanResult* result) const;
+  void fillPolicy(const TransitionGraph& graph, const Policy& policy, int goal, const std::vector<double>& values,
+                  PlanResult* result) const;
+  /// predicted_success_probability and predicted_time_s from the start, and the per-state outcomes on the
+  /// route's states, evaluating the flown per-state policy on the arrival-heading graph with every outcome.
+  void fillPrediction(const Policy& policy, int start, const std::vector<int>& route,
+                      const ArrivalHeadingGraph* derived, PlanResult* result) const;
 
   Roadmap roadmap_;
   std::vector<HopEstimate> estimates_;

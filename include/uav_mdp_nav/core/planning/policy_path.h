@@ -48,20 +48,22 @@ double pathExpectedSuccessfulTime(const TransitionGraph& graph, const std::vecto
 /// What following a policy promises from every state (the executive's feedback: predicted success, time left).
 struct PolicyOutcomes
 {
-  /// P(reach the goal) from each state following the policy, a failed hop ending the flight: the product of the
-  /// hops' p along the policy's path (1 at the goal; 0 where the policy has no action or loops).
+  /// P(reach the goal) from each state following the policy over every outcome of its hops: arrive, a miss
+  /// re-attached to a state from where the policy goes on, or FAIL (1 at the goal; 0 where the policy has no
+  /// action or loops). Without misses: the product of the hops' p along the policy's path.
   std::vector<double> success_probability;
-  /// Nominal time to the goal along the policy's path, s (0 at the goal; +inf where it never reaches it): the
-  /// hops' times plus, with a turn-time function, the turns in place between them (not the first one, whose
-  /// heading is the drone's).
+  /// E[time to the goal | it is reached], s (0 at the goal; +inf where it never is): the hops' times plus, with a
+  /// turn-time function, the turns in place between hops that arrived (not the first one, whose heading is the
+  /// drone's, nor one after a miss, whose heading it does not know). Without misses: the path's time.
   std::vector<double> time_to_goal_s;
 };
 
 /// The turn in place at `via` between the hops from -> via and via -> to, s.
 using TurnTimeFn = std::function<double(int from, int via, int to)>;
 
-/// PolicyOutcomes for every state of `graph` (policy.size() must equal graph.num_states). Each state's value is
-/// built from its successor's in one pass (memoised), so a loop of the policy is detected, not followed forever.
+/// PolicyOutcomes for every state of `graph` (policy.size() must equal graph.num_states), by sweeps in
+/// successors-first order to 1e-13 (one exact sweep without misses); a loop of the policy is worth 0, not followed
+/// forever.
 /// Throws std::invalid_argument when the sizes differ, the goal is not a state, or a policy hop is not an edge.
 PolicyOutcomes policyOutcomes(const TransitionGraph& graph, const Policy& policy, int goal,
                               const TurnTimeFn& turn_time_s = {});

@@ -38,7 +38,9 @@ private:
 struct RoadmapTransitionGraph
 {
   StateIndex index;
-  TransitionGraph graph;  ///< over indices; p = HopEstimate::probability, T = HopEstimate::nominal_time_s
+  /// Over indices; p = HopEstimate::probability, T = HopEstimate::nominal_time_s, a miss per re-attachment state
+  /// (HopEstimate::reattached, count / samples).
+  TransitionGraph graph;
   /// Hops left out because their noise-free flight never arrives (nominal time +inf): they are no action.
   std::vector<HopEstimate> unflyable_hops;
 };
