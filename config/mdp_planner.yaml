@@ -80,7 +80,7 @@ noise_mode: per_step          # per_step (eq. 3: a draw every step) | per_rollou
 # key). Its max_linear_speed_mps is also A*'s heuristic speed.
 
 # --- the MDP
-time_half_life_s: 120.0       # R2's time half-life, s (> 0): R2 maximises E[success * 2^(-T / this)], so a route
+time_half_life_s: 240.0       # R2's time half-life, s (> 0): R2 maximises E[success * 2^(-T / this)], so a route
                               # this much slower must be twice as likely to arrive. Never refuses a reachable goal
                               # (docs/mdp.md, "Choosing the half-life")
 price_turns: true             # A* and the MDPs time the turn in place at every state (with the controller above)

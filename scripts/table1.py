@@ -81,7 +81,7 @@ def main():
     parser.add_argument("--plan", default=default_plan_binary(), help="the plan tool")
     parser.add_argument("--samples", type=int, default=5000, help="rollouts per hop (>= 200)")
     parser.add_argument("--seeds", default="1,2,3", help="estimator seeds; the table shows the first")
-    parser.add_argument("--time-half-life", type=float, default=120.0, help="R2's time half-life, s")
+    parser.add_argument("--time-half-life", type=float, default=240.0, help="R2's time half-life, s")
     # The belief error: pessimistic about the EKF (RMSE 3.6 cm, but NEES ~17 and a detector range bias that
     # persists while the same markers are in view), hence above the planning default of 0.05 m / 1 s.
     parser.add_argument("--belief-position-std", type=float, default=0.08)

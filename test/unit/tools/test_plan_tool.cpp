@@ -90,7 +90,7 @@ TEST(PlanTool, WritesTransitionsAndTheMdp)
   EXPECT_EQ(mdp["schema"], "uav_mdp_nav/mdp");
   EXPECT_EQ(mdp["num_states"].get<int>(), 29);             // 28 states + FAIL
   EXPECT_EQ(mdp["reward"]["name"], "R2_time_discounted");  // R2 as the planner solves it
-  EXPECT_EQ(mdp["reward"]["time_half_life_s"].get<double>(), 120.0);
+  EXPECT_EQ(mdp["reward"]["time_half_life_s"].get<double>(), 240.0);
   std::ifstream roadmap_file(dir + "/rm.yaml");
   const std::string text((std::istreambuf_iterator<char>(roadmap_file)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("transitions:"), std::string::npos);

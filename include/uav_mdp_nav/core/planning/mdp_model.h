@@ -28,7 +28,7 @@ struct MdpParams
   RewardKind reward = RewardKind::R2TimeDiscounted;
   double time_weight = 0.5;  ///< R2TimePenalized only: >= 0; 0 gives R1
   /// R2TimeDiscounted only, s, > 0: a route this much slower is worth half as much (lambda = ln 2 / this).
-  double time_half_life_s = 120.0;
+  double time_half_life_s = 240.0;
   double discount = 1.0;  ///< gamma of eq. 1, in (0, 1]
   /// MaxT of eq. 11 (R2's time normalizer), s, >= 0; 0: the graph's largest hop time. Set it to solve a derived
   /// graph (arrival_heading_mdp.h, whose hop times include turns) with the roadmap's own MaxT.

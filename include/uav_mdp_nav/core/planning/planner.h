@@ -43,7 +43,7 @@ struct PlannerParams
 {
   /// R2's time half-life, s (MdpParams::time_half_life_s, > 0): a route this much slower must be twice as likely
   /// to arrive to be preferred. The default's evidence is in docs/mdp.md ("Choosing the half-life").
-  double time_half_life_s = 120.0;
+  double time_half_life_s = 240.0;
   double max_linear_speed_mps = 0.4;  ///< A*'s heuristic: Euclidean distance / this (a lower bound on time)
   PolicyIterationOptions policy_iteration;
   /// Plan on the arrival-heading graph (arrival_heading_mdp.h): the turn in place at every state is timed and its
