@@ -217,20 +217,12 @@ void BM_PlanRandomRoadmap(benchmark::State& state)
   RandomGeometricGraphParams graph_params;
   graph_params.num_states = static_cast<int>(state.range(0));
   const GeometricGraph random = makeRandomGeometricGraph(graph_params);
-  Roadmap roadmap;
+  const Roadmap roadmap = roadmapOf(random);
   std::vector<HopEstimate> estimates;
-  for (int s = 0; s < random.graph.num_states; ++s)
-  {
-    roadmap.addNode(s, random.positions[s].x(), random.positions[s].y());
-  }
   for (int s = 0; s < random.graph.num_states; ++s)
   {
     for (const TransitionEdge& edge : random.graph.out_edges[s])
     {
-      if (s < edge.to)
-      {
-        roadmap.addEdge(s, edge.to);
-      }
       HopEstimate e;
       e.from = s;
       e.to = edge.to;

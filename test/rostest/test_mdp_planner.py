@@ -78,13 +78,16 @@ class MdpPlannerTest(unittest.TestCase):
         for algorithm in ("astar", "mdp_r1", "mdp_r2"):
             answers[algorithm] = self.plan(10, 14, algorithm)
             self.check_plan(answers[algorithm], 10, 14)
-        # R1 maximises the success probability; A* minimises the nominal time.
-        self.assertGreaterEqual(answers["mdp_r1"].path_success_probability,
-                                answers["astar"].path_success_probability - 1e-12)
-        self.assertGreaterEqual(answers["mdp_r1"].path_success_probability,
-                                answers["mdp_r2"].path_success_probability - 1e-12)
-        self.assertLessEqual(answers["astar"].path_nominal_time_s, answers["mdp_r1"].path_nominal_time_s + 1e-9)
-        self.assertAlmostEqual(answers["mdp_r1"].value, answers["mdp_r1"].path_success_probability, places=9)
+        # R1 maximises the success probability; A* minimises the hop + turn time; on that one clock R2 lies
+        # between them in both (docs/mdp.md).
+        astar, r1, r2 = answers["astar"], answers["mdp_r1"], answers["mdp_r2"]
+        self.assertGreaterEqual(r1.path_success_probability, astar.path_success_probability - 1e-12)
+        self.assertGreaterEqual(r1.path_success_probability, r2.path_success_probability - 1e-12)
+        self.assertLessEqual(astar.predicted_time_s, r2.predicted_time_s + 1e-9)
+        self.assertLessEqual(r2.predicted_time_s, r1.predicted_time_s + 1e-9)
+        self.assertGreaterEqual(r2.predicted_success_probability, astar.predicted_success_probability - 1e-12)
+        self.assertLessEqual(r2.predicted_success_probability, r1.predicted_success_probability + 1e-12)
+        self.assertAlmostEqual(r1.value, r1.path_success_probability, places=9)
 
     def test_turns_in_place_are_priced(self):
         unknown = self.plan(0, 15, "mdp_r2")

@@ -58,5 +58,25 @@ GeometricGraph makeRandomGeometricGraph(const RandomGeometricGraphParams& params
   return result;
 }
 
+Roadmap roadmapOf(const GeometricGraph& graph)
+{
+  Roadmap roadmap;
+  for (int s = 0; s < graph.graph.num_states; ++s)
+  {
+    roadmap.addNode(s, graph.positions[s].x(), graph.positions[s].y());
+  }
+  for (int s = 0; s < graph.graph.num_states; ++s)
+  {
+    for (const TransitionEdge& edge : graph.graph.out_edges[s])
+    {
+      if (s < edge.to)
+      {
+        roadmap.addEdge(s, edge.to);
+      }
+    }
+  }
+  return roadmap;
+}
+
 }  // namespace core
 }  // namespace uav_mdp_nav

@@ -26,30 +26,22 @@ struct RandomWorld
   std::vector<HopEstimate> estimates;
   PhaseRisks risks;
 
-  RandomWorld(std::uint64_t seed, double miss_share)
+  RandomWorld(std::uint64_t seed, double miss_share) : RandomWorld(randomGraph(seed), seed, miss_share) {}
+
+  static GeometricGraph randomGraph(std::uint64_t seed)
   {
     RandomGeometricGraphParams params;
     params.num_states = 30;
     params.mean_out_degree = 5.0;
     params.max_risk_per_m = 0.3;
     params.seed = seed;
-    const GeometricGraph random = makeRandomGeometricGraph(params);
+    return makeRandomGeometricGraph(params);
+  }
+
+  RandomWorld(const GeometricGraph& random, std::uint64_t seed, double miss_share) : roadmap(roadmapOf(random))
+  {
     std::mt19937_64 rng(seed * 7919 + 3);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
-    for (int s = 0; s < random.graph.num_states; ++s)
-    {
-      roadmap.addNode(s, random.positions[s].x(), random.positions[s].y());
-    }
-    for (int s = 0; s < random.graph.num_states; ++s)
-    {
-      for (const TransitionEdge& edge : random.graph.out_edges[s])
-      {
-        if (s < edge.to)
-        {
-          roadmap.addEdge(s, edge.to);
-        }
-      }
-    }
     constexpr int kSamples = 1000;
     for (int s = 0; s < random.graph.num_states; ++s)
     {

@@ -23,6 +23,8 @@ core::PlanResult pathFourSevenNine()
   result.path = {4, 7, 9};
   result.hop_probabilities = {0.9, 0.5};
   result.path_success_probability = 0.45;
+  result.predicted_success_probability = 0.42;  // every outcome: below the hops' product (a turn's risk)
+  result.predicted_time_s = 13.0;
   result.path_nominal_time_s = 12.5;
   result.policy_states = {4, 7, 9};
   result.policy_next = {7, 9, -1};
@@ -125,6 +127,8 @@ TEST(PlanConversions, AReplyBecomesTheSupervisorsPlanWithEachPolicyHopsTimes)
   EXPECT_EQ(reply.status, core::PlannerStatus::Ok);
   EXPECT_EQ(reply.path, (std::vector<int>{4, 7, 9}));
   EXPECT_EQ(reply.path_success_probability, 0.45);
+  EXPECT_EQ(reply.predicted_success_probability, 0.42);  // what min_success_probability compares
+  EXPECT_EQ(reply.predicted_time_s, 13.0);
   EXPECT_EQ(reply.plan.next_state.at(4), 7);
   EXPECT_EQ(reply.plan.next_state.at(9), -1);
   EXPECT_EQ(reply.plan.hop_nominal_time_s.at(core::hopKey(4, 7)), 5.0);

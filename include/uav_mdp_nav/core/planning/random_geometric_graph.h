@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "uav_mdp_nav/core/planning/transition_graph.h"
+#include "uav_mdp_nav/core/roadmap/roadmap.h"
 
 namespace uav_mdp_nav
 {
@@ -32,6 +33,9 @@ struct GeometricGraph
 /// Builds one; every hop's nominal time is >= distance / speed_mps, so distance / speed_mps is an admissible and
 /// consistent A* heuristic.
 GeometricGraph makeRandomGeometricGraph(const RandomGeometricGraphParams& params);
+
+/// Its states as roadmap nodes 0..N-1 at their positions, and an edge per linked pair (for the Planner).
+Roadmap roadmapOf(const GeometricGraph& graph);
 
 }  // namespace core
 }  // namespace uav_mdp_nav
