@@ -243,3 +243,64 @@ TEST(PlannerTurnPricing, EachPolicyHopCarriesItsNominalTimeAndTheTurnBeforeIt)
   EXPECT_NEAR(plan.policy_turn_time_s[at(1)], turns.seconds(0.0, M_PI), 1e-9);
   EXPECT_GT(plan.policy_turn_time_s[at(1)], plan.policy_turn_time_s[at(5)] + 1.0);
 }
+
+TEST(PlannerPhaseRisks, ATurnRiskSteersR1AndTheFinalAlignmentAndMissesArePredicted)
+{
+  const TwoRoutes risky_straight(1.0, 0.9);  // zigzag 1.0 * 1.0, straight 0.9 * 0.9 = 0.81
+  PhaseRisks risks;
+  risks.turn = PhaseRiskTable(6);
+  PhaseRiskCell sharp;  // |turn| >= 60 degrees at 2 fails one in five
+  sharp.samples = 100;
+  sharp.successes = 80;
+  sharp.collisions = 20;
+  for (int bin = 2; bin < 6; ++bin)
+  {
+    risks.turn.set(2, bin, sharp);
+  }
+  const PlanResult r1 = Planner(risky_straight.roadmap, risky_straight.estimates, PlannerParams{}, risks)
+                            .plan(1, 9, PlanningAlgorithm::MdpR1, 0.0);
+  EXPECT_EQ(r1.path, (std::vector<int>{1, 5, 9}));  // the zigzag's 90-degree turn at 2 sells 0.8 < 0.81
+  EXPECT_NEAR(r1.predicted_success_probability, 0.81, 1e-12);
+  EXPECT_NEAR(r1.value_at_start, 0.81, 1e-12);
+
+  // The final alignment at 9: 0.95 straight on, 0.5 for any turn of 30 degrees or more to a requested heading.
+  risks.final_align = PhaseRiskTable(6);
+  PhaseRiskCell settle;
+  settle.samples = 100;
+  settle.successes = 95;
+  settle.timeouts = 5;
+  risks.final_align.set(9, 0, settle);
+  settle.successes = 50;
+  settle.timeouts = 50;
+  for (int bin = 1; bin < 6; ++bin)  // the zigzag's arrival needs 135 degrees: no cheaper
+  {
+    risks.final_align.set(9, bin, settle);
+  }
+  const Planner aligned(risky_straight.roadmap, risky_straight.estimates, PlannerParams{}, risks);
+  const PlanResult last_heading = aligned.plan(1, 9, PlanningAlgorithm::MdpR1, 0.0);
+  EXPECT_NEAR(last_heading.predicted_success_probability, 0.81 * 0.95, 1e-12);
+  const PlanResult quarter_turn = aligned.plan(1, 9, PlanningAlgorithm::MdpR1, 0.0, M_PI / 2);
+  EXPECT_EQ(quarter_turn.path, (std::vector<int>{1, 5, 9}));
+  EXPECT_NEAR(quarter_turn.predicted_success_probability, 0.81 * 0.5, 1e-12);
+  const TurnTimeTable turns(PlannerParams{}.controller, PlannerParams{}.control_dt_s);
+  EXPECT_NEAR(quarter_turn.predicted_time_s - last_heading.predicted_time_s, turns.seconds(0.0, M_PI / 2), 1e-9);
+
+  // A miss of 1 -> 5 re-attached at 1 is not a failure: the policy flies 1 -> 5 again from there.
+  TwoRoutes missing(1.0, 0.9);
+  for (HopEstimate& e : missing.estimates)
+  {
+    if (e.from == 1 && e.to == 5)
+    {
+      e.successes = 800;
+      e.misses = 100;
+      e.probability = 0.8;
+      e.reattached = {{1, 100}};
+    }
+  }
+  const PlanResult with_miss =
+      Planner(missing.roadmap, missing.estimates, PlannerParams{}, risks).plan(1, 9, PlanningAlgorithm::MdpR1, 0.0);
+  ASSERT_EQ(with_miss.path, (std::vector<int>{1, 5, 9}));
+  // From (1, heading unknown) the worst turn bin at 1 is 1: P = 0.8 / (1 - 0.1) of the rest, not 0.8 of it.
+  EXPECT_NEAR(with_miss.predicted_success_probability, (0.8 + 0.1 * 0.8 / 0.9) * 0.9 * 0.95, 1e-9);
+  EXPECT_GT(with_miss.predicted_success_probability, with_miss.path_success_probability * 0.95);
+}
