@@ -172,6 +172,25 @@ TEST(EvaluateTool, AFaultingRunIsCountedWithItsReasonAndTheOthersAreKept)
   EXPECT_GE(r1["successes"].get<int>(), 7);  // the other nine flew
 }
 
+TEST(EvaluateTool, APlanBelowMinSuccessIsNotFlownAndSaysWhy)
+{
+  // The executive's min_success_probability: a plan predicted below it is refused naming the option and both
+  // numbers, as mission_executive would end the mission NO_PLAN; one at or above it flies.
+  const ToolRun run = runEvaluate(
+      "--start 10 --goal 14 --runs 2 --algorithms mdp_r1 --noise high --min-success 0.9999 "
+      "--quiet");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json r1 = nlohmann::json::parse(run.out)["mdp_r1"];
+  ASSERT_LT(r1["predicted_success_probability"].get<double>(), 0.9999) << r1.dump();
+  EXPECT_FALSE(r1["worth_flying"].get<bool>());
+  EXPECT_EQ(r1["runs"].get<int>(), 0);
+  EXPECT_NE(r1["message"].get<std::string>().find("below min_success_probability 0.9999"), std::string::npos)
+      << r1["message"];
+  const ToolRun bad = runEvaluate("--start 10 --goal 14 --min-success 1.5");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("min_success_probability"), std::string::npos) << bad.err;
+}
+
 // One mission recorded step by step: a row per 0.05 s for each algorithm, time rising, the truth starting at the
 // start state, and the phases the follower goes through.
 TEST(EvaluateTool, ATrajectoryRunIsRecordedStepByStep)
