@@ -81,8 +81,7 @@ struct PlanResult
   int start_id = -1;
   int goal_id = -1;
   /// True for every reachable goal (R2's value is > 0 wherever the goal is reachable, docs/mdp.md); false only
-  /// for a plan a caller refuses (mission_simulation's and the executive's min_success_probability), with an
-  /// empty path and `message` saying why.
+  /// for a plan a caller refuses (evaluate under the supervisor's min_success_probability); `message` says why.
   bool worth_flying = true;
   std::string message;
 
@@ -97,7 +96,7 @@ struct PlanResult
   /// A*: the least-time tree to the goal, agreeing with the A* path on its states.
   std::vector<int> policy_states;
   std::vector<int> policy_next;
-  /// Per policy state: V(s) for the MDPs; the least nominal time to the goal (s) for A* (+inf where none).
+  /// Per policy state: V(s) for the MDPs; for A* the least hop time to the goal (s; +inf where none).
   std::vector<double> policy_values;
   /// Per policy state, following the policy with every outcome (arrive, miss and re-attach, fail; the turns' and
   /// the final alignment's risks): P(reach the goal) and E[time to it | reached] (s, +inf where it never arrives).
@@ -115,7 +114,7 @@ struct PlanResult
   double predicted_success_probability = 0.0;
   /// E[time to the goal | it is reached] from the start, s: hops, turns in place and the final alignment.
   double predicted_time_s = 0.0;
-  double value_at_start = 0.0;  ///< V(start); for A*, the path's nominal time
+  double value_at_start = 0.0;  ///< V(start); for A*, the route's hop + turn time (hop time alone without price_turns)
   double solve_time_s = 0.0;
   int iterations = 0;  ///< policy improvements (MDP) or expanded states (A*)
 };
