@@ -71,6 +71,7 @@ set(UAV_CORE_SOURCES
   # localization
   src/core/localization/aruco_detector.cpp
   src/core/localization/camera_renderer.cpp
+  src/core/localization/detector_error.cpp
   src/core/localization/ekf.cpp
   src/core/localization/ideal_observation_sampler.cpp
   src/core/localization/ideal_observations.cpp

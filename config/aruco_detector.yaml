@@ -20,16 +20,20 @@ threshold_window_step_px: 10
 subpixel_corners: true
 corner_refinement_window_px: 3
 
-# Covariance R of eq. 6 attached to each observation: std_range = eta_range_per_m * range + eta_range_per_rad *
-# |incidence| + sigma_range_m, std_bearing = eta_bearing_per_m * range + eta_bearing_per_rad * |incidence| +
-# sigma_bearing_rad (all >= 0, the sigmas > 0). Set wider than the detector's measured error, which is a bias that
-# stays the same from frame to frame (docs/localization_notes.md).
-eta_range_per_m: 0.02       # unitless (m per m of range)
-eta_range_per_rad: 0.03     # m per rad of incidence
-sigma_range_m: 0.01         # m
-eta_bearing_per_m: 0.001    # rad per m of range
-eta_bearing_per_rad: 0.002  # unitless (rad per rad of incidence)
-sigma_bearing_rad: 0.004    # rad
+# Covariance R of eq. 6 attached to each observation, fitted to the rendered camera + detector (localization_eval
+# --detector-error, docs/localization_notes.md): std_range = eta_range_per_m2 * range^2 + eta_range_per_m * range +
+# eta_range_per_rad * |incidence| + sigma_range_m, std_bearing = eta_bearing_per_m * range + eta_bearing_per_rad *
+# |incidence| + sigma_bearing_rad (all >= 0, the sigmas > 0), then R multiplied by correlated_frames (>= 1): the
+# detector's error stays from frame to frame while the same marker is in view, so that many consecutive frames carry
+# one frame's information. The same R drives the ideal-observation sampler (rollouts, evaluate, sim camera).
+eta_range_per_m2: 0.0052    # 1/m (m per m^2 of range)
+eta_range_per_m: 0.0        # unitless (m per m of range)
+eta_range_per_rad: 0.019    # m per rad of incidence
+sigma_range_m: 0.002        # m
+eta_bearing_per_m: 0.0      # rad per m of range
+eta_bearing_per_rad: 0.0003 # unitless (rad per rad of incidence)
+sigma_bearing_rad: 0.0005   # rad
+correlated_frames: 3.0      # frames
 
 # Period of the INFO line with the per-frame processing time (median, p99) (s of wall time, > 0).
 stats_period_s: 30.0

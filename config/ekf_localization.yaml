@@ -20,6 +20,14 @@ sigma_w: 0.0141
 noise_mode: per_step
 # Mahalanobis gate on each innovation: chi-square quantile with 2 dof (> 0; 9.21 = 99%). Larger ones are outliers.
 gate_chi2: 9.21
+# Re-localization: when the gated corrections outnumber the accepted ones by relocalize_after_gated (each gated one
+# +1, each accepted one -1, never below 0; >= 0, 0 = never) and come from at least relocalize_min_markers distinct
+# markers (>= 1), the estimate is taken to be lost rather than the markers wrong, and the covariance is multiplied by
+# relocalize_inflation (>= 1) so that the next observations pull it back. A filter that a few markers hold on a wrong
+# pose while the others are gated is not locked there; one wrong marker, however often seen, cannot trigger it.
+relocalize_after_gated: 10
+relocalize_min_markers: 2
+relocalize_inflation: 4.0
 # An input stamped earlier than the filter's time by more than this is stale and dropped with a warning (s, >= 0);
 # within it, an observation is fused at the filter's time.
 stale_tolerance_s: 0.1

@@ -92,12 +92,14 @@ floor_grey: 100
 # (m, >= 0).
 occlusion_margin_m: 0.1
 # Ideal observations only (publish_ideal_observations): markers farther than this are not observed (m, > 0), and
-# the eq. 6 noise they are sampled with (std = eta_d * range + eta_phi * |incidence| + sigma; see
+# the eq. 6 noise they are sampled with: the detector's model, R included correlated_frames (see
 # config/aruco_detector.yaml for the meaning of each).
 max_range_m: 4.0
-eta_range_per_m: 0.02
-eta_range_per_rad: 0.03
-sigma_range_m: 0.01
-eta_bearing_per_m: 0.001
-eta_bearing_per_rad: 0.002
-sigma_bearing_rad: 0.004
+eta_range_per_m2: 0.0052
+eta_range_per_m: 0.0
+eta_range_per_rad: 0.019
+sigma_range_m: 0.002
+eta_bearing_per_m: 0.0
+eta_bearing_per_rad: 0.0003
+sigma_bearing_rad: 0.0005
+correlated_frames: 3.0

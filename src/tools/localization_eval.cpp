@@ -1,5 +1,6 @@
 // localization_eval: simulator -> camera renderer -> ArUco detector -> EKF along a scripted closed-loop flight in a
 // room with markers, without ROS. Prints error, consistency and detector-timing statistics as JSON.
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <optional>
@@ -9,10 +10,66 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "uav_mdp_nav/core/localization/detector_error.h"
 #include "uav_mdp_nav/core/map/line_of_sight.h"
 #include "uav_mdp_nav/core/localization/localization_flight.h"
 #include "uav_mdp_nav/core/localization/marker_map.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
+
+namespace
+{
+/// --detector-error: the detector's error on rendered frames at known poses, and the fit of eq. 6's range model.
+nlohmann::json detectorErrorSummary(const uav_mdp_nav::core::CameraRendererParams& renderer)
+{
+  uav_mdp_nav::core::DetectorErrorStudyParams params;
+  params.renderer = renderer;
+  const uav_mdp_nav::core::DetectorErrorStudy study = uav_mdp_nav::core::measureDetectorError(params);
+  nlohmann::json cells = nlohmann::json::array();
+  for (const uav_mdp_nav::core::DetectorErrorCell& c : study.cells)
+  {
+    cells.push_back({{"range_m", c.range_m},
+                     {"viewing_angle_rad", c.viewing_angle_rad},
+                     {"frames", c.frames},
+                     {"detected", c.detected},
+                     {"range_bias_m", c.range_bias_m},
+                     {"range_std_m", c.range_std_m},
+                     {"range_rms_m", c.range_rms_m},
+                     {"bearing_bias_rad", c.bearing_bias_rad},
+                     {"bearing_std_rad", c.bearing_std_rad},
+                     {"bearing_rms_rad", c.bearing_rms_rad}});
+  }
+  const auto fit = [](const uav_mdp_nav::core::ErrorModelFit& f)
+  {
+    return nlohmann::json{
+        {"base", f.base}, {"per_m2", f.per_m2}, {"per_rad", f.per_rad}, {"rms_residual", f.rms_residual}};
+  };
+  return {{"cells", cells},
+          {"range_lag1_correlation", study.range_correlation},
+          {"bearing_lag1_correlation", study.bearing_correlation},
+          {"range_fit_m", fit(study.range_fit)},
+          {"bearing_fit_rad", fit(study.bearing_fit)}};
+}
+
+/// An option --key-with-dashes for every declared field of a parameter struct (its own fields; groups are skipped:
+/// the motion noise follows --prediction).
+struct FieldOptions
+{
+  CLI::App& app;
+
+  template <typename T>
+  void field(const uav_mdp_nav::core::FieldSpec& spec, T& value)
+  {
+    std::string flag = spec.key;
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    app.add_option("--" + flag, value, spec.description + (spec.unit.empty() ? "" : ", " + spec.unit))
+        ->capture_default_str();
+  }
+  template <typename Params>
+  void group(const std::string& /*prefix*/, Params& /*params*/, bool /*in_estimate*/ = true)
+  {
+  }
+};
+}  // namespace
 
 int main(int argc, char** argv)
 {
@@ -24,18 +81,22 @@ int main(int argc, char** argv)
   bool ideal = false;
   std::string prediction = "command";
   uav_mdp_nav::core::LocalizationFlightConfig config;
-  config.simulator.initial_pose = {0.0, 0.0, 0.0};
-  // paper_room's collision-free loop (config/localization_waypoints.yaml): through the middle gap of the central
-  // wall, back by the east passage.
-  config.waypoints = {{1.5, 0.0, 1.57}, {1.75, 4.2, 0.0},  {3.9, 4.2, -1.57},
-                      {3.9, 1.8, 3.14}, {0.0, 1.8, -1.57}, {0.0, 0.0, 0.0}};
+  std::string flight;
   std::string map_path;
   config.renderer.blur_sigma_px = 0.5;
   config.renderer.pixel_noise_std = 2.0;
-  app.add_option("--markers", markers_path, "marker map YAML (e.g. maps/paper_room_markers.yaml)")->required();
+  bool detector_error = false;
+  app.add_option("--markers", markers_path, "marker map YAML (e.g. maps/paper_room_markers.yaml)");
+  app.add_flag("--detector-error", detector_error,
+               "measure the detector's range/bearing error on rendered frames at known poses (no flight)");
   app.add_option("--map", map_path, "occupancy map YAML whose walls hide markers (e.g. maps/paper_room.yaml)");
   app.add_option("--runs", runs, "number of seeded flights")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "base seed; run i uses a stream derived from it")->capture_default_str();
+  app.add_option("--flight", flight,
+                 "scripted flight: paper_room, office or corridor (default: the --markers file's map name)");
+  FieldOptions field_options{app};
+  visitFields(config.detector.noise, field_options);  // --eta-range-per-m2, --correlated-frames, ...
+  visitFields(config.ekf, field_options);             // --gate-chi2, --relocalize-after-gated, ...
   app.add_flag("--json", json_only, "print only the JSON summary");
   app.add_flag("--ideal-observations", ideal, "sample observations from eq. 5-6 instead of rendering + detecting");
   app.add_option("--prediction", prediction, "EKF prediction input: command (eq. 4 Q) or odometry (4 Hz readings)")
@@ -44,9 +105,24 @@ int main(int argc, char** argv)
   app.add_option("--camera-period", config.camera_period_s, "time between camera frames, s")->capture_default_str();
   app.add_option("--pixel-noise", config.renderer.pixel_noise_std, "grey-level noise std")->capture_default_str();
   app.add_option("--blur", config.renderer.blur_sigma_px, "Gaussian blur sigma, px")->capture_default_str();
-  app.add_option("--gate", config.ekf.gate_chi2, "Mahalanobis gate (chi-square, 2 dof)")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  if (detector_error)
+  {
+    std::cout << detectorErrorSummary(config.renderer).dump(json_only ? -1 : 2) << '\n';
+    return 0;
+  }
+  if (markers_path.empty())
+  {
+    std::cerr << "localization_eval: --markers is required (except with --detector-error)\n";
+    return 2;
+  }
 
+  if (flight.empty())
+  {
+    // maps/office_markers.yaml -> office
+    flight = markers_path.substr(markers_path.find_last_of('/') + 1);
+    flight = flight.substr(0, flight.find("_markers"));
+  }
   config.ideal_observations = ideal;
   if (prediction == "odometry")
   {
@@ -61,6 +137,9 @@ int main(int argc, char** argv)
   }
   try
   {
+    const uav_mdp_nav::core::ScriptedFlight scripted = uav_mdp_nav::core::scriptedFlight(flight);
+    config.simulator.initial_pose = scripted.start;
+    config.waypoints = scripted.waypoints;
     const uav_mdp_nav::core::MarkerMap markers = uav_mdp_nav::core::MarkerMap::loadYaml(markers_path);
     std::optional<uav_mdp_nav::core::OccupancyMap> map;
     uav_mdp_nav::core::LineOfSightFn line_of_sight;
@@ -79,7 +158,8 @@ int main(int argc, char** argv)
       if (!json_only)
       {
         std::cerr << "run " << run << ": rmse_position_m " << stats.rmsePosition() << ", nees_mean " << stats.neesMean()
-                  << ", waypoints " << stats.waypoints_reached << "/" << config.waypoints.size() << '\n';
+                  << ", within 3 sigma " << stats.positionWithin3SigmaShare() << ", waypoints "
+                  << stats.waypoints_reached << "/" << config.waypoints.size() << '\n';
       }
       total.merge(stats);
     }
@@ -90,12 +170,15 @@ int main(int argc, char** argv)
     const nlohmann::json summary = {
         {"runs", runs},
         {"seed", seed},
+        {"flight", flight},
         {"observations", ideal ? "eq5_eq6_model" : "rendered_detector"},
         {"prediction", prediction},
         {"rmse_position_m", total.rmsePosition()},
         {"rmse_heading_rad", total.rmseHeading()},
         {"nees_mean", total.neesMean()},
         {"nees_expected", 3.0},
+        {"position_within_3_sigma_share", total.positionWithin3SigmaShare()},
+        {"relocalizations", total.relocalizations},
         {"detection_rate", total.detectionRate()},
         {"frames", total.frames},
         {"detect_ms_median", uav_mdp_nav::core::percentile(total.detect_ms, 50.0)},

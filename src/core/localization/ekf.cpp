@@ -1,5 +1,6 @@
 #include "uav_mdp_nav/core/localization/ekf.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -106,6 +107,30 @@ std::string EkfLocalizer::predict(const Velocity2D& velocity, double dt)
   return {};
 }
 
+bool EkfLocalizer::noteGated(int id)
+{
+  if (params_.relocalize_after_gated <= 0)
+  {
+    return false;
+  }
+  ++gated_streak_;
+  if (static_cast<int>(gated_ids_.size()) < params_.relocalize_min_markers &&
+      std::find(gated_ids_.begin(), gated_ids_.end(), id) == gated_ids_.end())
+  {
+    gated_ids_.push_back(id);
+  }
+  if (gated_streak_ < params_.relocalize_after_gated ||
+      static_cast<int>(gated_ids_.size()) < params_.relocalize_min_markers)
+  {
+    return false;
+  }
+  covariance_ *= params_.relocalize_inflation;
+  gated_streak_ = 0;
+  gated_ids_.clear();
+  ++relocalizations_;
+  return true;
+}
+
 CorrectionResult EkfLocalizer::correct(const MarkerObservation& observation, const Eigen::Vector2d& landmark)
 {
   // Runs for every marker of every frame, so the accepted path stays on fixed-size 2x2 / 3x3 arithmetic with no heap
@@ -178,6 +203,11 @@ CorrectionResult EkfLocalizer::correct(const MarkerObservation& observation, con
     std::ostringstream reason;
     reason << "marker " << observation.id << " gated out: Mahalanobis^2 " << result.mahalanobis_sq << " > "
            << params_.gate_chi2;
+    if (noteGated(observation.id))
+    {
+      reason << "; " << params_.relocalize_after_gated << " more gated than accepted: covariance x "
+             << params_.relocalize_inflation << " to re-localize";
+    }
     result.reason = reason.str();
     return result;
   }
@@ -188,6 +218,10 @@ CorrectionResult EkfLocalizer::correct(const MarkerObservation& observation, con
   const Eigen::Matrix3d i_kh = Eigen::Matrix3d::Identity() - k * h;
   const Eigen::Matrix3d joseph = i_kh * covariance_ * i_kh.transpose() + k * r * k.transpose();
   covariance_ = 0.5 * (joseph + joseph.transpose());
+  if (gated_streak_ > 0 && --gated_streak_ == 0)
+  {
+    gated_ids_.clear();
+  }
   result.status = CorrectionStatus::Accepted;
   return result;
 }

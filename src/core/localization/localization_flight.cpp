@@ -27,6 +27,8 @@ void LocalizationFlightStats::merge(const LocalizationFlightStats& other)
   corrections_accepted += other.corrections_accepted;
   corrections_gated += other.corrections_gated;
   corrections_rejected += other.corrections_rejected;
+  relocalizations += other.relocalizations;
+  position_within_3_sigma += other.position_within_3_sigma;
   waypoints_reached += other.waypoints_reached;
   detect_ms.insert(detect_ms.end(), other.detect_ms.begin(), other.detect_ms.end());
   unknown_ids.insert(other.unknown_ids.begin(), other.unknown_ids.end());
@@ -44,9 +46,53 @@ double LocalizationFlightStats::neesMean() const
 {
   return samples > 0 ? sum_nees / samples : 0.0;
 }
+double LocalizationFlightStats::positionWithin3SigmaShare() const
+{
+  return samples > 0 ? static_cast<double>(position_within_3_sigma) / samples : 0.0;
+}
 double LocalizationFlightStats::detectionRate() const
 {
   return markers_visible > 0 ? static_cast<double>(markers_detected) / markers_visible : 0.0;
+}
+
+std::vector<std::string> scriptedFlightNames()
+{
+  return {"paper_room", "office", "corridor"};
+}
+
+ScriptedFlight scriptedFlight(const std::string& name)
+{
+  const double north = M_PI / 2;
+  const double south = -M_PI / 2;
+  if (name == "paper_room")
+  {
+    // The loop of config/localization_waypoints.yaml.
+    return {
+        {0.0, 0.0, 0.0},
+        {{1.5, 0.0, 1.57}, {1.75, 4.2, 0.0}, {3.9, 4.2, -1.57}, {3.9, 1.8, 3.14}, {0.0, 1.8, -1.57}, {0.0, 0.0, 0.0}}};
+  }
+  if (name == "office")
+  {
+    // Doorways of the south row at x = 2.5 and 12.5 (1 m wide), the corridor between y = 6 and 8.
+    return {{2.5, 4.0, north},
+            {{2.5, 7.0, 0.0},
+             {12.5, 7.0, south},
+             {12.5, 4.5, north},
+             {12.5, 7.0, M_PI},
+             {2.5, 7.0, south},
+             {2.5, 4.0, north}}};
+  }
+  if (name == "corridor")
+  {
+    // The pillar row at y = 2.0-2.2 every 3 m (a gap at x = 13), stubs on the walls at y < 0.4 and y > 3.6.
+    return {{1.0, 1.2, 0.0}, {{13.0, 1.2, north}, {13.0, 3.0, M_PI}, {1.0, 3.0, south}, {1.0, 1.2, 0.0}}};
+  }
+  std::string known;
+  for (const std::string& n : scriptedFlightNames())
+  {
+    known += (known.empty() ? "" : ", ") + n;
+  }
+  throw std::invalid_argument("localization flight: unknown flight '" + name + "' (known: " + known + ")");
 }
 
 LocalizationFlightStats runLocalizationFlight(const LocalizationFlightConfig& config, const MarkerMap& markers,
@@ -144,6 +190,7 @@ LocalizationFlightStats runLocalizationFlight(const LocalizationFlightConfig& co
         stats.corrections_accepted = corrections.accepted;
         stats.corrections_gated = corrections.gated;
         stats.corrections_rejected = corrections.rejected;
+        stats.relocalizations = ekf.relocalizations();
       }
       const Pose2D truth = simulator.pose();
       const Eigen::Vector3d error(ekf.mean()(0) - truth.x, ekf.mean()(1) - truth.y,
@@ -152,6 +199,9 @@ LocalizationFlightStats runLocalizationFlight(const LocalizationFlightConfig& co
       stats.sum_sq_position_m2 += error.head<2>().squaredNorm();
       stats.sum_sq_heading_rad2 += error(2) * error(2);
       stats.sum_nees += error.dot(ekf.covariance().ldlt().solve(error));
+      const Eigen::Vector2d position_error = error.head<2>();
+      const Eigen::Matrix2d position_covariance = ekf.covariance().topLeftCorner<2, 2>();
+      stats.position_within_3_sigma += position_error.dot(position_covariance.ldlt().solve(position_error)) <= 9.0;
     }
   }
   return stats;

@@ -40,13 +40,13 @@ Eigen::Matrix<double, 2, 3> jacobian(const Pose2D& pose, const Eigen::Vector2d& 
 Eigen::Matrix2d noiseCovariance(const ObservationNoiseParams& params, double range_m, double incidence_rad)
 {
   const double incidence = std::abs(incidence_rad);
-  const double range_std =
-      params.eta_range_per_m * range_m + params.eta_range_per_rad * incidence + params.sigma_range_m;
+  const double range_std = params.eta_range_per_m2 * range_m * range_m + params.eta_range_per_m * range_m +
+                           params.eta_range_per_rad * incidence + params.sigma_range_m;
   const double bearing_std =
       params.eta_bearing_per_m * range_m + params.eta_bearing_per_rad * incidence + params.sigma_bearing_rad;
   Eigen::Matrix2d r = Eigen::Matrix2d::Zero();  // eq. 6
-  r(0, 0) = range_std * range_std;
-  r(1, 1) = bearing_std * bearing_std;
+  r(0, 0) = params.correlated_frames * range_std * range_std;
+  r(1, 1) = params.correlated_frames * bearing_std * bearing_std;
   return r;
 }
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "uav_mdp_nav/core/common/angles.h"
 #include "uav_mdp_nav/core/localization/aruco_detector.h"
 #include "uav_mdp_nav/core/localization/camera_renderer.h"
+#include "uav_mdp_nav/core/localization/detector_error.h"
 #include "uav_mdp_nav/core/map/line_of_sight.h"
 #include "uav_mdp_nav/core/localization/localization_flight.h"
 #include "uav_mdp_nav/core/localization/observation_model.h"
@@ -159,6 +161,76 @@ TEST(ArucoDetection, SweepDistanceAndViewingAngle)
         EXPECT_LT(total.max_bearing_error_rad, 1.0 * kDeg) << distance << " m at " << angle_deg << " deg";
       }
     }
+  }
+}
+
+// The figures behind eq. 6's model (docs/localization_notes.md): the range error is a bias growing about as range
+// squared that stays from frame to frame, and the declared model follows it.
+TEST(DetectorError, RangeBiasGrowsWithRangeSquaredAndPersists)
+{
+  DetectorErrorStudyParams params;
+  params.ranges_m = {1.0, 2.0, 3.0};
+  params.viewing_angles_rad = {0.0};
+  params.bearings_rad = {0.0};
+  params.frames_per_track = 6;
+  params.renderer = realisticRendering();
+  const DetectorErrorStudy study = measureDetectorError(params);
+  ASSERT_EQ(study.cells.size(), 3u);
+  for (const DetectorErrorCell& cell : study.cells)
+  {
+    EXPECT_EQ(cell.detected, cell.frames) << cell.range_m;
+    EXPECT_GT(cell.range_bias_m, 2.0 * cell.range_std_m) << cell.range_m << " m: a bias, not white noise";
+    // The declared model (without the correlation inflation) within a factor 3 of the measured rms error (the fit
+    // is pulled up by the oblique far cells: 2-2.7 x head-on).
+    const double model_std = std::sqrt(observation::noiseCovariance(ObservationNoiseParams{}, cell.range_m, 0.0)(0, 0) /
+                                       ObservationNoiseParams{}.correlated_frames);
+    EXPECT_GT(model_std, 0.75 * cell.range_rms_m) << cell.range_m;
+    EXPECT_LT(model_std, 3.0 * cell.range_rms_m) << cell.range_m;
+  }
+  EXPECT_GT(study.cells[2].range_bias_m, 5.0 * study.cells[0].range_bias_m);  // (3 / 1)^2 = 9
+  EXPECT_GT(study.range_correlation, 0.8);
+  EXPECT_LT(study.cells[2].bearing_rms_rad, 0.002);
+}
+
+TEST(DetectorError, FitRecoversANonNegativeModel)
+{
+  std::vector<double> ranges, angles, rms;
+  for (double r : {0.5, 1.0, 2.0, 3.0})
+  {
+    for (double a : {0.0, 0.5, 1.0})
+    {
+      ranges.push_back(r);
+      angles.push_back(a);
+      rms.push_back(0.002 + 0.005 * r * r + 0.02 * a);
+    }
+  }
+  const ErrorModelFit fit = fitErrorModel(ranges, angles, rms);
+  EXPECT_NEAR(fit.base, 0.002, 1e-9);
+  EXPECT_NEAR(fit.per_m2, 0.005, 1e-9);
+  EXPECT_NEAR(fit.per_rad, 0.02, 1e-9);
+  // An error falling with the angle: the angle term is clamped at zero, not negative.
+  for (std::size_t i = 0; i < rms.size(); ++i)
+  {
+    rms[i] = 0.05 - 0.02 * angles[i];
+  }
+  const ErrorModelFit clamped = fitErrorModel(ranges, angles, rms);
+  EXPECT_GE(clamped.per_rad, 0.0);
+  EXPECT_GE(clamped.per_m2, 0.0);
+  EXPECT_GT(clamped.base, 0.0);
+}
+
+TEST(DetectorError, EmptyGridIsAClearError)
+{
+  DetectorErrorStudyParams params;
+  params.ranges_m.clear();
+  try
+  {
+    measureDetectorError(params);
+    FAIL() << "expected std::invalid_argument";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("ranges_m"), std::string::npos) << e.what();
   }
 }
 

@@ -366,6 +366,72 @@ TEST(Ekf, MarkerReportedAtWrongPlaceIsGatedOut)
   EXPECT_EQ(ekf.correct(o, real_marker).status, CorrectionStatus::Accepted);
 }
 
+// Markers seen at the right place from a pose the filter is sure it is not at: every correction is gated. After
+// relocalize_after_gated of them from two markers the covariance is inflated until the observations are accepted
+// and the estimate returns towards the truth; with re-localization off it stays locked out.
+TEST(Ekf, RelocalizesWhenEveryMarkerStaysGated)
+{
+  const MarkerMap map("DICT_4X4_50",
+                      {{1, 4.0, 2.5, M_PI, 0.2, {}}, {2, 4.0, 3.5, M_PI, 0.2, {}}, {3, 4.5, 3.0, M_PI, 0.2, {}}});
+  const Pose2D truth{2.0, 3.0, 0.0};
+  const Eigen::Matrix3d tight = Eigen::Vector3d(0.02 * 0.02, 0.02 * 0.02, 0.01 * 0.01).asDiagonal();
+  for (int after : {0, 10})
+  {
+    EkfParams params;
+    params.relocalize_after_gated = after;
+    EkfLocalizer ekf(params);
+    ASSERT_EQ(ekf.initialize({2.0, 3.6, 0.0}, tight), "");  // 0.6 m off, 2 cm sure
+    RandomSource rng(3);
+    long accepted = 0;
+    for (int frame = 0; frame < 100; ++frame)
+    {
+      for (const MarkerObservation& o : observe(truth, map, ObservationNoiseParams{}, rng))
+      {
+        const MarkerPose* m = map.find(o.id);
+        accepted += ekf.correct(o, {m->x, m->y}).status == CorrectionStatus::Accepted;
+      }
+    }
+    if (after == 0)
+    {
+      EXPECT_EQ(accepted, 0);
+      EXPECT_EQ(ekf.relocalizations(), 0);
+      EXPECT_NEAR(ekf.pose().y, 3.6, 1e-12);
+    }
+    else
+    {
+      EXPECT_GT(ekf.relocalizations(), 0);
+      EXPECT_GT(accepted, 100);
+      // Pulled back from 0.6 m to within a quarter of that (a static view of one wall: y and theta stay coupled).
+      EXPECT_NEAR(ekf.pose().x, truth.x, 0.05);
+      EXPECT_NEAR(ekf.pose().y, truth.y, 0.15);
+    }
+  }
+}
+
+// One marker reported at the wrong place, again and again, with nothing else in view: the gate keeps refusing it and
+// re-localization (which needs two distinct markers) never opens the covariance to it.
+TEST(Ekf, OneWrongMarkerCannotTriggerRelocalization)
+{
+  EkfLocalizer ekf(EkfParams{});
+  const Pose2D truth{2.0, 3.0, 0.0};
+  const Eigen::Matrix3d initial = Eigen::Vector3d(0.05 * 0.05, 0.05 * 0.05, 0.02 * 0.02).asDiagonal();
+  ASSERT_EQ(ekf.initialize(truth, initial), "");
+  const Eigen::Vector2d real_marker(5.0, 3.3);
+  const Eigen::Vector2d z = observation::predict(truth, real_marker);
+  MarkerObservation o;
+  o.id = 4;
+  o.range_m = z(0);
+  o.bearing_rad = z(1);
+  o.covariance = observation::noiseCovariance(ObservationNoiseParams{}, z(0), 0.0);
+  for (int frame = 0; frame < 200; ++frame)
+  {
+    EXPECT_EQ(ekf.correct(o, real_marker + Eigen::Vector2d(1.0, 0.0)).status, CorrectionStatus::Gated);
+  }
+  EXPECT_EQ(ekf.relocalizations(), 0);
+  EXPECT_TRUE(ekf.covariance().isApprox(initial));
+  EXPECT_DOUBLE_EQ(ekf.pose().x, truth.x);
+}
+
 TEST(Ekf, BadInputIsRejectedWithAReason)
 {
   EkfLocalizer ekf(EkfParams{});

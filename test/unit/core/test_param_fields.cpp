@@ -72,7 +72,7 @@ TEST(ParamFields, JsonHoldsEveryDeclaredFieldUnderItsPrefixedKeyWithEnumsByName)
   EXPECT_EQ(json.at("belief_model"), "gauss_markov");
   EXPECT_EQ(json.at("belief_position_std_m").get<double>(), 0.05);
   EXPECT_EQ(json.at("ekf/sigma_v").get<double>(), 0.0141);  // the rollouts' filter default
-  EXPECT_EQ(json.at("detector/sigma_range_m").get<double>(), 0.01);
+  EXPECT_EQ(json.at("detector/sigma_range_m").get<double>(), 0.002);
   EXPECT_EQ(json.at("ekf_hop_start_pilot_rounds").get<int>(), 3);
   EXPECT_EQ(json.at("threads").get<int>(), 0);
   // threads does not enter the estimate; everything else of the estimator does.

@@ -121,10 +121,48 @@ TEST(LocalizationEvalTool, OneFlightWithWallsHidingMarkers)
                                                        source("maps/paper_room.yaml") + " --runs 1 --json");
   ASSERT_EQ(run.exit_code, 0) << run.out;
   const nlohmann::json result = jsonOf(run);
+  EXPECT_EQ(result["flight"], "paper_room");
   EXPECT_EQ(result["waypoints_reached"].get<int>(), result["waypoints_total"].get<int>());
   EXPECT_LT(result["rmse_position_m"].get<double>(), 0.10);
   EXPECT_GT(result["detection_rate"].get<double>(), 0.8);
   EXPECT_TRUE(result["unknown_ids"].empty());
+  // Consistent with the real detector (docs/localization_notes.md: 3.3 over 10 runs; one run spreads more).
+  EXPECT_GT(result["nees_mean"].get<double>(), 1.5);
+  EXPECT_LT(result["nees_mean"].get<double>(), 4.5);
+  EXPECT_GT(result["position_within_3_sigma_share"].get<double>(), 0.95);
+}
+
+// The band above can fail: the same flight with the detector's error taken as white (R not inflated for the frames
+// it persists over) is overconfident.
+TEST(LocalizationEvalTool, WhiteNoiseModelOfTheDetectorIsOverconfident)
+{
+  const ToolRun run =
+      runTool("localization_eval", "--markers " + source("maps/paper_room_markers.yaml") + " --map " +
+                                       source("maps/paper_room.yaml") + " --runs 1 --correlated-frames 1 --json");
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  EXPECT_GT(jsonOf(run)["nees_mean"].get<double>(), 4.5);
+}
+
+TEST(LocalizationEvalTool, CorridorFlightIsConsistent)
+{
+  // stdout only: stderr names the detected ids the corridor's map lacks (dropped).
+  const ToolRun run =
+      uav_mdp_nav::test::runTool("localization_eval", "--markers " + source("maps/corridor_markers.yaml") + " --map " +
+                                                          source("maps/corridor.yaml") + " --runs 1 --json");
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const nlohmann::json result = jsonOf(run);
+  EXPECT_EQ(result["flight"], "corridor");
+  EXPECT_EQ(result["waypoints_reached"].get<int>(), result["waypoints_total"].get<int>());
+  EXPECT_GT(result["nees_mean"].get<double>(), 1.5);
+  EXPECT_LT(result["nees_mean"].get<double>(), 4.5);
+}
+
+TEST(LocalizationEvalTool, UnknownFlightIsAClearError)
+{
+  const ToolRun run = runTool("localization_eval", "--markers " + source("maps/paper_room_markers.yaml") +
+                                                       " --flight warehouse --runs 1 --json");
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.out.find("unknown flight 'warehouse'"), std::string::npos) << run.out;
 }
 
 TEST(LocalizationEvalTool, MissingMapIsAClearError)

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -19,6 +20,15 @@ struct EkfParams
   MotionNoiseParams motion_noise;  ///< Q of eq. 4 used in the prediction
   /// Mahalanobis gate on the innovation: chi-square quantile for 2 dof (9.21 = 99%); larger ones are outliers.
   double gate_chi2 = 9.21;
+  /// Re-localization: when the gated corrections outnumber the accepted ones by relocalize_after_gated (each gated
+  /// one counts +1, each accepted one -1, never below 0; 0 = never) and come from at least relocalize_min_markers
+  /// distinct markers, the estimate is taken to be lost rather than the markers wrong, and the covariance is
+  /// multiplied by relocalize_inflation so that the next observations pull it back. Counting net of the accepted
+  /// ones, a filter that a few markers keep on a wrong pose while the others are gated is not locked there; one wrong
+  /// marker, however often seen, cannot trigger it.
+  int relocalize_after_gated = 10;
+  int relocalize_min_markers = 2;
+  double relocalize_inflation = 4.0;
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
@@ -33,6 +43,18 @@ void visitFields(EkfParams& p, Visitor& v)
               .positive()
               .estimate(),
           p.gate_chi2);
+  v.field(param("relocalize_after_gated", "",
+                "gated corrections net of accepted ones that inflate the covariance (0 = never)")
+              .atLeast(0)
+              .estimate(),
+          p.relocalize_after_gated);
+  v.field(param("relocalize_min_markers", "", "distinct markers those gated corrections must come from")
+              .atLeast(1)
+              .estimate(),
+          p.relocalize_min_markers);
+  v.field(
+      param("relocalize_inflation", "", "factor on the covariance when re-localizing (> 1)").atLeast(1.0).estimate(),
+      p.relocalize_inflation);
 }
 
 /// What became of one correction.
@@ -76,12 +98,20 @@ public:
   const Eigen::Vector3d& mean() const { return mean_; }
   const Eigen::Matrix3d& covariance() const { return covariance_; }
   const EkfParams& params() const { return params_; }
+  /// How often the covariance was inflated because the corrections stayed gated.
+  long relocalizations() const { return relocalizations_; }
 
 private:
+  /// Counts a gated correction of marker id; inflates the covariance when they add up to a lost estimate.
+  bool noteGated(int id);
+
   EkfParams params_;
   bool initialized_ = false;
   Eigen::Vector3d mean_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Identity();
+  int gated_streak_ = 0;        ///< gated corrections net of accepted ones, >= 0
+  std::vector<int> gated_ids_;  ///< distinct markers of the streak, up to relocalize_min_markers
+  long relocalizations_ = 0;
 };
 
 }  // namespace core

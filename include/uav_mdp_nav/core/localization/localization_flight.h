@@ -58,6 +58,8 @@ struct LocalizationFlightStats
   long corrections_accepted = 0;
   long corrections_gated = 0;
   long corrections_rejected = 0;
+  long relocalizations = 0;          ///< covariance inflations after corrections stayed gated
+  long position_within_3_sigma = 0;  ///< samples whose position error has Mahalanobis distance <= 3
   long waypoints_reached = 0;
   std::vector<double> detect_ms;  ///< detector time per frame
   std::set<int> unknown_ids;
@@ -67,7 +69,23 @@ struct LocalizationFlightStats
   double rmseHeading() const;
   double neesMean() const;
   double detectionRate() const;
+  double positionWithin3SigmaShare() const;
 };
+
+/// A scripted flight: where it starts and the waypoints it flies (x, y, then the heading of the next leg).
+struct ScriptedFlight
+{
+  Pose2D start;
+  std::vector<Pose2D> waypoints;
+};
+
+/// The collision-free waypoint loop of a shipped map (0.5 m or more from every wall, chosen from the map's
+/// geometry): paper_room (through the central wall's middle gap, back by the east passage), office (from a room of
+/// the south row through its doorway, east along the corridor into the third room and back), corridor (east
+/// between the south wall and the pillar row, back west between the pillars and the north wall). Throws
+/// std::invalid_argument naming the flight when it is not one of scriptedFlightNames().
+ScriptedFlight scriptedFlight(const std::string& name);
+std::vector<std::string> scriptedFlightNames();
 
 /// Flies the waypoints once from config.simulator.initial_pose (the EKF starts there with initial_covariance) and
 /// returns the statistics. Throws std::invalid_argument on invalid configuration.

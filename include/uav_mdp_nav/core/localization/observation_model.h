@@ -11,15 +11,25 @@ namespace uav_mdp_nav
 {
 namespace core
 {
-/// Parameters of the observation noise of eq. 6: std = eta_d * range + eta_phi * |incidence| + sigma.
+/// Parameters of the observation noise of eq. 6, with a range-squared term for the range (the detector's corner error
+/// on a shrinking square, docs/localization_notes.md): std_range = eta_d2 * range^2 + eta_d * range + eta_phi *
+/// |incidence| + sigma, std_bearing = eta_d * range + eta_phi * |incidence| + sigma; R is then multiplied by
+/// correlated_frames. The defaults are the fit to the rendered camera + detector (localization_eval
+/// --detector-error, docs/localization_notes.md).
 struct ObservationNoiseParams
 {
-  double eta_range_per_m = 0.02;       ///< eta_rd: range std per metre of range (unitless)
-  double eta_range_per_rad = 0.03;     ///< eta_r-phi: range std per radian of incidence, m/rad
-  double sigma_range_m = 0.01;         ///< sigma_b^r: base range std, m
-  double eta_bearing_per_m = 0.001;    ///< eta_theta-d: bearing std per metre of range, rad/m
-  double eta_bearing_per_rad = 0.002;  ///< eta_theta-phi: bearing std per radian of incidence (unitless)
-  double sigma_bearing_rad = 0.004;    ///< sigma_b^theta: base bearing std, rad
+  double eta_range_per_m2 = 0.0052;     ///< range std per square metre of range, 1/m
+  double eta_range_per_m = 0.0;         ///< eta_rd: range std per metre of range (unitless)
+  double eta_range_per_rad = 0.019;     ///< eta_r-phi: range std per radian of incidence, m/rad
+  double sigma_range_m = 0.002;         ///< sigma_b^r: base range std, m
+  double eta_bearing_per_m = 0.0;       ///< eta_theta-d: bearing std per metre of range, rad/m
+  double eta_bearing_per_rad = 0.0003;  ///< eta_theta-phi: bearing std per radian of incidence (unitless)
+  double sigma_bearing_rad = 0.0005;    ///< sigma_b^theta: base bearing std, rad
+  /// The detector's error stays while the same marker stays in view (lag-1 correlation near 1 at 10-15 Hz): a
+  /// filter fusing consecutive frames as independent would count one error that many times. R is multiplied by
+  /// this many frames, so that their information adds up to one frame's; the ideal-observation sampler draws white
+  /// noise from the same R, whose average over those frames has the detector's spread.
+  double correlated_frames = 3.0;
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
@@ -30,6 +40,8 @@ struct ObservationNoiseParams
 template <typename Visitor>
 void visitFields(ObservationNoiseParams& p, Visitor& v)
 {
+  v.field(param("eta_range_per_m2", "1/m", "range std per square metre of range").nonNegative().estimate(),
+          p.eta_range_per_m2);
   v.field(param("eta_range_per_m", "", "eq. 6: range std per metre of range").nonNegative().estimate(),
           p.eta_range_per_m);
   v.field(param("eta_range_per_rad", "m/rad", "eq. 6: range std per radian of incidence").nonNegative().estimate(),
@@ -40,6 +52,10 @@ void visitFields(ObservationNoiseParams& p, Visitor& v)
   v.field(param("eta_bearing_per_rad", "", "eq. 6: bearing std per radian of incidence").nonNegative().estimate(),
           p.eta_bearing_per_rad);
   v.field(param("sigma_bearing_rad", "rad", "eq. 6: base bearing std").positive().estimate(), p.sigma_bearing_rad);
+  v.field(param("correlated_frames", "", "R is multiplied by this: frames over which the detector's error stays")
+              .atLeast(1.0)
+              .estimate(),
+          p.correlated_frames);
 }
 
 /// One marker seen from the drone: the measurement z of eq. 5 and its covariance R of eq. 6.
