@@ -98,15 +98,18 @@ TEST(ObservationModel, JacobianIsPapersEq12H)
 TEST(ObservationModel, Eq6CovarianceGrowsWithRangeAndIncidence)
 {
   ObservationNoiseParams p;
+  p.eta_range_per_m2 = 0.004;
   p.eta_range_per_m = 0.01;
   p.eta_range_per_rad = 0.02;
   p.sigma_range_m = 0.005;
   p.eta_bearing_per_m = 0.002;
   p.eta_bearing_per_rad = 0.003;
   p.sigma_bearing_rad = 0.001;
+  p.correlated_frames = 3.0;
   const Eigen::Matrix2d r = observation::noiseCovariance(p, 2.0, -0.5);  // |phi| is used
-  EXPECT_NEAR(std::sqrt(r(0, 0)), 0.01 * 2.0 + 0.02 * 0.5 + 0.005, 1e-12);
-  EXPECT_NEAR(std::sqrt(r(1, 1)), 0.002 * 2.0 + 0.003 * 0.5 + 0.001, 1e-12);
+  // The stds of eq. 6 (range with its range^2 term), the variances multiplied by correlated_frames.
+  EXPECT_NEAR(std::sqrt(r(0, 0) / 3.0), 0.004 * 4.0 + 0.01 * 2.0 + 0.02 * 0.5 + 0.005, 1e-12);
+  EXPECT_NEAR(std::sqrt(r(1, 1) / 3.0), 0.002 * 2.0 + 0.003 * 0.5 + 0.001, 1e-12);
   EXPECT_EQ(r(0, 1), 0.0);
   EXPECT_EQ(r(1, 0), 0.0);
   EXPECT_GT(observation::noiseCovariance(p, 3.0, 0.5)(0, 0), r(0, 0));
