@@ -57,6 +57,18 @@ std::vector<MarkerObservation> observe(const Pose2D& truth, const MarkerMap& map
   return out;
 }
 
+/// Marker id seen exactly from truth, with eq. 6's default R for a head-on view.
+MarkerObservation noiselessObservation(int id, const Pose2D& truth, const Eigen::Vector2d& marker)
+{
+  const Eigen::Vector2d z = observation::predict(truth, marker);
+  MarkerObservation o;
+  o.id = id;
+  o.range_m = z(0);
+  o.bearing_rad = z(1);
+  o.covariance = observation::noiseCovariance(ObservationNoiseParams{}, z(0), 0.0);
+  return o;
+}
+
 double nees(const EkfLocalizer& ekf, const Pose2D& truth)
 {
   const Eigen::Vector3d e(ekf.mean()(0) - truth.x, ekf.mean()(1) - truth.y, wrapAngle(ekf.mean()(2) - truth.theta));
@@ -344,17 +356,11 @@ TEST(Ekf, TenSecondsBlindThenMarkersReturn)
 
 TEST(Ekf, MarkerReportedAtWrongPlaceIsGatedOut)
 {
-  const ObservationNoiseParams noise;
   EkfLocalizer ekf(EkfParams{});
   const Pose2D truth{2.0, 3.0, 0.0};
   ASSERT_EQ(ekf.initialize(truth, Eigen::Vector3d(0.05 * 0.05, 0.05 * 0.05, 0.02 * 0.02).asDiagonal()), "");
   const Eigen::Vector2d real_marker(5.0, 3.3);
-  const Eigen::Vector2d z = observation::predict(truth, real_marker);
-  MarkerObservation o;
-  o.id = 4;
-  o.range_m = z(0);
-  o.bearing_rad = z(1);
-  o.covariance = observation::noiseCovariance(noise, z(0), 0.0);
+  const MarkerObservation o = noiselessObservation(4, truth, real_marker);
   for (const Eigen::Vector2d& bias : {Eigen::Vector2d(1.0, 0.0), Eigen::Vector2d(0.0, 1.0), Eigen::Vector2d(-0.7, 0.7)})
   {
     const CorrectionResult result = ekf.correct(o, real_marker + bias);  // the map puts it 1 m away
@@ -417,12 +423,7 @@ TEST(Ekf, OneWrongMarkerCannotTriggerRelocalization)
   const Eigen::Matrix3d initial = Eigen::Vector3d(0.05 * 0.05, 0.05 * 0.05, 0.02 * 0.02).asDiagonal();
   ASSERT_EQ(ekf.initialize(truth, initial), "");
   const Eigen::Vector2d real_marker(5.0, 3.3);
-  const Eigen::Vector2d z = observation::predict(truth, real_marker);
-  MarkerObservation o;
-  o.id = 4;
-  o.range_m = z(0);
-  o.bearing_rad = z(1);
-  o.covariance = observation::noiseCovariance(ObservationNoiseParams{}, z(0), 0.0);
+  const MarkerObservation o = noiselessObservation(4, truth, real_marker);
   for (int frame = 0; frame < 200; ++frame)
   {
     EXPECT_EQ(ekf.correct(o, real_marker + Eigen::Vector2d(1.0, 0.0)).status, CorrectionStatus::Gated);
