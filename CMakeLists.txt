@@ -92,6 +92,8 @@ set(UAV_CORE_SOURCES
   src/core/mission/policy_follower.cpp
   # estimation
   src/core/estimation/ekf_rollout.cpp
+  src/core/estimation/supervised_rollout.cpp
+  src/core/estimation/phase_risk_estimation.cpp
   src/core/estimation/hop_start_measurement.cpp
   src/core/estimation/roadmap_estimation.cpp
   src/core/estimation/roadmap_transitions_file.cpp
@@ -255,6 +257,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_transition_cache test/unit/core/test_transition_cache.cpp)
   uav_add_unit_test(test_paper_room_planning test/unit/core/test_paper_room_planning.cpp)
   uav_add_unit_test(test_ekf_rollout test/unit/core/test_ekf_rollout.cpp)
+  uav_add_unit_test(test_phase_risk_estimation test/unit/core/test_phase_risk_estimation.cpp)
   uav_add_unit_test(test_hop_start_measurement test/unit/core/test_hop_start_measurement.cpp)
   uav_add_tool_test(test_plan_tool test/unit/tools/test_plan_tool.cpp plan)
   uav_add_unit_test(test_bebop_command_scaling test/unit/core/test_bebop_command_scaling.cpp)

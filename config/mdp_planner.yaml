@@ -19,7 +19,14 @@ margin_m: 0.2                 # r of Algorithm 1 (m): a rollout ending >= r from
 seed: 1                       # base seed (>= 0): same seed, map, roadmap and parameters => the same estimate
 threads: 0                    # worker threads, 0 = every core; the estimate does not depend on it
 dt_s: 0.05                    # control and integration step of the rollouts (s), > 0
-time_limit_factor: 2.0        # a rollout may fly this many times the hop's noise-free time, >= 1
+time_limit_factor: 2.0        # a rollout may fly this many times the hop's noise-free time, >= 1 (with
+                              # hop_timeout_rule time_limit_factor: Algorithm 1's rule, the paper preset's)
+hop_timeout_rule: supervisor  # supervisor: a hop rollout flies until the follower's hop timeout, max(min_hop_timeout_s,
+                              # hop_time_factor x nominal); not arrived is a timeout, arrived beyond r a miss
+                              # re-attached as the supervisor attaches; time_limit_factor: Algorithm 1's rule
+estimate_phases: true         # also estimate the turn in place at each state and the final alignment (PhaseRisks)
+phase_turn_bins: 6            # bins of |turn| in [0, pi] of those tables (6: 30 degrees each), >= 1
+phase_samples: 0              # rollouts per (state, bin) cell; 0: samples
 adaptive: false               # true: sample a hop in batches until its 95% Wilson interval is narrower than ...
 adaptive_ci_width: 0.05       # ... this width (0, 1)
 adaptive_batch: 25            # ... drawing this many rollouts per batch, >= 1

@@ -224,7 +224,7 @@ int main(int argc, char** argv)
     }
     if (!write_transitions_path.empty())
     {
-      saveRoadmapWithTransitions(write_transitions_path, roadmap, estimate.estimates);
+      saveRoadmapWithTransitions(write_transitions_path, roadmap, estimate.estimates, estimate.phase_risks);
     }
 
     const Planner planner(roadmap, estimate.estimates, planner_params, estimate.phase_risks);

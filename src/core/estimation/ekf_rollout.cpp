@@ -1,5 +1,7 @@
 #include "uav_mdp_nav/core/estimation/ekf_rollout.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "uav_mdp_nav/core/common/field_check.h"
@@ -168,7 +170,7 @@ EkfRolloutResult EkfRollout::fly(const Pose2D& start, const Pose2D& target, cons
   const Pose2D truth = startBelief(start, dt_s, rng, &result);
   clock_s_ = 0.0;
   flown_distance_m_ = flown_turn_rad_ = flown_time_s_ = 0.0;
-  run(truth, target, controller_params, dt_s, max_time_s, motion, rng, visit, &result);
+  run(truth, target, controller_params, dt_s, max_time_s, motion, rng, visit, Steering::ToTarget, &result);
   return result;
 }
 
@@ -177,13 +179,43 @@ EkfRolloutResult EkfRollout::flyOn(const Pose2D& truth, const Pose2D& target, co
                                    const StepVisitor& visit)
 {
   EkfRolloutResult result;
-  run(truth, target, controller_params, dt_s, max_time_s, motion, rng, visit, &result);
+  run(truth, target, controller_params, dt_s, max_time_s, motion, rng, visit, Steering::ToTarget, &result);
   return result;
+}
+
+EkfRolloutResult EkfRollout::holdOn(const Pose2D& truth, const Pose2D& target,
+                                    const ControllerParams& controller_params, double dt_s, double max_time_s,
+                                    const NoisyUnicycle& motion, RandomSource& rng, const StepVisitor& visit)
+{
+  EkfRolloutResult result;
+  run(truth, target, controller_params, dt_s, max_time_s, motion, rng, visit, Steering::Hold, &result);
+  return result;
+}
+
+EkfRolloutResult EkfRollout::hover(const Pose2D& truth, double dt_s, double max_time_s, const NoisyUnicycle& motion,
+                                   RandomSource& rng, const StepVisitor& visit)
+{
+  EkfRolloutResult result;
+  ControllerParams unused;
+  run(truth, truth, unused, dt_s, max_time_s, motion, rng, visit, Steering::Hover, &result);
+  return result;
+}
+
+double beliefPositionStd(const Eigen::Matrix3d& p)
+{
+  const double mean = 0.5 * (p(0, 0) + p(1, 1));
+  const double half_diff = 0.5 * (p(0, 0) - p(1, 1));
+  return std::sqrt(std::max(0.0, mean + std::sqrt(half_diff * half_diff + p(0, 1) * p(0, 1))));
+}
+
+double EkfRollout::positionStd() const
+{
+  return beliefPositionStd(filter_.filter().covariance());
 }
 
 void EkfRollout::run(Pose2D truth, const Pose2D& target, const ControllerParams& controller_params, double dt_s,
                      double max_time_s, const NoisyUnicycle& motion, RandomSource& rng, const StepVisitor& visit,
-                     EkfRolloutResult* result)
+                     Steering steering, EkfRolloutResult* result)
 {
   SwitchingController controller(controller_params);
   controller.setTarget(target, filter_.extrapolatedPoseTo(clock_s_));  // it starts from what it believes
@@ -195,7 +227,7 @@ void EkfRollout::run(Pose2D truth, const Pose2D& target, const ControllerParams&
   {
     // The node publishes the filter's estimate extrapolated to now; the controller acts on that.
     const Pose2D belief = filter_.extrapolatedPoseTo(clock_s_);
-    const ControlOutput out = controller.update(belief, dt_s);
+    const ControlOutput out = steering == Steering::Hover ? ControlOutput{} : controller.update(belief, dt_s);
     const double error_x = belief.x - truth.x;
     const double error_y = belief.y - truth.y;
     const double error_theta = wrapAngle(belief.theta - truth.theta);
@@ -205,7 +237,14 @@ void EkfRollout::run(Pose2D truth, const Pose2D& target, const ControllerParams&
     if (out.mode == ControlMode::Arrived)
     {
       flight.arrived = true;
-      break;
+      if (steering == Steering::ToTarget)
+      {
+        break;
+      }
+    }
+    else if (steering == Steering::Hold)
+    {
+      flight.arrived = false;
     }
     const Velocity2D actual = motion.actualVelocity(out.command, dt_s, rng);  // eq. 3-4
     truth = unicycle::propagate(truth, actual, dt_s);

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "uav_mdp_nav/core/estimation/phase_risk_estimation.h"
 #include "uav_mdp_nav/core/map/line_of_sight.h"
 #include "uav_mdp_nav/core/roadmap/hop.h"
 
@@ -12,17 +13,29 @@ namespace core
 {
 namespace
 {
-/// The measured hop start stored with a cache entry; false (with a warning: recompute) when it is missing or bad.
-bool readHopStart(const nlohmann::json& extra, const std::string& path, std::optional<HopStartMeasurement>* out,
-                  std::string* warning)
+/// What a cache entry stores beside the hops: the measured hop start (when measured) and the phase risks (when
+/// estimated). False (with a warning: recompute) when one of them is missing or bad.
+bool readExtra(const nlohmann::json& extra, const std::string& path, bool measured, bool phases,
+               RoadmapEstimate* result, std::string* warning)
 {
   try
   {
-    if (!extra.is_object() || !extra.contains("hop_start"))
+    if (measured)
     {
-      throw std::runtime_error("no measured hop start");
+      if (!extra.is_object() || !extra.contains("hop_start"))
+      {
+        throw std::runtime_error("no measured hop start");
+      }
+      result->hop_start = hopStartFromJson(extra.at("hop_start"));
     }
-    *out = hopStartFromJson(extra.at("hop_start"));
+    if (phases)
+    {
+      if (!extra.is_object() || !extra.contains("phase_risks"))
+      {
+        throw std::runtime_error("no phase risks");
+      }
+      result->phase_risks = phaseRisksFromJson(extra.at("phase_risks"));
+    }
     return true;
   }
   catch (const std::exception& e)
@@ -49,6 +62,7 @@ RoadmapEstimate estimateRoadmap(const DistanceFieldChecker& checker, const std::
   const std::vector<Hop> hops = directedHops(roadmap);
   const bool measured =
       params.belief_model == BeliefModel::Ekf && params.ekf_rollout.hop_start == HopStartMode::Measured;
+  const bool phases = params.supervision.estimate_phases;
   RoadmapEstimate result;
   result.cache_key = transitionCacheKey(map_yaml_bytes, map, roadmap, params, checker.footprintRadius());
   if (cache != nullptr)
@@ -57,7 +71,7 @@ RoadmapEstimate estimateRoadmap(const DistanceFieldChecker& checker, const std::
     std::string warning;
     nlohmann::json extra;
     if (cache->load(result.cache_key, hops, &result.estimates, &warning, &extra) &&
-        (!measured || readHopStart(extra, result.cache_file, &result.hop_start, &warning)))
+        readExtra(extra, result.cache_file, measured, phases, &result, &warning))
     {
       result.from_cache = true;
       if (progress)
@@ -78,7 +92,40 @@ RoadmapEstimate estimateRoadmap(const DistanceFieldChecker& checker, const std::
     run_params.ekf_rollout = withHopStart(run_params.ekf_rollout, *result.hop_start);
     run_params.ekf_rollout.hop_start = HopStartMode::Fixed;  // the estimate proper flies the measured start
   }
-  result.estimates = estimateTransitions(checker, hops, run_params, progress);
+  run_params.supervision.attach = attachRule(hopStates(hops), params.supervision.supervisor);
+  // One progress over the hops and then the phase cells.
+  const std::size_t cells =
+      phases ? 2 * phaseStates(hops).size() * static_cast<std::size_t>(params.supervision.phase_turn_bins) : 0;
+  const std::size_t total = hops.size() + cells;
+  result.estimates = estimateTransitions(checker, hops, run_params,
+                                         [&](std::size_t done, std::size_t)
+                                         {
+                                           if (progress)
+                                           {
+                                             progress(done, total);
+                                           }
+                                         });
+  if (phases)
+  {
+    result.phase_risks = estimatePhaseRisks(checker, hops, run_params,
+                                            [&](std::size_t done, std::size_t)
+                                            {
+                                              if (progress)
+                                              {
+                                                progress(hops.size() + done, total);
+                                              }
+                                            });
+    for (const PhaseRiskTable* table : {&result.phase_risks.turn, &result.phase_risks.final_align})
+    {
+      for (const auto& [state, row] : table->cells())
+      {
+        for (const PhaseRiskCell& cell : row)
+        {
+          result.rollouts += cell.samples;
+        }
+      }
+    }
+  }
   result.estimation_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (const HopEstimate& estimate : result.estimates)
   {
@@ -88,8 +135,16 @@ RoadmapEstimate estimateRoadmap(const DistanceFieldChecker& checker, const std::
   {
     try
     {
-      cache->store(result.cache_key, result.estimates,
-                   result.hop_start ? nlohmann::json{{"hop_start", hopStartToJson(*result.hop_start)}} : nullptr);
+      nlohmann::json extra = nullptr;
+      if (result.hop_start)
+      {
+        extra["hop_start"] = hopStartToJson(*result.hop_start);
+      }
+      if (phases)
+      {
+        extra["phase_risks"] = phaseRisksToJson(result.phase_risks);
+      }
+      cache->store(result.cache_key, result.estimates, extra);
     }
     catch (const std::exception& e)  // planning goes on; only the reuse is lost
     {

@@ -168,6 +168,18 @@ nlohmann::json estimateKeyJson(const TransitionEstimatorParams& params)
     }
     json["ekf_markers"] = markersJson(params.ekf_rollout.markers.get());
   }
+  if (!params.supervision.estimate_phases)
+  {
+    eraseKeysStartingWith(&json, "phase_");
+  }
+  // The supervisor's settings the rollouts fly by (RolloutSupervisionParams::supervisor, not declared there).
+  const MissionSupervisorParams& supervisor = params.supervision.supervisor;
+  json["supervisor"] = {{"max_position_std_m", supervisor.max_position_std_m},
+                        {"localization_recovery_timeout_s", supervisor.localization_recovery_timeout_s},
+                        {"final_settle_s", supervisor.final_settle_s},
+                        {"attach_radius_m", supervisor.follower.attach_radius_m},
+                        {"hop_time_factor", supervisor.follower.hop_time_factor},
+                        {"min_hop_timeout_s", supervisor.follower.min_hop_timeout_s}};
   return json;
 }
 
@@ -227,6 +239,11 @@ std::string defaultTransitionCacheDir()
 
 nlohmann::json hopEstimateToJson(const HopEstimate& estimate)
 {
+  nlohmann::json reattached = nlohmann::json::array();
+  for (const ReattachCount& r : estimate.reattached)
+  {
+    reattached.push_back({r.state, r.count});
+  }
   return {{"from", estimate.from},
           {"to", estimate.to},
           {"probability", estimate.probability},
@@ -234,9 +251,110 @@ nlohmann::json hopEstimateToJson(const HopEstimate& estimate)
           {"successes", estimate.successes},
           {"collisions", estimate.collisions},
           {"misses", estimate.misses},
+          {"lost_localization", estimate.lost_localization},
+          {"timeouts", estimate.timeouts},
+          {"reattached", reattached},
           {"ci95", {estimate.ci95_low, estimate.ci95_high}},
           {"mean_time_s", finiteOrNull(estimate.mean_time_s)},
           {"nominal_time_s", finiteOrNull(estimate.nominal_time_s)}};
+}
+
+namespace
+{
+/// An optional count (0 when absent: estimates written without it).
+int countOr0(const nlohmann::json& json, const char* field)
+{
+  return json.contains(field) ? requireField<int>(json, field) : 0;
+}
+
+nlohmann::json phaseTableToJson(const PhaseRiskTable& table)
+{
+  nlohmann::json states = nlohmann::json::array();
+  for (const auto& [state, row] : table.cells())
+  {
+    nlohmann::json cells = nlohmann::json::array();
+    for (const PhaseRiskCell& c : row)
+    {
+      cells.push_back({{"samples", c.samples},
+                       {"successes", c.successes},
+                       {"collisions", c.collisions},
+                       {"lost_localization", c.lost_localization},
+                       {"timeouts", c.timeouts},
+                       {"mean_time_s", finiteOrNull(c.mean_time_s)}});
+    }
+    states.push_back({{"state", state}, {"cells", cells}});
+  }
+  return {{"bins", table.bins()}, {"states", states}};
+}
+
+PhaseRiskTable phaseTableFromJson(const nlohmann::json& json)
+{
+  const int bins = requireField<int>(json, "bins");
+  if (bins < 1)
+  {
+    throw std::runtime_error("field 'bins' must be >= 1");
+  }
+  PhaseRiskTable table(bins);
+  for (const nlohmann::json& entry : json.at("states"))
+  {
+    const int state = requireField<int>(entry, "state");
+    const nlohmann::json& cells = entry.at("cells");
+    if (!cells.is_array() || static_cast<int>(cells.size()) != bins)
+    {
+      throw std::runtime_error("state " + std::to_string(state) + ": 'cells' must hold " + std::to_string(bins) +
+                               " cells");
+    }
+    for (int bin = 0; bin < bins; ++bin)
+    {
+      const nlohmann::json& c = cells.at(bin);
+      PhaseRiskCell cell;
+      cell.samples = requireField<int>(c, "samples");
+      cell.successes = requireField<int>(c, "successes");
+      cell.collisions = requireField<int>(c, "collisions");
+      cell.lost_localization = requireField<int>(c, "lost_localization");
+      cell.timeouts = requireField<int>(c, "timeouts");
+      cell.mean_time_s = numberOr(c, "mean_time_s", std::nan(""));
+      if (cell.samples < 0 || cell.successes + cell.collisions + cell.lost_localization + cell.timeouts != cell.samples)
+      {
+        throw std::runtime_error("state " + std::to_string(state) + " bin " + std::to_string(bin) +
+                                 ": inconsistent counts");
+      }
+      table.set(state, bin, cell);
+    }
+  }
+  return table;
+}
+}  // namespace
+
+nlohmann::json phaseRisksToJson(const PhaseRisks& risks)
+{
+  return {{"turn", phaseTableToJson(risks.turn)}, {"final_align", phaseTableToJson(risks.final_align)}};
+}
+
+PhaseRisks phaseRisksFromJson(const nlohmann::json& json)
+{
+  PhaseRisks risks;
+  for (const auto& [name, table] : {std::pair<const char*, PhaseRiskTable*>{"turn", &risks.turn},
+                                    std::pair<const char*, PhaseRiskTable*>{"final_align", &risks.final_align}})
+  {
+    if (!json.is_object() || !json.contains(name))
+    {
+      throw std::runtime_error(std::string("missing field '") + name + "'");
+    }
+    try
+    {
+      *table = phaseTableFromJson(json.at(name));
+    }
+    catch (const nlohmann::json::exception& e)
+    {
+      throw std::runtime_error(std::string(name) + ": " + e.what());
+    }
+    catch (const std::runtime_error& e)
+    {
+      throw std::runtime_error(std::string(name) + ": " + e.what());
+    }
+  }
+  return risks;
 }
 
 HopEstimate hopEstimateFromJson(const nlohmann::json& json)
@@ -249,6 +367,21 @@ HopEstimate hopEstimateFromJson(const nlohmann::json& json)
   estimate.successes = requireField<int>(json, "successes");
   estimate.collisions = requireField<int>(json, "collisions");
   estimate.misses = requireField<int>(json, "misses");
+  estimate.lost_localization = countOr0(json, "lost_localization");
+  estimate.timeouts = countOr0(json, "timeouts");
+  int reattached = 0;
+  if (json.contains("reattached"))
+  {
+    for (const nlohmann::json& pair : json.at("reattached"))
+    {
+      if (!pair.is_array() || pair.size() != 2 || !pair[0].is_number_integer() || !pair[1].is_number_integer())
+      {
+        throw std::runtime_error("field 'reattached' must hold [state, count] pairs");
+      }
+      estimate.reattached.push_back({pair[0].get<int>(), pair[1].get<int>()});
+      reattached += estimate.reattached.back().count;
+    }
+  }
   const auto ci = requireField<std::vector<double>>(json, "ci95");
   if (ci.size() != 2)
   {
@@ -258,8 +391,10 @@ HopEstimate hopEstimateFromJson(const nlohmann::json& json)
   estimate.ci95_high = ci[1];
   estimate.mean_time_s = numberOr(json, "mean_time_s", std::nan(""));
   estimate.nominal_time_s = numberOr(json, "nominal_time_s", std::numeric_limits<double>::infinity());
-  if (estimate.samples < 1 || estimate.successes + estimate.collisions + estimate.misses != estimate.samples ||
-      !(estimate.probability >= 0.0 && estimate.probability <= 1.0) ||
+  if (estimate.samples < 1 ||
+      estimate.successes + estimate.collisions + estimate.misses + estimate.lost_localization + estimate.timeouts !=
+          estimate.samples ||
+      reattached > estimate.misses || !(estimate.probability >= 0.0 && estimate.probability <= 1.0) ||
       std::abs(estimate.probability - static_cast<double>(estimate.successes) / estimate.samples) > 1e-12)
   {
     throw std::runtime_error("inconsistent counts or probability");

@@ -1,6 +1,7 @@
 #include "uav_mdp_nav/core/estimation/transition_estimator.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <sstream>
 
@@ -20,7 +21,42 @@ std::string TransitionEstimatorParams::validate() const
       .include(noise.validate())
       .include(ekf_error.empty() ? ekf_error : "transition estimator (belief_model ekf): " + ekf_error)
       .include(belief_model == BeliefModel::GaussMarkov ? estimation_error.validate() : std::string())
+      .include(supervision.validate())
       .error();
+}
+
+double hopTimeLimit(const TransitionEstimatorParams& params, double nominal_time_s)
+{
+  if (params.supervision.hop_timeout_rule == HopTimeoutRule::TimeLimitFactor)
+  {
+    return params.time_limit_factor * nominal_time_s;
+  }
+  const PolicyFollowerParams& follower = params.supervision.supervisor.follower;
+  return std::max(follower.min_hop_timeout_s, follower.hop_time_factor * nominal_time_s);
+}
+
+HopRolloutOutcome judgeHopFlight(const ClosedLoopResult& flight, const Pose2D& final_belief, const Pose2D& target,
+                                 const TransitionEstimatorParams& params, const PolicyFollower& attach)
+{
+  HopRolloutOutcome outcome;
+  if (flight.stopped_by_visitor)
+  {
+    outcome.end = HopRolloutOutcome::End::Collision;
+  }
+  else if (!flight.arrived && params.supervision.hop_timeout_rule == HopTimeoutRule::Supervisor)
+  {
+    outcome.end = HopRolloutOutcome::End::Timeout;  // the follower's deadline passed
+  }
+  else if (std::hypot(flight.final_pose.x - target.x, flight.final_pose.y - target.y) >= params.margin_m)
+  {
+    outcome.end = HopRolloutOutcome::End::Miss;
+    outcome.reattached = attach.nearestState(final_belief.x, final_belief.y);  // the supervisor's attach rule
+  }
+  else
+  {
+    outcome.time_s = flight.time_s;
+  }
+  return outcome;
 }
 
 const char* toString(BeliefModel model)

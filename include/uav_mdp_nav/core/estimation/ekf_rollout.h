@@ -209,6 +209,10 @@ void visitFields(EkfRolloutParams& p, Visitor& v)
   v.field(param("ekf_walls_hide_markers", "", "the map's walls hide markers").estimate(), p.walls_hide_markers);
 }
 
+/// sqrt of the largest eigenvalue of the covariance's x-y block: the belief's position std along its worst axis,
+/// what the supervisor compares with max_position_std_m.
+double beliefPositionStd(const Eigen::Matrix3d& covariance);
+
 /// One EKF rollout's outcome.
 struct EkfRolloutResult
 {
@@ -265,10 +269,32 @@ public:
                          double dt_s, double max_time_s, const NoisyUnicycle& motion, RandomSource& rng,
                          const StepVisitor& visit);
 
+  /// As flyOn, but the controller holds the target for max_time_s whatever it reports (the supervisor's settle
+  /// window at the goal): flight.arrived is whether the controller reported ARRIVED at the last step.
+  EkfRolloutResult holdOn(const Pose2D& truth, const Pose2D& target, const ControllerParams& controller_params,
+                          double dt_s, double max_time_s, const NoisyUnicycle& motion, RandomSource& rng,
+                          const StepVisitor& visit);
+
+  /// Hovers (zero command, the motion noise of eq. 3-4 on it) from `truth` for at most max_time_s, with the
+  /// readings and frames going on: the supervisor's Stop while it holds for localization.
+  EkfRolloutResult hover(const Pose2D& truth, double dt_s, double max_time_s, const NoisyUnicycle& motion,
+                         RandomSource& rng, const StepVisitor& visit);
+
+  /// The belief now (the filter's estimate extrapolated to the rollout's clock), as the supervisor receives it.
+  Pose2D belief() const { return filter_.extrapolatedPoseTo(clock_s_); }
+  /// The belief's position std now (beliefPositionStd of the filter's covariance), as the supervisor receives it.
+  double positionStd() const;
+
 private:
+  enum class Steering
+  {
+    ToTarget,  ///< the controller flies to the target and the flight ends at ARRIVED
+    Hold,      ///< the controller holds the target; the flight goes on after ARRIVED
+    Hover,     ///< zero command
+  };
   void run(Pose2D truth, const Pose2D& target, const ControllerParams& controller_params, double dt_s,
            double max_time_s, const NoisyUnicycle& motion, RandomSource& rng, const StepVisitor& visit,
-           EkfRolloutResult* result);
+           Steering steering, EkfRolloutResult* result);
   /// Draws the true start (s plus the start offset) and the initial belief around it, runs the warm-up; the hop
   /// then starts at time 0. Returns the true start.
   Pose2D startBelief(const Pose2D& start, double dt_s, RandomSource& rng, EkfRolloutResult* result);

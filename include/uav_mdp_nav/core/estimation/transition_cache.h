@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "uav_mdp_nav/core/map/occupancy_map.h"
+#include "uav_mdp_nav/core/roadmap/phase_risk.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
 #include "uav_mdp_nav/core/estimation/transition_estimator.h"
 
@@ -53,10 +54,18 @@ std::uint64_t transitionCacheKey(const std::string& map_yaml_bytes, const Occupa
 std::string defaultTransitionCacheDir();
 
 /// One estimate as JSON (the cache's and the plan tool's format): from, to, probability, samples, successes,
-/// collisions, misses, ci95 [low, high], mean_time_s and nominal_time_s (null when NaN / inf).
+/// collisions, misses, lost_localization, timeouts, reattached [[state, count], ...], ci95 [low, high], mean_time_s
+/// and nominal_time_s (null when NaN / inf).
 nlohmann::json hopEstimateToJson(const HopEstimate& estimate);
-/// Throws std::runtime_error naming the missing or mistyped field.
+/// Throws std::runtime_error naming the missing or mistyped field (lost_localization, timeouts and reattached may
+/// be absent: 0, none); the five counts must sum to samples.
 HopEstimate hopEstimateFromJson(const nlohmann::json& json);
+
+/// Both phase-risk tables as JSON: {"turn": T, "final_align": T}, T = {"bins": n, "states": [{"state": id, "cells":
+/// [n x {samples, successes, collisions, lost_localization, timeouts, mean_time_s}]}]}.
+nlohmann::json phaseRisksToJson(const PhaseRisks& risks);
+/// Throws std::runtime_error naming the missing or inconsistent field.
+PhaseRisks phaseRisksFromJson(const nlohmann::json& json);
 
 class TransitionCache
 {

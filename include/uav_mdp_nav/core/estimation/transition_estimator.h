@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,6 +17,7 @@
 #include "uav_mdp_nav/core/motion/closed_loop.h"
 #include "uav_mdp_nav/core/roadmap/hop.h"
 #include "uav_mdp_nav/core/estimation/ekf_rollout.h"
+#include "uav_mdp_nav/core/estimation/supervised_rollout.h"
 
 namespace uav_mdp_nav
 {
@@ -54,6 +57,8 @@ struct TransitionEstimatorParams
   /// ekf_rollout.markers (estimateRoadmap sets ekf_rollout.line_of_sight from its map).
   BeliefModel belief_model = BeliefModel::GaussMarkov;
   EkfRolloutParams ekf_rollout;  ///< used only with BeliefModel::Ekf
+  /// The supervisor's rules the rollouts fly by (timeouts, holds, re-attachment) and the phase-risk tables.
+  RolloutSupervisionParams supervision;
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
@@ -112,6 +117,7 @@ void visitFields(TransitionEstimatorParams& p, Visitor& v)
               .cli("--belief-model"),
           p.belief_model);
   v.group("", p.ekf_rollout);
+  v.group("", p.supervision);
 }
 
 /// The Markov manoeuvre of a hop (docs/errata.md E14): the executive turns the drone in place to face s', then flies
@@ -122,6 +128,31 @@ Pose2D hopTargetPose(const Hop& hop);
 
 /// Noise-free closed-loop traverse time of a hop (Algorithm 1's "timeStep"); +inf if it does not arrive.
 double nominalTraverseTime(const Hop& hop, const TransitionEstimatorParams& params);
+
+/// How long a hop rollout may fly (supervision.hop_timeout_rule): the follower's hop timeout, max(min_hop_timeout_s,
+/// hop_time_factor x nominal) (the turn before the hop is a phase of its own: its time is not added), or Algorithm
+/// 1's time_limit_factor x nominal.
+double hopTimeLimit(const TransitionEstimatorParams& params, double nominal_time_s);
+
+/// How one hop rollout ended, as the supervisor counts it.
+struct HopRolloutOutcome
+{
+  enum class End
+  {
+    Success,
+    Collision,
+    Miss,  ///< arrived (or, under Algorithm 1's rule, stopped) r or farther from s'
+    LostLocalization,
+    Timeout,
+  };
+  End end = End::Success;
+  double time_s = 0.0;  ///< Success: the flight's duration
+  int reattached = -1;  ///< Miss: the state the supervisor attaches to from the belief at the end (-1: none)
+};
+
+/// The outcome of a closed-loop hop flight on the true pose (final_belief: what the supervisor attaches from).
+HopRolloutOutcome judgeHopFlight(const ClosedLoopResult& flight, const Pose2D& final_belief, const Pose2D& target,
+                                 const TransitionEstimatorParams& params, const PolicyFollower& attach);
 
 /// Seed of rollout `rollout` of the hop from -> to: the same for any thread count, order or list of hops.
 inline std::uint64_t rolloutSeed(std::uint64_t seed, int from, int to, int rollout)
@@ -135,14 +166,14 @@ namespace detail
 {
 /// Algorithm 1's sampling loop (in batches in adaptive mode), one template for every belief model so that each
 /// compiles it with its own rollout inlined: rollout i of the hop draws from a fresh RandomSource seeded by
-/// rolloutSeed, restarts `motion` with it and flies `flyRollout(rng)` (a ClosedLoopResult on the true pose); one that
-/// the visitor stopped collided, one that ends r = margin_m or farther from the target missed, the others succeeded.
+/// rolloutSeed, restarts `motion` with it and flies `flyRollout(rng)`, a HopRolloutOutcome counted into `estimate`.
 template <typename FlyRollout>
 [[gnu::always_inline]] inline void sampleRollouts(const Hop& hop, const TransitionEstimatorParams& params,
-                                                  const Pose2D& target, NoisyUnicycle* motion,
-                                                  const FlyRollout& flyRollout, HopEstimate* estimate)
+                                                  NoisyUnicycle* motion, const FlyRollout& flyRollout,
+                                                  HopEstimate* estimate)
 {
   double time_sum_s = 0.0;
+  std::map<int, int> reattached;
   const int batch = params.adaptive ? params.adaptive_batch : params.samples;
   while (estimate->samples < params.samples)
   {
@@ -151,19 +182,29 @@ template <typename FlyRollout>
     {
       RandomSource rng(rolloutSeed(params.seed, hop.from, hop.to, i));
       motion->startRollout(rng);
-      const ClosedLoopResult flight = flyRollout(rng);
-      if (flight.stopped_by_visitor)
+      const HopRolloutOutcome outcome = flyRollout(rng);
+      switch (outcome.end)
       {
-        ++estimate->collisions;
-      }
-      else if (std::hypot(flight.final_pose.x - target.x, flight.final_pose.y - target.y) >= params.margin_m)
-      {
-        ++estimate->misses;
-      }
-      else
-      {
-        ++estimate->successes;
-        time_sum_s += flight.time_s;
+        case HopRolloutOutcome::End::Success:
+          ++estimate->successes;
+          time_sum_s += outcome.time_s;
+          break;
+        case HopRolloutOutcome::End::Collision:
+          ++estimate->collisions;
+          break;
+        case HopRolloutOutcome::End::Miss:
+          ++estimate->misses;
+          if (outcome.reattached >= 0)
+          {
+            ++reattached[outcome.reattached];
+          }
+          break;
+        case HopRolloutOutcome::End::LostLocalization:
+          ++estimate->lost_localization;
+          break;
+        case HopRolloutOutcome::End::Timeout:
+          ++estimate->timeouts;
+          break;
       }
     }
     estimate->samples = batch_end;
@@ -177,6 +218,10 @@ template <typename FlyRollout>
   if (estimate->successes > 0)
   {
     estimate->mean_time_s = time_sum_s / estimate->successes;
+  }
+  for (const auto& [state, count] : reattached)
+  {
+    estimate->reattached.push_back({state, count});
   }
 }
 
@@ -192,37 +237,73 @@ struct ClosedLoopRollout
   const ControllerParams& controller;
   const ClosedLoopConfig& loop;
   const NoisyUnicycle* motion;
+  const TransitionEstimatorParams& params;
+  const PolicyFollower& attach;
 
-  [[gnu::always_inline]] ClosedLoopResult operator()(RandomSource& rng) const
+  [[gnu::always_inline]] HopRolloutOutcome operator()(RandomSource& rng) const
   {
     const FootprintChecker& footprint = checker;
-    return flyClosedLoop(start, target, controller, loop, motion, &rng,
-                         [&footprint](double, const Pose2D& pose, const ControlOutput&)
-                         {
-                           return footprint.isFree(pose.x, pose.y);  // stop at the first collision
-                         });
+    const ClosedLoopResult flight =
+        flyClosedLoop(start, target, controller, loop, motion, &rng,
+                      [&footprint](double, const Pose2D& pose, const ControlOutput&)
+                      {
+                        return footprint.isFree(pose.x, pose.y);  // stop at the first collision
+                      });
+    // The belief's error is not kept: the supervisor attaches from the true end.
+    return judgeHopFlight(flight, flight.final_pose, target, params, attach);
   }
 };
 
-/// The sampling loop for BeliefModel::Ekf: one EkfRollout (filter and buffers) flies every rollout of the hop.
+/// The sampling loop for BeliefModel::Ekf: one EkfRollout (filter and buffers) flies every rollout of the hop, under
+/// the supervisor's rules (flySupervised) with hop_timeout_rule supervisor, as Algorithm 1 flies it otherwise.
 template <typename FootprintChecker>
 [[gnu::noinline]] void sampleEkfRollouts(const FootprintChecker& checker, const Hop& hop,
                                          const TransitionEstimatorParams& params, const Pose2D& start,
                                          const Pose2D& target, const ClosedLoopConfig& loop, NoisyUnicycle* motion,
-                                         HopEstimate* estimate)
+                                         const PolicyFollower& attach, HopEstimate* estimate)
 {
   EkfRollout ekf(params.ekf_rollout.atState(hop.from));  // the hop starts as hops into its start arrive
+  const auto is_free = [&checker](double, const Pose2D& pose, const ControlOutput&)
+  {
+    return checker.isFree(pose.x, pose.y);  // stop at the first collision
+  };
+  const bool supervised = params.supervision.hop_timeout_rule == HopTimeoutRule::Supervisor;
   sampleRollouts(
-      hop, params, target, motion,
+      hop, params, motion,
       [&](RandomSource& rng)
       {
-        return ekf
-            .fly(start, target, params.controller, loop.dt_s, loop.max_time_s, *motion, rng,
-                 [&checker](double, const Pose2D& pose, const ControlOutput&)
-                 {
-                   return checker.isFree(pose.x, pose.y);  // stop at the first collision
-                 })
-            .flight;
+        if (!supervised)
+        {
+          const EkfRolloutResult result =
+              ekf.fly(start, target, params.controller, loop.dt_s, loop.max_time_s, *motion, rng, is_free);
+          return judgeHopFlight(result.flight, ekf.belief(), target, params, attach);
+        }
+        SupervisedPhase phase;
+        phase.start = start;
+        phase.target = target;
+        phase.time_limit_s = loop.max_time_s;
+        const SupervisedFlight flight = flySupervised(ekf, phase, params.controller, loop.dt_s,
+                                                      params.supervision.supervisor, *motion, rng, is_free);
+        HopRolloutOutcome outcome;
+        switch (flight.end)
+        {
+          case PhaseEnd::Collision:
+            outcome.end = HopRolloutOutcome::End::Collision;
+            return outcome;
+          case PhaseEnd::LostLocalization:
+            outcome.end = HopRolloutOutcome::End::LostLocalization;
+            return outcome;
+          case PhaseEnd::Timeout:
+            outcome.end = HopRolloutOutcome::End::Timeout;
+            return outcome;
+          case PhaseEnd::Arrived:
+            break;
+        }
+        ClosedLoopResult arrived;
+        arrived.arrived = true;
+        arrived.final_pose = flight.truth;
+        arrived.time_s = flight.time_s;
+        return judgeHopFlight(arrived, flight.belief, target, params, attach);
       },
       estimate);
 }
@@ -260,19 +341,24 @@ HopEstimate estimateHop(const FootprintChecker& checker, const Hop& hop, const T
 
   ClosedLoopConfig loop;
   loop.dt_s = params.dt_s;
-  loop.max_time_s = params.time_limit_factor * estimate.nominal_time_s;
+  loop.max_time_s = hopTimeLimit(params, estimate.nominal_time_s);
   NoisyUnicycle motion(params.noise);
+  // The supervisor's attach rule over the roadmap's states, or the hop's own two without one.
+  const std::shared_ptr<const PolicyFollower> own_attach =
+      params.supervision.attach ? nullptr : attachRule(hopStates({hop}), params.supervision.supervisor);
+  const PolicyFollower& attach = params.supervision.attach ? *params.supervision.attach : *own_attach;
   if (params.belief_model == BeliefModel::Ekf)
   {
     // Out of line, so that the EKF rollout does not take the inliner's budget from the loop below.
-    detail::sampleEkfRollouts(checker, hop, params, start, target, loop, &motion, &estimate);
+    detail::sampleEkfRollouts(checker, hop, params, start, target, loop, &motion, attach, &estimate);
     return estimate;
   }
   // Unconditionally (Exact was dispatched above): a condition here made GCC stop inlining flyClosedLoop into
   // this loop, ~6% fewer rollouts/s.
   loop.estimation_error = params.estimation_error;
-  const detail::ClosedLoopRollout<FootprintChecker> rollout{checker, start, target, params.controller, loop, &motion};
-  detail::sampleRollouts(hop, params, target, &motion, rollout, &estimate);
+  const detail::ClosedLoopRollout<FootprintChecker> rollout{checker, start,   target, params.controller,
+                                                            loop,    &motion, params, attach};
+  detail::sampleRollouts(hop, params, &motion, rollout, &estimate);
   return estimate;
 }
 
@@ -296,10 +382,15 @@ std::vector<HopEstimate> estimateTransitions(const FootprintChecker& checker, co
 {
   std::vector<HopEstimate> estimates(hops.size());
   std::atomic<std::size_t> done{0};
+  TransitionEstimatorParams with_attach = params;
+  if (!with_attach.supervision.attach)
+  {
+    with_attach.supervision.attach = attachRule(hopStates(hops), params.supervision.supervisor);
+  }
   parallelFor(hops.size(), params.threads,
               [&](std::size_t i)
               {
-                estimates[i] = estimateHop(checker, hops[i], params);
+                estimates[i] = estimateHop(checker, hops[i], with_attach);
                 const std::size_t finished = ++done;
                 if (progress)
                 {
