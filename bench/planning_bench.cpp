@@ -1,6 +1,7 @@
 // Planning under motion uncertainty on paper_room: Monte Carlo rollouts per second on the distance field (the
 // inner loop of Algorithm 1, with and without the estimation-error model, and with the EKF in the loop), the whole
-// roadmap's estimate at 200 samples on 1 and 2 threads (EKF: 200 and 1000 samples on 2 threads), and one plan() per
+// roadmap's estimate at 200 samples on 1 and 2 threads (EKF: 200 and 1000 samples on 2 threads; the calibrated
+// default's whole estimate of paper_room, office and corridor with and without the phase tables), and one plan() per
 // algorithm. Figures in docs/planning_notes.md.
 #include <memory>
 #include <string>
@@ -15,6 +16,7 @@
 #include "uav_mdp_nav/core/planning/planner.h"
 #include "uav_mdp_nav/core/planning/random_geometric_graph.h"
 #include "uav_mdp_nav/core/planning/roadmap_graph.h"
+#include "uav_mdp_nav/core/estimation/roadmap_estimation.h"
 #include "uav_mdp_nav/core/estimation/transition_estimator.h"
 #include "paper_room.h"
 
@@ -178,6 +180,38 @@ void BM_EstimatePaperRoomRoadmapEkf(benchmark::State& state)
   runEstimate(state, params);
 }
 
+/// The calibrated default's whole estimate of a shipped map (belief_model ekf, ekf_hop_start measured, walls hiding
+/// markers): the pilot, every hop and, with phases, both phase-risk tables; no cache. state.range(0): map (0
+/// paper_room, 1 office, 2 corridor), range(1): 1 = with the phase tables, 0 = the hops alone; m = 1000, 2 threads.
+void BM_EstimateRoadmapEkfWithPhases(benchmark::State& state)
+{
+  static const char* const kMaps[] = {"paper_room", "office", "corridor"};
+  const std::string name = kMaps[state.range(0)];
+  const std::string yaml_path = uav_mdp_nav::test::shippedMap(name + ".yaml");
+  const std::string yaml = readFileBytes(yaml_path);
+  const OccupancyMap map = OccupancyMap::loadFromYaml(yaml_path);
+  const DistanceFieldChecker field(map);
+  const Roadmap roadmap = Roadmap::load(uav_mdp_nav::test::shippedMap(name + "_roadmap.yaml"));
+  TransitionEstimatorParams params;
+  params.belief_model = BeliefModel::Ekf;
+  params.ekf_rollout.hop_start = HopStartMode::Measured;
+  params.ekf_rollout.markers =
+      std::make_shared<const MarkerMap>(MarkerMap::loadYaml(uav_mdp_nav::test::shippedMap(name + "_markers.yaml")));
+  params.samples = 1000;
+  params.threads = 2;
+  params.supervision.estimate_phases = state.range(1) != 0;
+  long rollouts = 0;
+  for (auto _ : state)
+  {
+    const RoadmapEstimate estimate = estimateRoadmap(field, yaml, map, roadmap, params, nullptr);
+    rollouts += estimate.rollouts;
+    benchmark::DoNotOptimize(estimate.estimates.data());
+  }
+  state.counters["rollouts"] = static_cast<double>(rollouts) / static_cast<double>(state.iterations());
+  state.counters["hops"] = static_cast<double>(directedHops(roadmap).size());
+  state.SetLabel(name + (params.supervision.estimate_phases ? " with phases" : " hops only"));
+}
+
 /// Arg: 1 = turns in place priced (the default), 0 = the hops' times alone.
 void runPlan(benchmark::State& state, PlanningAlgorithm algorithm)
 {
@@ -262,6 +296,11 @@ BENCHMARK(BM_EstimatePaperRoomRoadmap)->Arg(1)->Arg(2)->UseRealTime()->Unit(benc
 BENCHMARK(BM_EstimatePaperRoomRoadmapEkf)
     ->Args({200, 2})
     ->Args({1000, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK(BM_EstimateRoadmapEkfWithPhases)
+    ->ArgsProduct({{0, 1, 2}, {0, 1}})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
