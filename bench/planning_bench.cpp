@@ -182,7 +182,7 @@ void BM_EstimatePaperRoomRoadmapEkf(benchmark::State& state)
 
 /// The calibrated default's whole estimate of a shipped map (belief_model ekf, ekf_hop_start measured, walls hiding
 /// markers): the pilot, every hop and, with phases, both phase-risk tables; no cache. state.range(0): map (0
-/// paper_room, 1 office, 2 corridor), range(1): 1 = with the phase tables, 0 = the hops alone; m = 1000, 2 threads.
+/// paper_room, 1 office, 2 corridor), range(1): 1 = with the phase tables, 0 = the hops alone, range(2): m; 2 threads.
 void BM_EstimateRoadmapEkfWithPhases(benchmark::State& state)
 {
   static const char* const kMaps[] = {"paper_room", "office", "corridor"};
@@ -197,7 +197,7 @@ void BM_EstimateRoadmapEkfWithPhases(benchmark::State& state)
   params.ekf_rollout.hop_start = HopStartMode::Measured;
   params.ekf_rollout.markers =
       std::make_shared<const MarkerMap>(MarkerMap::loadYaml(uav_mdp_nav::test::shippedMap(name + "_markers.yaml")));
-  params.samples = 1000;
+  params.samples = static_cast<int>(state.range(2));
   params.threads = 2;
   params.supervision.estimate_phases = state.range(1) != 0;
   long rollouts = 0;
@@ -300,7 +300,12 @@ BENCHMARK(BM_EstimatePaperRoomRoadmapEkf)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK(BM_EstimateRoadmapEkfWithPhases)
-    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->Args({0, 0, 1000})
+    ->Args({0, 1, 1000})
+    ->Args({2, 0, 100})  // corridor and office at m = 100: 2,580 and ~5,900 hops
+    ->Args({2, 1, 100})
+    ->Args({1, 0, 100})
+    ->Args({1, 1, 100})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);

@@ -434,6 +434,7 @@ int main(int argc, char** argv)
     requireRoadmapStates(roadmap, roadmap_path, start_id, goal_id);
     const DistanceFieldChecker checker(map, footprint_radius_m);
     const TransitionCache cache(cache_dir);
+    params.supervision.supervisor = mission.supervisor;  // the rollouts fly by the supervisor the missions fly
     ProgressBar estimation_progress("estimating", "hops");
     const RoadmapEstimate estimate =
         estimateRoadmap(checker, readFileBytes(map_path), map, roadmap, params, no_cache ? nullptr : &cache,

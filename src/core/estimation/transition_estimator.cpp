@@ -39,21 +39,25 @@ HopRolloutOutcome judgeHopFlight(const ClosedLoopResult& flight, const Pose2D& f
                                  const TransitionEstimatorParams& params, const PolicyFollower& attach)
 {
   HopRolloutOutcome outcome;
+  const bool within_margin =
+      std::hypot(flight.final_pose.x - target.x, flight.final_pose.y - target.y) < params.margin_m;
   if (flight.stopped_by_visitor)
   {
     outcome.end = HopRolloutOutcome::End::Collision;
   }
-  else if (!flight.arrived && params.supervision.hop_timeout_rule == HopTimeoutRule::Supervisor)
+  else if (!within_margin && !flight.arrived && params.supervision.hop_timeout_rule == HopTimeoutRule::Supervisor)
   {
-    outcome.end = HopRolloutOutcome::End::Timeout;  // the follower's deadline passed
+    outcome.end = HopRolloutOutcome::End::Timeout;  // the follower's deadline passed away from s'
   }
-  else if (std::hypot(flight.final_pose.x - target.x, flight.final_pose.y - target.y) >= params.margin_m)
+  else if (!within_margin)
   {
     outcome.end = HopRolloutOutcome::End::Miss;
     outcome.reattached = attach.nearestState(final_belief.x, final_belief.y);  // the supervisor's attach rule
   }
   else
   {
+    // Arrived within r, or still short of ARRIVED at the deadline but within r: the supervisor re-attaches to the
+    // nearest state, s' itself, as good as arrived.
     outcome.time_s = flight.time_s;
   }
   return outcome;

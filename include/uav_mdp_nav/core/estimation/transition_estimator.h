@@ -150,7 +150,9 @@ struct HopRolloutOutcome
   int reattached = -1;  ///< Miss: the state the supervisor attaches to from the belief at the end (-1: none)
 };
 
-/// The outcome of a closed-loop hop flight on the true pose (final_belief: what the supervisor attaches from).
+/// The outcome of a closed-loop hop flight on the true pose (final_belief: what the supervisor attaches from): a
+/// collision; within r of s' a success (arrived, or, at the follower's deadline, re-attached to s' itself); beyond r
+/// a timeout when the controller had not arrived by the deadline (supervisor rule), otherwise a miss.
 HopRolloutOutcome judgeHopFlight(const ClosedLoopResult& flight, const Pose2D& final_belief, const Pose2D& target,
                                  const TransitionEstimatorParams& params, const PolicyFollower& attach);
 
@@ -294,16 +296,14 @@ template <typename FootprintChecker>
             outcome.end = HopRolloutOutcome::End::LostLocalization;
             return outcome;
           case PhaseEnd::Timeout:
-            outcome.end = HopRolloutOutcome::End::Timeout;
-            return outcome;
           case PhaseEnd::Arrived:
             break;
         }
-        ClosedLoopResult arrived;
-        arrived.arrived = true;
-        arrived.final_pose = flight.truth;
-        arrived.time_s = flight.time_s;
-        return judgeHopFlight(arrived, flight.belief, target, params, attach);
+        ClosedLoopResult ended;
+        ended.arrived = flight.end == PhaseEnd::Arrived;
+        ended.final_pose = flight.truth;
+        ended.time_s = flight.time_s;
+        return judgeHopFlight(ended, flight.belief, target, params, attach);
       },
       estimate);
 }
