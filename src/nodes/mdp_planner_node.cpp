@@ -164,21 +164,22 @@ private:
              2 * roadmap.edgeCount(), roadmap.nodeCount(), estimator_params_.samples);
     const DistanceFieldChecker checker(*map_, radius);
     std::atomic<int> last_decile{0};
-    const RoadmapEstimate estimate =
-        estimateRoadmap(checker, map_yaml_bytes_, *map_, roadmap, estimator_params_, cache_.get(),
-                        [this, &last_decile](std::size_t done, std::size_t total)
-                        {
-                          hops_done_ = done;
-                          const int decile = static_cast<int>(10 * done / std::max<std::size_t>(total, 1));
-                          int previous = last_decile.load();
-                          while (decile > previous && !last_decile.compare_exchange_weak(previous, decile))
-                          {
-                          }
-                          if (decile > previous && decile < 10)
-                          {
-                            ROS_INFO("mdp_planner: transition estimate %d%% (%zu/%zu hops)", 10 * decile, done, total);
-                          }
-                        });
+    const RoadmapEstimate estimate = estimateRoadmap(
+        checker, map_yaml_bytes_, *map_, roadmap, estimator_params_, cache_.get(),
+        [this, &last_decile](std::size_t done, std::size_t total)
+        {
+          hops_done_ = done;
+          hops_total_ = total;  // the hops, then the phase-risk cells
+          const int decile = static_cast<int>(10 * done / std::max<std::size_t>(total, 1));
+          int previous = last_decile.load();
+          while (decile > previous && !last_decile.compare_exchange_weak(previous, decile))
+          {
+          }
+          if (decile > previous && decile < 10)
+          {
+            ROS_INFO("mdp_planner: transition estimate %d%% (%zu/%zu hops and phase cells)", 10 * decile, done, total);
+          }
+        });
     for (const std::string& warning : estimate.warnings)
     {
       ROS_WARN("mdp_planner: %s", warning.c_str());

@@ -435,7 +435,7 @@ int main(int argc, char** argv)
     const DistanceFieldChecker checker(map, footprint_radius_m);
     const TransitionCache cache(cache_dir);
     params.supervision.supervisor = mission.supervisor;  // the rollouts fly by the supervisor the missions fly
-    ProgressBar estimation_progress("estimating", "hops");
+    ProgressBar estimation_progress("estimating", "hops and phase cells");
     const RoadmapEstimate estimate =
         estimateRoadmap(checker, readFileBytes(map_path), map, roadmap, params, no_cache ? nullptr : &cache,
                         quiet ? std::function<void(std::size_t, std::size_t)>{} : std::ref(estimation_progress));

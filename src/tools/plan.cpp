@@ -214,7 +214,8 @@ int main(int argc, char** argv)
     requireRoadmapStates(roadmap, roadmap_path, start_id, goal_id);
     const DistanceFieldChecker checker(map, footprint_radius_m);
     const TransitionCache cache(cache_dir);
-    ProgressBar progress("estimating", "hops", "rollouts", params.samples, params.adaptive ? "<= " : "");
+    ProgressBar progress("estimating", "hops and phase cells", "rollouts", params.samples,
+                         params.adaptive ? "<= " : "");
     const RoadmapEstimate estimate =
         estimateRoadmap(checker, readFileBytes(map_path), map, roadmap, params, no_cache ? nullptr : &cache,
                         quiet ? std::function<void(std::size_t, std::size_t)>{} : std::ref(progress));

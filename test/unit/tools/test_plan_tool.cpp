@@ -32,7 +32,8 @@ TEST(PlanTool, AllAlgorithmsAsJsonAndTheCacheIsReusedAfterARestart)
   EXPECT_FALSE(report["estimation"]["from_cache"].get<bool>());
   EXPECT_GT(report["estimation_time_s"].get<double>(), 0.0);
   EXPECT_EQ(report["estimation"]["hops"].get<int>(), 84);
-  EXPECT_NE(first.err.find("84/84 hops"), std::string::npos) << first.err;  // progress, plain lines (not a TTY)
+  // Progress, plain lines (not a TTY): 84 hops, then 28 states x 6 turn bins x 2 phase tables.
+  EXPECT_NE(first.err.find("420/420 hops and phase cells"), std::string::npos) << first.err;
   for (const char* algorithm : {"astar", "mdp_r1", "mdp_r2"})
   {
     const nlohmann::json& result = report["results"][algorithm];
