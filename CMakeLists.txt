@@ -272,6 +272,12 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(python test_docs rosunit-test_docs.xml
     COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/tools/test_docs.py --gtest_output=xml:${UAV_DOCS_RESULT}")
 
+  # The calibration study's short version (scripts/calibration_study.py --quick, seconds) and its JSON's consistency.
+  set(UAV_STUDY_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_calibration_study.xml)
+  catkin_run_tests_target(python test_calibration_study rosunit-test_calibration_study.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/tools/test_calibration_study.py --evaluate ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/evaluate --gtest_output=xml:${UAV_STUDY_RESULT}"
+    DEPENDENCIES evaluate)
+
   # ROS glue tests (message conversions, parameter loading; no master needed either).
   function(uav_add_ros_unit_test name)
     uav_add_unit_test(${name} ${ARGN})

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <functional>
 #include <list>
+#include <map>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -105,11 +106,78 @@ private:
   std::vector<std::function<void()>> parsers_;
 };
 
+/// The motion-noise levels of eq. 4 that plan and evaluate share (--noise): none, default (eta 0.1, sigma 0.01),
+/// high (eta 0.2, sigma 0.05) and very_high (eta 0.3, sigma 0.1), for V and w alike.
+inline constexpr const char* kNoiseLevels = "none, default, high or very_high";
+
+/// Sets eta and sigma of eq. 4 (V and w alike) to the level's; throws std::invalid_argument naming --noise and the
+/// levels on an unknown one. The noise mode is left as it is.
+inline void applyNoiseLevel(const std::string& level, core::MotionNoiseParams* noise)
+{
+  const core::MotionNoiseParams shipped;  // the default level
+  static const std::map<std::string, std::pair<double, double>> levels = {
+      {"none", {0.0, 0.0}}, {"high", {0.2, 0.05}}, {"very_high", {0.3, 0.1}}};
+  if (level == "default")
+  {
+    noise->eta_v = shipped.eta_v;
+    noise->eta_w = shipped.eta_w;
+    noise->sigma_v = shipped.sigma_v;
+    noise->sigma_w = shipped.sigma_w;
+    return;
+  }
+  const auto found = levels.find(level);
+  if (found == levels.end())
+  {
+    throw std::invalid_argument(std::string("--noise must be ") + kNoiseLevels + ", got '" + level + "'");
+  }
+  noise->eta_v = noise->eta_w = found->second.first;
+  noise->sigma_v = noise->sigma_w = found->second.second;
+}
+
 /// --hop-times-only: the planner's option that is not a declared field's (--time-weight is).
 inline void addHopTimesOnlyOption(CLI::App& app, bool& hop_times_only)
 {
   app.add_flag("--hop-times-only", hop_times_only,
                "the MDPs' time is the hops' alone (the paper's T): do not price the turns in place between them");
+}
+
+/// --paper: the paper's method exactly (Sec. II-B, Algorithm 1): the controller on the true pose (belief_model
+/// exact), Algorithm 1's per-rollout noise, the MDPs' time the hops' alone, rollouts flown for the nominal time
+/// (time-limit factor 1) and no phase risks. A flag that sets one of these itself conflicts with the preset: an
+/// error naming it, so that a run called "the paper's" is one.
+inline void addPaperOption(CLI::App& app, bool& paper)
+{
+  app.add_flag("--paper", paper,
+               "the paper's method: belief model exact (true pose), per-rollout noise (Algorithm 1), hop times only, "
+               "time-limit factor 1, no phase risks; conflicts with the flags that set these");
+}
+
+/// The flags --paper sets; given together with --paper they are an error.
+inline const std::set<std::string>& paperConflictingFlags()
+{
+  static const std::set<std::string> flags = {"--belief-model", "--belief-aware", "--noise-mode", "--time-limit-factor",
+                                              "--ekf-hop-start"};
+  return flags;
+}
+
+/// Applies --paper after the other flags are parsed; throws std::invalid_argument naming a conflicting flag.
+inline void applyPaperPreset(const CLI::App& app, core::TransitionEstimatorParams* params, bool* hop_times_only)
+{
+  for (const CLI::Option* option : app.get_options())
+  {
+    if (option->count() > 0 && paperConflictingFlags().count(option->get_name()) != 0)
+    {
+      throw std::invalid_argument("--paper sets " + option->get_name() +
+                                  " itself (belief model exact, per-rollout noise, hop times only, time-limit factor "
+                                  "1): drop one of the two");
+    }
+  }
+  params->belief_model = core::BeliefModel::Exact;
+  params->noise.mode = core::NoiseMode::PerRollout;
+  params->time_limit_factor = 1.0;
+  *hop_times_only = true;
+  // PAPER PRESET / PHASE RISKS: the paper's rollouts fly the hop alone. The risk helper's estimate_phases-like
+  // switch of TransitionEstimatorParams is set off here when it is merged (params->estimate_phases = false).
 }
 
 /// The planner flies the estimator's controller: its speed bounds A*'s heuristic, its heading law times the turns.

@@ -21,6 +21,7 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "estimation_options.h"
 #include "progress_bar.h"
@@ -129,19 +130,7 @@ void applyNoise(const std::string& preset, double eta, double sigma, TransitionE
                 MissionConfig* mission)
 {
   MotionNoiseParams& noise = params->noise;
-  if (preset == "none")
-  {
-    noise.eta_v = noise.eta_w = noise.sigma_v = noise.sigma_w = 0.0;
-  }
-  else if (preset == "high")
-  {
-    noise.eta_v = noise.eta_w = 0.2;
-    noise.sigma_v = noise.sigma_w = 0.05;
-  }
-  else if (preset != "default")
-  {
-    throw std::invalid_argument("--noise must be none, default or high, got '" + preset + "'");
-  }
+  applyNoiseLevel(preset, &noise);
   if (!std::isnan(eta))
   {
     noise.eta_v = noise.eta_w = eta;
@@ -207,6 +196,7 @@ json summaryJson(const Evaluation& e)
               {"fault_rate", s.rate(MissionOutcome::Fault)},
               {"outcomes", outcomes},
               {"failures_by_reason", s.failures_by_reason},
+              {"failures_by_phase", s.failures_by_phase},
               {"mean_time_s", s.time_s.n > 0 ? json(s.time_s.mean) : json(nullptr)},
               {"p95_time_s", s.time_s.n > 0 ? json(s.time_s.p95) : json(nullptr)},
               {"time_s", statsJson(s.time_s)},
@@ -220,7 +210,8 @@ json summaryJson(const Evaluation& e)
                 {"offset_rms_rad", s.hop_start_offset_rms_rad},
                 {"belief_error_rms_m", s.hop_start_belief_error_rms_m},
                 {"belief_error_rms_rad", s.hop_start_belief_error_rms_rad}}},
-              {"prediction_inside_strict_ci95", s.strict_success.contains(e.plan.path_success_probability)}});
+              {"prediction_inside_strict_ci95", s.strict_success.contains(e.plan.path_success_probability)},
+              {"prediction_inside_ci95", s.success.contains(e.plan.predicted_success_probability)}});
   return out;
 }
 
@@ -298,6 +289,118 @@ void printCalibration(const json& calibration)
                  p["prediction_inside"].get<bool>() ? "inside" : "OUTSIDE");
   }
 }
+
+/// The comparisons and calibration of one pair's evaluations, with each algorithm's summary under its name.
+json pairReport(const std::vector<Evaluation>& evaluations, const std::vector<HopEstimate>& estimates)
+{
+  json report = json::object();
+  for (const Evaluation& e : evaluations)
+  {
+    report[toString(e.algorithm)] = summaryJson(e);
+  }
+  json comparisons = json::object();
+  const auto find = [&](PlanningAlgorithm a) -> const Evaluation*
+  {
+    for (const Evaluation& e : evaluations)
+    {
+      if (e.algorithm == a && e.flown)
+      {
+        return &e;
+      }
+    }
+    return nullptr;
+  };
+  const Evaluation* astar = find(PlanningAlgorithm::Astar);
+  const Evaluation* r1 = find(PlanningAlgorithm::MdpR1);
+  const Evaluation* r2 = find(PlanningAlgorithm::MdpR2);
+  if (r1 != nullptr && astar != nullptr)
+  {
+    comparisons["mdp_r1_minus_astar"] = compare(*r1, *astar);
+  }
+  if (r2 != nullptr && r1 != nullptr)
+  {
+    comparisons["mdp_r2_minus_mdp_r1"] = compare(*r2, *r1);
+  }
+  if (r2 != nullptr && astar != nullptr)
+  {
+    comparisons["mdp_r2_minus_astar"] = compare(*r2, *astar);
+  }
+  report["comparisons"] = comparisons;
+  report["calibration"] = calibrationJson(evaluations, estimates);
+  return report;
+}
+
+/// One mission's start and goal state.
+struct StartGoal
+{
+  int start = -1;
+  int goal = -1;
+};
+
+/// The pairs of a --sweep file: a YAML (or JSON) list of {start: S, goal: G} maps or [S, G] lists, at the top level
+/// or under "pairs". Throws std::invalid_argument naming --sweep and the file on a missing file, a bad entry, a
+/// state not in the roadmap, or no pair at all.
+std::vector<StartGoal> loadSweep(const std::string& path, const Roadmap& roadmap)
+{
+  const std::string where = "--sweep: '" + path + "'";
+  if (!std::filesystem::is_regular_file(path))
+  {
+    throw std::invalid_argument(where + " does not exist");
+  }
+  YAML::Node root;
+  try
+  {
+    root = YAML::LoadFile(path);
+  }
+  catch (const YAML::Exception& e)
+  {
+    throw std::invalid_argument(where + " is not YAML/JSON: " + e.what());
+  }
+  const YAML::Node list = root.IsMap() ? root["pairs"] : root;
+  std::vector<StartGoal> pairs;
+  if (list && !list.IsNull() && !list.IsSequence())
+  {
+    throw std::invalid_argument(where + " must hold a list of start/goal pairs");
+  }
+  for (std::size_t i = 0; list && list.IsSequence() && i < list.size(); ++i)
+  {
+    const YAML::Node item = list[i];
+    const std::string entry = where + ": pair " + std::to_string(i);
+    StartGoal pair;
+    try
+    {
+      if (item.IsMap() && item["start"] && item["goal"])
+      {
+        pair = {item["start"].as<int>(), item["goal"].as<int>()};
+      }
+      else if (item.IsSequence() && item.size() == 2)
+      {
+        pair = {item[0].as<int>(), item[1].as<int>()};
+      }
+      else
+      {
+        throw std::invalid_argument("");
+      }
+    }
+    catch (const std::exception&)
+    {
+      throw std::invalid_argument(entry + " is not {start: S, goal: G} or [S, G] with integer states");
+    }
+    for (int state : {pair.start, pair.goal})
+    {
+      if (!roadmap.hasNode(state))
+      {
+        throw std::invalid_argument(entry + ": state " + std::to_string(state) + " is not in the roadmap");
+      }
+    }
+    pairs.push_back(pair);
+  }
+  if (pairs.empty())
+  {
+    throw std::invalid_argument(where + " has no start/goal pairs");
+  }
+  return pairs;
+}
 }  // namespace
 
 int main(int argc, char** argv)
@@ -308,7 +411,7 @@ int main(int argc, char** argv)
   int start_id = 0, goal_id = 0, runs = 100, threads = 0, inject_fault_run = -1, trajectory_run = -1;
   std::string trajectory_csv_path;
   std::uint64_t seed = 1;
-  bool camera = false, no_cache = false, quiet = false, calibration = false, belief_aware = false;
+  bool camera = false, no_cache = false, quiet = false, calibration = false, belief_aware = false, paper = false;
   double start_heading = 0.0, footprint_radius_m = kDefaultFootprintRadiusM;
   double noise_eta = std::nan(""), noise_sigma = std::nan("");
   std::string noise_preset = "default";
@@ -323,8 +426,12 @@ int main(int argc, char** argv)
   app.add_option("--map", map_path, "map_server YAML of the map")->required()->check(CLI::ExistingFile);
   app.add_option("--roadmap", roadmap_path, "roadmap YAML (default: <map dir>/<map name>_roadmap.yaml)");
   app.add_option("--markers", markers_path, "marker map YAML (default: <map dir>/<map name>_markers.yaml)");
-  app.add_option("--start", start_id, "start state id")->required();
-  app.add_option("--goal", goal_id, "goal state id")->required();
+  std::string sweep_path;
+  auto* start_option = app.add_option("--start", start_id, "start state id (or --sweep)");
+  auto* goal_option = app.add_option("--goal", goal_id, "goal state id (or --sweep)");
+  app.add_option("--sweep", sweep_path,
+                 "a YAML/JSON list of start/goal pairs ({start: S, goal: G} or [S, G]): estimate once, then plan "
+                 "and fly every pair with every algorithm; the report's \"pairs\" holds one entry per pair");
   app.add_option("--runs", runs, "missions per algorithm")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "base seed: mission i flies with stream i of it, the same for every algorithm")
       ->capture_default_str();
@@ -348,19 +455,19 @@ int main(int argc, char** argv)
                "start the EKF off the true pose by an error drawn from its initial covariance (0.1 m, 0.1 rad)");
   app.add_option("--noise", noise_preset,
                  "motion noise of eq. 4 in the simulator, the EKF and the estimator alike: none, default (eta 0.1, "
-                 "sigma 0.01) or high (eta 0.2, sigma 0.05)")
+                 "sigma 0.01), high (eta 0.2, sigma 0.05) or very_high (eta 0.3, sigma 0.1)")
       ->capture_default_str();
   app.add_option("--noise-eta", noise_eta, "eta of eq. 4 for V and w (overrides the preset)");
   app.add_option("--noise-sigma", noise_sigma, "sigma of eq. 4 for V (m/s) and w (rad/s) (overrides the preset)");
   // --samples, --adaptive, --ci-width, --margin (also the missions' per-hop judgement), --belief-*, --ekf-* (the
   // hop start, with --belief-aware); the rest of the estimator follows the missions or has a flag of its own.
-  DeclaredOptions estimator_options(
-      app, {"seed", "threads", "dt_s", "time_limit_factor", "belief_model", "ekf_camera_rate_hz"});
+  DeclaredOptions estimator_options(app, {"seed", "threads", "dt_s", "time_limit_factor", "ekf_camera_rate_hz"});
   estimator_options.add(params);
   app.add_option("--estimator-seed", params.seed, "base seed of Algorithm 1's rollouts")->capture_default_str();
   app.add_flag("--belief-aware", belief_aware,
-               "estimate with the EKF inside Algorithm 1's rollouts (BeliefModel::Ekf: readings, ideal observations "
-               "of --markers, walls hiding them) instead of the belief-error model above");
+               "--belief-model ekf: the EKF inside Algorithm 1's rollouts (the missions' readings, ideal "
+               "observations of --markers, walls hiding them, filter)");
+  addPaperOption(app, paper);
   estimator_options.add(planner_params);  // --time-weight
   addHopTimesOnlyOption(app, hop_times_only);
   addCacheOptions(app, footprint_radius_m, cache_dir, no_cache);
@@ -378,6 +485,19 @@ int main(int argc, char** argv)
     estimator_options.apply();
     supervisor_options.apply();
     const std::vector<PlanningAlgorithm> algorithms = parseAlgorithms(algorithms_text);
+    const bool sweep = !sweep_path.empty();
+    if (sweep && (*start_option || *goal_option))
+    {
+      throw std::invalid_argument("--sweep replaces --start and --goal: give one or the other");
+    }
+    if (!sweep && !(*start_option && *goal_option))
+    {
+      throw std::invalid_argument("--start and --goal are required (or --sweep FILE)");
+    }
+    if (sweep && (!csv_path.empty() || trajectory_run >= 0))
+    {
+      throw std::invalid_argument("--csv and --trajectory-run record one pair's missions: not with --sweep");
+    }
     if (roadmap_path.empty())
     {
       roadmap_path = besideMap(map_path, "_roadmap.yaml");
@@ -403,6 +523,14 @@ int main(int argc, char** argv)
       throw std::invalid_argument("--start-heading must be finite");
     }
     applyNoise(noise_preset, noise_eta, noise_sigma, &params, &mission);
+    if (belief_aware)
+    {
+      params.belief_model = BeliefModel::Ekf;
+    }
+    if (paper)
+    {
+      applyPaperPreset(app, &params, &hop_times_only);
+    }
     params.threads = threads;
     matchPlannerToEstimator(params, hop_times_only, &planner_params);
     mission.margin_m = params.margin_m;
@@ -411,11 +539,10 @@ int main(int argc, char** argv)
     const Roadmap roadmap = Roadmap::load(roadmap_path);
     const auto shared_markers = std::make_shared<const MarkerMap>(MarkerMap::loadYaml(markers_path));
     const MarkerMap& markers = *shared_markers;
-    if (belief_aware)
+    if (params.belief_model == BeliefModel::Ekf)
     {
       // The missions' localization chain in every rollout: the same EKF, readings, frame rate and markers.
       EkfRolloutParams& ekf = params.ekf_rollout;
-      params.belief_model = BeliefModel::Ekf;
       ekf.markers = shared_markers;
       ekf.walls_hide_markers = true;
       ekf.filter = mission.ekf;
@@ -431,7 +558,16 @@ int main(int argc, char** argv)
         throw std::invalid_argument(error);
       }
     }
-    requireRoadmapStates(roadmap, roadmap_path, start_id, goal_id);
+    std::vector<StartGoal> pairs;
+    if (sweep)
+    {
+      pairs = loadSweep(sweep_path, roadmap);
+    }
+    else
+    {
+      requireRoadmapStates(roadmap, roadmap_path, start_id, goal_id);
+      pairs = {{start_id, goal_id}};
+    }
     const DistanceFieldChecker checker(map, footprint_radius_m);
     const TransitionCache cache(cache_dir);
     ProgressBar estimation_progress("estimating", "hops");
@@ -448,35 +584,50 @@ int main(int argc, char** argv)
     }
     const Planner planner(roadmap, estimate.estimates, planner_params, estimate.phase_risks);
 
-    std::vector<Evaluation> evaluations;
-    for (PlanningAlgorithm algorithm : algorithms)
+    std::vector<std::vector<Evaluation>> evaluations(pairs.size());  // per pair, per algorithm
+    for (std::size_t p = 0; p < pairs.size(); ++p)
     {
-      Evaluation e{algorithm, planner.plan(start_id, goal_id, algorithm, start_heading), false, {}, {}, {}};
-      if (!e.plan.worth_flying)
+      const std::string pair_name =
+          sweep ? " (" + std::to_string(pairs[p].start) + " -> " + std::to_string(pairs[p].goal) + ")" : "";
+      for (PlanningAlgorithm algorithm : algorithms)
       {
-        std::cerr << "evaluate: " << toString(algorithm) << ": " << e.plan.message << " (not flown)" << std::endl;
-      }
-      else
-      {
-        e.mission = missionPlanFor(roadmap, e.plan, estimate.estimates, start_heading);
-        e.flown = true;
-        e.results.resize(runs);
-        e.seeds.resize(runs);
-        for (int i = 0; i < runs; ++i)
+        Evaluation e{algorithm, planner.plan(pairs[p].start, pairs[p].goal, algorithm, start_heading), false, {}, {},
+                     {}};
+        if (!e.plan.worth_flying)
         {
-          e.seeds[i] = RandomSource::streamSeed(seed, static_cast<std::uint64_t>(i));
+          std::cerr << "evaluate: " << toString(algorithm) << pair_name << ": " << e.plan.message << " (not flown)"
+                    << std::endl;
         }
+        else
+        {
+          e.mission = missionPlanFor(roadmap, e.plan, estimate.estimates, start_heading);
+          e.flown = true;
+          e.results.resize(runs);
+          e.seeds.resize(runs);
+          for (int i = 0; i < runs; ++i)
+          {
+            e.seeds[i] = RandomSource::streamSeed(seed, static_cast<std::uint64_t>(i));
+          }
+        }
+        evaluations[p].push_back(std::move(e));
       }
-      evaluations.push_back(std::move(e));
     }
 
-    // Every (algorithm, run) pair is one task; each mission has its own seed, so the order does not matter.
-    std::vector<std::pair<std::size_t, int>> tasks;
-    for (std::size_t a = 0; a < evaluations.size(); ++a)
+    // Every (pair, algorithm, run) is one task; each mission has its own seed, so the order does not matter.
+    struct Task
     {
-      for (int i = 0; evaluations[a].flown && i < runs; ++i)
+      std::size_t pair, algorithm;
+      int run;
+    };
+    std::vector<Task> tasks;
+    for (std::size_t p = 0; p < evaluations.size(); ++p)
+    {
+      for (std::size_t a = 0; a < evaluations[p].size(); ++a)
       {
-        tasks.emplace_back(a, i);
+        for (int i = 0; evaluations[p][a].flown && i < runs; ++i)
+        {
+          tasks.push_back({p, a, i});
+        }
       }
     }
     const MissionWorld world{&map, &checker, &markers};
@@ -486,8 +637,8 @@ int main(int argc, char** argv)
     parallelFor(tasks.size(), threads,
                 [&](std::size_t t)
                 {
-                  Evaluation& e = evaluations[tasks[t].first];
-                  const int run = tasks[t].second;
+                  Evaluation& e = evaluations[tasks[t].pair][tasks[t].algorithm];
+                  const int run = tasks[t].run;
                   MissionStepHook hook;
                   if (run == inject_fault_run)
                   {
@@ -514,95 +665,81 @@ int main(int argc, char** argv)
                 });
     const double flying_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
 
-    json report = {
-        {"map", map_path},
-        {"roadmap", roadmap_path},
-        {"markers", markers_path},
-        {"start", start_id},
-        {"goal", goal_id},
-        {"runs", runs},
-        {"seed", seed},
-        {"observations", camera ? "camera_detector" : "ideal_eq5_eq6"},
-        {"belief_aware_estimation", belief_aware},
-        {"belief_model", toString(params.belief_model)},
-        {"estimation",
-         {{"hops", estimate.estimates.size()},
-          {"samples", params.samples},
-          {"adaptive", params.adaptive},
-          {"seed", params.seed},
-          {"margin_m", params.margin_m},
-          {"from_cache", estimate.from_cache},
-          {"cache_file", estimate.cache_file},
-          {"estimation_time_s", estimate.estimation_time_s},
-          {"estimation_error",
-           {{"position_std_m", params.estimation_error.position_std_m},
-            {"heading_std_rad", params.estimation_error.heading_std_rad},
-            {"correlation_time_s", params.estimation_error.correlation_time_s}}},
-          {"time_weight", planner_params.time_weight},
-          {"turns_priced", planner_params.price_turns},
-          {"belief_model", toString(params.belief_model)},
-          {"ekf_rollout", belief_aware ? json{{"initial_position_std_m", params.ekf_rollout.initial_position_std_m},
-                                              {"initial_heading_std_rad", params.ekf_rollout.initial_heading_std_rad},
-                                              {"warmup_s", params.ekf_rollout.warmup_s},
-                                              {"camera_rate_hz", params.ekf_rollout.camera_rate_hz}}
-                                       : json(nullptr)},
-          {"noise",
-           {{"eta_v", params.noise.eta_v},
-            {"eta_w", params.noise.eta_w},
-            {"sigma_v", params.noise.sigma_v},
-            {"sigma_w", params.noise.sigma_w}}}}},
-        {"mission",
-         {{"max_mission_time_s", mission.max_mission_time_s},
-          {"max_position_std_m", mission.supervisor.max_position_std_m},
-          {"localization_recovery_timeout_s", mission.supervisor.localization_recovery_timeout_s},
-          {"min_hop_timeout_s", mission.supervisor.follower.min_hop_timeout_s},
-          {"final_settle_s", mission.supervisor.final_settle_s},
-          {"camera_period_s", mission.camera_period_s},
-          {"initial_belief_error", mission.initial_belief_error},
-          {"dt_s", mission.dt_s},
-          {"start_heading_rad", start_heading}}},
-        {"flying_time_s", flying_s},
-        {"missions_per_s", flying_s > 0 ? tasks.size() / flying_s : 0.0}};
-    if (belief_aware)  // the hop start as the estimate flew it: the measured values in mode measured
+    json report = {{"map", map_path},
+                   {"roadmap", roadmap_path},
+                   {"markers", markers_path},
+                   {"runs", runs},
+                   {"seed", seed},
+                   {"observations", camera ? "camera_detector" : "ideal_eq5_eq6"},
+                   {"belief_aware_estimation", params.belief_model == BeliefModel::Ekf},
+                   {"paper_preset", paper},
+                   {"belief_model", toString(params.belief_model)},
+                   {"estimation",
+                    {{"hops", estimate.estimates.size()},
+                     {"samples", params.samples},
+                     {"adaptive", params.adaptive},
+                     {"seed", params.seed},
+                     {"margin_m", params.margin_m},
+                     {"from_cache", estimate.from_cache},
+                     {"cache_file", estimate.cache_file},
+                     {"estimation_time_s", estimate.estimation_time_s},
+                     {"estimation_error",
+                      {{"position_std_m", params.estimation_error.position_std_m},
+                       {"heading_std_rad", params.estimation_error.heading_std_rad},
+                       {"correlation_time_s", params.estimation_error.correlation_time_s}}},
+                     {"time_weight", planner_params.time_weight},
+                     {"turns_priced", planner_params.price_turns},
+                     {"belief_model", toString(params.belief_model)},
+                     {"time_limit_factor", params.time_limit_factor},
+                     {"noise_mode", toString(params.noise.mode)},
+                     {"ekf_rollout", params.belief_model == BeliefModel::Ekf
+                                         ? json{{"initial_position_std_m", params.ekf_rollout.initial_position_std_m},
+                                                {"initial_heading_std_rad", params.ekf_rollout.initial_heading_std_rad},
+                                                {"warmup_s", params.ekf_rollout.warmup_s},
+                                                {"camera_rate_hz", params.ekf_rollout.camera_rate_hz}}
+                                         : json(nullptr)},
+                     {"noise",
+                      {{"eta_v", params.noise.eta_v},
+                       {"eta_w", params.noise.eta_w},
+                       {"sigma_v", params.noise.sigma_v},
+                       {"sigma_w", params.noise.sigma_w}}}}},
+                   {"mission",
+                    {{"max_mission_time_s", mission.max_mission_time_s},
+                     {"max_position_std_m", mission.supervisor.max_position_std_m},
+                     {"localization_recovery_timeout_s", mission.supervisor.localization_recovery_timeout_s},
+                     {"min_hop_timeout_s", mission.supervisor.follower.min_hop_timeout_s},
+                     {"final_settle_s", mission.supervisor.final_settle_s},
+                     {"camera_period_s", mission.camera_period_s},
+                     {"initial_belief_error", mission.initial_belief_error},
+                     {"dt_s", mission.dt_s},
+                     {"start_heading_rad", start_heading}}},
+                   {"flying_time_s", flying_s},
+                   {"missions_per_s", flying_s > 0 ? tasks.size() / flying_s : 0.0}};
+    if (params.belief_model ==
+        BeliefModel::Ekf)  // the hop start as the estimate flew it: the measured values in mode measured
     {
       report["estimation"]["ekf_rollout"].update(ekfHopStartJson(params.ekf_rollout, estimate));
     }
-    for (const Evaluation& e : evaluations)
+    if (sweep)
     {
-      report[toString(e.algorithm)] = summaryJson(e);
-    }
-    json comparisons = json::object();
-    const auto find = [&](PlanningAlgorithm a) -> const Evaluation*
-    {
-      for (const Evaluation& e : evaluations)
+      report["sweep"] = sweep_path;
+      report["pairs"] = json::array();
+      for (std::size_t p = 0; p < pairs.size(); ++p)
       {
-        if (e.algorithm == a && e.flown)
-        {
-          return &e;
-        }
+        json entry = {{"start", pairs[p].start}, {"goal", pairs[p].goal}};
+        entry.update(pairReport(evaluations[p], estimate.estimates));
+        report["pairs"].push_back(entry);
       }
-      return nullptr;
-    };
-    const Evaluation* astar = find(PlanningAlgorithm::Astar);
-    const Evaluation* r1 = find(PlanningAlgorithm::MdpR1);
-    const Evaluation* r2 = find(PlanningAlgorithm::MdpR2);
-    if (r1 != nullptr && astar != nullptr)
-    {
-      comparisons["mdp_r1_minus_astar"] = compare(*r1, *astar);
     }
-    if (r2 != nullptr && r1 != nullptr)
+    else
     {
-      comparisons["mdp_r2_minus_mdp_r1"] = compare(*r2, *r1);
+      report["start"] = start_id;
+      report["goal"] = goal_id;
+      report.update(pairReport(evaluations[0], estimate.estimates));
     }
-    if (r2 != nullptr && astar != nullptr)
+    for (std::size_t p = 0; calibration && p < pairs.size(); ++p)
     {
-      comparisons["mdp_r2_minus_astar"] = compare(*r2, *astar);
-    }
-    report["comparisons"] = comparisons;
-    report["calibration"] = calibrationJson(evaluations, estimate.estimates);
-    if (calibration)
-    {
-      printCalibration(report["calibration"]);
+      printCalibration(sweep ? report["pairs"][p]["calibration"] : report["calibration"]);
     }
 
     if (!csv_path.empty())
@@ -610,7 +747,7 @@ int main(int argc, char** argv)
       std::ofstream csv(csv_path);
       csv << "algorithm,run,seed,outcome,reason,time_s,final_position_error_m,final_heading_error_rad,reattachments,"
              "hops,strict_success,path\n";
-      for (const Evaluation& e : evaluations)
+      for (const Evaluation& e : evaluations[0])
       {
         for (int i = 0; e.flown && i < runs; ++i)
         {
@@ -630,7 +767,7 @@ int main(int argc, char** argv)
     {
       std::ofstream csv(trajectory_csv_path);
       csv << "algorithm,run,time_s,truth_x,truth_y,truth_theta,belief_x,belief_y,belief_theta,position_std_m,phase\n";
-      for (const Evaluation& e : evaluations)
+      for (const Evaluation& e : evaluations[0])
       {
         if (!e.flown || trajectory_run >= runs)
         {

@@ -83,23 +83,6 @@ void printSummary(const PlanResult& result)
               result.path_nominal_time_s, result.path_turn_time_s, 1e3 * result.solve_time_s);
 }
 
-/// The estimator's settings from the flags; "none" / "default" / "high" presets for eq. 4's motion noise.
-void applyNoisePreset(const std::string& preset, MotionNoiseParams* noise)
-{
-  if (preset == "none")
-  {
-    noise->eta_v = noise->eta_w = noise->sigma_v = noise->sigma_w = 0.0;
-  }
-  else if (preset == "high")
-  {
-    noise->eta_v = noise->eta_w = 0.2;
-    noise->sigma_v = noise->sigma_w = 0.05;
-  }
-  else if (preset != "default")
-  {
-    throw std::invalid_argument("--noise must be none, default or high, got '" + preset + "'");
-  }
-}
 }  // namespace
 
 int main(int argc, char** argv)
@@ -112,7 +95,7 @@ int main(int argc, char** argv)
   double footprint_radius_m = kDefaultFootprintRadiusM;
   TransitionEstimatorParams params;
   PlannerParams planner_params;
-  bool hop_times_only = false;
+  bool hop_times_only = false, paper = false;
   double start_heading = std::numeric_limits<double>::quiet_NaN();
   app.add_option("--map", map_path, "map_server YAML of the map")->required()->check(CLI::ExistingFile);
   app.add_option("--roadmap", roadmap_path, "roadmap YAML")->required()->check(CLI::ExistingFile);
@@ -126,7 +109,10 @@ int main(int argc, char** argv)
   estimator_options.add(params);
   estimator_options.add(planner_params);  // --time-weight
   addHopTimesOnlyOption(app, hop_times_only);
-  app.add_option("--noise", noise_preset, "motion noise preset of eq. 4: none, default (eta 0.1, sigma 0.01) or high")
+  addPaperOption(app, paper);
+  app.add_option("--noise", noise_preset,
+                 "motion noise level of eq. 4: none, default (eta 0.1, sigma 0.01), high (eta 0.2, sigma 0.05) or "
+                 "very_high (eta 0.3, sigma 0.1)")
       ->capture_default_str();
   auto* eta = app.add_option("--noise-eta", "eta of eq. 4 for both V and w (overrides the preset)");
   auto* eta_v = app.add_option("--noise-eta-v", "eta_v of eq. 4");
@@ -164,7 +150,7 @@ int main(int argc, char** argv)
       algorithms = {algorithm};
     }
     estimator_options.apply();
-    applyNoisePreset(noise_preset, &params.noise);
+    applyNoiseLevel(noise_preset, &params.noise);
     if (*eta)
     {
       params.noise.eta_v = params.noise.eta_w = eta->as<double>();
@@ -188,6 +174,10 @@ int main(int argc, char** argv)
     if (!parseNoiseMode(noise_mode, &params.noise.mode))
     {
       throw std::invalid_argument("--noise-mode must be per_step or per_rollout, got '" + noise_mode + "'");
+    }
+    if (paper)
+    {
+      applyPaperPreset(app, &params, &hop_times_only);
     }
     if (!(footprint_radius_m > 0.0))
     {
@@ -246,6 +236,10 @@ int main(int argc, char** argv)
           {"cache_file", estimate.cache_file},
           {"cache_key", hex16(estimate.cache_key)},
           {"belief_model", toString(params.belief_model)},
+          {"paper_preset", paper},
+          {"time_limit_factor", params.time_limit_factor},
+          {"noise_mode", toString(params.noise.mode)},
+          {"turns_priced", planner_params.price_turns},
           {"estimation_error",
            {{"position_std_m", params.estimation_error.position_std_m},
             {"heading_std_rad", params.estimation_error.heading_std_rad},

@@ -349,6 +349,11 @@ void flyMission(const MissionConfig& config, const MissionPlan& plan, const Miss
     }
     const SupervisorStep& decision = finite ? superviseInProcess(supervisor, belief, position_std, arrived, time_s)
                                             : supervisor.step(time_s, arrived, true);
+    if (out.phase == FollowerPhase::Turning || out.phase == FollowerPhase::Hopping ||
+        out.phase == FollowerPhase::FinalAlign)
+    {
+      result.last_flight_phase = out.phase;
+    }
     if (before.phase == FollowerPhase::Hopping &&
         (out.phase != FollowerPhase::Hopping || out.current_state != before.current_state))
     {

@@ -100,6 +100,41 @@ std::string failureKey(const MissionResult& result)
   }
 }
 
+const std::vector<std::string>& failurePhases()
+{
+  static const std::vector<std::string> phases = {"turn",    "hop",  "final_align", "lost_localization",
+                                                  "timeout", "other"};
+  return phases;
+}
+
+std::string failurePhase(const MissionResult& result)
+{
+  switch (result.outcome)
+  {
+    case MissionOutcome::Succeeded:
+      return {};
+    case MissionOutcome::LostLocalization:
+      return "lost_localization";
+    case MissionOutcome::Timeout:
+      return "timeout";
+    case MissionOutcome::Collision:
+    case MissionOutcome::Aborted:
+      switch (result.last_flight_phase)
+      {
+        case FollowerPhase::Turning:
+          return "turn";
+        case FollowerPhase::Hopping:
+          return "hop";
+        case FollowerPhase::FinalAlign:
+          return "final_align";
+        default:
+          return "other";
+      }
+    default:
+      return "other";
+  }
+}
+
 MissionSummary summarizeMissions(const std::vector<MissionResult>& results, const std::vector<int>& planned_path)
 {
   MissionSummary s;
@@ -109,6 +144,10 @@ MissionSummary summarizeMissions(const std::vector<MissionResult>& results, cons
         MissionOutcome::Aborted, MissionOutcome::InvalidInput, MissionOutcome::Fault})
   {
     s.outcomes[o] = 0;
+  }
+  for (const std::string& phase : failurePhases())
+  {
+    s.failures_by_phase[phase] = 0;
   }
   int strict = 0;
   long reattachments = 0;
@@ -138,6 +177,7 @@ MissionSummary summarizeMissions(const std::vector<MissionResult>& results, cons
     else
     {
       ++s.failures_by_reason[failureKey(r)];
+      ++s.failures_by_phase[failurePhase(r)];
     }
   }
   s.success = proportion(s.outcomes[MissionOutcome::Succeeded], s.runs);

@@ -140,8 +140,11 @@ struct MissionSample
 struct MissionResult
 {
   MissionOutcome outcome = MissionOutcome::InvalidInput;
-  std::string reason;                    ///< why it ended (empty on success)
-  std::string where;                     ///< the follower's phase and hop when it ended, e.g. "HOPPING 12 -> 14"
+  std::string reason;  ///< why it ended (empty on success)
+  std::string where;   ///< the follower's phase and hop when it ended, e.g. "HOPPING 12 -> 14"
+  /// The follower's last flight phase (Turning, Hopping or FinalAlign; Idle if it never flew): where a collision
+  /// or an abort happened (failurePhase, mission_statistics.h).
+  FollowerPhase last_flight_phase = FollowerPhase::Idle;
   double time_s = 0.0;                   ///< flight time until the end
   Pose2D final_pose;                     ///< ground truth
   double final_position_error_m = 0.0;   ///< ground truth against the goal state

@@ -63,6 +63,7 @@ struct MissionSummary
   Proportion strict_success;  ///< MissionResult::strictSuccess: exactly the planned hops, each within the margin
   std::map<MissionOutcome, int> outcomes;         ///< every outcome, zeros included
   std::map<std::string, int> failures_by_reason;  ///< "<outcome> during <where>" (the follower's reason when aborted)
+  std::map<std::string, int> failures_by_phase;   ///< failurePhase of each failed mission, every phase (zeros too)
   SampleStats time_s;                             ///< flight time of the successful missions
   SampleStats final_position_error_m;             ///< of the successful missions, ground truth
   SampleStats final_heading_error_rad;
@@ -79,6 +80,13 @@ struct MissionSummary
   double rate(MissionOutcome outcome) const;
 };
 MissionSummary summarizeMissions(const std::vector<MissionResult>& results, const std::vector<int>& planned_path);
+
+/// The phase a failed mission failed in: "turn", "hop" or "final_align" (a collision or an abort, by the follower's
+/// last flight phase), "lost_localization", "timeout", or "other" (a fault, invalid input, an abort before flying);
+/// empty for a success.
+std::string failurePhase(const MissionResult& result);
+/// Every value failurePhase gives a failure, in that order.
+const std::vector<std::string>& failurePhases();
 
 /// The grouping key of a failure: outcome and where it happened, without coordinates, so alike failures add up.
 std::string failureKey(const MissionResult& result);
