@@ -152,6 +152,12 @@ TEST(MissionSimulation, APolicyIntoAWallCollidesAndSaysWhere)
   EXPECT_TRUE(r.hops[0].collided);
   EXPECT_FALSE(r.hops[0].within_margin);
   EXPECT_FALSE(r.strictSuccess(w.plan().planned_path));
+  EXPECT_EQ(r.last_flight_phase, FollowerPhase::Hopping);
+  EXPECT_EQ(failurePhase(r), "hop");
+  const MissionSummary summary = summarizeMissions({r}, w.plan().planned_path);
+  EXPECT_EQ(summary.failures_by_phase.at("hop"), 1);
+  EXPECT_EQ(summary.failures_by_phase.at("turn"), 0);
+  EXPECT_EQ(summary.failures_by_phase.size(), failurePhases().size());
 }
 
 TEST(MissionSimulation, NoMarkersLoseTheLocalization)
@@ -169,6 +175,7 @@ TEST(MissionSimulation, NoMarkersLoseTheLocalization)
   EXPECT_NE(r.reason.find("localization_recovery_timeout_s (5 s)"), std::string::npos) << r.reason;
   EXPECT_EQ(r.corrections_accepted, 0);
   EXPECT_GT(r.max_position_std_m, 0.3);
+  EXPECT_EQ(failurePhase(r), "lost_localization");
 
   // With the default 30 s hold the same mission ends at least 25 s later (no hysteresis: the hovering filter's std
   // may dip under the limit once, the flight resumes and holds again).
@@ -190,6 +197,7 @@ TEST(MissionSimulation, TheMissionTimeoutEndsAMissionNotDone)
   ASSERT_EQ(r.outcome, MissionOutcome::Timeout) << r.reason;
   EXPECT_NE(r.reason.find("max_mission_time_s"), std::string::npos) << r.reason;
   EXPECT_NEAR(r.time_s, 6.0, 1e-6);
+  EXPECT_EQ(failurePhase(r), "timeout");
 }
 
 TEST(MissionSimulation, AFaultInsideARunIsAnOutcomeAndBadInputIsNamed)

@@ -1,6 +1,7 @@
 // The evaluate tool as a user runs it: JSON fields present and consistent (rates sum to 1, intervals contain their
 // rates, comparisons and calibration), CSV rows = runs, same seed -> same report on any thread count, a faulting
-// run counted with its reason without losing the others, and bad flags, files and ids named.
+// run counted with its reason without losing the others, bad flags, files and ids named; a --sweep flies what the
+// single-pair runs fly on one estimate, --noise very_high and the --paper preset set what they say.
 #include <filesystem>
 #include <fstream>
 #include <algorithm>
@@ -268,4 +269,89 @@ TEST(EvaluateTool, BeliefAwareEstimationPlansOnTheEkfRollouts)
   // The hop-start statistics the EKF rollouts' initial stds stand for.
   EXPECT_GT(report["mdp_r1"]["hop_start"]["offset_rms_m"].get<double>(), 0.0);
   EXPECT_LT(report["mdp_r1"]["hop_start"]["offset_rms_m"].get<double>(), 0.1);
+}
+
+TEST(EvaluateTool, ASweepEstimatesOnceAndFliesEveryPairAsASinglePairRunWould)
+{
+  const std::string dir = freshTestDirectory("sweep");
+  std::ofstream(dir + "/pairs.yaml") << "pairs:\n  - {start: 10, goal: 14}\n  - [8, 19]\n";
+  const ToolRun sweep =
+      runEvaluate("--sweep " + dir + "/pairs.yaml --runs 6 --algorithms astar,mdp_r1 --noise very_high --quiet");
+  ASSERT_EQ(sweep.exit_code, 0) << sweep.err;
+  const nlohmann::json report = nlohmann::json::parse(sweep.out);
+  EXPECT_EQ(report["estimation"]["noise"]["eta_v"].get<double>(), 0.3);  // very_high: eta 0.3, sigma 0.1
+  EXPECT_EQ(report["estimation"]["noise"]["sigma_w"].get<double>(), 0.1);
+  ASSERT_EQ(report["pairs"].size(), 2u);
+  EXPECT_FALSE(report.contains("start"));
+  const std::vector<std::pair<int, int>> pairs = {{10, 14}, {8, 19}};
+  for (std::size_t p = 0; p < pairs.size(); ++p)
+  {
+    const nlohmann::json& entry = report["pairs"][p];
+    EXPECT_EQ(entry["start"].get<int>(), pairs[p].first);
+    EXPECT_EQ(entry["goal"].get<int>(), pairs[p].second);
+    // The same missions as evaluate with --start/--goal on the same (cached) estimate.
+    const ToolRun single =
+        runEvaluate("--start " + std::to_string(pairs[p].first) + " --goal " + std::to_string(pairs[p].second) +
+                    " --runs 6 --algorithms astar,mdp_r1 --noise very_high --quiet");
+    ASSERT_EQ(single.exit_code, 0) << single.err;
+    const nlohmann::json one = nlohmann::json::parse(single.out);
+    EXPECT_TRUE(one["estimation"]["from_cache"].get<bool>());
+    for (const char* algorithm : {"astar", "mdp_r1"})
+    {
+      EXPECT_EQ(entry[algorithm], one[algorithm]) << algorithm;
+      int failures = 0;
+      for (const auto& [phase, count] : entry[algorithm]["failures_by_phase"].items())
+      {
+        failures += count.get<int>();
+      }
+      EXPECT_EQ(failures, 6 - entry[algorithm]["successes"].get<int>()) << algorithm;
+      EXPECT_EQ(entry[algorithm]["failures_by_phase"].size(), 6u);  // turn, hop, final_align, lost, timeout, other
+    }
+    EXPECT_EQ(entry["comparisons"], one["comparisons"]);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(EvaluateTool, BadSweepsAndNoiseLevelsAreNamed)
+{
+  const std::string dir = freshTestDirectory("bad_sweep");
+  std::ofstream(dir + "/empty.json") << "[]\n";
+  std::ofstream(dir + "/unknown.json") << "[{\"start\": 10, \"goal\": 99}]\n";
+  std::ofstream(dir + "/broken.json") << "[{\"start\": 10}]\n";
+  const auto expectError = [](const ToolRun& run, const std::string& text)
+  {
+    EXPECT_EQ(run.exit_code, 2) << text;
+    EXPECT_NE(run.err.find(text), std::string::npos) << run.err;
+  };
+  expectError(runEvaluate("--sweep " + dir + "/empty.json"),
+              "--sweep: '" + dir + "/empty.json' has no start/goal pairs");
+  expectError(runEvaluate("--sweep " + dir + "/unknown.json"), "pair 0: state 99 is not in the roadmap");
+  expectError(runEvaluate("--sweep " + dir + "/broken.json"), "pair 0 is not {start: S, goal: G}");
+  expectError(runEvaluate("--sweep " + dir + "/none.json"), "--sweep: '" + dir + "/none.json' does not exist");
+  expectError(runEvaluate("--sweep " + dir + "/empty.json --start 1 --goal 2"), "--sweep replaces --start");
+  expectError(runEvaluate("--runs 2"), "--start and --goal are required (or --sweep FILE)");
+  expectError(runEvaluate("--start 10 --goal 14 --noise extreme"),
+              "--noise must be none, default, high or very_high, got 'extreme'");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(EvaluateTool, ThePaperPresetRunsThePapersMethod)
+{
+  const ToolRun run = runEvaluate("--start 10 --goal 14 --runs 4 --algorithms mdp_r1 --paper --quiet");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json report = nlohmann::json::parse(run.out);
+  EXPECT_TRUE(report["paper_preset"].get<bool>());
+  EXPECT_EQ(report["belief_model"], "exact");
+  EXPECT_EQ(report["estimation"]["noise_mode"], "per_rollout");
+  EXPECT_EQ(report["estimation"]["time_limit_factor"].get<double>(), 1.0);
+  EXPECT_FALSE(report["estimation"]["turns_priced"].get<bool>());
+  // A flag that sets what the preset sets is an error naming it.
+  for (const char* flag : {"--belief-model ekf", "--belief-aware", "--ekf-hop-start measured"})
+  {
+    const ToolRun conflict = runEvaluate(std::string("--start 10 --goal 14 --paper ") + flag);
+    EXPECT_EQ(conflict.exit_code, 2) << flag;
+    EXPECT_NE(conflict.err.find("--paper sets " + std::string(flag).substr(0, std::string(flag).find(' '))),
+              std::string::npos)
+        << conflict.err;
+  }
 }

@@ -204,3 +204,22 @@ TEST(PlanTool, EkfMeasuredHopStart)
   EXPECT_EQ(negative.exit_code, 2);
   EXPECT_NE(negative.err.find("start_offset_heading_std_rad"), std::string::npos) << negative.err;
 }
+
+TEST(PlanTool, ThePaperPresetAndTheNoiseLevels)
+{
+  const ToolRun paper = runPlan("--start 10 --goal 14 --json --no-cache --paper --noise very_high");
+  ASSERT_EQ(paper.exit_code, 0) << paper.err;
+  const nlohmann::json report = nlohmann::json::parse(paper.out);
+  EXPECT_EQ(report["estimation"]["belief_model"], "exact");
+  EXPECT_TRUE(report["estimation"]["paper_preset"].get<bool>());
+  EXPECT_EQ(report["estimation"]["noise_mode"], "per_rollout");
+  EXPECT_EQ(report["estimation"]["time_limit_factor"].get<double>(), 1.0);
+  EXPECT_FALSE(report["estimation"]["turns_priced"].get<bool>());
+  const ToolRun conflict = runPlan("--start 10 --goal 14 --paper --noise-mode per_step");
+  EXPECT_EQ(conflict.exit_code, 2);
+  EXPECT_NE(conflict.err.find("--paper sets --noise-mode"), std::string::npos) << conflict.err;
+  const ToolRun unknown = runPlan("--start 10 --goal 14 --noise loud");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("--noise must be none, default, high or very_high, got 'loud'"), std::string::npos)
+      << unknown.err;
+}
