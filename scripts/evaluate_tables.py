@@ -85,6 +85,11 @@ def run_experiment(binary, name, map_name, start, goal, runs, flags, threads):
     cmd = ["nice", binary, "--map", os.path.join("maps", map_name + ".yaml"), "--start", str(start),
            "--goal", str(goal), "--runs", str(runs), "--threads", str(threads), "--json", out]
     cmd += TABLE1_BELIEF_ERROR + flags
+    # These experiments predate the calibrated default (ekf, hop start measured): each names its belief model.
+    if "--belief-aware" not in flags:
+        cmd += ["--belief-model", "gauss_markov"]
+    if "--ekf-hop-start" not in flags:
+        cmd += ["--ekf-hop-start", "fixed"]
     print("evaluate_tables: " + " ".join(cmd), file=sys.stderr)
     run = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=REPO)
     if run.returncode != 0:

@@ -4,6 +4,7 @@
 // sampling, the rollouts' belief-error model, the EKF rollouts' hop start), the planner's, the transition cache;
 // and the start/goal check before a long estimate.
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <list>
 #include <map>
@@ -139,6 +140,32 @@ inline void addHopTimesOnlyOption(CLI::App& app, bool& hop_times_only)
 {
   app.add_flag("--hop-times-only", hop_times_only,
                "the MDPs' time is the hops' alone (the paper's T): do not price the turns in place between them");
+}
+
+/// The tools' calibrated default, as config/mdp_planner.yaml's (docs/calibration.md): the EKF in every rollout
+/// (belief_model ekf: the missions' readings, observations of the marker map, filter) with the hop start measured by
+/// a pilot pass (ekf_hop_start measured). Set before the options are added, so --help shows it and a flag overrides it.
+inline void useCalibratedBeliefModel(core::TransitionEstimatorParams* params)
+{
+  params->belief_model = core::BeliefModel::Ekf;
+  params->ekf_rollout.hop_start = core::HopStartMode::Measured;
+}
+
+/// The marker map a belief model needs: `path`, or <map dir>/<map name>_markers.yaml when empty. Throws
+/// std::invalid_argument naming --markers and the file when it does not exist.
+inline std::string requireMarkerMap(const std::string& path, const std::string& map_path, const std::string& why)
+{
+  std::string markers = path;
+  if (markers.empty())
+  {
+    const std::filesystem::path map(map_path);
+    markers = (map.parent_path() / (map.stem().string() + "_markers.yaml")).string();
+  }
+  if (!std::filesystem::is_regular_file(markers))
+  {
+    throw std::invalid_argument("--markers: file '" + markers + "' does not exist (" + why + ")");
+  }
+  return markers;
 }
 
 /// --paper: the paper's method exactly (Sec. II-B, Algorithm 1): the controller on the true pose (belief_model

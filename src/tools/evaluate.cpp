@@ -419,6 +419,7 @@ int main(int argc, char** argv)
   // Table I's 5000 rollouts; the belief-error model's default is the declaration's, like plan's and the planner's
   // (Table I's 0.08 m / 3 s are flags: scripts/evaluate_tables.py, docs/parameters.md).
   params.samples = 5000;
+  useCalibratedBeliefModel(&params);
   PlannerParams planner_params;
   bool hop_times_only = false;
   MissionConfig mission;
@@ -502,18 +503,11 @@ int main(int argc, char** argv)
     {
       roadmap_path = besideMap(map_path, "_roadmap.yaml");
     }
-    if (markers_path.empty())
+    if (!std::filesystem::is_regular_file(roadmap_path))
     {
-      markers_path = besideMap(map_path, "_markers.yaml");
+      throw std::invalid_argument("--roadmap: file '" + roadmap_path + "' does not exist");
     }
-    for (const auto& [flag, path] :
-         {std::pair<const char*, std::string>{"--roadmap", roadmap_path}, {"--markers", markers_path}})
-    {
-      if (!std::filesystem::is_regular_file(path))
-      {
-        throw std::invalid_argument(std::string(flag) + ": file '" + path + "' does not exist");
-      }
-    }
+    markers_path = requireMarkerMap(markers_path, map_path, "the missions' observations and the EKF rollouts");
     if (!(footprint_radius_m > 0.0))
     {
       throw std::invalid_argument("--footprint-radius must be positive");

@@ -94,6 +94,7 @@ int main(int argc, char** argv)
   bool no_cache = false, json = false, quiet = false;
   double footprint_radius_m = kDefaultFootprintRadiusM;
   TransitionEstimatorParams params;
+  useCalibratedBeliefModel(&params);
   PlannerParams planner_params;
   bool hop_times_only = false, paper = false;
   double start_heading = std::numeric_limits<double>::quiet_NaN();
@@ -123,8 +124,8 @@ int main(int argc, char** argv)
   std::string markers_path;
   bool no_occlusion = false;
   EkfRolloutParams& ekf = params.ekf_rollout;
-  app.add_option("--markers", markers_path, "marker map YAML (landmarks of the EKF in the rollouts)")
-      ->check(CLI::ExistingFile);
+  app.add_option("--markers", markers_path,
+                 "marker map YAML (landmarks of the EKF in the rollouts; default: <map dir>/<map name>_markers.yaml)");
   app.add_flag("--no-occlusion", no_occlusion, "ekf: the map's walls do not hide markers");
   addCacheOptions(app, footprint_radius_m, cache_dir, no_cache);
   app.add_option("--export-mdp", export_mdp_path, "write the complete MDP (R2, or R1 with --algorithm mdp_r1) as JSON");
@@ -185,10 +186,7 @@ int main(int argc, char** argv)
     }
     if (params.belief_model == BeliefModel::Ekf)
     {
-      if (markers_path.empty())
-      {
-        throw std::invalid_argument("--belief-model ekf needs --markers (a marker map YAML)");
-      }
+      markers_path = requireMarkerMap(markers_path, map_path, "--belief-model ekf needs a marker map");
       ekf.markers = std::make_shared<const MarkerMap>(MarkerMap::loadYaml(markers_path));
       ekf.walls_hide_markers = !no_occlusion;
     }

@@ -233,7 +233,8 @@ TEST(EvaluateTool, BadInputIsNamed)
   expectError(runEvaluate("--start 10 --goal 77 --runs 2"), "--goal: state 77");
   expectError(runEvaluate("--start 10 --goal 14 --algorithms astar,dijkstra"), "--algorithms: 'dijkstra'");
   expectError(runEvaluate("--start 10 --goal 14 --runs 0"), "--runs");
-  expectError(runEvaluate("--start 10 --goal 14 --belief-position-std -1"), "position_std_m");
+  expectError(runEvaluate("--start 10 --goal 14 --belief-model gauss_markov --belief-position-std -1"),
+              "position_std_m");
   expectError(runEvaluate("--start 10 --goal 14 --max-position-std 0"), "max_position_std_m");
   expectError(runEvaluate("--start 10 --goal 14 --roadmap /nonexistent.yaml"), "/nonexistent.yaml");
   expectError(runEvaluate("--start 10 --goal 14 --markers /nonexistent.yaml"), "--markers");
@@ -265,7 +266,14 @@ TEST(EvaluateTool, BeliefAwareEstimationPlansOnTheEkfRollouts)
   EXPECT_EQ(report["mdp_r1"]["path"].front().get<int>(), 10);
   const ToolRun plain = runEvaluate("--start 10 --goal 14 --runs 4 --algorithms mdp_r1 --quiet");
   ASSERT_EQ(plain.exit_code, 0) << plain.err;
-  EXPECT_EQ(nlohmann::json::parse(plain.out)["belief_model"], "gauss_markov");
+  const nlohmann::json calibrated = nlohmann::json::parse(plain.out);  // the default: ekf, hop start measured
+  EXPECT_EQ(calibrated["belief_model"], "ekf");
+  EXPECT_EQ(calibrated["estimation"]["ekf_rollout"]["hop_start"], "measured");
+  const ToolRun gauss_markov =
+      runEvaluate("--start 10 --goal 14 --runs 4 --algorithms mdp_r1 --belief-model gauss_markov --quiet");
+  ASSERT_EQ(gauss_markov.exit_code, 0) << gauss_markov.err;
+  EXPECT_EQ(nlohmann::json::parse(gauss_markov.out)["belief_model"], "gauss_markov");
+  EXPECT_FALSE(nlohmann::json::parse(gauss_markov.out)["belief_aware_estimation"].get<bool>());
   // The hop-start statistics the EKF rollouts' initial stds stand for.
   EXPECT_GT(report["mdp_r1"]["hop_start"]["offset_rms_m"].get<double>(), 0.0);
   EXPECT_LT(report["mdp_r1"]["hop_start"]["offset_rms_m"].get<double>(), 0.1);

@@ -105,7 +105,7 @@ TEST(PlanTool, BadRequestsNameTheProblem)
   run = runPlan("--start 0 --goal 15 --algorithm dijkstra --no-cache");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("--algorithm"), std::string::npos) << run.err;
-  run = runPlan("--start 0 --goal 15 --belief-position-std -1 --no-cache");
+  run = runPlan("--start 0 --goal 15 --belief-model gauss_markov --belief-position-std -1 --no-cache");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("position_std_m"), std::string::npos) << run.err;
   // R2 with a time weight no route pays for: said clearly, no looping policy.
@@ -133,7 +133,7 @@ TEST(PlanTool, EkfBeliefModelWithTheMarkerMap)
   EXPECT_GT(report["path_success_probability"].get<double>(), 0.9);  // the markers keep the belief close
 
   // Another belief model, or walls that no longer hide markers, is another cache key.
-  const ToolRun gauss_markov = runPlan("--start 10 --goal 14 --json --cache-dir " + cache);
+  const ToolRun gauss_markov = runPlan("--start 10 --goal 14 --json --belief-model gauss_markov --cache-dir " + cache);
   ASSERT_EQ(gauss_markov.exit_code, 0) << gauss_markov.err;
   EXPECT_EQ(nlohmann::json::parse(gauss_markov.out)["estimation"]["belief_model"], "gauss_markov");
   EXPECT_NE(nlohmann::json::parse(gauss_markov.out)["estimation"]["cache_key"], report["estimation"]["cache_key"]);
@@ -142,9 +142,21 @@ TEST(PlanTool, EkfBeliefModelWithTheMarkerMap)
   ASSERT_EQ(see_through.exit_code, 0) << see_through.err;
   EXPECT_NE(nlohmann::json::parse(see_through.out)["estimation"]["cache_key"], report["estimation"]["cache_key"]);
 
-  const ToolRun no_markers = runPlan("--start 10 --goal 14 --belief-model ekf --no-cache");
+  const ToolRun no_markers = runPlan("--start 10 --goal 14 --belief-model ekf --no-cache --markers /nonexistent.yaml");
   EXPECT_EQ(no_markers.exit_code, 2);
-  EXPECT_NE(no_markers.err.find("--markers"), std::string::npos) << no_markers.err;
+  EXPECT_NE(no_markers.err.find("--markers: file '/nonexistent.yaml' does not exist"), std::string::npos)
+      << no_markers.err;
+  // The default belief model (ekf) with no marker map beside the map: named, not planned on dead reckoning.
+  const std::string dir = freshTestDirectory("no_markers");
+  std::filesystem::copy_file(maps + "paper_room.yaml", dir + "/room.yaml");
+  std::filesystem::copy_file(maps + "paper_room.pgm", dir + "/paper_room.pgm");
+  const ToolRun beside =
+      uav_mdp_nav::test::runTool("plan", "--map " + dir + "/room.yaml --roadmap " + maps +
+                                             "paper_room_roadmap.yaml --start 10 --goal 14 --no-cache");
+  EXPECT_EQ(beside.exit_code, 2);
+  EXPECT_NE(beside.err.find("--markers: file '" + dir + "/room_markers.yaml' does not exist"), std::string::npos)
+      << beside.err;
+  std::filesystem::remove_all(dir);
   const ToolRun unknown = runPlan("--start 10 --goal 14 --belief-model kalman --no-cache");
   EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_NE(unknown.err.find("--belief-model"), std::string::npos) << unknown.err;
@@ -185,8 +197,10 @@ TEST(PlanTool, EkfMeasuredHopStart)
   EXPECT_EQ(estimation["ekf_rollout"]["measured_hop_start"]["offset_position_std_m"],
             measured["offset_position_std_m"]);
 
-  const ToolRun fixed = runPlan("--start 10 --goal 14 --json --belief-model ekf --no-cache --markers " + maps +
-                                "paper_room_markers.yaml --ekf-start-offset-position-std 0.03");
+  const ToolRun fixed = runPlan(
+      "--start 10 --goal 14 --json --belief-model ekf --ekf-hop-start fixed --no-cache "
+      "--markers " +
+      maps + "paper_room_markers.yaml --ekf-start-offset-position-std 0.03");
   ASSERT_EQ(fixed.exit_code, 0) << fixed.err;
   const nlohmann::json fixed_ekf = nlohmann::json::parse(fixed.out)["estimation"]["ekf_rollout"];
   EXPECT_EQ(fixed_ekf["hop_start"], "fixed");
@@ -203,6 +217,18 @@ TEST(PlanTool, EkfMeasuredHopStart)
                                    "paper_room_markers.yaml --ekf-start-offset-heading-std -0.1");
   EXPECT_EQ(negative.exit_code, 2);
   EXPECT_NE(negative.err.find("start_offset_heading_std_rad"), std::string::npos) << negative.err;
+}
+
+// The calibrated default: the EKF in the rollouts with the measured hop start, the marker map beside the map.
+TEST(PlanTool, TheDefaultBeliefModelIsTheCalibratedOne)
+{
+  const ToolRun run = runPlan("--start 10 --goal 14 --algorithm mdp_r1 --json --no-cache");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json estimation = nlohmann::json::parse(run.out)["estimation"];
+  EXPECT_EQ(estimation["belief_model"], "ekf");
+  EXPECT_EQ(estimation["ekf_rollout"]["hop_start"], "measured");
+  EXPECT_EQ(estimation["ekf_rollout"]["markers"], std::string(UAV_SOURCE_DIR) + "/maps/paper_room_markers.yaml");
+  EXPECT_TRUE(estimation["ekf_rollout"]["measured_hop_start"].is_object());
 }
 
 TEST(PlanTool, ThePaperPresetAndTheNoiseLevels)
