@@ -34,8 +34,11 @@ belief_correlation_time_s: 1.0  # correlation time of the error (s), > 0
 #   gauss_markov: true pose + the error above;  exact: the true pose (the belief_* keys are ignored);
 #   ekf: the EKF's belief, fed by the 4 Hz velocity readings and ideal marker observations (eq. 5-6) of the
 #        markers of marker_map_file, walls hiding them; about 8x slower than gauss_markov per rollout.
-belief_model: gauss_markov
-# Marker map YAML (MarkerMap format), required with belief_model ekf; its content enters the cache key.
+# ekf with ekf_hop_start measured is the calibrated default of plan, evaluate and the launch files
+# (docs/calibration.md); the paper's method is exact (plan/evaluate --paper).
+belief_model: ekf
+# Marker map YAML (MarkerMap format), required with belief_model ekf (the node refuses to start without it; the
+# launch files pass maps/<map>_markers.yaml); its content enters the cache key.
 # marker_map_file: $(find uav_mdp_nav)/maps/paper_room_markers.yaml
 # The keys below are read only with belief_model ekf; defaults = the shipped localization chain.
 ekf_walls_hide_markers: true      # the map's walls hide markers (exact grid ray cast)
@@ -49,7 +52,7 @@ ekf_warmup_s: 0.0                 # hover this long at s, observing, before each
 ekf_start_offset_position_std_m: 0.0   # true x, y offset from s at the start of a hop ~ N(0, this^2): the previous
                                        # hop's arrival error (m), >= 0; 0 = the truth starts exactly at s
 ekf_start_offset_heading_std_rad: 0.0  # the same for the true heading (rad), >= 0
-ekf_hop_start: fixed              # fixed: the four hop-start stds above as given; measured: a seeded pilot pass of
+ekf_hop_start: measured           # fixed: the four hop-start stds above as given; measured: a seeded pilot pass of
                                   # EKF rollouts measures them at the hops' own arrivals (truth offset from s', belief
                                   # error), iterated to a fixed point, and the estimate uses those (logged)
 ekf_hop_start_pilot_hops: 100     # measured: hops in the pilot (an evenly spaced subset), > 0

@@ -14,7 +14,8 @@
   <arg name="seed" default="1" doc="motion, pixel and estimation noise seed"/>
   <arg name="real_time_factor" default="1.0" doc="sim time speed-up (the rendered camera and detector cost CPU)"/>
   <arg name="samples" default="300" doc="rollouts per directed hop of the first estimate (then cached)"/>
-  <arg name="belief_position_std_m" default="0.05" doc="the planner's belief-error model (m; Table I: 0.08)"/>
+  <arg name="belief_model" default="ekf" doc="the planner's rollouts: ekf (calibrated default) | gauss_markov | exact"/>
+  <arg name="belief_position_std_m" default="0.05" doc="belief_model gauss_markov: the error model (m; Table I: 0.08)"/>
   <arg name="belief_correlation_time_s" default="1.0" doc="its correlation time (s; Table I: 3)"/>
   <arg name="use_cache" default="true"/>
   <arg name="cache_dir" default=""/>
@@ -66,6 +67,7 @@
     <arg name="algorithm" value="$(arg algorithm)"/>
     <arg name="samples" value="$(arg samples)"/>
     <arg name="seed" value="$(arg seed)"/>
+    <arg name="belief_model" value="$(arg belief_model)"/>
     <arg name="belief_position_std_m" value="$(arg belief_position_std_m)"/>
     <arg name="belief_correlation_time_s" value="$(arg belief_correlation_time_s)"/>
     <arg name="use_cache" value="$(arg use_cache)"/>

@@ -6,7 +6,7 @@
   <arg name="map" default="$(find uav_mdp_nav)/maps/paper_room.yaml" doc="map_server YAML"/>
   <arg name="roadmap" default="$(find uav_mdp_nav)/maps/paper_room_roadmap.yaml" doc="roadmap YAML ('' = build a PRM)"/>
   <arg name="samples" default="200" doc="rollouts per directed hop"/>
-  <arg name="belief_model" default="gauss_markov" doc="what the rollouts' controller acts on: gauss_markov | exact | ekf"/>
+  <arg name="belief_model" default="ekf" doc="what the rollouts' controller acts on: ekf (calibrated default) | gauss_markov | exact"/>
   <arg name="markers" default="$(find uav_mdp_nav)/maps/paper_room_markers.yaml" doc="marker map (belief_model ekf)"/>
 
   <node pkg="uav_mdp_nav" type="roadmap_builder" name="roadmap_builder" output="screen">

@@ -12,7 +12,8 @@
   <arg name="algorithm" default="mdp_r1" doc="the executive's default algorithm: astar | mdp_r1 | mdp_r2"/>
   <arg name="samples" default="300" doc="Monte Carlo rollouts per directed hop (cached on disk)"/>
   <arg name="seed" default="1" doc="the planner's estimation seed"/>
-  <arg name="belief_position_std_m" default="0.05" doc="the planner's belief-error model: position std (m)"/>
+  <arg name="belief_model" default="ekf" doc="what the planner's rollouts act on: ekf (calibrated) | gauss_markov | exact"/>
+  <arg name="belief_position_std_m" default="0.05" doc="belief_model gauss_markov: the error's position std (m)"/>
   <arg name="belief_correlation_time_s" default="1.0" doc="... and its correlation time (s)"/>
   <arg name="use_cache" default="true" doc="the planner's transition cache"/>
   <arg name="cache_dir" default="" doc="'' = $ROS_HOME/uav_mdp_nav/transition_cache"/>
@@ -51,6 +52,9 @@
     <rosparam command="load" file="$(find uav_mdp_nav)/config/ekf_localization.yaml" ns="ekf"/>
     <rosparam command="load" file="$(find uav_mdp_nav)/config/aruco_detector.yaml" ns="detector"/>
     <param name="map_file" value="$(arg map_file)"/>
+    <!-- The rollouts' EKF sees these markers (belief_model ekf, the calibrated default of mdp_planner.yaml). -->
+    <param name="marker_map_file" value="$(arg marker_map_file)"/>
+    <param name="belief_model" value="$(arg belief_model)"/>
     <param name="samples" value="$(arg samples)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="belief_position_std_m" value="$(arg belief_position_std_m)"/>
