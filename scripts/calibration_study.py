@@ -292,8 +292,16 @@ def write_docs(study, path, image_dir):
         % (" ".join(meta["belief_flags"]) or "evaluate's default",
            "adaptive (95 % interval 0.05 wide), at most" if meta.get("adaptive") else "", meta["samples"]),
         "A plan is *inside* when its prediction lies in the Wilson 95 % interval of its measured success.",
-        "Run time: %.0f s on %s threads (%s)." % (meta["run_time_s"], meta["threads"] or "all", meta["commit"]),
+        "Rerun: `/usr/bin/python3 scripts/calibration_study.py` (`--quick`: the test's short version; `--reuse`: the",
+        "plots and this page again from the JSON).",
+        "Run time: %.0f s on %s threads (commit %s)%s." % (
+            meta["run_time_s"], meta["threads"] or "all", meta["commit"],
+            "" if meta.get("complete", True) else "; **incomplete**: the run was stopped, the missing jobs are absent"),
         "",
+    ]
+    if study.get("note"):
+        lines += [study["note"], ""]
+    lines += [
         "![reliability diagram](%s/calibration_reliability.png)" % rel,
         "![measured success against noise](%s/calibration_success_vs_noise.png)" % rel,
         "",
@@ -373,6 +381,7 @@ def main(argv):
     parser.add_argument("--belief-flags", default="--belief-model ekf --ekf-hop-start measured",
                         help="the estimator's belief-model flags passed to evaluate (the calibrated default)")
     parser.add_argument("--cache-dir", help="transition cache directory (default: evaluate's)")
+    parser.add_argument("--note", default="", help="a sentence for the page (e.g. which code the run measured)")
     parser.add_argument("--out-dir", default=os.path.join(REPO, "docs", "calibration"),
                         help="where the JSON and the PNGs go")
     parser.add_argument("--docs", default=os.path.join(REPO, "docs", "calibration.md"), help="the generated page")
@@ -464,6 +473,11 @@ def main(argv):
                 write_study(study_of(pairs, plans, runs_meta, camera_levels, started, False))  # so far
             study = write_study(study_of(pairs, plans, runs_meta, camera_levels, started, True))
             log("calibration_study: done in %.0f s: %s" % (study["meta"]["run_time_s"], json_path))
+        if args.note:
+            study["note"] = args.note
+            write_json = json_path
+            with open(write_json, "w") as f:
+                json.dump(study, f, indent=1)
         for c in study["summary"]["calibration"]:
             log("  %-15s %-9s %3d plans, inside %3.0f %%, mean |pred - meas| %.3f, max %.3f" % (
                 c["observations"], c["noise"], c["plans"], 100 * c["share_inside"], c["mean_abs_error"],

@@ -39,6 +39,15 @@ void expectInside(const nlohmann::json& interval, double value, const std::strin
   EXPECT_GE(interval[1].get<double>(), value - 1e-12) << what;
 }
 
+/// A run that failed on bad input: a non-zero exit (2 from evaluate, CLI11's own for its checks), the error naming
+/// `text`, nothing on stdout.
+void expectError(const ToolRun& run, const std::string& text)
+{
+  EXPECT_NE(run.exit_code, 0) << text;
+  EXPECT_NE(run.err.find(text), std::string::npos) << run.err;
+  EXPECT_TRUE(run.out.empty()) << run.out;
+}
+
 /// Everything in a report that does not depend on wall time.
 nlohmann::json withoutTimings(nlohmann::json report)
 {
@@ -223,12 +232,6 @@ TEST(EvaluateTool, ATrajectoryRunIsRecordedStepByStep)
 
 TEST(EvaluateTool, BadInputIsNamed)
 {
-  const auto expectError = [](const ToolRun& run, const std::string& text)
-  {
-    EXPECT_NE(run.exit_code, 0) << text;
-    EXPECT_NE(run.err.find(text), std::string::npos) << run.err;
-    EXPECT_TRUE(run.out.empty()) << run.out;
-  };
   expectError(runEvaluate("--start 99 --goal 14 --runs 2"), "--start: state 99 is not in the roadmap");
   expectError(runEvaluate("--start 10 --goal 77 --runs 2"), "--goal: state 77");
   expectError(runEvaluate("--start 10 --goal 14 --algorithms astar,dijkstra"), "--algorithms: 'dijkstra'");
@@ -326,11 +329,6 @@ TEST(EvaluateTool, BadSweepsAndNoiseLevelsAreNamed)
   std::ofstream(dir + "/empty.json") << "[]\n";
   std::ofstream(dir + "/unknown.json") << "[{\"start\": 10, \"goal\": 99}]\n";
   std::ofstream(dir + "/broken.json") << "[{\"start\": 10}]\n";
-  const auto expectError = [](const ToolRun& run, const std::string& text)
-  {
-    EXPECT_EQ(run.exit_code, 2) << text;
-    EXPECT_NE(run.err.find(text), std::string::npos) << run.err;
-  };
   expectError(runEvaluate("--sweep " + dir + "/empty.json"),
               "--sweep: '" + dir + "/empty.json' has no start/goal pairs");
   expectError(runEvaluate("--sweep " + dir + "/unknown.json"), "pair 0: state 99 is not in the roadmap");
