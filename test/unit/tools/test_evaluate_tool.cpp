@@ -1,6 +1,7 @@
 // The evaluate tool as a user runs it: JSON fields present and consistent (rates sum to 1, intervals contain their
 // rates, comparisons and calibration), CSV rows = runs, same seed -> same report on any thread count, a faulting
-// run counted with its reason without losing the others, and bad flags, files and ids named.
+// run counted with its reason without losing the others, bad flags, files and ids named; a --sweep flies what the
+// single-pair runs fly on one estimate, --noise very_high and the --paper preset set what they say.
 #include <filesystem>
 #include <fstream>
 #include <algorithm>
@@ -36,6 +37,15 @@ void expectInside(const nlohmann::json& interval, double value, const std::strin
   ASSERT_TRUE(interval.is_array()) << what;
   EXPECT_LE(interval[0].get<double>(), value + 1e-12) << what;
   EXPECT_GE(interval[1].get<double>(), value - 1e-12) << what;
+}
+
+/// A run that failed on bad input: a non-zero exit (2 from evaluate, CLI11's own for its checks), the error naming
+/// `text`, nothing on stdout.
+void expectError(const ToolRun& run, const std::string& text)
+{
+  EXPECT_NE(run.exit_code, 0) << text;
+  EXPECT_NE(run.err.find(text), std::string::npos) << run.err;
+  EXPECT_TRUE(run.out.empty()) << run.out;
 }
 
 /// Everything in a report that does not depend on wall time.
@@ -241,17 +251,12 @@ TEST(EvaluateTool, ATrajectoryRunIsRecordedStepByStep)
 
 TEST(EvaluateTool, BadInputIsNamed)
 {
-  const auto expectError = [](const ToolRun& run, const std::string& text)
-  {
-    EXPECT_NE(run.exit_code, 0) << text;
-    EXPECT_NE(run.err.find(text), std::string::npos) << run.err;
-    EXPECT_TRUE(run.out.empty()) << run.out;
-  };
   expectError(runEvaluate("--start 99 --goal 14 --runs 2"), "--start: state 99 is not in the roadmap");
   expectError(runEvaluate("--start 10 --goal 77 --runs 2"), "--goal: state 77");
   expectError(runEvaluate("--start 10 --goal 14 --algorithms astar,dijkstra"), "--algorithms: 'dijkstra'");
   expectError(runEvaluate("--start 10 --goal 14 --runs 0"), "--runs");
-  expectError(runEvaluate("--start 10 --goal 14 --belief-position-std -1"), "position_std_m");
+  expectError(runEvaluate("--start 10 --goal 14 --belief-model gauss_markov --belief-position-std -1"),
+              "position_std_m");
   expectError(runEvaluate("--start 10 --goal 14 --max-position-std 0"), "max_position_std_m");
   expectError(runEvaluate("--start 10 --goal 14 --roadmap /nonexistent.yaml"), "/nonexistent.yaml");
   expectError(runEvaluate("--start 10 --goal 14 --markers /nonexistent.yaml"), "--markers");
@@ -283,8 +288,95 @@ TEST(EvaluateTool, BeliefAwareEstimationPlansOnTheEkfRollouts)
   EXPECT_EQ(report["mdp_r1"]["path"].front().get<int>(), 10);
   const ToolRun plain = runEvaluate("--start 10 --goal 14 --runs 4 --algorithms mdp_r1 --quiet");
   ASSERT_EQ(plain.exit_code, 0) << plain.err;
-  EXPECT_EQ(nlohmann::json::parse(plain.out)["belief_model"], "gauss_markov");
+  const nlohmann::json calibrated = nlohmann::json::parse(plain.out);  // the default: ekf, hop start measured
+  EXPECT_EQ(calibrated["belief_model"], "ekf");
+  EXPECT_EQ(calibrated["estimation"]["ekf_rollout"]["hop_start"], "measured");
+  const ToolRun gauss_markov =
+      runEvaluate("--start 10 --goal 14 --runs 4 --algorithms mdp_r1 --belief-model gauss_markov --quiet");
+  ASSERT_EQ(gauss_markov.exit_code, 0) << gauss_markov.err;
+  EXPECT_EQ(nlohmann::json::parse(gauss_markov.out)["belief_model"], "gauss_markov");
+  EXPECT_FALSE(nlohmann::json::parse(gauss_markov.out)["belief_aware_estimation"].get<bool>());
   // The hop-start statistics the EKF rollouts' initial stds stand for.
   EXPECT_GT(report["mdp_r1"]["hop_start"]["offset_rms_m"].get<double>(), 0.0);
   EXPECT_LT(report["mdp_r1"]["hop_start"]["offset_rms_m"].get<double>(), 0.1);
+}
+
+TEST(EvaluateTool, ASweepEstimatesOnceAndFliesEveryPairAsASinglePairRunWould)
+{
+  const std::string dir = freshTestDirectory("sweep");
+  std::ofstream(dir + "/pairs.yaml") << "pairs:\n  - {start: 10, goal: 14}\n  - [8, 19]\n";
+  const ToolRun sweep =
+      runEvaluate("--sweep " + dir + "/pairs.yaml --runs 6 --algorithms astar,mdp_r1 --noise very_high --quiet");
+  ASSERT_EQ(sweep.exit_code, 0) << sweep.err;
+  const nlohmann::json report = nlohmann::json::parse(sweep.out);
+  EXPECT_EQ(report["estimation"]["noise"]["eta_v"].get<double>(), 0.3);  // very_high: eta 0.3, sigma 0.1
+  EXPECT_EQ(report["estimation"]["noise"]["sigma_w"].get<double>(), 0.1);
+  ASSERT_EQ(report["pairs"].size(), 2u);
+  EXPECT_FALSE(report.contains("start"));
+  const std::vector<std::pair<int, int>> pairs = {{10, 14}, {8, 19}};
+  for (std::size_t p = 0; p < pairs.size(); ++p)
+  {
+    const nlohmann::json& entry = report["pairs"][p];
+    EXPECT_EQ(entry["start"].get<int>(), pairs[p].first);
+    EXPECT_EQ(entry["goal"].get<int>(), pairs[p].second);
+    // The same missions as evaluate with --start/--goal on the same (cached) estimate.
+    const ToolRun single =
+        runEvaluate("--start " + std::to_string(pairs[p].first) + " --goal " + std::to_string(pairs[p].second) +
+                    " --runs 6 --algorithms astar,mdp_r1 --noise very_high --quiet");
+    ASSERT_EQ(single.exit_code, 0) << single.err;
+    const nlohmann::json one = nlohmann::json::parse(single.out);
+    EXPECT_TRUE(one["estimation"]["from_cache"].get<bool>());
+    for (const char* algorithm : {"astar", "mdp_r1"})
+    {
+      EXPECT_EQ(entry[algorithm], one[algorithm]) << algorithm;
+      int failures = 0;
+      for (const auto& [phase, count] : entry[algorithm]["failures_by_phase"].items())
+      {
+        failures += count.get<int>();
+      }
+      EXPECT_EQ(failures, 6 - entry[algorithm]["successes"].get<int>()) << algorithm;
+      EXPECT_EQ(entry[algorithm]["failures_by_phase"].size(), 6u);  // turn, hop, final_align, lost, timeout, other
+    }
+    EXPECT_EQ(entry["comparisons"], one["comparisons"]);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(EvaluateTool, BadSweepsAndNoiseLevelsAreNamed)
+{
+  const std::string dir = freshTestDirectory("bad_sweep");
+  std::ofstream(dir + "/empty.json") << "[]\n";
+  std::ofstream(dir + "/unknown.json") << "[{\"start\": 10, \"goal\": 99}]\n";
+  std::ofstream(dir + "/broken.json") << "[{\"start\": 10}]\n";
+  expectError(runEvaluate("--sweep " + dir + "/empty.json"),
+              "--sweep: '" + dir + "/empty.json' has no start/goal pairs");
+  expectError(runEvaluate("--sweep " + dir + "/unknown.json"), "pair 0: state 99 is not in the roadmap");
+  expectError(runEvaluate("--sweep " + dir + "/broken.json"), "pair 0 is not {start: S, goal: G}");
+  expectError(runEvaluate("--sweep " + dir + "/none.json"), "--sweep: '" + dir + "/none.json' does not exist");
+  expectError(runEvaluate("--sweep " + dir + "/empty.json --start 1 --goal 2"), "--sweep replaces --start");
+  expectError(runEvaluate("--runs 2"), "--start and --goal are required (or --sweep FILE)");
+  expectError(runEvaluate("--start 10 --goal 14 --noise extreme"),
+              "--noise must be none, default, high or very_high, got 'extreme'");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(EvaluateTool, ThePaperPresetRunsThePapersMethod)
+{
+  const ToolRun run = runEvaluate("--start 10 --goal 14 --runs 4 --algorithms mdp_r1 --paper --quiet");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json report = nlohmann::json::parse(run.out);
+  EXPECT_TRUE(report["paper_preset"].get<bool>());
+  EXPECT_EQ(report["belief_model"], "exact");
+  EXPECT_EQ(report["estimation"]["noise_mode"], "per_rollout");
+  EXPECT_EQ(report["estimation"]["time_limit_factor"].get<double>(), 1.0);
+  EXPECT_FALSE(report["estimation"]["turns_priced"].get<bool>());
+  // A flag that sets what the preset sets is an error naming it.
+  for (const char* flag : {"--belief-model ekf", "--belief-aware", "--ekf-hop-start measured"})
+  {
+    const ToolRun conflict = runEvaluate(std::string("--start 10 --goal 14 --paper ") + flag);
+    EXPECT_EQ(conflict.exit_code, 2) << flag;
+    EXPECT_NE(conflict.err.find("--paper sets " + std::string(flag).substr(0, std::string(flag).find(' '))),
+              std::string::npos)
+        << conflict.err;
+  }
 }
