@@ -174,16 +174,18 @@ inline std::string requireMarkerMap(const std::string& path, const std::string& 
 /// error naming it, so that a run called "the paper's" is one.
 inline void addPaperOption(CLI::App& app, bool& paper)
 {
-  app.add_flag("--paper", paper,
-               "the paper's method: belief model exact (true pose), per-rollout noise (Algorithm 1), hop times only, "
-               "time-limit factor 1, no phase risks; conflicts with the flags that set these");
+  app.add_flag(
+      "--paper", paper,
+      "the paper's method: belief model exact (true pose), per-rollout noise (Algorithm 1), hop times only, "
+      "time-limit factor 1 (Algorithm 1's timeout rule), no phase risks; conflicts with the flags that set these");
 }
 
 /// The flags --paper sets; given together with --paper they are an error.
 inline const std::set<std::string>& paperConflictingFlags()
 {
-  static const std::set<std::string> flags = {"--belief-model", "--belief-aware", "--noise-mode", "--time-limit-factor",
-                                              "--ekf-hop-start"};
+  static const std::set<std::string> flags = {"--belief-model",      "--belief-aware",  "--noise-mode",
+                                              "--time-limit-factor", "--ekf-hop-start", "--estimate-phases",
+                                              "--hop-timeout-rule"};
   return flags;
 }
 
@@ -203,8 +205,9 @@ inline void applyPaperPreset(const CLI::App& app, core::TransitionEstimatorParam
   params->noise.mode = core::NoiseMode::PerRollout;
   params->time_limit_factor = 1.0;
   *hop_times_only = true;
-  // PAPER PRESET / PHASE RISKS: the paper's rollouts fly the hop alone. The risk helper's estimate_phases-like
-  // switch of TransitionEstimatorParams is set off here when it is merged (params->estimate_phases = false).
+  // The paper's rollouts fly the hop alone, judged by the distance to s' at the end of the nominal time.
+  params->supervision.estimate_phases = false;
+  params->supervision.hop_timeout_rule = core::HopTimeoutRule::TimeLimitFactor;
 }
 
 /// The planner flies the estimator's controller: its speed bounds A*'s heuristic, its heading law times the turns.

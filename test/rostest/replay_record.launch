@@ -25,6 +25,7 @@
     <rosparam command="load" file="$(find uav_mdp_nav)/config/ekf_localization.yaml" ns="ekf"/>
     <rosparam command="load" file="$(find uav_mdp_nav)/config/aruco_detector.yaml" ns="detector"/>
     <param name="map_file" value="$(find uav_mdp_nav)/maps/paper_room.yaml"/>
+    <param name="marker_map_file" value="$(find uav_mdp_nav)/maps/paper_room_markers.yaml"/>
     <param name="samples" value="40"/>
     <param name="use_cache" value="false"/>
     <param name="threads" value="1"/>

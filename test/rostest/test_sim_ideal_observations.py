@@ -29,13 +29,19 @@ class SimIdealObservationsTest(unittest.TestCase):
         assert wait_for(lambda: cls.arrays.count() >= 30 and cls.truth.count() > 0, 120.0), "too few observations"
 
     def test_observations_of_the_markers_in_view_within_their_covariance(self):
-        p = self.truth.latest().pose.pose  # the drone hovers: no cmd_vel
-        x, y, theta = p.position.x, p.position.y, yaw_of(p.orientation)
+        # The drone hovers (no cmd_vel) but drifts under the motion noise, by more than eq. 6's sub-milliradian
+        # bearing std: each frame is judged against the ground truth at its own stamp.
+        truth = [(t.header.stamp.to_sec(), t.pose.pose) for t in self.truth.values()]
         arrays = self.arrays.values()
         seen = set()
         normalized = []
         for array in arrays:
             self.assertEqual(array.header.frame_id, "camera")
+            stamp = array.header.stamp.to_sec()
+            gap, p = min(((abs(t - stamp), pose) for t, pose in truth), key=lambda entry: entry[0])
+            if gap > 0.011:  # ground truth at 50 Hz (0.02 s): a frame without its own truth sample is not judged
+                continue
+            x, y, theta = p.position.x, p.position.y, yaw_of(p.orientation)
             for o in array.observations:
                 self.assertIn(o.id, self.markers)
                 seen.add(o.id)
@@ -45,7 +51,8 @@ class SimIdealObservationsTest(unittest.TestCase):
                 normalized.append((o.range_m - true_range) / math.sqrt(o.covariance[0]))
                 normalized.append(wrap(o.bearing_rad - true_bearing) / math.sqrt(o.covariance[3]))
         self.assertEqual(seen, {20, 21}, "the west wall markers in the field of view")
-        # Hover drift moves the truth a little between samples; the normalized errors must still look like N(0, 1).
+        self.assertGreater(len(normalized), 40, "too few frames with a ground-truth sample at their stamp")
+        # The normalized errors must look like N(0, 1).
         rms = math.sqrt(sum(v * v for v in normalized) / len(normalized))
         self.assertLess(rms, 2.0, "normalized error rms %.2f" % rms)
         self.assertGreater(rms, 0.3, "no noise sampled (rms %.2f)" % rms)

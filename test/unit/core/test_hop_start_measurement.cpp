@@ -108,16 +108,16 @@ TEST(HopStart, ModeNamesRoundTripAndTheDefaultIsTodaysStart)
 
 // Zero offsets draw nothing: the rollouts are those of the estimator before the offsets existed (checked when they
 // came: paper_room's belief-aware estimate, 84 hops x 5000 rollouts, was the cached one of the estimator before,
-// entry for entry). The counts here are pinned so that any later change to the draws shows (re-pinned, 155 / 45 ->
-// 169 / 31, when TimedEkf began re-predicting each reading's whole period).
+// entry for entry). The counts here are pinned so that any change to the draws, the filter or the observation
+// noise shows (and is re-pinned on purpose).
 TEST(HopStart, ZeroOffsetsAreTodaysRolloutsBitForBit)
 {
   TransitionEstimatorParams params = ekfParams();
   const Hop h{0, 1, 0, 0, 3, 0};
   const HopEstimate today = estimateHop(Corridor{0.01}, h, params);
   EXPECT_EQ(today.samples, 200);
-  EXPECT_EQ(today.successes, 169);
-  EXPECT_EQ(today.collisions, 31);
+  EXPECT_EQ(today.successes, 174);
+  EXPECT_EQ(today.collisions, 26);
   params.ekf_rollout.start_offset_position_std_m = 0.0;
   params.ekf_rollout.start_offset_heading_std_rad = -0.0;
   const HopEstimate zero = estimateHop(Corridor{0.01}, h, params);
