@@ -201,13 +201,6 @@ EkfRolloutResult EkfRollout::hover(const Pose2D& truth, double dt_s, double max_
   return result;
 }
 
-double beliefPositionStd(const Eigen::Matrix3d& p)
-{
-  const double mean = 0.5 * (p(0, 0) + p(1, 1));
-  const double half_diff = 0.5 * (p(0, 0) - p(1, 1));
-  return std::sqrt(std::max(0.0, mean + std::sqrt(half_diff * half_diff + p(0, 1) * p(0, 1))));
-}
-
 double EkfRollout::positionStd() const
 {
   return beliefPositionStd(filter_.filter().covariance());

@@ -150,14 +150,6 @@ bool MissionResult::strictSuccess(const std::vector<int>& planned_path) const
 
 namespace
 {
-/// sqrt of the largest eigenvalue of the x-y block: the belief's position std along its worst axis.
-double positionStd(const Eigen::Matrix3d& p)
-{
-  const double mean = 0.5 * (p(0, 0) + p(1, 1));
-  const double half_diff = 0.5 * (p(0, 0) - p(1, 1));
-  return std::sqrt(std::max(0.0, mean + std::sqrt(half_diff * half_diff + p(0, 1) * p(0, 1))));
-}
-
 std::string validateInputs(const MissionPlan& plan, const MissionWorld& world)
 {
   if (world.collision == nullptr || world.markers == nullptr)
@@ -278,7 +270,7 @@ void flyMission(const MissionConfig& config, const MissionPlan& plan, const Miss
 
   double time_s = 0.0;
   Pose2D belief = ekf.filter().pose();
-  supervisor.onBelief(belief, positionStd(ekf.filter().covariance()), time_s);
+  supervisor.onBelief(belief, beliefPositionStd(ekf.filter().covariance()), time_s);
   const SupervisorStep& first = supervisor.start(plan.goal_state, plan.goal_heading_rad, time_s);
   const FollowerOutput& out = supervisor.follower();
   result.visited_states.push_back(out.current_state);
@@ -329,7 +321,7 @@ void flyMission(const MissionConfig& config, const MissionPlan& plan, const Miss
   {
     const EkfLocalizer filter = ekf.extrapolatedTo(time_s);
     belief = filter.pose();
-    const double position_std = positionStd(filter.covariance());
+    const double position_std = beliefPositionStd(filter.covariance());
     result.max_position_std_m = std::max(result.max_position_std_m, position_std);
     if (config.record_trajectory && time_s + 1e-9 >= next_record_s)
     {

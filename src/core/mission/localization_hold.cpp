@@ -1,5 +1,6 @@
 #include "uav_mdp_nav/core/mission/localization_hold.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -8,6 +9,13 @@ namespace uav_mdp_nav
 {
 namespace core
 {
+double beliefPositionStd(const Eigen::Matrix3d& p)
+{
+  const double mean = 0.5 * (p(0, 0) + p(1, 1));
+  const double half_diff = 0.5 * (p(0, 0) - p(1, 1));
+  return std::sqrt(std::max(0.0, mean + std::sqrt(half_diff * half_diff + p(0, 1) * p(0, 1))));
+}
+
 std::string LocalizationHoldParams::validate() const
 {
   return checkFields("localization hold", *this).error();

@@ -14,6 +14,7 @@
 
 #include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/localization/simulated_localization.h"
+#include "uav_mdp_nav/core/mission/localization_hold.h"
 #include "uav_mdp_nav/core/motion/closed_loop.h"
 #include "uav_mdp_nav/core/localization/ideal_observation_sampler.h"
 #include "uav_mdp_nav/core/map/line_of_sight.h"
@@ -208,10 +209,6 @@ void visitFields(EkfRolloutParams& p, Visitor& v)
           p.warmup_s);
   v.field(param("ekf_walls_hide_markers", "", "the map's walls hide markers").estimate(), p.walls_hide_markers);
 }
-
-/// sqrt of the largest eigenvalue of the covariance's x-y block: the belief's position std along its worst axis,
-/// what the supervisor compares with max_position_std_m.
-double beliefPositionStd(const Eigen::Matrix3d& covariance);
 
 /// One EKF rollout's outcome.
 struct EkfRolloutResult

@@ -6,6 +6,8 @@
 #include <limits>
 #include <string>
 
+#include <Eigen/Core>
+
 #include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/common/pose2d.h"
 
@@ -15,6 +17,10 @@ namespace core
 {
 /// Settings of the hold (declared in visitFields below). Not parameters of a node: MissionSupervisorParams::
 /// holdParams() derives them from the supervisor's.
+/// sqrt of the largest eigenvalue of the covariance's x-y block: the belief's position std along its worst axis,
+/// what the hold compares with max_position_std_m.
+double beliefPositionStd(const Eigen::Matrix3d& covariance);
+
 struct LocalizationHoldParams
 {
   double recovery_timeout_s = 30.0;
