@@ -61,7 +61,8 @@ class MissionFaultsTest(unittest.TestCase):
         self.assertIn("dijkstra", result.message)
         self.assertLess(o.moved_since(since), 0.1)  # hover noise only
         self.assertTrue(all(v == 0.0 for _, v, _ in o.commands_since(since)))
-        self.assertEqual(o.status.phase_name, "ABORTED")
+        # mission/status arrives on its own subscriber thread, possibly after the action's result: wait for it.
+        self.assertTrue(o.wait_phase(("ABORTED",), 10.0), o.status.phase_name)
 
     def test_2_second_goal_preempts_the_first(self):
         o = self.observer
