@@ -282,17 +282,24 @@ class BebopMissionTest(unittest.TestCase):
         info.K = [537.292878, 0.0, 427.331854, 0.0, 527.000348, 240.226888, 0.0, 0.0, 1.0]
         info.distortion_model = "plumb_bob"
         info.D = [0.0, 0.0, float("nan"), 0.0, 0.0]
-        for _ in range(3):
-            self.driver.info_pub.publish(info)
-            time.sleep(0.1)
-        self.assertTrue(wait_for(lambda: self.logged("/aruco_detector", "ignoring camera_info", "D[2] must be finite"),
-                                 20.0))
+        # The driver streams its good camera_info beside ours and the detector keeps only the newest message, so
+        # each bad one is sent until the detector has answered it.
+        self.assertTrue(self.publish_until(info, lambda: self.logged("/aruco_detector", "ignoring camera_info",
+                                                                     "D[2] must be finite"), 20.0))
         info.distortion_model = "equidistant"
         info.D = [0.1, 0.01, 0.0, 0.0]
-        self.driver.info_pub.publish(info)
-        self.assertTrue(wait_for(lambda: self.logged("/aruco_detector", "'equidistant' is not supported"), 20.0))
+        self.assertTrue(self.publish_until(info, lambda: self.logged("/aruco_detector", "'equidistant' is not supported"),
+                                           20.0))
         count = len(self.observations)
         self.assertTrue(wait_for(lambda: len(self.observations) > count + 10, 30.0), "detection stopped")
+
+    def publish_until(self, info, condition, timeout_s):
+        deadline = time.time() + timeout_s
+        while time.time() < deadline and not rospy.is_shutdown():
+            self.driver.info_pub.publish(info)
+            if wait_for(condition, 0.25):
+                return True
+        return False
 
     def belief_error(self, pose):
         with self.lock:
