@@ -70,6 +70,7 @@ ekf_hop_start_pilot_min_position_std_m: 0.002  # floor of the measured position 
 ekf_hop_start_pilot_min_heading_std_rad: 0.001  # floor of the measured heading stds (rad), > 0
 ekf_hop_start_pilot_min_state_arrivals: 50  # a state gets its own hop start from this many pilot arrivals, >= 1
 ekf_heading_aimed_by_belief: false  # the turn before a hop ends when the belief faces s' (the measured hop start sets it)
+ekf_belief_anchored_start: false  # the belief starts at s plus the start offset, the truth at the belief minus its error (the measured hop start sets it)
 ekf_max_range_m: 4.0              # markers farther away are not observed (m), > 0
 ekf_half_fov_rad: 0.5431895762878278  # half the horizontal field of view (rad): atan2(320, 530), 640 px, f = 530 px
 ekf_max_incidence_rad: 1.396      # markers seen more obliquely are not observed (rad), (0, pi/2]

@@ -233,6 +233,7 @@ inline nlohmann::json ekfHopStartJson(const core::EkfRolloutParams& ekf, const c
       {"start_offset_position_std_m", used.start_offset_position_std_m},
       {"start_offset_heading_std_rad", used.start_offset_heading_std_rad},
       {"heading_aimed_by_belief", used.heading_aimed_by_belief},
+      {"belief_anchored_start", used.belief_anchored_start},
       {"measured_hop_start", estimate.hop_start ? core::hopStartToJson(*estimate.hop_start) : nlohmann::json(nullptr)}};
 }
 
@@ -246,10 +247,11 @@ inline std::string measuredHopStartText(const core::RoadmapEstimate& estimate)
   const core::HopStartMeasurement& m = *estimate.hop_start;
   char text[400];
   std::snprintf(text, sizeof(text),
-                "measured hop start: truth offset %.4f m / %.4f rad, belief error %.4f m / %.4f rad per axis (%d "
-                "round%s%s, %d hops, %ld rollouts, %.1f s)",
-                m.offset_position_std_m, m.offset_heading_std_rad, m.belief_position_std_m, m.belief_heading_std_rad,
-                m.rounds, m.rounds == 1 ? "" : "s", m.converged ? "" : ", not converged", m.hops, m.rollouts, m.time_s);
+                "measured hop start: belief offset %.4f m, truth offset %.4f m / %.4f rad, belief error %.4f m / %.4f "
+                "rad per axis (%d round%s%s, %d hops, %ld rollouts, %.1f s)",
+                m.belief_offset_position_std_m, m.offset_position_std_m, m.offset_heading_std_rad,
+                m.belief_position_std_m, m.belief_heading_std_rad, m.rounds, m.rounds == 1 ? "" : "s",
+                m.converged ? "" : ", not converged", m.hops, m.rollouts, m.time_s);
   return text;
 }
 

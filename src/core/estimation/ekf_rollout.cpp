@@ -58,7 +58,7 @@ EkfRolloutParams EkfRolloutParams::atState(int state) const
     const auto found = hop_start_by_state->find(state);
     if (found != hop_start_by_state->end())
     {
-      result.start_offset_position_std_m = found->second.start_offset_position_std_m;
+      result.start_offset_position_std_m = found->second.start_offset_position_std_m;  // the belief's if anchored
       result.initial_position_std_m = found->second.initial_position_std_m;
       result.initial_heading_std_rad = found->second.initial_heading_std_rad;
     }
@@ -113,28 +113,44 @@ void EkfRollout::observe(double time_s, const Pose2D& truth, RandomSource& rng, 
 
 Pose2D EkfRollout::startBelief(const Pose2D& s, double dt_s, RandomSource& rng, EkfRolloutResult* result)
 {
-  // The truth where the previous hop left it; no draws when off, so those rollouts are as before.
-  Pose2D start = s;
+  // The offset from s where the previous phase left the drone (the truth's, or with belief_anchored_start the
+  // belief's), and the belief's error there from the filter's own N(0, P0) (a consistent filter); drawn again
+  // while the true footprint is not free. No offset draws when off, so those rollouts are as before.
   const double so = params_.start_offset_position_std_m;
   const double sto = params_.start_offset_heading_std_rad;
-  if (so > 0.0)
-  {
-    start.x += so * rng.standardNormal();
-    start.y += so * rng.standardNormal();
-  }
-  if (sto > 0.0 && !params_.heading_aimed_by_belief)
-  {
-    start.theta = wrapAngle(start.theta + sto * rng.standardNormal());
-  }
-  // The belief's error at the true start drawn from the filter's own N(0, P0): a consistent filter.
   const double sp = params_.initial_position_std_m;
   const double sh = params_.initial_heading_std_rad;
-  const double error_x = sp * rng.standardNormal();  // drawn in this order (x, y, heading) in every mode
-  const double error_y = sp * rng.standardNormal();
-  const double error_theta = sh * rng.standardNormal();
-  if (params_.heading_aimed_by_belief)
+  Pose2D start = s;  // the truth
+  double error_x = 0.0, error_y = 0.0, error_theta = 0.0;
+  for (int draw = 0; draw < kStartDraws; ++draw)
   {
-    start.theta = wrapAngle(s.theta - error_theta);  // the turn in place aimed the belief, not the truth, at s'
+    Pose2D anchored = s;
+    if (so > 0.0)
+    {
+      anchored.x += so * rng.standardNormal();
+      anchored.y += so * rng.standardNormal();
+    }
+    if (sto > 0.0 && !params_.heading_aimed_by_belief)
+    {
+      anchored.theta = wrapAngle(anchored.theta + sto * rng.standardNormal());
+    }
+    error_x = sp * rng.standardNormal();  // drawn in this order (x, y, heading) in every mode
+    error_y = sp * rng.standardNormal();
+    error_theta = sh * rng.standardNormal();
+    if (params_.heading_aimed_by_belief)
+    {
+      anchored.theta = wrapAngle(s.theta - error_theta);  // the turn in place aimed the belief, not the truth, at s'
+    }
+    start = anchored;
+    if (params_.belief_anchored_start)
+    {
+      start.x -= error_x;
+      start.y -= error_y;
+    }
+    if (!params_.start_free || params_.start_free(start.x, start.y))
+    {
+      break;
+    }
   }
   const Pose2D belief{start.x + error_x, start.y + error_y, wrapAngle(start.theta + error_theta)};
   const Eigen::Matrix3d p0 = Eigen::Vector3d(sp * sp, sp * sp, sh * sh).asDiagonal();

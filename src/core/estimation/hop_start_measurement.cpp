@@ -42,6 +42,7 @@ HopArrivalSums add(HopArrivalSums total, const HopArrivalSums& s)
   total.rollouts += s.rollouts;
   total.arrivals += s.arrivals;
   total.offset_sq_m2 += s.offset_sq_m2;
+  total.belief_offset_sq_m2 += s.belief_offset_sq_m2;
   total.offset_sq_rad2 += s.offset_sq_rad2;
   total.belief_sq_m2 += s.belief_sq_m2;
   total.belief_sq_rad2 += s.belief_sq_rad2;
@@ -57,6 +58,7 @@ HopStartMeasurement::AtState rms(const HopArrivalSums& total)
   {
     const double n = static_cast<double>(total.arrivals);
     m.offset_position_std_m = std::sqrt(total.offset_sq_m2 / (2.0 * n));
+    m.belief_offset_position_std_m = std::sqrt(total.belief_offset_sq_m2 / (2.0 * n));
     m.offset_heading_std_rad = std::sqrt(total.offset_sq_rad2 / n);
     m.belief_position_std_m = std::sqrt(total.belief_sq_m2 / (2.0 * n));
     m.belief_heading_std_rad = std::sqrt(total.belief_sq_rad2 / n);
@@ -81,6 +83,7 @@ HopStartMeasurement hopStartFromSums(const std::vector<Hop>& hops, const std::ve
   measured.arrivals = total.arrivals;
   const HopStartMeasurement::AtState pooled = rms(total);
   measured.offset_position_std_m = pooled.offset_position_std_m;
+  measured.belief_offset_position_std_m = pooled.belief_offset_position_std_m;
   measured.offset_heading_std_rad = pooled.offset_heading_std_rad;
   measured.belief_position_std_m = pooled.belief_position_std_m;
   measured.belief_heading_std_rad = pooled.belief_heading_std_rad;
@@ -98,7 +101,10 @@ EkfRolloutParams withHopStart(const EkfRolloutParams& ekf, const HopStartMeasure
 {
   const HopStartPilotParams& pilot = ekf.hop_start_pilot;
   EkfRolloutParams result = ekf;
-  result.start_offset_position_std_m = measured.offset_position_std_m;
+  // A phase ends when the controller reports ARRIVED on the belief: the next one starts from the belief's offset,
+  // the truth off it by the filter's error.
+  result.belief_anchored_start = true;
+  result.start_offset_position_std_m = measured.belief_offset_position_std_m;
   result.initial_position_std_m = std::max(measured.belief_position_std_m, pilot.min_position_std_m);
   result.initial_heading_std_rad = std::max(measured.belief_heading_std_rad, pilot.min_heading_std_rad);
   // The turn in place re-aims the drone before the hop, on its belief: the arrival's heading offset is gone and the
@@ -108,7 +114,7 @@ EkfRolloutParams withHopStart(const EkfRolloutParams& ekf, const HopStartMeasure
   auto by_state = std::make_shared<std::map<int, StateHopStart>>();
   for (const auto& [state, m] : measured.by_state)
   {
-    (*by_state)[state] = {m.offset_position_std_m, std::max(m.belief_position_std_m, pilot.min_position_std_m),
+    (*by_state)[state] = {m.belief_offset_position_std_m, std::max(m.belief_position_std_m, pilot.min_position_std_m),
                           std::max(m.belief_heading_std_rad, pilot.min_heading_std_rad)};
   }
   result.hop_start_by_state = by_state->empty() ? nullptr : std::move(by_state);
@@ -123,6 +129,7 @@ nlohmann::json byStateToJson(const HopStartMeasurement& m)
   for (const auto& [state, at] : m.by_state)
   {
     by_state[std::to_string(state)] = {{"offset_position_std_m", at.offset_position_std_m},
+                                       {"belief_offset_position_std_m", at.belief_offset_position_std_m},
                                        {"offset_heading_std_rad", at.offset_heading_std_rad},
                                        {"belief_position_std_m", at.belief_position_std_m},
                                        {"belief_heading_std_rad", at.belief_heading_std_rad},
@@ -135,6 +142,7 @@ nlohmann::json byStateToJson(const HopStartMeasurement& m)
 nlohmann::json hopStartToJson(const HopStartMeasurement& m)
 {
   return {{"offset_position_std_m", m.offset_position_std_m},
+          {"belief_offset_position_std_m", m.belief_offset_position_std_m},
           {"offset_heading_std_rad", m.offset_heading_std_rad},
           {"belief_position_std_m", m.belief_position_std_m},
           {"belief_heading_std_rad", m.belief_heading_std_rad},
@@ -161,6 +169,7 @@ HopStartMeasurement hopStartFromJson(const nlohmann::json& json)
   try
   {
     m.offset_position_std_m = field("offset_position_std_m").get<double>();
+    m.belief_offset_position_std_m = field("belief_offset_position_std_m").get<double>();
     m.offset_heading_std_rad = field("offset_heading_std_rad").get<double>();
     m.belief_position_std_m = field("belief_position_std_m").get<double>();
     m.belief_heading_std_rad = field("belief_heading_std_rad").get<double>();
@@ -176,6 +185,7 @@ HopStartMeasurement hopStartFromJson(const nlohmann::json& json)
       {
         HopStartMeasurement::AtState& a = m.by_state[std::stoi(state)];
         a.offset_position_std_m = at.at("offset_position_std_m").get<double>();
+        a.belief_offset_position_std_m = at.at("belief_offset_position_std_m").get<double>();
         a.offset_heading_std_rad = at.at("offset_heading_std_rad").get<double>();
         a.belief_position_std_m = at.at("belief_position_std_m").get<double>();
         a.belief_heading_std_rad = at.at("belief_heading_std_rad").get<double>();
@@ -187,8 +197,8 @@ HopStartMeasurement hopStartFromJson(const nlohmann::json& json)
   {
     throw std::runtime_error(std::string("hop start: a field has the wrong type (") + e.what() + ")");
   }
-  for (double value :
-       {m.offset_position_std_m, m.offset_heading_std_rad, m.belief_position_std_m, m.belief_heading_std_rad})
+  for (double value : {m.offset_position_std_m, m.belief_offset_position_std_m, m.offset_heading_std_rad,
+                       m.belief_position_std_m, m.belief_heading_std_rad})
   {
     if (!std::isfinite(value) || value < 0.0)
     {

@@ -59,6 +59,7 @@ RoadmapEstimate estimateRoadmap(const DistanceFieldChecker& checker, const std::
   // The EKF rollouts' walls are the map's own (hashed with it), never a function the key cannot see.
   TransitionEstimatorParams run_params = params;
   run_params.ekf_rollout.line_of_sight = params.ekf_rollout.walls_hide_markers ? mapLineOfSight(map) : LineOfSightFn{};
+  run_params.ekf_rollout.start_free = [&checker](double x, double y) { return checker.isFree(x, y); };
   const std::vector<Hop> hops = directedHops(roadmap);
   const bool measured =
       params.belief_model == BeliefModel::Ekf && params.ekf_rollout.hop_start == HopStartMode::Measured;

@@ -24,8 +24,8 @@ namespace
 // Bump when the meaning of an estimate changes (the manoeuvre, the rollout, the success test), so that old
 // entries miss instead of being reused.
 constexpr const char* kEstimateModelVersion =
-    "uav_mdp_nav/transition_estimate/6 (turn-then-switching, OU belief, nominal time >= dt; declared fields as JSON; "
-    "supervised outcomes and phase risks; range-squared detector noise)";
+    "uav_mdp_nav/transition_estimate/7 (turn-then-switching, OU belief, nominal time >= dt; declared fields as JSON; "
+    "supervised outcomes and phase risks; range-squared detector noise; belief-anchored hop start)";
 constexpr const char* kCacheSchema = "uav_mdp_nav/transition_cache";
 constexpr int kCacheVersion = 1;
 

@@ -264,16 +264,93 @@ TEST(HopStart, AimedByTheBeliefTheTruthIsOffByMinusTheBeliefError)
   EXPECT_GT(first_step_heading_rms(false), 0.25);  // the 0.3 rad offset
 }
 
+// Anchored on the belief (a phase ends at the controller's ARRIVED, judged on the belief): the belief starts s_o
+// from s and the truth the filter's error from the belief; anchored on the truth, the belief is off s by both.
+TEST(HopStart, AnchoredOnTheBeliefTheBeliefStartsWithinTheOffset)
+{
+  TransitionEstimatorParams params = ekfParams();
+  params.noise.eta_v = params.noise.eta_w = params.noise.sigma_v = params.noise.sigma_w = 0.0;
+  params.ekf_rollout.start_offset_position_std_m = 0.03;
+  params.ekf_rollout.initial_position_std_m = 0.06;
+  const Pose2D s{1.0, 1.0, 0.0};
+  struct Rms
+  {
+    double belief_offset_m, truth_from_belief_m;
+  };
+  const auto first_step = [&](bool anchored)
+  {
+    TransitionEstimatorParams p = params;
+    p.ekf_rollout.belief_anchored_start = anchored;
+    EkfRollout ekf(p.ekf_rollout);
+    NoisyUnicycle motion(p.noise);
+    double offset_sq = 0.0, error_sq = 0.0;
+    const int n = 400;
+    for (int i = 0; i < n; ++i)
+    {
+      RandomSource rng(91 + i);
+      motion.startRollout(rng);
+      // No step flown: the start itself.
+      const EkfRolloutResult start = ekf.fly(s, s, p.controller, p.dt_s, 0.0, motion, rng,
+                                             [](double, const Pose2D&, const ControlOutput&) { return true; });
+      const Pose2D& truth = start.flight.final_pose;
+      const Pose2D belief = ekf.belief();
+      offset_sq += std::pow(belief.x - s.x, 2) + std::pow(belief.y - s.y, 2);
+      error_sq += std::pow(truth.x - belief.x, 2) + std::pow(truth.y - belief.y, 2);
+    }
+    return Rms{std::sqrt(offset_sq / (2.0 * n)), std::sqrt(error_sq / (2.0 * n))};
+  };
+  const Rms anchored = first_step(true);
+  EXPECT_NEAR(anchored.belief_offset_m, 0.03, 0.006);
+  EXPECT_NEAR(anchored.truth_from_belief_m, 0.06, 0.01);
+  const Rms on_truth = first_step(false);
+  EXPECT_NEAR(on_truth.belief_offset_m, std::hypot(0.03, 0.06), 0.01);
+}
+
+// A start drawn where the true footprint is not free is drawn again (the previous phase ended in free space): a
+// state 0.01 m from its wall starts half its rollouts in the wall without the check, none with it.
+TEST(HopStart, AStartInCollisionIsDrawnAgain)
+{
+  TransitionEstimatorParams params = ekfParams();
+  params.ekf_rollout.start_offset_position_std_m = 0.03;
+  const Pose2D s{1.0, 1.0, 0.0};
+  const auto starts_in_wall = [&](bool checked)
+  {
+    EkfRolloutParams p = params.ekf_rollout;
+    const auto free = [](double x, double) { return x < 1.01; };  // the wall's footprint boundary
+    if (checked)
+    {
+      p.start_free = free;
+    }
+    EkfRollout ekf(p);
+    NoisyUnicycle motion(params.noise);
+    int in_wall = 0;
+    for (int i = 0; i < 400; ++i)
+    {
+      RandomSource rng(501 + i);
+      motion.startRollout(rng);
+      const EkfRolloutResult start = ekf.fly(s, s, params.controller, params.dt_s, 0.0, motion, rng,
+                                             [](double, const Pose2D&, const ControlOutput&) { return true; });
+      in_wall += free(start.flight.final_pose.x, start.flight.final_pose.y) ? 0 : 1;
+    }
+    return in_wall;
+  };
+  EXPECT_GT(starts_in_wall(false), 100);  // ~37 %: P(N(0, 0.03) > 0.01)
+  EXPECT_EQ(starts_in_wall(true), 0);
+}
+
 TEST(HopStart, WithHopStartFloorsTheBeliefStds)
 {
   EkfRolloutParams ekf;
   HopStartMeasurement m;
   m.offset_position_std_m = 0.03;
+  m.belief_offset_position_std_m = 0.025;
   m.offset_heading_std_rad = 0.02;
   m.belief_position_std_m = 0.0;
   m.belief_heading_std_rad = 0.01;
   const EkfRolloutParams used = withHopStart(ekf, m);
-  EXPECT_EQ(used.start_offset_position_std_m, 0.03);
+  // Anchored on the belief: the offset flown is the belief's.
+  EXPECT_TRUE(used.belief_anchored_start);
+  EXPECT_EQ(used.start_offset_position_std_m, 0.025);
   // The turn in place re-aims on the belief: the arrival's heading offset is not flown.
   EXPECT_EQ(used.start_offset_heading_std_rad, 0.0);
   EXPECT_TRUE(used.heading_aimed_by_belief);
@@ -281,6 +358,7 @@ TEST(HopStart, WithHopStartFloorsTheBeliefStds)
   EXPECT_EQ(used.initial_heading_std_rad, 0.01);
   const HopStartMeasurement back = hopStartFromJson(hopStartToJson(m));
   EXPECT_EQ(back.offset_heading_std_rad, 0.02);
+  EXPECT_EQ(back.belief_offset_position_std_m, 0.025);
   EXPECT_THROW(hopStartFromJson(nlohmann::json::object()), std::runtime_error);
 }
 

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <functional>
+
 #include <Eigen/Core>
 
 #include "uav_mdp_nav/core/common/param_fields.h"
@@ -93,7 +95,7 @@ void visitFields(HopStartPilotParams& p, Visitor& v)
 /// The hop start at one state (the measured hop start, per state): replaces EkfRolloutParams' stds for hops from it.
 struct StateHopStart
 {
-  double start_offset_position_std_m = 0.0;
+  double start_offset_position_std_m = 0.0;  ///< the belief's offset when belief_anchored_start
   double initial_position_std_m = 0.02;
   double initial_heading_std_rad = 0.015;
 };
@@ -116,13 +118,19 @@ struct EkfRolloutParams
   double initial_position_std_m = 0.02;
   double initial_heading_std_rad = 0.015;
   /// The true pose at the start of a hop: s + N(0, diag(s_o^2, s_o^2, s_oth^2)), the previous hop's arrival error
-  /// (the belief is then drawn around this true start). 0 (default): the truth starts exactly at s.
+  /// (the belief is then drawn around this true start; with belief_anchored_start s_o is the belief's offset
+  /// instead). 0 (default): the truth starts exactly at s.
   double start_offset_position_std_m = 0.0;
   double start_offset_heading_std_rad = 0.0;
   /// The executive's turn in place before a hop ends when the *belief* faces s' (PolicyFollower): then the belief's
   /// heading starts exactly at the hop's heading and the truth's is off by minus the belief's heading error
   /// (start_offset_heading_std_rad is not used). The measured hop start sets it; false (default): as above.
   bool heading_aimed_by_belief = false;
+  /// The previous phase ended on the *belief* (the controller's ARRIVED judges the belief): the belief starts at
+  /// s + N(0, diag(s_o^2, s_o^2)), within the controller's reach of s as at a real arrival, and the truth at the
+  /// belief minus the filter's N(0, P0) error. The measured hop start sets it (s_o then measured on the belief).
+  /// false (default): the truth at s plus the offset and the belief drawn around it.
+  bool belief_anchored_start = false;
   /// Per state (roadmap id) hop starts that replace the stds above for the hops from that state: a state without a
   /// marker in view starts its hops less certain than the average (the measured hop start fills it). Empty or null:
   /// the stds above everywhere.
@@ -138,6 +146,11 @@ struct EkfRolloutParams
   std::shared_ptr<const MarkerMap> markers;
   /// True (default): the map's walls hide markers. estimateRoadmap sets line_of_sight from its map accordingly.
   bool walls_hide_markers = true;
+  /// Where the drone's footprint is free. A drawn start whose true footprint is not is drawn again (up to
+  /// kStartDraws times): the previous phase ended in free space, and its collisions are that phase's failures,
+  /// counted in its own rollouts. estimateRoadmap sets it from its checker; empty: every start is taken. It must be
+  /// thread-safe.
+  std::function<bool(double x, double y)> start_free;
   /// Whether a segment is free of walls; empty: nothing hides markers. Callers of estimateHop/estimateTransitions
   /// set it themselves (e.g. mapLineOfSight(map)); it must be thread-safe (it is called from every worker).
   LineOfSightFn line_of_sight;
@@ -196,6 +209,10 @@ void visitFields(EkfRolloutParams& p, Visitor& v)
           p.start_offset_heading_std_rad);
   v.field(param("ekf_heading_aimed_by_belief", "", "the turn before a hop ends when the belief faces s'").estimate(),
           p.heading_aimed_by_belief);
+  v.field(param("ekf_belief_anchored_start", "",
+                "the belief (not the truth) starts at s plus the start offset, the truth at the belief minus its error")
+              .estimate(),
+          p.belief_anchored_start);
   v.field(param("ekf_hop_start", "", "fixed (the stds above as given) or measured (by a pilot pass of rollouts)")
               .oneOf("fixed|measured")
               .estimate()
@@ -209,6 +226,9 @@ void visitFields(EkfRolloutParams& p, Visitor& v)
           p.warmup_s);
   v.field(param("ekf_walls_hide_markers", "", "the map's walls hide markers").estimate(), p.walls_hide_markers);
 }
+
+/// Draws of a hop's start before one in free space is taken (EkfRolloutParams::start_free).
+constexpr int kStartDraws = 64;
 
 /// One EKF rollout's outcome.
 struct EkfRolloutResult

@@ -24,7 +24,9 @@ namespace core
 /// Per-axis RMS errors at the hops' arrivals (x and y pooled for the position), measured on successful rollouts.
 struct HopStartMeasurement
 {
-  double offset_position_std_m = 0.0;   ///< truth - s' per axis: the next hop's start offset
+  double offset_position_std_m = 0.0;         ///< truth - s' per axis (reported)
+  double belief_offset_position_std_m = 0.0;  ///< belief - s' per axis: the next hop's start offset (anchored on
+                                              ///< the belief, EkfRolloutParams::belief_anchored_start)
   double offset_heading_std_rad = 0.0;  ///< true heading - the hop's target heading at arrival (reported; the turn in
                                         ///< place re-aims, so the next hop starts aimed by the belief)
   double belief_position_std_m = 0.0;   ///< belief - truth per axis: the next hop's initial belief error
@@ -40,6 +42,7 @@ struct HopStartMeasurement
   struct AtState
   {
     double offset_position_std_m = 0.0;
+    double belief_offset_position_std_m = 0.0;
     double offset_heading_std_rad = 0.0;
     double belief_position_std_m = 0.0;
     double belief_heading_std_rad = 0.0;
@@ -61,7 +64,8 @@ struct HopArrivalSums
 {
   long rollouts = 0;
   long arrivals = 0;
-  double offset_sq_m2 = 0.0;  ///< dx^2 + dy^2
+  double offset_sq_m2 = 0.0;         ///< dx^2 + dy^2 of the truth from s'
+  double belief_offset_sq_m2 = 0.0;  ///< the same for the belief
   double offset_sq_rad2 = 0.0;
   double belief_sq_m2 = 0.0;
   double belief_sq_rad2 = 0.0;
@@ -79,9 +83,10 @@ std::uint64_t hopStartPilotSeed(std::uint64_t seed);
 HopStartMeasurement hopStartFromSums(const std::vector<Hop>& hops, const std::vector<HopArrivalSums>& sums,
                                      long min_state_arrivals);
 
-/// `ekf` with the measured hop start: start offsets = the measured offsets, initial stds = the measured belief
-/// errors floored at hop_start_pilot's min_*_std (P0 > 0), per state where measured (hop_start_by_state); the
-/// heading aimed by the belief. hop_start is left as it is.
+/// `ekf` with the measured hop start: anchored on the belief (belief_anchored_start), start offset = the belief's
+/// measured offset from s', initial stds = the measured belief errors floored at hop_start_pilot's min_*_std
+/// (P0 > 0), per state where measured (hop_start_by_state); the heading aimed by the belief. hop_start is left as
+/// it is.
 EkfRolloutParams withHopStart(const EkfRolloutParams& ekf, const HopStartMeasurement& measured);
 
 /// Throws std::invalid_argument unless params are valid and the belief model is Ekf.
@@ -139,6 +144,7 @@ HopArrivalSums flyHopStartPilot(const FootprintChecker& checker, const Hop& hop,
     const double dtheta = wrapAngle(truth.theta - facing.theta);
     ++sums.arrivals;
     sums.offset_sq_m2 += dx * dx + dy * dy;
+    sums.belief_offset_sq_m2 += (dx + e.x) * (dx + e.x) + (dy + e.y) * (dy + e.y);
     sums.offset_sq_rad2 += dtheta * dtheta;
     sums.belief_sq_m2 += e.x * e.x + e.y * e.y;
     sums.belief_sq_rad2 += e.theta * e.theta;
@@ -192,6 +198,7 @@ HopStartMeasurement measureHopStart(const FootprintChecker& checker, const std::
     {
       // Nothing arrived: nothing to measure; keep what this round flew with.
       measured.offset_position_std_m = used.start_offset_position_std_m;
+      measured.belief_offset_position_std_m = used.start_offset_position_std_m;
       measured.offset_heading_std_rad = used.start_offset_heading_std_rad;
       measured.belief_position_std_m = used.initial_position_std_m;
       measured.belief_heading_std_rad = used.initial_heading_std_rad;
@@ -201,7 +208,7 @@ HopStartMeasurement measureHopStart(const FootprintChecker& checker, const std::
     const auto same = [&](double before, double now)
     { return std::abs(now - before) <= pilot.relative_tolerance * std::max(std::abs(before), 1e-12); };
     // The arrival's heading offset is reported, not flown (the turn in place re-aims: withHopStart).
-    measured.converged = same(used.start_offset_position_std_m, measured.offset_position_std_m) &&
+    measured.converged = same(used.start_offset_position_std_m, measured.belief_offset_position_std_m) &&
                          same(used.initial_position_std_m, measured.belief_position_std_m) &&
                          same(used.initial_heading_std_rad, measured.belief_heading_std_rad);
     if (measured.converged || round == pilot.max_rounds)
