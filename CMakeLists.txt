@@ -94,6 +94,7 @@ set(UAV_CORE_SOURCES
   # estimation
   src/core/estimation/ekf_rollout.cpp
   src/core/estimation/supervised_rollout.cpp
+  src/core/estimation/phase_continuation.cpp
   src/core/estimation/phase_risk_estimation.cpp
   src/core/estimation/hop_start_measurement.cpp
   src/core/estimation/roadmap_estimation.cpp

@@ -95,8 +95,11 @@ RoadmapEstimate estimateRoadmap(const DistanceFieldChecker& checker, const std::
   }
   run_params.supervision.attach = attachRule(hopStates(hops), params.supervision.supervisor);
   // One progress over the hops and then the phase cells.
+  // Flown on from the hops' arrivals, or from drawn starts per (state, bin) cell.
+  const bool flown_on = phasesFlownOn(run_params);
   const std::size_t cells =
-      phases ? 2 * phaseStates(hops).size() * static_cast<std::size_t>(params.supervision.phase_turn_bins) : 0;
+      phases && !flown_on ? 2 * phaseStates(hops).size() * static_cast<std::size_t>(params.supervision.phase_turn_bins)
+                          : 0;
   const std::size_t total = hops.size() + cells;
   result.estimates = estimateTransitions(checker, hops, run_params,
                                          [&](std::size_t done, std::size_t)
@@ -106,7 +109,11 @@ RoadmapEstimate estimateRoadmap(const DistanceFieldChecker& checker, const std::
                                              progress(done, total);
                                            }
                                          });
-  if (phases)
+  if (flown_on)
+  {
+    result.phase_risks = phaseRisksFromHops(result.estimates, params.supervision.phase_turn_bins);
+  }
+  else if (phases)
   {
     result.phase_risks = estimatePhaseRisks(checker, hops, run_params,
                                             [&](std::size_t done, std::size_t)

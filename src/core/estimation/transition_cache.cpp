@@ -25,7 +25,8 @@ namespace
 // entries miss instead of being reused.
 constexpr const char* kEstimateModelVersion =
     "uav_mdp_nav/transition_estimate/7 (turn-then-switching, OU belief, nominal time >= dt; declared fields as JSON; "
-    "supervised outcomes and phase risks; range-squared detector noise; belief-anchored hop start)";
+    "supervised outcomes and phase risks; range-squared detector noise; belief-anchored hop start; phases flown on "
+    "from the hops' arrivals)";
 constexpr const char* kCacheSchema = "uav_mdp_nav/transition_cache";
 constexpr int kCacheVersion = 1;
 

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "uav_mdp_nav/core/estimation/phase_continuation.h"
 #include "uav_mdp_nav/core/estimation/phase_risk_estimation.h"
 #include "uav_mdp_nav/core/estimation/roadmap_estimation.h"
 #include "uav_mdp_nav/core/estimation/roadmap_transitions_file.h"
@@ -171,6 +172,102 @@ TEST(PhaseRiskEstimation, HopOutcomesSumToSamplesAndMissesReattachToNeighbours)
   EXPECT_GT(misses, 0);
   EXPECT_GT(reattached, 0);
   EXPECT_GE(reattached, misses * 9 / 10);  // a belief arrived at s' is almost always within reach of a state
+}
+
+// EKF rollouts under the supervisor with the phases estimated fly each successful hop rollout on at s': the even
+// ones into a turn to face a hop out of s', the odd ones into the final alignment. The tables of s' are the sums
+// over the hops into it, every bin filled.
+TEST(PhaseRiskEstimation, EkfPhasesAreFlownOnFromEachArrival)
+{
+  const uav_mdp_nav::test::PaperRoom& room = uav_mdp_nav::test::paperRoom();
+  TransitionEstimatorParams params = highNoiseEkf(room.markers, 40);
+  ASSERT_TRUE(phasesFlownOn(params));
+  const std::vector<Hop> hops = hopsAmong(room.roadmap, {11, 13, 17, 16, 21});
+  ASSERT_GE(hops.size(), 8u);
+  const std::vector<HopEstimate> estimates = estimateTransitions(room.field, hops, params);
+  const int bins = params.supervision.phase_turn_bins;
+  std::map<int, int> turns_into, aligns_into;
+  for (const HopEstimate& e : estimates)
+  {
+    ASSERT_EQ(static_cast<int>(e.turn_after.size()), bins) << e.from << " -> " << e.to;
+    ASSERT_EQ(static_cast<int>(e.final_align_after.size()), bins);
+    int turns = 0, aligns = 0;
+    for (int bin = 0; bin < bins; ++bin)
+    {
+      EXPECT_EQ(sumOf(e.turn_after[bin]), e.turn_after[bin].samples);
+      EXPECT_EQ(sumOf(e.final_align_after[bin]), e.final_align_after[bin].samples);
+      turns += e.turn_after[bin].samples;
+      aligns += e.final_align_after[bin].samples;
+    }
+    EXPECT_EQ(turns + aligns, e.successes) << e.from << " -> " << e.to;
+    EXPECT_EQ(aligns, e.successes / 2);  // rollouts 1, 3, 5, ... of the successes' indices
+    turns_into[e.to] += turns;
+    aligns_into[e.to] += aligns;
+  }
+  const PhaseRisks risks = phaseRisksFromHops(estimates, bins);
+  for (const auto& [state, turns] : turns_into)
+  {
+    int flown = 0;
+    for (int bin = 0; bin < bins; ++bin)
+    {
+      const PhaseRiskCell* cell = risks.turn.find(state, bin);
+      ASSERT_NE(cell, nullptr) << state << " bin " << bin;  // filled from a flown bin where nobody turned by it
+      EXPECT_GT(cell->samples, 0);
+    }
+    for (const HopEstimate& e : estimates)
+    {
+      flown += e.to == state ? e.turn_after[0].samples : 0;
+    }
+    if (flown > 0)
+    {
+      EXPECT_EQ(risks.turn.find(state, 0)->samples, flown);
+    }
+    EXPECT_GT(turns, 0);
+    EXPECT_GT(aligns_into[state], 0);
+  }
+  // The same for the Gauss-Markov model is not flown on: it has no filter to carry over.
+  TransitionEstimatorParams markov = params;
+  markov.belief_model = BeliefModel::GaussMarkov;
+  EXPECT_FALSE(phasesFlownOn(markov));
+}
+
+// The tables from the hops: per arrival state the sum of the hops into it; a bin nobody flew copies the nearest
+// flown bin, the larger turn on a tie.
+TEST(PhaseRiskEstimation, TablesFromHopsSumPerArrivalAndFillTheBinsNobodyFlew)
+{
+  const auto cell = [](int samples, int successes, double time_s)
+  {
+    PhaseRiskCell c;
+    c.samples = samples;
+    c.successes = successes;
+    c.collisions = samples - successes;
+    c.mean_time_s = time_s;
+    return c;
+  };
+  HopEstimate a, b, elsewhere;
+  a.to = b.to = 7;
+  elsewhere.to = 8;
+  for (HopEstimate* e : {&a, &b, &elsewhere})
+  {
+    e->turn_after.resize(4);
+    e->final_align_after.resize(4);
+  }
+  a.turn_after[1] = cell(10, 8, 2.0);
+  b.turn_after[1] = cell(30, 30, 4.0);
+  b.turn_after[3] = cell(5, 1, 6.0);
+  elsewhere.turn_after[0] = cell(3, 0, 0.0);
+  const PhaseRisks risks = phaseRisksFromHops({a, b, elsewhere}, 4);
+  const PhaseRiskCell* one = risks.turn.find(7, 1);
+  ASSERT_NE(one, nullptr);
+  EXPECT_EQ(one->samples, 40);
+  EXPECT_EQ(one->successes, 38);
+  EXPECT_DOUBLE_EQ(one->mean_time_s, (8 * 2.0 + 30 * 4.0) / 38);
+  EXPECT_EQ(risks.turn.find(7, 0)->samples, 40);  // nearest flown: bin 1
+  EXPECT_EQ(risks.turn.find(7, 2)->samples, 5);   // bins 1 and 3 equally near: the larger turn
+  EXPECT_EQ(risks.turn.find(7, 3)->samples, 5);
+  EXPECT_EQ(risks.turn.find(8, 2)->successes, 0);
+  EXPECT_EQ(risks.final_align.find(7, 0), nullptr);  // nothing flown: no cell, no risk priced
+  EXPECT_DOUBLE_EQ(risks.final_align.successProbability(7, 0.0), 1.0);
 }
 
 // The supervisor's timeout rule counts a rollout that does not arrive in time as a timeout; Algorithm 1's rule

@@ -1,9 +1,11 @@
 #pragma once
 
-// Monte Carlo estimate of the phases a mission flies outside the hops (roadmap/phase_risk.h): the follower's turn in
-// place at a state before each hop, and at the goal the final alignment with the supervisor's settle window. Per
-// roadmap state and bin of |turn|, rollouts start at the state as hops there end and fly the turn by the bin's
-// centre, the controller acting on the belief, under the supervisor's rules (supervised_rollout.h).
+// Monte Carlo estimate of the phases a mission flies outside the hops (roadmap/phase_risk.h) from drawn starts: the
+// follower's turn in place at a state before each hop, and at the goal the final alignment with the supervisor's
+// settle window. Per roadmap state and bin of |turn|, rollouts start at the state as hops there end and fly the
+// turn by the bin's centre, the controller acting on the belief, under the supervisor's rules
+// (supervised_rollout.h). Used where the phases are not flown on from the hops' own arrivals (phasesFlownOn,
+// phase_continuation.h): the Gauss-Markov and true-pose belief models and Algorithm 1's timeout rule.
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "uav_mdp_nav/core/common/parallel.h"
+#include "uav_mdp_nav/core/estimation/phase_continuation.h"
 #include "uav_mdp_nav/core/estimation/transition_estimator.h"
 #include "uav_mdp_nav/core/roadmap/phase_risk.h"
 
@@ -59,9 +62,10 @@ PhaseRiskCell estimatePhaseCell(const FootprintChecker& checker, const PhaseStat
                                 double turn_rad, int bin, const TransitionEstimatorParams& params)
 {
   PhaseRiskCell cell;
-  cell.samples = phaseSamples(params);
+  const int samples = phaseSamples(params);
   if (!checker.isFree(state.x, state.y) || state.headings_rad.empty())
   {
+    cell.samples = samples;
     cell.collisions = checker.isFree(state.x, state.y) ? 0 : cell.samples;
     cell.timeouts = cell.samples - cell.collisions;
     return cell;
@@ -69,7 +73,7 @@ PhaseRiskCell estimatePhaseCell(const FootprintChecker& checker, const PhaseStat
   const MissionSupervisorParams& supervisor = params.supervision.supervisor;
   // A turn (or the final alignment) not done by min_hop_timeout_s re-attaches to the nearest state, the same one
   // for a drone still turning at it, and starts again: it fails after max_reattachments such retries.
-  const double limit_s = supervisor.follower.min_hop_timeout_s * (supervisor.follower.max_reattachments + 1);
+  const double limit_s = phaseTimeLimit(supervisor);
   NoisyUnicycle motion(params.noise);
   const bool ekf_belief = params.belief_model == BeliefModel::Ekf;
   std::unique_ptr<EkfRollout> ekf =
@@ -83,9 +87,8 @@ PhaseRiskCell estimatePhaseCell(const FootprintChecker& checker, const PhaseStat
   }
   const auto is_free = [&checker](double, const Pose2D& pose, const ControlOutput&)
   { return checker.isFree(pose.x, pose.y); };
-  double time_sum_s = 0.0;
   const int headings = static_cast<int>(state.headings_rad.size());
-  for (int i = 0; i < cell.samples; ++i)
+  for (int i = 0; i < samples; ++i)
   {
     RandomSource rng(phaseRolloutSeed(params.seed, phase, state.id, bin, i));
     motion.startRollout(rng);
@@ -113,26 +116,7 @@ PhaseRiskCell estimatePhaseCell(const FootprintChecker& checker, const PhaseStat
       end = flight.stopped_by_visitor ? PhaseEnd::Collision : flight.arrived ? PhaseEnd::Arrived : PhaseEnd::Timeout;
       time_s = flight.time_s;
     }
-    switch (end)
-    {
-      case PhaseEnd::Arrived:
-        ++cell.successes;
-        time_sum_s += time_s;
-        break;
-      case PhaseEnd::Collision:
-        ++cell.collisions;
-        break;
-      case PhaseEnd::LostLocalization:
-        ++cell.lost_localization;
-        break;
-      case PhaseEnd::Timeout:
-        ++cell.timeouts;
-        break;
-    }
-  }
-  if (cell.successes > 0)
-  {
-    cell.mean_time_s = time_sum_s / cell.successes;
+    addPhaseEnd(end, time_s, &cell);
   }
   return cell;
 }

@@ -5,6 +5,7 @@
 // place, a hop, the final alignment and its settle window) of an EKF rollout flown under the supervisor's rules. The
 // rules are the mission layer's own classes (LocalizationHold for a hold, PolicyFollower for the attach rule and the
 // timeouts' settings, MissionSupervisorParams for the limits): see docs/planning_notes.md, "What a rollout flies".
+#include <map>
 #include <memory>
 #include <string>
 #include <unordered_map>
@@ -35,7 +36,7 @@ struct RolloutSupervisionParams
 {
   bool estimate_phases = true;  ///< estimate PhaseRisks (the turn in place and the final alignment)
   int phase_turn_bins = 6;      ///< bins of |turn| in [0, pi] (6: 30 degrees each)
-  int phase_samples = 0;        ///< rollouts per (state, bin) cell; 0: TransitionEstimatorParams::samples
+  int phase_samples = 0;        ///< rollouts per (state, bin) cell flown from drawn starts; 0: samples
   HopTimeoutRule hop_timeout_rule = HopTimeoutRule::Supervisor;
   /// The mission executive's settings (config/mission_executive.yaml's defaults); not declared here, the caller
   /// sets them from the supervisor it flies (evaluate from its own). Used: max_position_std_m,
@@ -45,6 +46,10 @@ struct RolloutSupervisionParams
   /// The supervisor's attach rule over the roadmap's states (PolicyFollower::nearestState); estimateTransitions
   /// builds it from its hops when null.
   std::shared_ptr<const PolicyFollower> attach;
+  /// The headings of the hops out of each state (outgoingHeadings). Set (estimateTransitions sets it when the
+  /// phases are estimated with EKF rollouts under the supervisor's rule), each successful hop rollout flies on into
+  /// the turn or the final alignment at s' (estimation/phase_continuation.h); null: the hops alone.
+  std::shared_ptr<const std::map<int, std::vector<double>>> continue_with;
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
@@ -65,7 +70,9 @@ void visitFields(RolloutSupervisionParams& p, Visitor& v)
               .estimate()
               .cli("--phase-turn-bins"),
           p.phase_turn_bins);
-  v.field(param("phase_samples", "", "rollouts per (state, turn bin) of the phase-risk tables; 0: samples")
+  v.field(param("phase_samples", "",
+                "rollouts per (state, turn bin) of the phase-risk tables flown from drawn starts (EKF rollouts "
+                "under the supervisor fly them on from the hops' arrivals instead); 0: samples")
               .atLeast(0)
               .estimate()
               .cli("--phase-samples"),

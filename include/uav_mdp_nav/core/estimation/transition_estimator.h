@@ -17,6 +17,7 @@
 #include "uav_mdp_nav/core/motion/closed_loop.h"
 #include "uav_mdp_nav/core/roadmap/hop.h"
 #include "uav_mdp_nav/core/estimation/ekf_rollout.h"
+#include "uav_mdp_nav/core/estimation/phase_continuation.h"
 #include "uav_mdp_nav/core/estimation/supervised_rollout.h"
 
 namespace uav_mdp_nav
@@ -270,10 +271,24 @@ template <typename FootprintChecker>
     return checker.isFree(pose.x, pose.y);  // stop at the first collision
   };
   const bool supervised = params.supervision.hop_timeout_rule == HopTimeoutRule::Supervisor;
+  // The phases at s' flown on from the hop's arrivals, when asked for.
+  const auto* continue_with = supervised ? params.supervision.continue_with.get() : nullptr;
+  PhaseContinuation continuation;
+  continuation.controller = &params.controller;
+  continuation.supervisor = &params.supervision.supervisor;
+  continuation.dt_s = loop.dt_s;
+  continuation.bins = params.supervision.phase_turn_bins;
+  if (continue_with != nullptr)
+  {
+    const auto next = continue_with->find(hop.to);
+    continuation.next_headings_rad = next == continue_with->end() ? nullptr : &next->second;
+  }
+  int rollout = -1;  // sampleRollouts flies the hop's rollouts in order, one thread per hop
   sampleRollouts(
       hop, params, motion,
       [&](RandomSource& rng)
       {
+        ++rollout;
         if (!supervised)
         {
           const EkfRolloutResult result =
@@ -303,7 +318,12 @@ template <typename FootprintChecker>
         ended.arrived = flight.end == PhaseEnd::Arrived;
         ended.final_pose = flight.truth;
         ended.time_s = flight.time_s;
-        return judgeHopFlight(ended, flight.belief, target, params, attach);
+        outcome = judgeHopFlight(ended, flight.belief, target, params, attach);
+        if (continue_with != nullptr && outcome.end == HopRolloutOutcome::End::Success)
+        {
+          flyOnAfterArrival(ekf, flight.truth, hop, rollout, continuation, *motion, rng, is_free, estimate);
+        }
+        return outcome;
       },
       estimate);
 }
@@ -372,6 +392,15 @@ HopEstimate detail::estimateHopExact(const FootprintChecker& checker, const Hop&
   return estimateHop(checker, hop, off);
 }
 
+/// Whether the phases outside the hops are flown on from the hop rollouts' arrivals (phase_continuation.h): EKF
+/// rollouts under the supervisor's rule with the phases estimated. Otherwise estimatePhaseRisks flies them from
+/// drawn starts, if they are estimated at all.
+inline bool phasesFlownOn(const TransitionEstimatorParams& params)
+{
+  return params.supervision.estimate_phases && params.belief_model == BeliefModel::Ekf &&
+         params.supervision.hop_timeout_rule == HopTimeoutRule::Supervisor;
+}
+
 /// Algorithm 1 for every hop, in parallel over hops (each hop's rollouts are seeded by rolloutSeed, so the result
 /// does not depend on the thread count or the order of hops). `progress(done, total)` is called after each hop from
 /// worker threads.
@@ -386,6 +415,11 @@ std::vector<HopEstimate> estimateTransitions(const FootprintChecker& checker, co
   if (!with_attach.supervision.attach)
   {
     with_attach.supervision.attach = attachRule(hopStates(hops), params.supervision.supervisor);
+  }
+  if (phasesFlownOn(params) && !with_attach.supervision.continue_with)
+  {
+    with_attach.supervision.continue_with =
+        std::make_shared<const std::map<int, std::vector<double>>>(outgoingHeadings(hops));
   }
   parallelFor(hops.size(), params.threads,
               [&](std::size_t i)

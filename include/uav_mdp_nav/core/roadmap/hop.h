@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "uav_mdp_nav/core/roadmap/phase_risk.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
 
 namespace uav_mdp_nav
@@ -44,6 +45,11 @@ struct HopEstimate
   double ci95_low = 0.0, ci95_high = 1.0;  ///< Wilson score interval
   double mean_time_s = 0.0;                ///< mean traverse time of the successful rollouts (NaN if none)
   double nominal_time_s = 0.0;             ///< noise-free traverse time
+  /// The phases flown on at `to` from this hop's successful rollouts, by bin of |turn| (PhaseRiskTable's bins):
+  /// the turn in place to face a hop out of `to`, and the final alignment there. Empty unless the estimator flew
+  /// them (EKF rollouts under the supervisor, phases estimated: estimation/phase_continuation.h).
+  std::vector<PhaseRiskCell> turn_after;
+  std::vector<PhaseRiskCell> final_align_after;
 };
 
 /// Both directions of every roadmap edge, in edge order: (from -> to), then (to -> from). A roadmap edge is
