@@ -1,6 +1,7 @@
 #include "uav_mdp_nav/core/estimation/phase_continuation.h"
 
 #include <cmath>
+#include <algorithm>
 #include <cstdlib>
 
 #include "uav_mdp_nav/core/common/angles.h"
@@ -46,39 +47,62 @@ std::map<int, std::vector<double>> outgoingHeadings(const std::vector<Hop>& hops
   return headings;
 }
 
-void flyOnAfterArrival(EkfRollout& ekf, const Pose2D& truth, const Hop& hop, int rollout,
-                       const PhaseContinuation& continuation, const NoisyUnicycle& motion, RandomSource& rng,
-                       const EkfRollout::StepVisitor& is_free, HopEstimate* estimate)
+namespace
 {
-  const int bins = continuation.bins;
-  estimate->turn_after.resize(bins);
-  estimate->final_align_after.resize(bins);
-  const PhaseRiskTable binning(bins);
-  const double hop_heading = std::atan2(hop.to_y - hop.from_y, hop.to_x - hop.from_x);
-  const std::vector<double>* next = continuation.next_headings_rad;
-  const int k = rollout / 2;
+/// The phase's target at s' with `heading`, flown on from `truth`; its end counted into row[bin].
+void flyPhaseOn(EkfRollout& ekf, const Pose2D& truth, const Hop& hop, double heading, double settle_s, int bin,
+                const PhaseContinuation& continuation, const NoisyUnicycle& motion, RandomSource& rng,
+                const EkfRollout::StepVisitor& is_free, std::vector<PhaseRiskCell>* row)
+{
+  row->resize(continuation.bins);
   SupervisedPhase phase;
   phase.first = false;
   phase.start = truth;
+  phase.target = {hop.to_x, hop.to_y, heading};
   phase.time_limit_s = phaseTimeLimit(*continuation.supervisor);
-  phase.target = {hop.to_x, hop.to_y, 0.0};
-  int bin = 0;
-  const bool turn = rollout % 2 == 0 && next != nullptr && !next->empty();
-  if (turn)
-  {
-    phase.target.theta = (*next)[static_cast<std::size_t>(k) % next->size()];
-    bin = binning.binOf(phase.target.theta - hop_heading);
-  }
-  else
-  {
-    bin = k % bins;
-    const double sign = (k / bins) % 2 == 0 ? 1.0 : -1.0;
-    phase.target.theta = bin == 0 ? ekf.belief().theta : wrapAngle(hop_heading + sign * binning.binCentre(bin));
-    phase.settle_s = continuation.supervisor->final_settle_s;
-  }
+  phase.settle_s = settle_s;
   const SupervisedFlight flight = flySupervised(ekf, phase, *continuation.controller, continuation.dt_s,
                                                 *continuation.supervisor, motion, rng, is_free);
-  addPhaseEnd(flight.end, flight.time_s, turn ? &estimate->turn_after[bin] : &estimate->final_align_after[bin]);
+  addPhaseEnd(flight.end, flight.time_s, &(*row)[bin]);
+}
+
+double hopHeading(const Hop& hop)
+{
+  return std::atan2(hop.to_y - hop.from_y, hop.to_x - hop.from_x);
+}
+}  // namespace
+
+void flyTurnAfterArrival(EkfRollout& ekf, const Pose2D& truth, const Hop& hop, int rollout,
+                         const PhaseContinuation& continuation, const NoisyUnicycle& motion, RandomSource& rng,
+                         const EkfRollout::StepVisitor& is_free, HopEstimate* estimate)
+{
+  const std::vector<double>* next = continuation.next_headings_rad;
+  if (next == nullptr || next->empty())
+  {
+    return;
+  }
+  const double heading = (*next)[static_cast<std::size_t>(rollout) % next->size()];
+  const int bin = PhaseRiskTable(continuation.bins).binOf(heading - hopHeading(hop));
+  flyPhaseOn(ekf, truth, hop, heading, 0.0, bin, continuation, motion, rng, is_free, &estimate->turn_after);
+}
+
+void flyFinalAlignAfterArrival(EkfRollout& ekf, const Pose2D& truth, const Hop& hop, int rollout,
+                               const PhaseContinuation& continuation, const NoisyUnicycle& motion, RandomSource& rng,
+                               const EkfRollout::StepVisitor& is_free, HopEstimate* estimate)
+{
+  const int bins = continuation.bins;
+  const int k = rollout / 2;
+  const int bin = rollout % 2 == 0 || bins == 1 ? 0 : 1 + k % (bins - 1);
+  const double sign = (k / std::max(1, bins - 1)) % 2 == 0 ? 1.0 : -1.0;
+  const double heading =
+      bin == 0 ? ekf.belief().theta : wrapAngle(hopHeading(hop) + sign * PhaseRiskTable(bins).binCentre(bin));
+  flyPhaseOn(ekf, truth, hop, heading, continuation.supervisor->final_settle_s, bin, continuation, motion, rng, is_free,
+             &estimate->final_align_after);
+}
+
+std::uint64_t finalAlignSeed(std::uint64_t hop_rollout_seed)
+{
+  return RandomSource::streamSeed(hop_rollout_seed, 0x66696e616cULL);  // "final"
 }
 
 namespace

@@ -174,9 +174,9 @@ TEST(PhaseRiskEstimation, HopOutcomesSumToSamplesAndMissesReattachToNeighbours)
   EXPECT_GE(reattached, misses * 9 / 10);  // a belief arrived at s' is almost always within reach of a state
 }
 
-// EKF rollouts under the supervisor with the phases estimated fly each successful hop rollout on at s': the even
-// ones into a turn to face a hop out of s', the odd ones into the final alignment. The tables of s' are the sums
-// over the hops into it, every bin filled.
+// EKF rollouts under the supervisor with the phases estimated fly each successful hop rollout on at s' into a turn
+// to face a hop out of s' and (from a copy) into the final alignment. The tables of s' are the sums over the hops
+// into it, every bin filled.
 TEST(PhaseRiskEstimation, EkfPhasesAreFlownOnFromEachArrival)
 {
   const uav_mdp_nav::test::PaperRoom& room = uav_mdp_nav::test::paperRoom();
@@ -199,8 +199,11 @@ TEST(PhaseRiskEstimation, EkfPhasesAreFlownOnFromEachArrival)
       turns += e.turn_after[bin].samples;
       aligns += e.final_align_after[bin].samples;
     }
-    EXPECT_EQ(turns + aligns, e.successes) << e.from << " -> " << e.to;
-    EXPECT_EQ(aligns, e.successes / 2);  // rollouts 1, 3, 5, ... of the successes' indices
+    // Every arrival turns (each of these states has hops out of it) and aligns, half of them in bin 0 (no goal
+    // heading).
+    EXPECT_EQ(turns, e.successes) << e.from << " -> " << e.to;
+    EXPECT_EQ(aligns, e.successes);
+    EXPECT_GE(e.final_align_after[0].samples, e.successes / 3);
     turns_into[e.to] += turns;
     aligns_into[e.to] += aligns;
   }
@@ -225,7 +228,15 @@ TEST(PhaseRiskEstimation, EkfPhasesAreFlownOnFromEachArrival)
     EXPECT_GT(turns, 0);
     EXPECT_GT(aligns_into[state], 0);
   }
-  // The same for the Gauss-Markov model is not flown on: it has no filter to carry over.
+  // The same tallies on one thread or two (each hop's rollouts, and the phases flown on from them, are seeded).
+  TransitionEstimatorParams one_thread = params;
+  one_thread.threads = 1;
+  TransitionEstimatorParams two_threads = params;
+  two_threads.threads = 2;
+  const PhaseRisks one = phaseRisksFromHops(estimateTransitions(room.field, hops, one_thread), bins);
+  const PhaseRisks two = phaseRisksFromHops(estimateTransitions(room.field, hops, two_threads), bins);
+  expectSameTables(one, two);
+  // The Gauss-Markov model is not flown on: it has no filter to carry over.
   TransitionEstimatorParams markov = params;
   markov.belief_model = BeliefModel::GaussMarkov;
   EXPECT_FALSE(phasesFlownOn(markov));

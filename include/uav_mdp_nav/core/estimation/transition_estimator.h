@@ -321,7 +321,12 @@ template <typename FootprintChecker>
         outcome = judgeHopFlight(ended, flight.belief, target, params, attach);
         if (continue_with != nullptr && outcome.end == HopRolloutOutcome::End::Success)
         {
-          flyOnAfterArrival(ekf, flight.truth, hop, rollout, continuation, *motion, rng, is_free, estimate);
+          // Both phases from this arrival: the final alignment from a copy, on a stream of its own.
+          EkfRollout aligning = ekf;
+          RandomSource align_rng(finalAlignSeed(rolloutSeed(params.seed, hop.from, hop.to, rollout)));
+          flyTurnAfterArrival(ekf, flight.truth, hop, rollout, continuation, *motion, rng, is_free, estimate);
+          flyFinalAlignAfterArrival(aligning, flight.truth, hop, rollout, continuation, *motion, align_rng, is_free,
+                                    estimate);
         }
         return outcome;
       },
