@@ -170,8 +170,24 @@ PhaseRiskTable tableFrom(const std::vector<HopEstimate>& estimates, int bins,
 
 PhaseRisks phaseRisksFromHops(const std::vector<HopEstimate>& estimates, int bins)
 {
-  return {tableFrom(estimates, bins, &HopEstimate::turn_after),
-          tableFrom(estimates, bins, &HopEstimate::final_align_after)};
+  PhaseRisks risks;
+  risks.turn = tableFrom(estimates, bins, &HopEstimate::turn_after);
+  risks.final_align = tableFrom(estimates, bins, &HopEstimate::final_align_after);
+  for (const HopEstimate& e : estimates)
+  {
+    for (const auto& [cells, by_origin] : {std::pair{&e.turn_after, &risks.turn_by_origin},
+                                           std::pair{&e.final_align_after, &risks.final_align_by_origin}})
+    {
+      for (int bin = 0; bin < static_cast<int>(cells->size()) && bin < bins; ++bin)
+      {
+        if ((*cells)[bin].samples > 0)
+        {
+          by_origin->try_emplace(e.from, bins).first->second.set(e.to, bin, (*cells)[bin]);
+        }
+      }
+    }
+  }
+  return risks;
 }
 
 }  // namespace core

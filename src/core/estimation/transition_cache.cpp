@@ -330,7 +330,21 @@ PhaseRiskTable phaseTableFromJson(const nlohmann::json& json)
 
 nlohmann::json phaseRisksToJson(const PhaseRisks& risks)
 {
-  return {{"turn", phaseTableToJson(risks.turn)}, {"final_align", phaseTableToJson(risks.final_align)}};
+  nlohmann::json json = {{"turn", phaseTableToJson(risks.turn)}, {"final_align", phaseTableToJson(risks.final_align)}};
+  for (const auto& [name, by_origin] : {std::pair{"turn_by_origin", &risks.turn_by_origin},
+                                        std::pair{"final_align_by_origin", &risks.final_align_by_origin}})
+  {
+    if (!by_origin->empty())
+    {
+      nlohmann::json origins = nlohmann::json::array();
+      for (const auto& [from, table] : *by_origin)
+      {
+        origins.push_back({{"from", from}, {"table", phaseTableToJson(table)}});
+      }
+      json[name] = origins;
+    }
+  }
+  return json;
 }
 
 PhaseRisks phaseRisksFromJson(const nlohmann::json& json)
@@ -346,6 +360,30 @@ PhaseRisks phaseRisksFromJson(const nlohmann::json& json)
     try
     {
       *table = phaseTableFromJson(json.at(name));
+    }
+    catch (const nlohmann::json::exception& e)
+    {
+      throw std::runtime_error(std::string(name) + ": " + e.what());
+    }
+    catch (const std::runtime_error& e)
+    {
+      throw std::runtime_error(std::string(name) + ": " + e.what());
+    }
+  }
+  // Optional: only estimates that flew the phases on from the hops' arrivals have them.
+  for (const auto& [name, by_origin] : {std::pair{"turn_by_origin", &risks.turn_by_origin},
+                                        std::pair{"final_align_by_origin", &risks.final_align_by_origin}})
+  {
+    if (!json.contains(name))
+    {
+      continue;
+    }
+    try
+    {
+      for (const nlohmann::json& origin : json.at(name))
+      {
+        by_origin->emplace(requireField<int>(origin, "from"), phaseTableFromJson(origin.at("table")));
+      }
     }
     catch (const nlohmann::json::exception& e)
     {

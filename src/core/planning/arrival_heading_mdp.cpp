@@ -85,10 +85,10 @@ ArrivalHeadingGraph buildArrivalHeadingGraph(const TransitionGraph& graph, const
     }
   }
 
-  auto turnSuccess = [&pricing](int s, double turn_rad)
-  { return pricing.turn_success ? pricing.turn_success(s, turn_rad) : 1.0; };
-  auto alignSuccess = [&pricing, goal](double turn_rad)
-  { return pricing.final_align_success ? pricing.final_align_success(goal, turn_rad) : 1.0; };
+  auto turnSuccess = [&pricing](int from, int s, double turn_rad)
+  { return pricing.turn_success ? pricing.turn_success(from, s, turn_rad) : 1.0; };
+  auto alignSuccess = [&pricing, goal](int from, double turn_rad)
+  { return pricing.final_align_success ? pricing.final_align_success(from, goal, turn_rad) : 1.0; };
   const double half_turn_s = turns.seconds(0.0, M_PI);
   const double nan = std::numeric_limits<double>::quiet_NaN();
 
@@ -103,7 +103,7 @@ ArrivalHeadingGraph buildArrivalHeadingGraph(const TransitionGraph& graph, const
     }
     if (s == goal)  // (g, heading unknown): the final alignment
     {
-      derived.graph.addEdge(d, derived.goal, alignSuccess(nan), half_turn_s);
+      derived.graph.addEdge(d, derived.goal, alignSuccess(-1, nan), half_turn_s);
       continue;
     }
     const bool unknown = u == ArrivalHeadingGraph::kReattached;
@@ -113,7 +113,7 @@ ArrivalHeadingGraph buildArrivalHeadingGraph(const TransitionGraph& graph, const
       const TransitionEdge& edge = graph.out_edges[s][k];
       const double hop_heading = hopHeading(positions, s, edge.to);
       const double turn_rad = unknown ? nan : std::remainder(hop_heading - arrival_heading, 2.0 * M_PI);
-      const double turn_p = turnSuccess(s, turn_rad);
+      const double turn_p = turnSuccess(u >= 0 ? u : -1, s, turn_rad);
       double time_s = (unknown ? half_turn_s : turns.seconds(arrival_heading, hop_heading)) + edge.nominal_time_s;
       double p = turn_p * edge.success_probability;
       int to = id_of_hop[s][k];
@@ -122,7 +122,7 @@ ArrivalHeadingGraph buildArrivalHeadingGraph(const TransitionGraph& graph, const
         const double goal_turn_rad = std::isnan(pricing.goal_heading_rad)
                                          ? 0.0
                                          : std::remainder(pricing.goal_heading_rad - hop_heading, 2.0 * M_PI);
-        p *= alignSuccess(goal_turn_rad);
+        p *= alignSuccess(s, goal_turn_rad);
         time_s += turns.seconds(hop_heading, pricing.goal_heading_rad);  // 0 without a goal heading
         to = derived.goal;
       }

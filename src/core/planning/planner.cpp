@@ -163,7 +163,8 @@ TransitionGraph Planner::unknownHeadingGraph(int goal, double goal_heading_rad) 
             std::atan2(positions_[goal].y - positions_[s].y, positions_[goal].x - positions_[s].x);
         const double goal_turn_rad =
             std::isnan(goal_heading_rad) ? 0.0 : std::remainder(goal_heading_rad - hop_heading, 2.0 * M_PI);
-        edge.success_probability *= risks_.final_align.successProbability(graph_.index.idOf(goal), goal_turn_rad);
+        edge.success_probability *=
+            risks_.finalAlignSuccess(graph_.index.idOf(s), graph_.index.idOf(goal), goal_turn_rad);
       }
     }
   }
@@ -174,10 +175,12 @@ ArrivalHeadingGraph Planner::arrivalHeadingGraph(int start, int goal, double sta
                                                  double goal_heading_rad) const
 {
   PhasePricing pricing;
-  pricing.turn_success = [this](int state, double turn_rad)
-  { return risks_.turn.successProbability(graph_.index.idOf(state), turn_rad); };
-  pricing.final_align_success = [this](int state, double turn_rad)
-  { return risks_.final_align.successProbability(graph_.index.idOf(state), turn_rad); };
+  // By roadmap id; the incoming hop's own cells where the estimate has them (PhaseRisks::turnSuccess).
+  const auto id = [this](int index) { return index >= 0 ? graph_.index.idOf(index) : -1; };
+  pricing.turn_success = [this, id](int from, int state, double turn_rad)
+  { return risks_.turnSuccess(id(from), id(state), turn_rad); };
+  pricing.final_align_success = [this, id](int from, int state, double turn_rad)
+  { return risks_.finalAlignSuccess(id(from), id(state), turn_rad); };
   pricing.goal_heading_rad = goal_heading_rad;
   return buildArrivalHeadingGraph(graph_.graph, positions_, start, start_heading_rad, goal, turns_, pricing);
 }

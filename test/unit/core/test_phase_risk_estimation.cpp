@@ -15,6 +15,7 @@
 #include "uav_mdp_nav/core/estimation/phase_risk_estimation.h"
 #include "uav_mdp_nav/core/estimation/roadmap_estimation.h"
 #include "uav_mdp_nav/core/estimation/roadmap_transitions_file.h"
+#include "uav_mdp_nav/core/estimation/transition_cache.h"
 #include "uav_mdp_nav/core/estimation/transition_estimator.h"
 #include "uav_mdp_nav/core/map/line_of_sight.h"
 
@@ -97,9 +98,19 @@ void expectSameCell(const PhaseRiskCell& a, const PhaseRiskCell& b)
 
 void expectSameTables(const PhaseRisks& a, const PhaseRisks& b)
 {
-  for (const auto& [table_a, table_b] :
-       {std::pair<const PhaseRiskTable*, const PhaseRiskTable*>{&a.turn, &b.turn},
-        std::pair<const PhaseRiskTable*, const PhaseRiskTable*>{&a.final_align, &b.final_align}})
+  std::vector<std::pair<const PhaseRiskTable*, const PhaseRiskTable*>> tables = {{&a.turn, &b.turn},
+                                                                                 {&a.final_align, &b.final_align}};
+  for (const auto& [origins_a, origins_b] :
+       {std::pair{&a.turn_by_origin, &b.turn_by_origin}, std::pair{&a.final_align_by_origin, &b.final_align_by_origin}})
+  {
+    ASSERT_EQ(origins_a->size(), origins_b->size());
+    for (const auto& [from, table] : *origins_a)
+    {
+      ASSERT_EQ(origins_b->count(from), 1u) << "from " << from;
+      tables.push_back({&table, &origins_b->at(from)});
+    }
+  }
+  for (const auto& [table_a, table_b] : tables)
   {
     ASSERT_EQ(table_a->bins(), table_b->bins());
     ASSERT_EQ(table_a->cells().size(), table_b->cells().size());
@@ -236,6 +247,8 @@ TEST(PhaseRiskEstimation, EkfPhasesAreFlownOnFromEachArrival)
   const PhaseRisks one = phaseRisksFromHops(estimateTransitions(room.field, hops, one_thread), bins);
   const PhaseRisks two = phaseRisksFromHops(estimateTransitions(room.field, hops, two_threads), bins);
   expectSameTables(one, two);
+  EXPECT_FALSE(one.turn_by_origin.empty());
+  expectSameTables(one, phaseRisksFromJson(phaseRisksToJson(one)));  // the cache's and the transitions file's JSON
   // The Gauss-Markov model is not flown on: it has no filter to carry over.
   TransitionEstimatorParams markov = params;
   markov.belief_model = BeliefModel::GaussMarkov;
@@ -279,6 +292,17 @@ TEST(PhaseRiskEstimation, TablesFromHopsSumPerArrivalAndFillTheBinsNobodyFlew)
   EXPECT_EQ(risks.turn.find(8, 2)->successes, 0);
   EXPECT_EQ(risks.final_align.find(7, 0), nullptr);  // nothing flown: no cell, no risk priced
   EXPECT_DOUBLE_EQ(risks.final_align.successProbability(7, 0.0), 1.0);
+
+  // A drone that arrived by a hop with enough rollouts in the bin is priced by that hop's own cell; with fewer, or
+  // from an unknown origin, or with the heading unknown, by the state's.
+  a.from = 1;
+  b.from = 2;
+  const PhaseRisks by_origin = phaseRisksFromHops({a, b, elsewhere}, 4);
+  const double turn_30 = M_PI / 4 * 1.5;                              // bin 1
+  EXPECT_DOUBLE_EQ(by_origin.turnSuccess(2, 7, turn_30), 1.0);        // b's 30 of 30
+  EXPECT_DOUBLE_EQ(by_origin.turnSuccess(1, 7, turn_30), 38.0 / 40);  // a's 10 < kMinOriginSamples: pooled
+  EXPECT_DOUBLE_EQ(by_origin.turnSuccess(-1, 7, turn_30), 38.0 / 40);
+  EXPECT_DOUBLE_EQ(by_origin.turnSuccess(2, 7, std::nan("")), 1.0 / 5);  // the worst pooled bin
 }
 
 // The supervisor's timeout rule counts a rollout that does not arrive in time as a timeout; Algorithm 1's rule

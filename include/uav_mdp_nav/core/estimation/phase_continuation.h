@@ -62,7 +62,8 @@ std::uint64_t finalAlignSeed(std::uint64_t hop_rollout_seed);
 
 /// The phase-risk tables from the hops' tallies: per state, the sum over the hops into it. A bin no arrival flew
 /// takes the cells of the state's nearest bin that has some (the larger turn on a tie), so every query of a state
-/// with arrivals is priced by what was flown there; a state no hop arrived at has no cells (no risk priced).
+/// with arrivals is priced by what was flown there; a state no hop arrived at has no cells (no risk priced). The
+/// by-origin tables hold each hop's own flown cells (PhaseRisks::turnSuccess prefers them).
 PhaseRisks phaseRisksFromHops(const std::vector<HopEstimate>& estimates, int bins);
 
 }  // namespace core

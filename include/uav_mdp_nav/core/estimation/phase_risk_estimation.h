@@ -131,7 +131,9 @@ PhaseRisks estimatePhaseRisks(const FootprintChecker& checker, const std::vector
 {
   const std::vector<PhaseState> states = phaseStates(hops);
   const int bins = params.supervision.phase_turn_bins;
-  PhaseRisks risks{PhaseRiskTable(bins), PhaseRiskTable(bins)};
+  PhaseRisks risks;
+  risks.turn = PhaseRiskTable(bins);
+  risks.final_align = PhaseRiskTable(bins);
   const std::size_t per_phase = states.size() * static_cast<std::size_t>(bins);
   std::vector<PhaseRiskCell> cells(2 * per_phase);
   std::atomic<std::size_t> done{0};

@@ -25,12 +25,13 @@ struct PlanarPoint
   double y = 0.0;
 };
 
-/// What the derived graph prices besides the hops, per roadmap-graph state and turn (rad, NaN: heading unknown):
-/// P(the turn in place succeeds) and, at the goal, P(the final alignment succeeds). Empty functions: 1.
+/// What the derived graph prices besides the hops, per roadmap-graph state, the state the drone arrived from (-1:
+/// unknown: the start or a re-attachment) and turn (rad, NaN: heading unknown): P(the turn in place succeeds) and,
+/// at the goal, P(the final alignment succeeds). Empty functions: 1.
 struct PhasePricing
 {
-  std::function<double(int state, double turn_rad)> turn_success;
-  std::function<double(int state, double turn_rad)> final_align_success;
+  std::function<double(int from, int state, double turn_rad)> turn_success;
+  std::function<double(int from, int state, double turn_rad)> final_align_success;
   /// The heading asked for at the goal; NaN: the last hop's (no final turn).
   double goal_heading_rad = std::numeric_limits<double>::quiet_NaN();
 };

@@ -87,6 +87,41 @@ struct PhaseRisks
 {
   PhaseRiskTable turn;         ///< the turn in place at a state to face the next one, before the hop
   PhaseRiskTable final_align;  ///< at the goal: the turn to the goal heading and the settle window
+  /// The same per incoming hop, where the phases were flown on from the hops' arrivals: turn_by_origin.at(u) holds
+  /// the cells of the drones that arrived at s by u -> s (keyed by s). Empty otherwise.
+  std::map<int, PhaseRiskTable> turn_by_origin;
+  std::map<int, PhaseRiskTable> final_align_by_origin;
+
+  /// A cell of an incoming hop is used from this many rollouts on; fewer: the state's cell over every hop into it.
+  static constexpr int kMinOriginSamples = 20;
+
+  /// P(the turn in place at `state` by `turn_rad` succeeds) for a drone that arrived by from -> state (from < 0:
+  /// unknown, the start or a re-attachment): the incoming hop's cell when it has kMinOriginSamples, else the state's.
+  double turnSuccess(int from, int state, double turn_rad) const
+  {
+    return successAfter(turn_by_origin, turn, from, state, turn_rad);
+  }
+  /// The same for the final alignment at the goal `state` by `turn_rad`.
+  double finalAlignSuccess(int from, int state, double turn_rad) const
+  {
+    return successAfter(final_align_by_origin, final_align, from, state, turn_rad);
+  }
+
+private:
+  static double successAfter(const std::map<int, PhaseRiskTable>& by_origin, const PhaseRiskTable& pooled, int from,
+                             int state, double turn_rad)
+  {
+    const auto origin = std::isnan(turn_rad) ? by_origin.end() : by_origin.find(from);
+    if (origin != by_origin.end())
+    {
+      const PhaseRiskCell* cell = origin->second.find(state, origin->second.binOf(turn_rad));
+      if (cell != nullptr && cell->samples >= kMinOriginSamples)
+      {
+        return cell->probability();
+      }
+    }
+    return pooled.successProbability(state, turn_rad);
+  }
 };
 
 }  // namespace core
