@@ -77,7 +77,11 @@ set(UAV_CORE_SOURCES
   src/core/localization/ideal_observations.cpp
   src/core/localization/localization_flight.cpp
   src/core/localization/simulated_localization.cpp
+  src/core/localization/marker_coverage.cpp
   src/core/localization/marker_map.cpp
+  src/core/localization/marker_map_check.cpp
+  src/core/localization/marker_placement.cpp
+  src/core/localization/marker_sheet.cpp
   src/core/localization/observation_model.cpp
   src/core/localization/pinhole_camera.cpp
   src/core/localization/timed_ekf.cpp
@@ -188,6 +192,7 @@ uav_add_tool(localization_eval src/tools/localization_eval.cpp)
 uav_add_tool(plan src/tools/plan.cpp)
 uav_add_tool(evaluate src/tools/evaluate.cpp)
 uav_add_tool(param_docs src/tools/param_docs.cpp)
+uav_add_tool(marker_tool src/tools/marker_tool.cpp)
 
 # ---------------------------------------------------------------- benchmarks (Google Benchmark)
 find_package(benchmark QUIET)
@@ -233,6 +238,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_prm_builder test/unit/core/test_prm_builder.cpp)
   uav_add_unit_test(test_observation_model test/unit/core/test_observation_model.cpp)
   uav_add_unit_test(test_marker_map test/unit/core/test_marker_map.cpp)
+  uav_add_unit_test(test_marker_placement test/unit/core/test_marker_placement.cpp)
   uav_add_unit_test(test_aruco_detection test/unit/core/test_aruco_detection.cpp)
   uav_add_unit_test(test_ekf test/unit/core/test_ekf.cpp)
   uav_add_unit_test(test_shipped_files test/unit/core/test_shipped_files.cpp)
@@ -271,6 +277,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_tool_test(test_evaluate_tool test/unit/tools/test_evaluate_tool.cpp evaluate)
   uav_add_unit_test(test_param_fields test/unit/core/test_param_fields.cpp)
   uav_add_tool_test(test_param_docs test/unit/tools/test_param_docs.cpp param_docs)
+  uav_add_tool_test(test_marker_tool test/unit/tools/test_marker_tool.cpp marker_tool)
   # The documentation: README.md at most 300 lines, its docs/ paths and every relative link of the pages resolve,
   # a page per node and tool linked from the README. A Python unittest; rosunit writes the JUnit result.
   set(UAV_DOCS_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_docs.xml)

@@ -1,6 +1,8 @@
 #include "uav_mdp_nav/core/localization/marker_map.h"
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -125,6 +127,19 @@ MarkerMap::MarkerMap(const std::string& dictionary_name, const std::vector<Marke
 
 MarkerMap MarkerMap::loadYaml(const std::string& path)
 {
+  const MarkerMapFile file = readYaml(path);
+  try
+  {
+    return MarkerMap(file.dictionary, file.markers, "marker map '" + path + "'");
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw std::runtime_error(e.what());
+  }
+}
+
+MarkerMapFile MarkerMap::readYaml(const std::string& path)
+{
   YAML::Node root;
   try
   {
@@ -174,13 +189,35 @@ MarkerMap MarkerMap::loadYaml(const std::string& path)
     }
     markers.push_back(marker);
   }
-  try
+  return MarkerMapFile{root["dictionary"].as<std::string>(), markers};
+}
+
+void MarkerMap::saveYaml(const std::string& path, const std::string& comment) const
+{
+  std::ofstream out(path);
+  std::istringstream lines(comment);
+  for (std::string line; std::getline(lines, line);)
   {
-    return MarkerMap(root["dictionary"].as<std::string>(), markers, where);
+    out << "# " << line << "\n";
   }
-  catch (const std::invalid_argument& e)
+  out << "dictionary: " << dictionary_name_ << "\nmarkers:\n";
+  char entry[256];
+  for (const MarkerPose& m : markers_)
   {
-    throw std::runtime_error(e.what());
+    std::snprintf(entry, sizeof(entry), "  - {id: %d, x: %.2f, y: %.2f, yaw: %.7f, size_m: %.2f", m.id, m.x, m.y, m.yaw,
+                  m.size_m);
+    out << entry;
+    if (m.z)
+    {
+      std::snprintf(entry, sizeof(entry), ", z: %.2f", *m.z);
+      out << entry;
+    }
+    out << "}\n";
+  }
+  out.flush();
+  if (!out)
+  {
+    throw std::runtime_error("marker map '" + path + "': cannot write the file");
   }
 }
 

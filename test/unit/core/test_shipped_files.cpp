@@ -12,11 +12,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include "uav_mdp_nav/core/map/footprint_collision.h"
-#include "uav_mdp_nav/core/localization/ideal_observation_sampler.h"
+#include "uav_mdp_nav/core/localization/marker_coverage.h"
 #include "uav_mdp_nav/core/map/line_of_sight.h"
 #include "uav_mdp_nav/core/localization/marker_map.h"
+#include "uav_mdp_nav/core/localization/marker_map_check.h"
+#include "uav_mdp_nav/core/localization/marker_placement.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
-#include "uav_mdp_nav/core/localization/pinhole_camera.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
 
 namespace
@@ -29,50 +30,6 @@ const fs::path kMaps = fs::path(UAV_SOURCE_DIR) / "maps";
 bool endsWith(const std::string& text, const std::string& suffix)
 {
   return text.size() > suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-bool isBlockedAt(const OccupancyMap& map, double x, double y)
-{
-  const CellIndex cell = map.worldToCell(x, y);
-  return !map.contains(cell) || map.isBlocked(cell);
-}
-
-/// Markers the detector could use from (x, y): the ideal-observation test of the missions (incidence, walls hiding
-/// markers with the renderer's margin) within a range below the detector's 4 m, so the marker is not at its edge.
-/// The field of view is all round here: the heading is chosen afterwards. Returns their bearings in the map frame.
-std::vector<double> visibleMarkerBearings(const MarkerMap& markers, const LineOfSightFn& line_of_sight, double x,
-                                          double y)
-{
-  IdealObservationParams params;
-  params.max_range_m = 3.5;
-  params.half_fov_rad = M_PI;
-  RandomSource rng(1);
-  std::vector<MarkerObservation> observations;
-  sampleIdealObservations(Pose2D{x, y, 0.0}, markers, params, rng, line_of_sight, &observations);
-  std::vector<double> bearings;
-  for (const MarkerObservation& o : observations)
-  {
-    const MarkerPose* m = markers.find(o.id);
-    bearings.push_back(std::atan2(m->y - y, m->x - x));  // exact, not the noisy observed bearing
-  }
-  return bearings;
-}
-
-/// True if some heading puts at least two of these bearings inside the camera's horizontal field of view: two of
-/// them differ by at most its width.
-bool twoFitInTheFieldOfView(std::vector<double> bearings, double fov_rad)
-{
-  std::sort(bearings.begin(), bearings.end());
-  const std::size_t n = bearings.size();
-  for (std::size_t i = 0; i < n && n >= 2; ++i)
-  {
-    const double next = i + 1 < n ? bearings[i + 1] : bearings[0] + 2.0 * M_PI;  // the wrap at +-pi
-    if (next - bearings[i] <= fov_rad)
-    {
-      return true;
-    }
-  }
-  return false;
 }
 }  // namespace
 
@@ -92,6 +49,10 @@ TEST(ShippedFiles, EveryMapHasAMarkerMapWithMarkersOnWallsFacingFreeSpace)
     ASSERT_TRUE(fs::exists(markers_path)) << stem << " has no marker map";
     const MarkerMap markers = MarkerMap::loadYaml(markers_path.string());
     EXPECT_GE(markers.markers().size(), 8u) << stem;
+    for (const MarkerProblem& problem : validateMarkerMap(map, MarkerMap::readYaml(markers_path.string())))
+    {
+      ADD_FAILURE() << stem << ": " << problem.message;
+    }
     for (const MarkerPose& m : markers.markers())
     {
       // On a wall face: free space 10 cm in front, wall 4 cm behind (the thinnest walls are 10 cm).
@@ -135,8 +96,7 @@ TEST(ShippedFiles, MarkerMapsCoverTheirRoadmaps)
 {
   const std::map<std::string, double> floors = {
       {"office", 1.0}, {"corridor", 1.0}, {"warehouse", 0.92}, {"paper_room", 27.0 / 28.0}};
-  const PinholeCamera camera;
-  const double fov_rad = 2.0 * std::atan2(0.5 * camera.width_px, camera.fx_px);
+  const MarkerCoverageParams params;
   int roadmaps = 0;
   for (const auto& [name, floor] : floors)
   {
@@ -148,7 +108,8 @@ TEST(ShippedFiles, MarkerMapsCoverTheirRoadmaps)
     std::vector<int> blind;
     for (const RoadmapNode& node : roadmap.nodes())
     {
-      if (twoFitInTheFieldOfView(visibleMarkerBearings(markers, line_of_sight, node.x, node.y), fov_rad))
+      if (twoFitInTheFieldOfView(visibleMarkerBearings(markers.markers(), line_of_sight, node.x, node.y, params),
+                                 params.camera_fov_rad))
       {
         ++covered;
       }

@@ -23,6 +23,15 @@ struct MarkerPose
   double heightOr(double camera_height_m) const { return z ? *z : camera_height_m; }
 };
 
+/// A marker map file as written: its dictionary name and entries, each entry's fields read but the entries not yet
+/// checked against the dictionary or each other (validateMarkerMap in marker_map_check.h reports every problem,
+/// MarkerMap refuses the first).
+struct MarkerMapFile
+{
+  std::string dictionary;
+  std::vector<MarkerPose> markers;
+};
+
 /// The known markers of a map, loaded from a YAML file beside the occupancy map:
 ///   dictionary: DICT_4X4_50
 ///   markers: [{id: 0, x: 1.0, y: 0.0, yaw: 1.5708, size_m: 0.2, z: 1.0}, ...]   (z optional)
@@ -37,6 +46,12 @@ public:
 
   /// Loads and validates a YAML marker file; throws std::runtime_error naming the file and the bad field.
   static MarkerMap loadYaml(const std::string& path);
+  /// Reads a YAML marker file's fields without checking ids against the dictionary or each other; throws
+  /// std::runtime_error naming the file and the field on unreadable YAML, a missing field or a non-number.
+  static MarkerMapFile readYaml(const std::string& path);
+  /// Writes the map in the format loadYaml reads (positions to 1 cm), each line of comment as a '#' line above it;
+  /// throws std::runtime_error naming the file when it cannot be written.
+  void saveYaml(const std::string& path, const std::string& comment) const;
 
   /// The marker with this id, or nullptr when the map does not know it.
   const MarkerPose* find(int id) const;
