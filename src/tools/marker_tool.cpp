@@ -165,7 +165,7 @@ int main(int argc, char** argv)
     if (!placement.uncoverable.empty())
     {
       std::cerr << "marker_tool: warning: " << placement.uncoverable.size()
-                << " states are farther than the coverage range from any wall face (listed in 'uncoverable')\n";
+                << " states no position on a wall face can cover (open ground; listed in 'uncoverable')\n";
     }
     if (!sheets_dir.empty())
     {

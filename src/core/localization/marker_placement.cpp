@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -30,9 +32,12 @@ bool isFree(const OccupancyMap& map, int ix, int iy)
   return map.contains(c) && !map.isBlocked(c);
 }
 
+/// To the centimetre exactly as MarkerMap::saveYaml writes it ("%.2f"), so the coverage computed here is the file's.
 double roundToCentimetre(double v)
 {
-  return std::round(v * 100.0) / 100.0;
+  char text[64];
+  std::snprintf(text, sizeof(text), "%.2f", v);
+  return std::strtod(text, nullptr);
 }
 
 /// Positions along every face, evenly min_count(length) or length / spacing_m apart (whichever gives more), that

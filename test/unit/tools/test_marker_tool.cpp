@@ -92,6 +92,21 @@ void drawMapAndRoadmap(const TempDir& dir)
   }
   roadmap.save(dir.file("drawn_roadmap.yaml"));
 }
+
+/// The marker lines ("  - {id: ...}") of a marker map file.
+std::vector<std::string> markerLines(const std::string& path)
+{
+  std::vector<std::string> lines;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);)
+  {
+    if (line.rfind("  - {id:", 0) == 0)
+    {
+      lines.push_back(line);
+    }
+  }
+  return lines;
+}
 }  // namespace
 
 TEST(MarkerTool, MarkersForThePaperRoomCoverItsRoadmapAsTheShippedOnesDo)
@@ -124,6 +139,21 @@ TEST(MarkerTool, MarkersForThePaperRoomCoverItsRoadmapAsTheShippedOnesDo)
   ASSERT_EQ(check.exit_code, 0) << check.out << check.err;
   EXPECT_EQ(jsonOf(check)["problem_count"].get<int>(), 0);
   EXPECT_EQ(jsonOf(check)["coverage"]["covered"].get<std::size_t>(), placed.covered);
+}
+
+// The shipped office marker map came from scripts/generate_maps.py's rule with the default options.
+TEST(MarkerTool, ReproducesTheShippedOfficeMarkerMap)
+{
+  const TempDir dir("uav_marker_tool_test");
+  const std::string out = dir.file("office_markers.yaml");
+  const ToolRun run = runTool("marker_tool", "--map " + source("maps/office.yaml") + " --roadmap " +
+                                                 source("maps/office_roadmap.yaml") + " --out " + out);
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const std::vector<std::string> shipped = markerLines(source("maps/office_markers.yaml"));
+  EXPECT_EQ(shipped.size(), 209u);
+  EXPECT_EQ(markerLines(out), shipped);
+  EXPECT_EQ(jsonOf(run)["dictionary"], "DICT_4X4_250");
+  EXPECT_EQ(jsonOf(run)["coverage"]["covered"].get<int>(), 500);
 }
 
 TEST(MarkerTool, MarkersForADrawnMapCoverEveryState)
