@@ -60,6 +60,7 @@ set(UAV_CORE_SOURCES
   src/core/common/statistics.cpp
   # map
   src/core/map/footprint_collision.cpp
+  src/core/map/free_space_regions.cpp
   src/core/map/line_of_sight.cpp
   src/core/map/occupancy_map.cpp
   # motion
@@ -85,6 +86,8 @@ set(UAV_CORE_SOURCES
   src/core/roadmap/goal_snap.cpp
   src/core/roadmap/hop.cpp
   src/core/roadmap/prm_builder.cpp
+  src/core/roadmap/region_coverage.cpp
+  src/core/roadmap/seeded_samplers.cpp
   src/core/roadmap/roadmap.cpp
   # mission
   src/core/mission/localization_hold.cpp

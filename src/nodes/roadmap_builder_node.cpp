@@ -3,8 +3,10 @@
 //
 // Publishes (latched): map (nav_msgs/OccupancyGrid), roadmap (uav_mdp_nav/Roadmap),
 //                      roadmap/markers (visualization_msgs/MarkerArray)
-// Parameters: see config/roadmap_builder.yaml. A missing or malformed map or roadmap, or a roadmap whose states
-// or edges collide, stops the node at start with an error naming the file, field or state ids.
+// Parameters: see config/roadmap_builder.yaml. A missing or malformed map or roadmap, a map with no free space
+// for the footprint, or a roadmap whose states or edges collide, stops the node at start with an error naming the
+// file, field or state ids. A free-space region that does not hold exactly one roadmap component is warned about
+// with its bounding box.
 #include <chrono>
 
 #include <nav_msgs/OccupancyGrid.h>
@@ -12,8 +14,10 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "uav_mdp_nav/core/map/footprint_collision.h"
+#include "uav_mdp_nav/core/map/free_space_regions.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/roadmap/prm_builder.h"
+#include "uav_mdp_nav/core/roadmap/region_coverage.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
 #include "uav_mdp_nav/ros/map_conversions.h"
 #include "uav_mdp_nav/ros/node_main.h"
@@ -42,8 +46,8 @@ public:
     const OccupancyMap map = OccupancyMap::loadFromYaml(map_file);
     const DistanceFieldChecker field(map, footprint_radius_m);
     const FclCollisionChecker fcl_checker(map, footprint_radius_m);
-    core::Roadmap roadmap =
-        roadmap_file.empty() ? buildRoadmap(prm, map, field, fcl_checker) : loadRoadmap(roadmap_file, fcl_checker);
+    core::Roadmap roadmap = roadmap_file.empty() ? buildRoadmap(prm, map_file, map, field, fcl_checker)
+                                                 : loadRoadmap(roadmap_file, fcl_checker);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!save_roadmap_file.empty())
     {
@@ -51,15 +55,19 @@ public:
       ROS_INFO("roadmap_builder: saved the roadmap to %s", save_roadmap_file.c_str());
     }
     const std::size_t components = roadmap.componentCount();
+    const RegionCoverage coverage = regionCoverage(roadmap, FreeSpaceRegions(field), prm.min_region_area_m2);
     ROS_INFO(
-        "roadmap_builder: map %s (%d x %d cells at %.3f m), roadmap with %zu states, %zu edges, %zu component%s, "
-        "footprint radius %.2f m, in %.2f s",
+        "roadmap_builder: map %s (%d x %d cells at %.3f m), roadmap with %zu states, %zu edges, %zu component%s "
+        "over %zu free-space component%s, footprint radius %.2f m, in %.2f s",
         map_file.c_str(), map.width(), map.height(), map.resolution(), roadmap.nodeCount(), roadmap.edgeCount(),
-        components, components == 1 ? "" : "s", footprint_radius_m, seconds);
-    if (components > 1)
+        components, components == 1 ? "" : "s", coverage.regions.size(), coverage.regions.size() == 1 ? "" : "s",
+        footprint_radius_m, seconds);
+    for (const std::size_t r : coverage.disconnected)
     {
-      ROS_WARN("roadmap_builder: the roadmap has %zu components: some goals are unreachable from some starts",
-               components);
+      ROS_WARN(
+          "roadmap_builder: the free-space region %s holds %zu roadmap components (expected 1): some goals "
+          "there are unreachable from some starts",
+          coverage.regions[r].boundingBoxText().c_str(), coverage.components_per_region[r]);
     }
 
     map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
@@ -109,13 +117,26 @@ private:
     return params;
   }
 
-  static core::Roadmap buildRoadmap(const PrmParams& params, const OccupancyMap& map, const DistanceFieldChecker& field,
-                                    const FclCollisionChecker& fcl_checker)
+  static core::Roadmap buildRoadmap(const PrmParams& params, const std::string& map_file, const OccupancyMap& map,
+                                    const DistanceFieldChecker& field, const FclCollisionChecker& fcl_checker)
   {
     seedOmplOnce(params.seed);
     ROS_INFO("roadmap_builder: building a %s roadmap of %zu states (seed %u)", toString(params.planner),
              params.node_count, params.seed);
-    const PrmResult result = buildPrmRoadmap(map, field, &fcl_checker, params);
+    PrmResult result;
+    try
+    {
+      result = buildPrmRoadmap(map, field, &fcl_checker, params);
+    }
+    catch (const RoadmapError& e)
+    {
+      throw RoadmapError(map_file + ": " + e.what());
+    }
+    if (result.connecting_nodes > 0)
+    {
+      ROS_INFO("roadmap_builder: %zu more states (narrow-passage sampling) to connect the free-space regions",
+               result.connecting_nodes);
+    }
     if (result.edges_rejected_by_fcl > 0)
     {
       ROS_INFO("roadmap_builder: FCL rejected %zu edges the distance field accepted", result.edges_rejected_by_fcl);

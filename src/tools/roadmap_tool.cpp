@@ -1,5 +1,6 @@
 // roadmap_tool: builds a PRM roadmap on a map_server map, or validates a roadmap file against a map.
-// Prints one JSON object on stdout; errors go to stderr with a non-zero exit code.
+// Prints one JSON object on stdout; errors go to stderr with a non-zero exit code (1 bad input, 2 collisions,
+// 3 with --require-connected: a free-space region does not hold exactly one roadmap component).
 #include <chrono>
 #include <iostream>
 #include <string>
@@ -9,8 +10,10 @@
 #include <ompl/util/Console.h>
 
 #include "uav_mdp_nav/core/map/footprint_collision.h"
+#include "uav_mdp_nav/core/map/free_space_regions.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/roadmap/prm_builder.h"
+#include "uav_mdp_nav/core/roadmap/region_coverage.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
 
 namespace
@@ -18,7 +21,10 @@ namespace
 using uav_mdp_nav::core::DistanceFieldChecker;
 using uav_mdp_nav::core::FclCollisionChecker;
 using uav_mdp_nav::core::OccupancyMap;
+using uav_mdp_nav::core::RegionCoverage;
 using uav_mdp_nav::core::Roadmap;
+
+constexpr int kExitNotConnected = 3;
 
 double secondsSince(std::chrono::steady_clock::time_point start)
 {
@@ -47,6 +53,29 @@ nlohmann::json validate(const Roadmap& roadmap, const OccupancyMap& map, double 
   return problems;
 }
 
+/// Adds components / free_space_components / disconnected_regions to the report and warns on stderr for each
+/// region that does not hold exactly one component. Returns true when every region holds one.
+bool reportCoverage(const RegionCoverage& coverage, std::size_t components, nlohmann::json& report)
+{
+  report["components"] = components;
+  report["free_space_components"] = coverage.regions.size();
+  report["small_free_space_regions_ignored"] = coverage.ignored_small_regions;
+  nlohmann::json disconnected = nlohmann::json::array();
+  for (const std::size_t r : coverage.disconnected)
+  {
+    const auto& region = coverage.regions[r];
+    disconnected.push_back({{"bounding_box", {region.min_x, region.min_y, region.max_x, region.max_y}},
+                            {"area_m2", region.area_m2},
+                            {"components", coverage.components_per_region[r]}});
+    std::cerr << "roadmap_tool: warning: the free-space region " << region.boundingBoxText() << " holds "
+              << coverage.components_per_region[r]
+              << " roadmap components (expected 1): some goals there are unreachable from some starts" << std::endl;
+  }
+  report["disconnected_regions"] = disconnected;
+  report["connected"] = coverage.connected();
+  return coverage.connected();
+}
+
 }  // namespace
 
 int main(int argc, char** argv)
@@ -72,6 +101,17 @@ int main(int argc, char** argv)
   app.add_option("--footprint-radius", footprint_radius_m, "radius of the disc footprint, m")->capture_default_str();
   app.add_option("--edge-step", params.edge_step_m, "edge check sampling step, m (<= 0.05)")->capture_default_str();
   app.add_option("--frame-id", params.frame_id, "frame_id written into the roadmap")->capture_default_str();
+  bool require_connected = false;
+  bool no_connect = false;
+  app.add_flag("--require-connected", require_connected,
+               "exit 3 unless each free-space region holds exactly one roadmap component");
+  app.add_flag("--no-connect", no_connect, "stop at --nodes: no narrow-passage growth until connected");
+  app.add_option("--connect-extra-nodes", params.connect_extra_nodes,
+                 "connecting growth: at most this many states beyond --nodes")
+      ->capture_default_str();
+  app.add_option("--connect-time-budget", params.connect_time_budget_s,
+                 "connecting growth: stop after this many seconds (0: no cap)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   try
@@ -86,6 +126,7 @@ int main(int argc, char** argv)
       throw std::invalid_argument("--footprint-radius must be positive");
     }
     params.planner = uav_mdp_nav::core::parsePlanner(planner_name);
+    params.connect_regions = !no_connect;
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
     // Before any OMPL object exists (see seedOmplOnce).
     uav_mdp_nav::core::seedOmplOnce(params.seed);
@@ -103,9 +144,17 @@ int main(int argc, char** argv)
       report["problem_count"] = report["problems"].size();
       report["nodes"] = roadmap.nodeCount();
       report["edges"] = roadmap.edgeCount();
-      report["components"] = roadmap.componentCount();
+      const DistanceFieldChecker field(map, footprint_radius_m);
+      const bool connected =
+          reportCoverage(uav_mdp_nav::core::regionCoverage(roadmap, uav_mdp_nav::core::FreeSpaceRegions(field),
+                                                           params.min_region_area_m2),
+                         roadmap.componentCount(), report);
       std::cout << report.dump(2) << std::endl;
-      return report["problems"].empty() ? 0 : 2;
+      if (!report["problems"].empty())
+      {
+        return 2;
+      }
+      return require_connected && !connected ? kExitNotConnected : 0;
     }
 
     params.validate();
@@ -114,12 +163,22 @@ int main(int argc, char** argv)
     const FclCollisionChecker fcl_checker(map, footprint_radius_m);
     const double setup_time_s = secondsSince(start);
     const auto build_start = std::chrono::steady_clock::now();
-    const auto result = uav_mdp_nav::core::buildPrmRoadmap(map, field, &fcl_checker, params);
+    uav_mdp_nav::core::PrmResult result;
+    try
+    {
+      result = uav_mdp_nav::core::buildPrmRoadmap(map, field, &fcl_checker, params);
+    }
+    catch (const uav_mdp_nav::core::RoadmapError& e)
+    {
+      throw uav_mdp_nav::core::RoadmapError(map_path + ": " + e.what());
+    }
     const double build_time_s = secondsSince(build_start);
     result.roadmap.save(out_path);
     report["nodes"] = result.roadmap.nodeCount();
     report["edges"] = result.roadmap.edgeCount();
-    report["components"] = result.roadmap.componentCount();
+    const bool connected = reportCoverage(result.coverage, result.roadmap.componentCount(), report);
+    report["connecting_nodes"] = result.connecting_nodes;
+    report["sampling_exhausted"] = result.sampling_exhausted;
     report["build_time_s"] = build_time_s;
     report["checker_setup_time_s"] = setup_time_s;
     report["edges_rejected_by_fcl"] = result.edges_rejected_by_fcl;
@@ -128,7 +187,7 @@ int main(int argc, char** argv)
     report["seed"] = params.seed;
     report["out"] = out_path;
     std::cout << report.dump(2) << std::endl;
-    return 0;
+    return require_connected && !connected ? kExitNotConnected : 0;
   }
   catch (const std::exception& e)
   {

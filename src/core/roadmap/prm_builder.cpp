@@ -1,6 +1,8 @@
 #include "uav_mdp_nav/core/roadmap/prm_builder.h"
 
+#include <algorithm>
 #include <atomic>
+#include <cstdio>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -12,7 +14,7 @@
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/SpaceInformation.h>
-#include <ompl/base/ValidStateSampler.h>
+#include <ompl/base/StateValidityChecker.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/planners/prm/PRM.h>
 #include <ompl/geometric/planners/prm/PRMstar.h>
@@ -20,7 +22,9 @@
 
 #include "uav_mdp_nav/core/common/parallel.h"
 #include "uav_mdp_nav/core/map/footprint_collision.h"
+#include "uav_mdp_nav/core/map/free_space_regions.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
+#include "uav_mdp_nav/core/roadmap/seeded_samplers.h"
 
 namespace uav_mdp_nav
 {
@@ -41,57 +45,25 @@ double stateY(const ob::State* s)
   return s->as<ob::RealVectorStateSpace::StateType>()->values[1];
 }
 
-/// Uniform valid-state sampler with its own RNG, so a build is reproducible whatever else used OMPL's global RNG.
-class SeededUniformSampler : public ob::ValidStateSampler
+/// State validity on the distance field, with its conservative clearance for the maximum-clearance sampler.
+class FieldValidityChecker : public ob::StateValidityChecker
 {
 public:
-  SeededUniformSampler(const ob::SpaceInformation* si, std::uint32_t seed) : ob::ValidStateSampler(si), rng_(seed)
+  FieldValidityChecker(const ob::SpaceInformationPtr& si, const DistanceFieldChecker& field)
+    : ob::StateValidityChecker(si), field_(field)
   {
-    name_ = "seeded_uniform";
-    const auto& bounds = si->getStateSpace()->as<ob::RealVectorStateSpace>()->getBounds();
-    low_x_ = bounds.low[0];
-    high_x_ = bounds.high[0];
-    low_y_ = bounds.low[1];
-    high_y_ = bounds.high[1];
+    specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::BOUNDED_APPROXIMATE;
   }
 
-  bool sample(ob::State* state) override
-  {
-    for (unsigned int attempt = 0; attempt < attempts_; ++attempt)
-    {
-      setXY(state, rng_.uniformReal(low_x_, high_x_), rng_.uniformReal(low_y_, high_y_));
-      if (si_->isValid(state))
-      {
-        return true;
-      }
-    }
-    return false;
-  }
+  bool isValid(const ob::State* s) const override { return field_.isFree(stateX(s), stateY(s)); }
 
-  bool sampleNear(ob::State* state, const ob::State* near, double distance) override
+  double clearance(const ob::State* s) const override
   {
-    for (unsigned int attempt = 0; attempt < attempts_; ++attempt)
-    {
-      setXY(state, stateX(near) + rng_.uniformReal(-distance, distance),
-            stateY(near) + rng_.uniformReal(-distance, distance));
-      if (si_->satisfiesBounds(state) && si_->isValid(state))
-      {
-        return true;
-      }
-    }
-    return false;
+    return field_.clearance(stateX(s), stateY(s)) - field_.footprintRadius();
   }
 
 private:
-  static void setXY(ob::State* state, double x, double y)
-  {
-    auto* values = state->as<ob::RealVectorStateSpace::StateType>()->values;
-    values[0] = x;
-    values[1] = y;
-  }
-
-  ompl::RNG rng_;
-  double low_x_, high_x_, low_y_, high_y_;
+  const DistanceFieldChecker& field_;
 };
 
 /// Swept-footprint edge check on the distance field (replaces OMPL's discrete motion validator).
@@ -197,6 +169,102 @@ bool seedOmplOnce(std::uint32_t seed)
   return true;
 }
 
+namespace
+{
+/// sample() calls in a row without a valid state after which a build stops growing: with OMPL's 100 draws per
+/// call, 2e5 uniform draws, so free space under 1e-5 of the map's area may end the build early, and nothing spins.
+constexpr unsigned long kMaxFailedSampleCalls = 2000;
+/// Connecting growth adds states in chunks of at least this many (or an eighth of the roadmap) between checks.
+constexpr std::size_t kConnectChunkStates = 50;
+
+/// The roadmap in a PlannerData; with a verifier, nodes and edges it finds in collision are left out and counted.
+Roadmap roadmapOf(const ob::PlannerData& data, const std::string& frame_id, const FclCollisionChecker* verifier,
+                  PrmResult* counts)
+{
+  Roadmap roadmap(frame_id);
+  const unsigned int vertex_count = data.numVertices();
+  std::vector<int> node_id(vertex_count, -1);
+  std::vector<char> node_ok(vertex_count, 1);
+  if (verifier != nullptr)
+  {
+    parallelFor(vertex_count, 0,
+                [&](std::size_t v)
+                {
+                  const ob::State* s = data.getVertex(static_cast<unsigned int>(v)).getState();
+                  node_ok[v] = verifier->isFree(stateX(s), stateY(s)) ? 1 : 0;
+                });
+  }
+  for (unsigned int v = 0; v < vertex_count; ++v)
+  {
+    if (!node_ok[v])
+    {
+      ++counts->nodes_rejected_by_fcl;
+      continue;
+    }
+    const ob::State* s = data.getVertex(v).getState();
+    node_id[v] = static_cast<int>(roadmap.nodeCount());
+    roadmap.addNode(node_id[v], stateX(s), stateY(s));
+  }
+
+  // PlannerData stores both directions of each undirected PRM edge; keep u < w once.
+  std::vector<std::pair<unsigned int, unsigned int>> candidates;
+  std::vector<unsigned int> out;
+  for (unsigned int u = 0; u < vertex_count; ++u)
+  {
+    data.getEdges(u, out);
+    for (const unsigned int w : out)
+    {
+      if (u < w && node_id[u] >= 0 && node_id[w] >= 0)
+      {
+        candidates.emplace_back(u, w);
+      }
+    }
+  }
+  std::vector<char> edge_ok(candidates.size(), 1);
+  if (verifier != nullptr)
+  {
+    parallelFor(candidates.size(), 0,
+                [&](std::size_t i)
+                {
+                  const ob::State* a = data.getVertex(candidates[i].first).getState();
+                  const ob::State* b = data.getVertex(candidates[i].second).getState();
+                  edge_ok[i] = verifier->isSegmentFree(stateX(a), stateY(a), stateX(b), stateY(b)) ? 1 : 0;
+                });
+  }
+  for (std::size_t i = 0; i < candidates.size(); ++i)
+  {
+    if (!edge_ok[i])
+    {
+      ++counts->edges_rejected_by_fcl;
+      continue;
+    }
+    roadmap.addEdge(node_id[candidates[i].first], node_id[candidates[i].second]);
+  }
+  return roadmap;
+}
+
+RegionCoverage coverageOf(const og::PRM& planner, const ob::SpaceInformationPtr& si, const FreeSpaceRegions& free_space,
+                          double min_region_area_m2)
+{
+  ob::PlannerData data(si);
+  planner.getPlannerData(data);
+  PrmResult unused;
+  return regionCoverage(roadmapOf(data, "map", nullptr, &unused), free_space, min_region_area_m2);
+}
+
+std::vector<SamplingBox> boxesOf(const RegionCoverage& coverage)
+{
+  std::vector<SamplingBox> boxes;
+  for (const std::size_t r : coverage.disconnected)
+  {
+    const FreeSpaceRegion& region = coverage.regions[r];
+    boxes.push_back(SamplingBox{region.min_x, region.min_y, region.max_x, region.max_y});
+  }
+  return boxes;
+}
+
+}  // namespace
+
 PrmResult buildPrmRoadmap(const OccupancyMap& map, const DistanceFieldChecker& field,
                           const FclCollisionChecker* verifier, const PrmParams& params)
 {
@@ -213,6 +281,14 @@ PrmResult buildPrmRoadmap(const OccupancyMap& map, const DistanceFieldChecker& f
     finer_field = std::make_unique<DistanceFieldChecker>(map, field.footprintRadius(), params.edge_step_m);
     edge_field = finer_field.get();
   }
+  const FreeSpaceRegions free_space(*edge_field);
+  if (free_space.count() == 0)
+  {
+    char radius[32];
+    std::snprintf(radius, sizeof(radius), "%.3g", edge_field->footprintRadius());
+    throw RoadmapError(std::string("no free space for the footprint: no point of the map is farther than the ") +
+                       radius + " m footprint radius from an obstacle, an unknown cell or the map's edge");
+  }
 
   auto space = std::make_shared<ob::RealVectorStateSpace>(2);
   ob::RealVectorBounds bounds(2);
@@ -223,11 +299,17 @@ PrmResult buildPrmRoadmap(const OccupancyMap& map, const DistanceFieldChecker& f
   space->setBounds(bounds);
 
   auto si = std::make_shared<ob::SpaceInformation>(space);
-  si->setStateValidityChecker([edge_field](const ob::State* s) { return edge_field->isFree(stateX(s), stateY(s)); });
+  si->setStateValidityChecker(std::make_shared<FieldValidityChecker>(si, *edge_field));
   si->setMotionValidator(std::make_shared<SweptDiscMotionValidator>(si, *edge_field));
+  auto sampler_slot = std::make_shared<std::shared_ptr<RoadmapSampler>>();
   const std::uint32_t seed = params.seed;
-  si->setValidStateSamplerAllocator([seed](const ob::SpaceInformation* info)
-                                    { return std::make_shared<SeededUniformSampler>(info, seed); });
+  const double narrow_stddev_m = params.narrow_stddev_m;
+  si->setValidStateSamplerAllocator(
+      [seed, narrow_stddev_m, sampler_slot](const ob::SpaceInformation* info)
+      {
+        *sampler_slot = std::make_shared<RoadmapSampler>(info, seed, narrow_stddev_m);
+        return *sampler_slot;
+      });
   si->setup();
 
   std::shared_ptr<og::PRM> planner;
@@ -260,9 +342,12 @@ PrmResult buildPrmRoadmap(const OccupancyMap& map, const DistanceFieldChecker& f
   planner->setProblemDefinition(problem);
   planner->setup();
 
+  // PRM allocates its sampler on the first growth; until then nothing has failed.
+  const auto exhausted = [sampler_slot]
+  { return *sampler_slot && (*sampler_slot)->consecutiveFailures() >= kMaxFailedSampleCalls; };
   const std::size_t target = params.node_count;
-  ob::PlannerTerminationCondition enough_nodes([&planner, target]
-                                               { return target > 0 && planner->milestoneCount() >= target; });
+  ob::PlannerTerminationCondition enough_nodes(
+      [&planner, target, exhausted] { return (target > 0 && planner->milestoneCount() >= target) || exhausted(); });
   if (params.time_budget_s > 0.0)
   {
     planner->growRoadmap(
@@ -273,68 +358,35 @@ PrmResult buildPrmRoadmap(const OccupancyMap& map, const DistanceFieldChecker& f
     planner->growRoadmap(enough_nodes);
   }
 
+  PrmResult result;
+  const std::size_t first_phase_nodes = planner->milestoneCount();
+  if (params.connect_regions && !exhausted())
+  {
+    const std::size_t node_budget = first_phase_nodes + params.connect_extra_nodes;
+    const ob::PlannerTerminationCondition out_of_time =
+        params.connect_time_budget_s > 0.0 ? ob::timedPlannerTerminationCondition(params.connect_time_budget_s)
+                                           : ob::PlannerTerminationCondition([] { return false; });
+    RegionCoverage coverage = coverageOf(*planner, si, free_space, params.min_region_area_m2);
+    while (!coverage.connected() && planner->milestoneCount() < node_budget && !exhausted() && !out_of_time())
+    {
+      (*sampler_slot)->setNarrowFraction(params.narrow_fraction);
+      (*sampler_slot)->setFocusBoxes(boxesOf(coverage));
+      const std::size_t chunk_end = std::min(
+          node_budget, planner->milestoneCount() + std::max(kConnectChunkStates, planner->milestoneCount() / 8));
+      planner->growRoadmap(ob::plannerOrTerminationCondition(
+          out_of_time,
+          ob::PlannerTerminationCondition([&planner, chunk_end, exhausted]
+                                          { return planner->milestoneCount() >= chunk_end || exhausted(); })));
+      coverage = coverageOf(*planner, si, free_space, params.min_region_area_m2);
+    }
+  }
+  result.connecting_nodes = planner->milestoneCount() - first_phase_nodes;
+  result.sampling_exhausted = exhausted();
+
   ob::PlannerData data(si);
   planner->getPlannerData(data);
-
-  PrmResult result{Roadmap(params.frame_id)};
-  const unsigned int vertex_count = data.numVertices();
-  std::vector<int> node_id(vertex_count, -1);
-  std::vector<char> node_ok(vertex_count, 1);
-  if (params.verify_with_fcl)
-  {
-    parallelFor(vertex_count, 0,
-                [&](std::size_t v)
-                {
-                  const ob::State* s = data.getVertex(static_cast<unsigned int>(v)).getState();
-                  node_ok[v] = verifier->isFree(stateX(s), stateY(s)) ? 1 : 0;
-                });
-  }
-  for (unsigned int v = 0; v < vertex_count; ++v)
-  {
-    if (!node_ok[v])
-    {
-      ++result.nodes_rejected_by_fcl;
-      continue;
-    }
-    const ob::State* s = data.getVertex(v).getState();
-    node_id[v] = static_cast<int>(result.roadmap.nodeCount());
-    result.roadmap.addNode(node_id[v], stateX(s), stateY(s));
-  }
-
-  // PlannerData stores both directions of each undirected PRM edge; keep u < w once.
-  std::vector<std::pair<unsigned int, unsigned int>> candidates;
-  std::vector<unsigned int> out;
-  for (unsigned int u = 0; u < vertex_count; ++u)
-  {
-    data.getEdges(u, out);
-    for (const unsigned int w : out)
-    {
-      if (u < w && node_id[u] >= 0 && node_id[w] >= 0)
-      {
-        candidates.emplace_back(u, w);
-      }
-    }
-  }
-  std::vector<char> edge_ok(candidates.size(), 1);
-  if (params.verify_with_fcl)
-  {
-    parallelFor(candidates.size(), 0,
-                [&](std::size_t i)
-                {
-                  const ob::State* a = data.getVertex(candidates[i].first).getState();
-                  const ob::State* b = data.getVertex(candidates[i].second).getState();
-                  edge_ok[i] = verifier->isSegmentFree(stateX(a), stateY(a), stateX(b), stateY(b)) ? 1 : 0;
-                });
-  }
-  for (std::size_t i = 0; i < candidates.size(); ++i)
-  {
-    if (!edge_ok[i])
-    {
-      ++result.edges_rejected_by_fcl;
-      continue;
-    }
-    result.roadmap.addEdge(node_id[candidates[i].first], node_id[candidates[i].second]);
-  }
+  result.roadmap = roadmapOf(data, params.frame_id, params.verify_with_fcl ? verifier : nullptr, &result);
+  result.coverage = regionCoverage(result.roadmap, free_space, params.min_region_area_m2);
   return result;
 }
 

@@ -1,5 +1,6 @@
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -142,11 +143,10 @@ std::vector<int> Roadmap::neighbours(int id) const
   return result;
 }
 
-std::size_t Roadmap::componentCount() const
+std::vector<std::size_t> Roadmap::componentLabels() const
 {
   std::vector<std::size_t> parent(nodes_.size());
   std::iota(parent.begin(), parent.end(), 0);
-  std::size_t components = nodes_.size();
   for (const RoadmapEdge& edge : edges_)
   {
     const std::size_t a = findRoot(parent, indexOf(edge.from));
@@ -154,10 +154,27 @@ std::size_t Roadmap::componentCount() const
     if (a != b)
     {
       parent[a] = b;
-      --components;
     }
   }
-  return components;
+  std::vector<std::size_t> label(nodes_.size());
+  std::vector<std::size_t> label_of_root(nodes_.size(), nodes_.size());
+  std::size_t next = 0;
+  for (std::size_t i = 0; i < nodes_.size(); ++i)
+  {
+    const std::size_t root = findRoot(parent, i);
+    if (label_of_root[root] == nodes_.size())
+    {
+      label_of_root[root] = next++;
+    }
+    label[i] = label_of_root[root];
+  }
+  return label;
+}
+
+std::size_t Roadmap::componentCount() const
+{
+  const std::vector<std::size_t> label = componentLabels();
+  return label.empty() ? 0 : *std::max_element(label.begin(), label.end()) + 1;
 }
 
 void Roadmap::save(const std::string& path) const

@@ -96,6 +96,19 @@ public:
   /// Sampling step of the swept check, metres.
   double segmentStep() const { return segment_step_m_; }
 
+  /// The field's grid: gridCols() x gridRows() sub-cells of gridCellSize() metres, cell (0, 0) at the map origin.
+  int gridCols() const { return cols_; }
+  int gridRows() const { return rows_; }
+  double gridCellSize() const { return 1.0 / inv_cell_m_; }
+  double gridCellsPerMetre() const { return inv_cell_m_; }
+  double gridOriginX() const { return origin_x_m_; }
+  double gridOriginY() const { return origin_y_m_; }
+  /// True if isFree() holds everywhere in the sub-cell (col, row), which must lie in the grid.
+  bool isGridCellFree(int col, int row) const
+  {
+    return clearance_[static_cast<std::size_t>(row) * cols_ + col] > radius_f_;
+  }
+
 private:
   double origin_x_m_;
   double origin_y_m_;

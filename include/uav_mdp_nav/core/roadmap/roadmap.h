@@ -76,6 +76,8 @@ public:
   const std::vector<std::size_t>& incidentEdges(int id) const { return incident_[indexOf(id)]; }
   /// Number of connected components (isolated nodes count as one each; 0 for an empty roadmap).
   std::size_t componentCount() const;
+  /// Per node (in nodes() order) its component, numbered 0.. in order of each component's first node.
+  std::vector<std::size_t> componentLabels() const;
 
   /// Writes the YAML file; doubles use the shortest representation that reads back bit-exactly.
   /// @throws RoadmapError if the file cannot be written.
