@@ -20,3 +20,13 @@ prm_k_nearest: 10           # PRM: connect each state to up to this many nearest
 prm_connection_radius_m: 0.0  # PRM: > 0 connects every pair within this radius instead of k nearest
 prm_time_budget_s: 0.0      # > 0: stop after this long even if prm_nodes is not reached
 prm_seed: 1                 # same seed, map and parameters => the same roadmap
+# Connecting growth: after prm_nodes uniform states, keep adding states (half of them from OMPL's narrow-passage
+# samplers: Bridge test, Gaussian, obstacle-based, maximum clearance) until every connected region of the free
+# space (the distance field's cells where the footprint fits) holds one roadmap component. A map already connected
+# at prm_nodes gets no extra state.
+prm_connect_regions: true        # false: stop at prm_nodes
+prm_connect_extra_nodes: 4000    # at most this many states beyond prm_nodes (>= 0)
+prm_connect_time_budget_s: 10.0  # > 0: stop connecting after this long (s); 0 = the state budget only
+prm_narrow_fraction: 0.5         # share of connecting samples from the narrow-passage samplers, in [0, 1]
+prm_narrow_stddev_m: 0.3         # Bridge-test / Gaussian samplers: spread of the second point (m, > 0)
+prm_min_region_area_m2: 0.01     # free-space regions smaller than this (m^2, >= 0) need no roadmap state
