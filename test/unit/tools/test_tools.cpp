@@ -34,6 +34,26 @@ std::string source(const std::string& relative)
 {
   return std::string(UAV_SOURCE_DIR) + "/" + relative;
 }
+
+/// Writes name.pgm (white = free) and name.yaml at 5 cm cells; `wall(ix, row_from_top)` marks black pixels.
+template <typename Wall>
+std::string writeMap(const uav_mdp_nav::test::TempDir& dir, const std::string& name, int width, int height,
+                     double free_thresh, Wall wall)
+{
+  std::ofstream pgm(dir.file(name + ".pgm"), std::ios::binary);
+  pgm << "P5\n" << width << " " << height << "\n255\n";
+  for (int row = 0; row < height; ++row)
+  {
+    for (int ix = 0; ix < width; ++ix)
+    {
+      pgm.put(static_cast<char>(wall(ix, row) ? 0 : 254));
+    }
+  }
+  std::ofstream yaml(dir.file(name + ".yaml"));
+  yaml << "image: " << name << ".pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+       << "occupied_thresh: 0.65\nfree_thresh: " << free_thresh << "\n";
+  return dir.file(name + ".yaml");
+}
 }  // namespace
 
 TEST(ControllerCompareTool, PaperFig34Case)
@@ -113,6 +133,54 @@ TEST(RoadmapTool, MissingMapIsAClearError)
       runTool("roadmap_tool", "--map /nonexistent/map.yaml --nodes 10 --out " + dir.file("never_written.yaml"));
   EXPECT_NE(run.exit_code, 0);
   EXPECT_NE(run.out.find("/nonexistent/map.yaml"), std::string::npos) << run.out;
+}
+
+TEST(RoadmapTool, MapWithNoFreeSpaceIsRefusedNamingTheFile)
+{
+  const uav_mdp_nav::test::TempDir dir("uav_roadmap_tool_test");
+  const auto open = [](int, int) { return false; };
+  for (const std::string& map :
+       {writeMap(dir, "one_by_five", 5, 1, 0.196, open), writeMap(dir, "nothing_free", 40, 40, 0.0, open)})
+  {
+    const ToolRun run = runTool("roadmap_tool", "--map " + map + " --out " + dir.file("never_written.yaml"));
+    EXPECT_EQ(run.exit_code, 1) << run.out;
+    EXPECT_NE(run.out.find(map + ": no free space"), std::string::npos) << run.out;
+    EXPECT_NE(run.out.find("0.25 m footprint radius"), std::string::npos) << run.out;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("never_written.yaml")));
+  }
+}
+
+TEST(RoadmapTool, ReportsFreeSpaceComponentsAndRequiresConnected)
+{
+  // 4 x 3 m split at x = 2 m by a wall with a 0.7 m door at y = 1.0-1.7 m: one free-space region.
+  const uav_mdp_nav::test::TempDir dir("uav_roadmap_tool_test");
+  const std::string map =
+      writeMap(dir, "door", 80, 60, 0.196, [](int ix, int row) { return ix == 40 && !(row >= 26 && row < 40); });
+  const std::string few = " --nodes 30 --seed 4 --require-connected --out " + dir.file("door_roadmap.yaml");
+  // JSON on stdout, warnings on stderr: kept apart here.
+  ToolRun run = uav_mdp_nav::test::runTool("roadmap_tool", "--map " + map + few + " --no-connect");
+  EXPECT_EQ(run.exit_code, 3) << run.out;
+  nlohmann::json result = nlohmann::json::parse(run.out);
+  EXPECT_EQ(result["free_space_components"], 1);
+  EXPECT_GE(result["components"].get<int>(), 2);
+  EXPECT_FALSE(result["connected"].get<bool>());
+  ASSERT_EQ(result["disconnected_regions"].size(), 1u);
+  EXPECT_NEAR(result["disconnected_regions"][0]["bounding_box"][0].get<double>(), 0.25, 0.05);
+  EXPECT_NE(run.err.find("warning: the free-space region [0.2"), std::string::npos) << run.err;
+
+  run = uav_mdp_nav::test::runTool("roadmap_tool", "--map " + map + few);
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  result = nlohmann::json::parse(run.out);
+  EXPECT_EQ(result["free_space_components"], 1);
+  EXPECT_EQ(result["components"], 1);
+  EXPECT_TRUE(result["connected"].get<bool>());
+  EXPECT_GT(result["connecting_nodes"].get<int>(), 0);
+
+  // Validate mode reports the same for the roadmap just built.
+  run =
+      runTool("roadmap_tool", "--map " + map + " --roadmap " + dir.file("door_roadmap.yaml") + " --require-connected");
+  EXPECT_EQ(run.exit_code, 0) << run.out;
+  EXPECT_EQ(jsonOf(run)["free_space_components"], 1);
 }
 
 TEST(LocalizationEvalTool, OneFlightWithWallsHidingMarkers)
