@@ -1,4 +1,6 @@
 // Benchmarks of the maps-and-roadmap core. Run: roadmap_bench [--benchmark_filter=...]
+#include <chrono>
+#include <ctime>
 #include <random>
 #include <string>
 #include <vector>
@@ -10,7 +12,10 @@
 #include <fcl/narrowphase/collision.h>
 #include <ompl/util/Console.h>
 
+#include "narrow_passage_maps.h"
+#include "uav_mdp_nav/core/common/statistics.h"
 #include "uav_mdp_nav/core/map/footprint_collision.h"
+#include "uav_mdp_nav/core/map/free_space_regions.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/roadmap/prm_builder.h"
 
@@ -44,7 +49,7 @@ std::vector<double> randomPoints(const OccupancyMap& map, std::size_t count)
   return xy;
 }
 
-void prmBuild(benchmark::State& state, bool verify_with_fcl)
+void prmBuild(benchmark::State& state, bool verify_with_fcl, bool connect_regions = true)
 {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const OccupancyMap& map = mapNamed("warehouse");
@@ -55,6 +60,7 @@ void prmBuild(benchmark::State& state, bool verify_with_fcl)
   params.k_nearest = static_cast<unsigned int>(state.range(1));
   params.edge_step_m = 0.025;
   params.verify_with_fcl = verify_with_fcl;
+  params.connect_regions = connect_regions;
   std::size_t edges = 0;
   std::size_t components = 0;
   for (auto _ : state)
@@ -73,6 +79,77 @@ void BM_PrmBuildWarehouse(benchmark::State& state)
   prmBuild(state, false);
 }
 BENCHMARK(BM_PrmBuildWarehouse)->Args({1000, 10})->Args({10000, 10})->Args({10000, 6})->Unit(benchmark::kMillisecond);
+
+/// The baseline beside BM_PrmBuildWarehouse: uniform states only, no free-space regions counted.
+void BM_PrmBuildWarehouseUniformOnly(benchmark::State& state)
+{
+  prmBuild(state, false, false);
+}
+BENCHMARK(BM_PrmBuildWarehouseUniformOnly)->Args({1000, 10})->Args({10000, 10})->Unit(benchmark::kMillisecond);
+
+/// Labelling the free-space regions of the warehouse's field (1,200 x 1,200 sub-cells): what every build adds.
+void BM_FreeSpaceRegionsWarehouse(benchmark::State& state)
+{
+  const OccupancyMap& map = mapNamed("warehouse");
+  const DistanceFieldChecker field(map, 0.25, 0.025);
+  std::size_t regions = 0;
+  for (auto _ : state)
+  {
+    regions = uav_mdp_nav::core::FreeSpaceRegions(field).count();
+  }
+  state.counters["regions"] = static_cast<double>(regions);
+}
+BENCHMARK(BM_FreeSpaceRegionsWarehouse)->Unit(benchmark::kMillisecond);
+
+double processCpuSeconds()
+{
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+/// Default PrmParams (FCL verification, connecting growth on the state budget only) on the 100 random
+/// narrow-passage maps of test_narrow_passage_roadmaps; one iteration builds all 100 and reports the median and p95
+/// build time per map, wall and process CPU (the FCL pass runs on every core).
+void BM_PrmBuildNarrowPassageMaps(benchmark::State& state)
+{
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  std::vector<double> wall_ms, cpu_ms;
+  int connected = 0;
+  double connecting_nodes = 0.0;
+  for (auto _ : state)
+  {
+    wall_ms.clear();
+    cpu_ms.clear();
+    connected = 0;
+    connecting_nodes = 0.0;
+    for (int m = 0; m < 100; ++m)
+    {
+      state.PauseTiming();
+      const auto drawn = uav_mdp_nav::test::randomNarrowPassageMap(1000 + m, 0.1);
+      const DistanceFieldChecker field(drawn.map);
+      const FclCollisionChecker fcl_checker(drawn.map);
+      uav_mdp_nav::core::PrmParams params;
+      params.connect_time_budget_s = 0.0;
+      state.ResumeTiming();
+      const auto wall_start = std::chrono::steady_clock::now();
+      const double cpu_start = processCpuSeconds();
+      const auto result = uav_mdp_nav::core::buildPrmRoadmap(drawn.map, field, &fcl_checker, params);
+      cpu_ms.push_back(1e3 * (processCpuSeconds() - cpu_start));
+      wall_ms.push_back(1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
+      connected += result.coverage.connected() ? 1 : 0;
+      connecting_nodes += static_cast<double>(result.connecting_nodes);
+    }
+  }
+  using uav_mdp_nav::core::percentile;
+  state.counters["wall_median_ms"] = percentile(wall_ms, 50.0);
+  state.counters["wall_p95_ms"] = percentile(wall_ms, 95.0);
+  state.counters["cpu_median_ms"] = percentile(cpu_ms, 50.0);
+  state.counters["cpu_p95_ms"] = percentile(cpu_ms, 95.0);
+  state.counters["connected_of_100"] = connected;
+  state.counters["mean_connecting_states"] = connecting_nodes / 100.0;
+}
+BENCHMARK(BM_PrmBuildNarrowPassageMaps)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 void BM_PrmBuildWarehouseFclVerified(benchmark::State& state)
 {

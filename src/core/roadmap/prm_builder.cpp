@@ -243,13 +243,25 @@ Roadmap roadmapOf(const ob::PlannerData& data, const std::string& frame_id, cons
   return roadmap;
 }
 
-RegionCoverage coverageOf(const og::PRM& planner, const ob::SpaceInformationPtr& si, const FreeSpaceRegions& free_space,
-                          double min_region_area_m2)
+/// Coverage of the planner's roadmap as it grows, read from its graph (no copy into a PlannerData or Roadmap).
+RegionCoverage coverageOf(const og::PRM& planner, const FreeSpaceRegions& free_space, double min_region_area_m2)
 {
-  ob::PlannerData data(si);
-  planner.getPlannerData(data);
-  PrmResult unused;
-  return regionCoverage(roadmapOf(data, "map", nullptr, &unused), free_space, min_region_area_m2);
+  const og::PRM::Graph& graph = planner.getRoadmap();
+  const auto state_of = boost::get(og::PRM::vertex_state_t(), graph);
+  std::vector<RoadmapNode> nodes;
+  nodes.reserve(boost::num_vertices(graph));
+  for (const auto v : boost::make_iterator_range(boost::vertices(graph)))
+  {
+    const ob::State* s = state_of[v];
+    nodes.push_back(RoadmapNode{static_cast<int>(v), stateX(s), stateY(s)});
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> edges;
+  edges.reserve(boost::num_edges(graph));
+  for (const auto e : boost::make_iterator_range(boost::edges(graph)))
+  {
+    edges.emplace_back(boost::source(e, graph), boost::target(e, graph));
+  }
+  return regionCoverage(nodes, componentLabels(nodes.size(), edges), free_space, min_region_area_m2);
 }
 
 std::vector<SamplingBox> boxesOf(const RegionCoverage& coverage)
@@ -366,7 +378,7 @@ PrmResult buildPrmRoadmap(const OccupancyMap& map, const DistanceFieldChecker& f
     const ob::PlannerTerminationCondition out_of_time =
         params.connect_time_budget_s > 0.0 ? ob::timedPlannerTerminationCondition(params.connect_time_budget_s)
                                            : ob::PlannerTerminationCondition([] { return false; });
-    RegionCoverage coverage = coverageOf(*planner, si, free_space, params.min_region_area_m2);
+    RegionCoverage coverage = coverageOf(*planner, free_space, params.min_region_area_m2);
     while (!coverage.connected() && planner->milestoneCount() < node_budget && !exhausted() && !out_of_time())
     {
       (*sampler_slot)->setNarrowFraction(params.narrow_fraction);
@@ -377,7 +389,7 @@ PrmResult buildPrmRoadmap(const OccupancyMap& map, const DistanceFieldChecker& f
           out_of_time,
           ob::PlannerTerminationCondition([&planner, chunk_end, exhausted]
                                           { return planner->milestoneCount() >= chunk_end || exhausted(); })));
-      coverage = coverageOf(*planner, si, free_space, params.min_region_area_m2);
+      coverage = coverageOf(*planner, free_space, params.min_region_area_m2);
     }
   }
   result.connecting_nodes = planner->milestoneCount() - first_phase_nodes;

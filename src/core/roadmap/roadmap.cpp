@@ -143,32 +143,44 @@ std::vector<int> Roadmap::neighbours(int id) const
   return result;
 }
 
-std::vector<std::size_t> Roadmap::componentLabels() const
+std::vector<std::size_t> componentLabels(std::size_t node_count,
+                                         const std::vector<std::pair<std::size_t, std::size_t>>& edges)
 {
-  std::vector<std::size_t> parent(nodes_.size());
+  std::vector<std::size_t> parent(node_count);
   std::iota(parent.begin(), parent.end(), 0);
-  for (const RoadmapEdge& edge : edges_)
+  for (const auto& [from, to] : edges)
   {
-    const std::size_t a = findRoot(parent, indexOf(edge.from));
-    const std::size_t b = findRoot(parent, indexOf(edge.to));
+    const std::size_t a = findRoot(parent, from);
+    const std::size_t b = findRoot(parent, to);
     if (a != b)
     {
       parent[a] = b;
     }
   }
-  std::vector<std::size_t> label(nodes_.size());
-  std::vector<std::size_t> label_of_root(nodes_.size(), nodes_.size());
+  std::vector<std::size_t> label(node_count);
+  std::vector<std::size_t> label_of_root(node_count, node_count);
   std::size_t next = 0;
-  for (std::size_t i = 0; i < nodes_.size(); ++i)
+  for (std::size_t i = 0; i < node_count; ++i)
   {
     const std::size_t root = findRoot(parent, i);
-    if (label_of_root[root] == nodes_.size())
+    if (label_of_root[root] == node_count)
     {
       label_of_root[root] = next++;
     }
     label[i] = label_of_root[root];
   }
   return label;
+}
+
+std::vector<std::size_t> Roadmap::componentLabels() const
+{
+  std::vector<std::pair<std::size_t, std::size_t>> index_edges;
+  index_edges.reserve(edges_.size());
+  for (const RoadmapEdge& edge : edges_)
+  {
+    index_edges.emplace_back(indexOf(edge.from), indexOf(edge.to));
+  }
+  return core::componentLabels(nodes_.size(), index_edges);
 }
 
 std::size_t Roadmap::componentCount() const

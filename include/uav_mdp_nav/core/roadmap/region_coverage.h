@@ -28,6 +28,9 @@ struct RegionCoverage
 /// Counts the roadmap components per free-space region; regions smaller than min_region_area_m2 are left out.
 /// States outside every region (only possible for a roadmap built on another field) are not counted.
 RegionCoverage regionCoverage(const Roadmap& roadmap, const FreeSpaceRegions& free_space, double min_region_area_m2);
+/// The same for states at `nodes` whose components are `component_of_node` (one label per node).
+RegionCoverage regionCoverage(const std::vector<RoadmapNode>& nodes, const std::vector<std::size_t>& component_of_node,
+                              const FreeSpaceRegions& free_space, double min_region_area_m2);
 
 }  // namespace core
 }  // namespace uav_mdp_nav

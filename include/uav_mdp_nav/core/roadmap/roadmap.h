@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace uav_mdp_nav
@@ -94,6 +95,11 @@ private:
   std::unordered_map<int, std::size_t> index_of_id_;
   std::vector<std::vector<std::size_t>> incident_;  // per node index, indices into edges_
 };
+
+/// Per node 0..node_count-1 its connected component under the undirected edges (pairs of node indices), numbered
+/// 0.. in order of each component's first node.
+std::vector<std::size_t> componentLabels(std::size_t node_count,
+                                         const std::vector<std::pair<std::size_t, std::size_t>>& edges);
 
 /// One finding of validateAgainstMap().
 struct RoadmapProblem
