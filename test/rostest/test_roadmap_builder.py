@@ -100,6 +100,17 @@ class RoadmapBuilderTest(unittest.TestCase):
             self.assertNotEqual(code, 0)
             self.assertIn("resolution", output)
 
+            # A 5 x 1-pixel image: the 0.25 m disc fits nowhere; refused before any sampling.
+            with open(os.path.join(tmp, "sliver.pgm"), "wb") as f:
+                f.write(b"P5\n5 1\n255\n" + bytes([254] * 5))
+            sliver = os.path.join(tmp, "sliver.yaml")
+            with open(sliver, "w") as f:
+                f.write("image: sliver.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\n"
+                        "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
+            code, output = run_node("roadmap_builder", ("map_file", sliver))
+            self.assertNotEqual(code, 0)
+            self.assertIn("sliver.yaml: no free space for the footprint", output)
+
 
 if __name__ == "__main__":
     rostest.rosrun("uav_mdp_nav", "roadmap_builder_test", RoadmapBuilderTest, sys.argv)
