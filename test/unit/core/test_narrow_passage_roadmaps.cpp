@@ -10,6 +10,7 @@
 #include <ompl/util/Console.h>
 
 #include "narrow_passage_maps.h"
+#include "roadmap_test_support.h"
 #include "uav_mdp_nav/core/map/footprint_collision.h"
 #include "uav_mdp_nav/core/map/free_space_regions.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
@@ -28,15 +29,7 @@ using uav_mdp_nav::core::OccupancyMap;
 using uav_mdp_nav::core::PrmParams;
 using uav_mdp_nav::core::Roadmap;
 
-class NarrowPassageTest : public ::testing::Test
-{
-protected:
-  static void SetUpTestSuite()
-  {
-    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-    uav_mdp_nav::core::seedOmplOnce(7);
-  }
-};
+using NarrowPassageTest = uav_mdp_nav::test::PrmTest;
 
 /// A 4 x 3 m map split at x = 2 m by a wall one cell thick with a gap of gap_cells cells (5 cm) from y = 1 m.
 OccupancyMap wallWithGap(int gap_cells)
@@ -139,30 +132,6 @@ TEST_F(NarrowPassageTest, TinyFreeSpaceEndsTheBuildInsteadOfSpinning)
   EXPECT_LT(result.roadmap.nodeCount(), 1000u);
 }
 
-bool sameRoadmap(const Roadmap& a, const Roadmap& b)
-{
-  if (a.nodeCount() != b.nodeCount() || a.edgeCount() != b.edgeCount())
-  {
-    return false;
-  }
-  for (std::size_t i = 0; i < a.nodeCount(); ++i)
-  {
-    if (std::memcmp(&a.nodes()[i].x, &b.nodes()[i].x, sizeof(double)) != 0 ||
-        std::memcmp(&a.nodes()[i].y, &b.nodes()[i].y, sizeof(double)) != 0)
-    {
-      return false;
-    }
-  }
-  for (std::size_t i = 0; i < a.edgeCount(); ++i)
-  {
-    if (a.edges()[i].from != b.edges()[i].from || a.edges()[i].to != b.edges()[i].to)
-    {
-      return false;
-    }
-  }
-  return true;
-}
-
 TEST_F(NarrowPassageTest, ConnectingGrowthIsSeededAndJoinsTheRooms)
 {
   // Few uniform states leave the rooms apart; the narrow-passage growth joins them, the same way for one seed.
@@ -184,7 +153,7 @@ TEST_F(NarrowPassageTest, ConnectingGrowthIsSeededAndJoinsTheRooms)
   EXPECT_TRUE(first.coverage.connected());
   EXPECT_GT(first.connecting_nodes, 0u);
   EXPECT_EQ(first.roadmap.componentCount(), 1u);
-  EXPECT_TRUE(sameRoadmap(first.roadmap, second.roadmap));
+  EXPECT_TRUE(uav_mdp_nav::test::sameRoadmap(first.roadmap, second.roadmap));
   // The uniform states come first and are those of the uniform-only build.
   for (std::size_t i = 0; i < uniform_only.roadmap.nodeCount(); ++i)
   {
@@ -192,7 +161,7 @@ TEST_F(NarrowPassageTest, ConnectingGrowthIsSeededAndJoinsTheRooms)
   }
   params.seed = 12;
   const auto other = uav_mdp_nav::core::buildPrmRoadmap(drawn.map, field, &fcl_checker, params);
-  EXPECT_FALSE(sameRoadmap(first.roadmap, other.roadmap));
+  EXPECT_FALSE(uav_mdp_nav::test::sameRoadmap(first.roadmap, other.roadmap));
 }
 
 TEST_F(NarrowPassageTest, SealedRoomsAreSeparateRegionsEachWithOneComponent)

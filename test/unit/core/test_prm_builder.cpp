@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <ompl/util/Console.h>
 
+#include "roadmap_test_support.h"
 #include "uav_mdp_nav/core/map/footprint_collision.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/roadmap/prm_builder.h"
@@ -18,43 +19,11 @@ using uav_mdp_nav::core::OccupancyMap;
 using uav_mdp_nav::core::PrmParams;
 using uav_mdp_nav::core::Roadmap;
 
-class PrmBuilderTest : public ::testing::Test
-{
-protected:
-  static void SetUpTestSuite()
-  {
-    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-    uav_mdp_nav::core::seedOmplOnce(42);  // once, before any OMPL object exists
-  }
-};
+using PrmBuilderTest = uav_mdp_nav::test::PrmTest;
 
 OccupancyMap loadMap(const std::string& name)
 {
   return OccupancyMap::loadFromYaml(std::string(UAV_SOURCE_DIR) + "/maps/" + name + ".yaml");
-}
-
-bool sameRoadmap(const Roadmap& a, const Roadmap& b)
-{
-  if (a.nodeCount() != b.nodeCount() || a.edgeCount() != b.edgeCount())
-  {
-    return false;
-  }
-  for (std::size_t i = 0; i < a.nodeCount(); ++i)
-  {
-    if (a.nodes()[i].id != b.nodes()[i].id || std::memcmp(&a.nodes()[i].x, &b.nodes()[i].x, sizeof(double)) != 0 ||
-        std::memcmp(&a.nodes()[i].y, &b.nodes()[i].y, sizeof(double)) != 0)
-    {
-      return false;
-    }
-  }
-  for (std::size_t i = 0; i < a.edgeCount(); ++i)
-  {
-    if (a.edges()[i].from != b.edges()[i].from || a.edges()[i].to != b.edges()[i].to)
-    {
-      return false;
-    }
-  }
-  return true;
 }
 
 /// Every node and edge free for FCL (exact swept disc), ids 0..N-1, lengths Euclidean.
@@ -101,14 +70,14 @@ TEST_F(PrmBuilderTest, SameSeedSameRoadmapOtherSeedDiffers)
   params.seed = 17;
   const auto first = uav_mdp_nav::core::buildPrmRoadmap(map, field, &fcl_checker, params);
   const auto second = uav_mdp_nav::core::buildPrmRoadmap(map, field, &fcl_checker, params);
-  EXPECT_TRUE(sameRoadmap(first.roadmap, second.roadmap));
+  EXPECT_TRUE(uav_mdp_nav::test::sameRoadmap(first.roadmap, second.roadmap));
   params.seed = 18;
   const auto other = uav_mdp_nav::core::buildPrmRoadmap(map, field, &fcl_checker, params);
-  EXPECT_FALSE(sameRoadmap(first.roadmap, other.roadmap));
+  EXPECT_FALSE(uav_mdp_nav::test::sameRoadmap(first.roadmap, other.roadmap));
   params.planner = PrmParams::Planner::PrmStar;
   const auto star_a = uav_mdp_nav::core::buildPrmRoadmap(map, field, &fcl_checker, params);
   const auto star_b = uav_mdp_nav::core::buildPrmRoadmap(map, field, &fcl_checker, params);
-  EXPECT_TRUE(sameRoadmap(star_a.roadmap, star_b.roadmap));
+  EXPECT_TRUE(uav_mdp_nav::test::sameRoadmap(star_a.roadmap, star_b.roadmap));
 }
 
 TEST_F(PrmBuilderTest, PrmStarAndRadiusStrategies)
