@@ -19,10 +19,12 @@
 #include "estimation_options.h"
 #include "progress_bar.h"
 #include "uav_mdp_nav/core/map/footprint_collision.h"
+#include "uav_mdp_nav/core/map/free_space_regions.h"
 #include "uav_mdp_nav/core/localization/marker_map.h"
 #include "uav_mdp_nav/core/planning/mdp_json.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/planning/planner.h"
+#include "uav_mdp_nav/core/roadmap/region_coverage.h"
 #include "uav_mdp_nav/core/estimation/roadmap_estimation.h"
 #include "uav_mdp_nav/core/estimation/roadmap_transitions_file.h"
 
@@ -204,6 +206,12 @@ int main(int argc, char** argv)
     const Roadmap roadmap = Roadmap::load(roadmap_path);
     requireRoadmapStates(roadmap, roadmap_path, start_id, goal_id);
     const DistanceFieldChecker checker(map, footprint_radius_m);
+    // Before the estimate, which can take minutes: a goal no roadmap path reaches is an error at once.
+    const std::string unreachable = reachabilityProblem(roadmap, FreeSpaceRegions(checker), start_id, goal_id);
+    if (!unreachable.empty())
+    {
+      throw PlanningError(roadmap_path + ": " + unreachable);
+    }
     const TransitionCache cache(cache_dir);
     ProgressBar progress("estimating", "hops and phase cells", "rollouts", params.samples,
                          params.adaptive ? "<= " : "");

@@ -54,5 +54,36 @@ RegionCoverage regionCoverage(const std::vector<RoadmapNode>& nodes, const std::
   return coverage;
 }
 
+std::string reachabilityProblem(const Roadmap& roadmap, const FreeSpaceRegions& free_space, int start_id, int goal_id)
+{
+  const RoadmapNode& start = roadmap.node(start_id);
+  const RoadmapNode& goal = roadmap.node(goal_id);
+  std::size_t start_index = 0, goal_index = 0;
+  for (std::size_t i = 0; i < roadmap.nodeCount(); ++i)
+  {
+    start_index = roadmap.nodes()[i].id == start_id ? i : start_index;
+    goal_index = roadmap.nodes()[i].id == goal_id ? i : goal_index;
+  }
+  const std::vector<std::size_t> label = roadmap.componentLabels();
+  const int start_region = free_space.regionAt(start.x, start.y);
+  const int goal_region = free_space.regionAt(goal.x, goal.y);
+  // The roadmap's edges are checked on their own: a component joining two regions (through a gap the field's
+  // grid closes) is a path.
+  if (label[start_index] == label[goal_index] || start_region < 0 || goal_region < 0)
+  {
+    return "";
+  }
+  const std::string states =
+      "goal state " + std::to_string(goal_id) + " is unreachable from start state " + std::to_string(start_id) + ": ";
+  if (start_region != goal_region)
+  {
+    return states + "the goal lies in the free-space region " + free_space.regions()[goal_region].boundingBoxText() +
+           ", the start in " + free_space.regions()[start_region].boundingBoxText() +
+           ", and no path for the footprint joins them (walls, or gaps narrower than the footprint)";
+  }
+  return states + "both lie in the free-space region " + free_space.regions()[start_region].boundingBoxText() +
+         " but in different components of the roadmap; rebuild it connected there (roadmap_tool --require-connected)";
+}
+
 }  // namespace core
 }  // namespace uav_mdp_nav

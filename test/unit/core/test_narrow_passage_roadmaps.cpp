@@ -180,6 +180,26 @@ TEST_F(NarrowPassageTest, SealedRoomsAreSeparateRegionsEachWithOneComponent)
   EXPECT_EQ(result.connecting_nodes, 0u);
 }
 
+TEST_F(NarrowPassageTest, GoalInAnotherRegionOrComponentIsNamedBeforeAnyEstimate)
+{
+  const OccupancyMap sealed = wallWithGap(0);
+  const FreeSpaceRegions regions(DistanceFieldChecker{sealed});
+  Roadmap roadmap;
+  roadmap.addNode(0, 1.0, 1.0);
+  roadmap.addNode(1, 1.0, 2.0);
+  roadmap.addNode(2, 3.0, 1.0);
+  roadmap.addNode(3, 1.5, 1.5);
+  roadmap.addEdge(0, 1);
+  EXPECT_EQ(uav_mdp_nav::core::reachabilityProblem(roadmap, regions, 0, 1), "");
+  const std::string across = uav_mdp_nav::core::reachabilityProblem(roadmap, regions, 0, 2);
+  EXPECT_NE(across.find("goal state 2 is unreachable from start state 0"), std::string::npos) << across;
+  EXPECT_NE(across.find("the goal lies in the free-space region [2.3"), std::string::npos) << across;
+  EXPECT_NE(across.find("the start in [0.2"), std::string::npos) << across;
+  const std::string apart = uav_mdp_nav::core::reachabilityProblem(roadmap, regions, 0, 3);
+  EXPECT_NE(apart.find("different components of the roadmap"), std::string::npos) << apart;
+  EXPECT_THROW(uav_mdp_nav::core::reachabilityProblem(roadmap, regions, 0, 9), uav_mdp_nav::core::RoadmapError);
+}
+
 /// A* (least nominal time, time = length) over the roadmap's edges from `from` to `to`.
 bool planExists(const Roadmap& roadmap, int from, int to)
 {

@@ -123,6 +123,27 @@ TEST(PlanTool, BadRequestsNameTheProblem)
   EXPECT_GT(report["predicted_success_probability"].get<double>(), 0.0);
 }
 
+// A goal no roadmap path reaches is named before the estimate (which would take minutes on a large roadmap).
+TEST(PlanTool, AGoalInAnotherRoadmapComponentIsRefusedBeforeEstimating)
+{
+  const std::string maps = std::string(UAV_SOURCE_DIR) + "/maps/";
+  const std::string dir = uav_mdp_nav::test::freshTestDirectory("apart");
+  {
+    std::ofstream roadmap(dir + "/apart.yaml");
+    roadmap << "frame_id: map\nnodes:\n  - {id: 0, x: 0.0, y: 0.0}\n  - {id: 1, x: 1.0, y: 4.0}\n"
+            << "  - {id: 2, x: 0.5, y: 0.0}\nedges:\n  - {from: 0, to: 2, length_m: 0.5}\n";
+  }
+  const ToolRun run = uav_mdp_nav::test::runTool("plan", "--map " + maps + "paper_room.yaml --roadmap " + dir +
+                                                             "/apart.yaml --start 0 --goal 1 --no-cache --markers " +
+                                                             maps + "paper_room_markers.yaml --samples 100000");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("apart.yaml: goal state 1 is unreachable from start state 0: both lie in the free-space "
+                         "region"),
+            std::string::npos)
+      << run.err;
+  EXPECT_NE(run.err.find("different components of the roadmap"), std::string::npos) << run.err;
+}
+
 TEST(PlanTool, EkfBeliefModelWithTheMarkerMap)
 {
   const std::string maps = std::string(UAV_SOURCE_DIR) + "/maps/";

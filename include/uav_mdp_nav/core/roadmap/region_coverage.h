@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "uav_mdp_nav/core/map/free_space_regions.h"
@@ -31,6 +32,12 @@ RegionCoverage regionCoverage(const Roadmap& roadmap, const FreeSpaceRegions& fr
 /// The same for states at `nodes` whose components are `component_of_node` (one label per node).
 RegionCoverage regionCoverage(const std::vector<RoadmapNode>& nodes, const std::vector<std::size_t>& component_of_node,
                               const FreeSpaceRegions& free_space, double min_region_area_m2);
+
+/// Why no plan can join two roadmap states, found without estimating anything: empty when both lie in one roadmap
+/// component; otherwise a message naming the states and the free-space regions (different regions: no path for the
+/// footprint exists at all; one region: the roadmap is not connected there). States outside every region give an
+/// empty answer here (the roadmap's collision check reports them). @throws RoadmapError on an unknown id.
+std::string reachabilityProblem(const Roadmap& roadmap, const FreeSpaceRegions& free_space, int start_id, int goal_id);
 
 }  // namespace core
 }  // namespace uav_mdp_nav
