@@ -372,7 +372,7 @@ PrmResult buildPrmRoadmap(const OccupancyMap& map, const DistanceFieldChecker& f
 
   PrmResult result;
   const std::size_t first_phase_nodes = planner->milestoneCount();
-  if (params.connect_regions && !exhausted())
+  if (params.connect_regions && *sampler_slot && !exhausted())
   {
     const std::size_t node_budget = first_phase_nodes + params.connect_extra_nodes;
     const ob::PlannerTerminationCondition out_of_time =
