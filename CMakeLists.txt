@@ -60,6 +60,7 @@ set(UAV_CORE_SOURCES
   src/core/common/statistics.cpp
   # map
   src/core/map/footprint_collision.cpp
+  src/core/map/free_space_regions.cpp
   src/core/map/line_of_sight.cpp
   src/core/map/occupancy_map.cpp
   # motion
@@ -89,6 +90,8 @@ set(UAV_CORE_SOURCES
   src/core/roadmap/goal_snap.cpp
   src/core/roadmap/hop.cpp
   src/core/roadmap/prm_builder.cpp
+  src/core/roadmap/region_coverage.cpp
+  src/core/roadmap/seeded_samplers.cpp
   src/core/roadmap/roadmap.cpp
   # mission
   src/core/mission/localization_hold.cpp
@@ -237,6 +240,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_footprint_collision test/unit/core/test_footprint_collision.cpp)
   uav_add_unit_test(test_roadmap test/unit/core/test_roadmap.cpp)
   uav_add_unit_test(test_prm_builder test/unit/core/test_prm_builder.cpp)
+  uav_add_unit_test(test_narrow_passage_roadmaps test/unit/core/test_narrow_passage_roadmaps.cpp)
   uav_add_unit_test(test_observation_model test/unit/core/test_observation_model.cpp)
   uav_add_unit_test(test_marker_map test/unit/core/test_marker_map.cpp)
   uav_add_unit_test(test_marker_placement test/unit/core/test_marker_placement.cpp)
