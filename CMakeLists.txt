@@ -13,6 +13,7 @@ set(UAV_WARNINGS -Wall -Wextra)
 set(ROS_COMPONENTS
   roscpp std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs actionlib_msgs move_base_msgs
   rosgraph_msgs actionlib tf2 tf2_ros tf2_geometry_msgs cv_bridge image_transport rosbag)
+list(APPEND ROS_COMPONENTS diagnostic_msgs diagnostic_updater)  # every node's /diagnostics
 find_package(catkin REQUIRED COMPONENTS message_generation ${ROS_COMPONENTS})
 
 find_package(Eigen3 REQUIRED)
@@ -148,6 +149,7 @@ add_library(uav_mdp_nav_ros
   src/ros/mission_goal_inbox.cpp
   src/ros/mission_goal_resolution.cpp
   src/ros/mission_reporter.cpp
+  src/ros/node_diagnostics.cpp
 )
 target_include_directories(uav_mdp_nav_ros PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(uav_mdp_nav_ros PUBLIC uav_mdp_nav_core ${catkin_LIBRARIES})
@@ -312,6 +314,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/mission_interfaces.test)
   add_rostest(test/rostest/mission_faults.test)
   add_rostest(test/rostest/sim_faults.test)
+  add_rostest(test/rostest/mission_diagnostics.test)
 endif()
 
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})

@@ -33,6 +33,9 @@
   <depend>cv_bridge</depend>
   <depend>image_transport</depend>
   <depend>rosbag</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>diagnostic_updater</depend>
+  <exec_depend>diagnostic_aggregator</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>roslaunch</exec_depend>

@@ -7,6 +7,9 @@
 marker_map_file: ""
 # Camera height above the floor (m): markers without a z in the map hang at this height.
 camera_height_m: 1.0
+# /diagnostics: the rate of camera/image_raw is WARN below this (Hz, > 0; the simulator renders 10-30 Hz, the Bebop
+# streams 30 Hz) and ERROR with no image for 5 s of the node's time (sim time in simulation).
+min_camera_rate_hz: 5.0
 # Markers estimated farther than this are dropped (m, > 0): the range error grows with range squared beyond it
 # (docs/localization_notes.md).
 max_range_m: 4.0

@@ -43,3 +43,8 @@ max_odom_gap_s: 1.0
 # so start the driver with publish_odom_tf false.
 odom_frame: odom
 base_frame: base_link
+# /diagnostics (once a second): cmd_vel below min_cmd_vel_rate_hz (Hz, > 0; the controller sends 20 Hz) and the
+# driver's bebop/odom below min_bebop_odom_rate_hz (Hz, > 0; about 5 Hz) are WARN, none for 5 s ERROR; bebop/cmd_vel
+# below half command_rate_hz is WARN.
+min_cmd_vel_rate_hz: 5.0
+min_bebop_odom_rate_hz: 2.0

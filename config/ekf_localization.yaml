@@ -71,3 +71,13 @@ base_frame: base_link
 publish_odom_tf: true
 # Publish tf map -> odom at publish_rate_hz (needs odom messages).
 publish_map_odom_tf: true
+
+# /diagnostics (once a second of the node's time). The prediction input (odom, or cmd_vel with prediction_source
+# cmd_vel) is WARN below min_prediction_rate_hz (Hz, > 0; the simulator's odom is 4 Hz, the Bebop's 5 Hz) and ERROR
+# with none for 5 s; the belief is WARN below half publish_rate_hz. The belief's position std (sqrt of the larger
+# eigenvalue of its x-y covariance) is WARN above position_std_warn_m, ERROR above position_std_error_m (m, > 0,
+# warn <= error; 0.5 m: the executive's max_position_std_m, where it holds the drone); its message says when no marker
+# correction came for max_prediction_only_s.
+min_prediction_rate_hz: 2.0
+position_std_warn_m: 0.3
+position_std_error_m: 0.5

@@ -40,6 +40,13 @@ reinit_heading_std_rad: 0.1
 
 # A pose goal is taken to the nearest roadmap state within goal_snap_radius_m (m, > 0), else INVALID_GOAL.
 goal_snap_radius_m: 1.0
+# A pose goal flies to that state and SUCCEEDS only when the belief at arrival is within xy_goal_tolerance_m (m, > 0)
+# of the requested position and within yaw_goal_tolerance_rad (rad, > 0) of its yaw (a zero quaternion: no yaw to
+# check); otherwise the drone stays at the state and the goal ends OUTSIDE_GOAL_TOLERANCE (actionlib ABORTED). The
+# result's message says both distances either way, e.g. "arrived at state 6 (0.41 m from the requested pose); the
+# belief is 0.43 m, 0.01 rad from it (xy_goal_tolerance 0.20 m, ...)". move_base's xy/yaw_goal_tolerance.
+xy_goal_tolerance_m: 0.2
+yaw_goal_tolerance_rad: 0.1
 # At the goal, a settle window of this length (s, >= 0) opens at the first ARRIVED; SUCCESS when ARRIVED holds at its
 # end: a marker correction just after arrival moves the belief and is flown out within the window, and a hover that
 # drifts in and out of the controller's tolerance does not restart it (a window ending without ARRIVED reopens).
@@ -58,6 +65,9 @@ min_success_probability: 0.0
 collision_topic: ground_truth/collision
 # Frame of beliefs, goals and targets.
 map_frame: map
+# /diagnostics (once a second of the node's time): belief below this rate (Hz, > 0; the EKF publishes 20 Hz) is WARN,
+# none for 5 s ERROR; the mission's phase is OK but HOLDING and ABORTED, which are WARN.
+min_belief_rate_hz: 5.0
 
 # The policy follower (core PolicyFollower inside the MissionSupervisor, docs/mission_supervisor.md; these
 # supervision keys and their values are the core defaults, the evaluate tool flies the same). The belief must be

@@ -11,6 +11,9 @@ pose_type: odometry
 pose_timeout_s: 0.5
 # Frame that poses and targets must be in (an empty frame_id is taken to mean this one).
 world_frame: map
+# /diagnostics (once a second of the node's time): the pose input below this rate (Hz, > 0; the EKF's belief is
+# 20 Hz, ground truth 50 Hz) is WARN, none for 5 s ERROR; cmd_vel below half control_rate_hz is WARN; STOPPED is WARN.
+min_pose_rate_hz: 5.0
 
 # DFL gains, eq. 19 (1/s^2, 1/s). Equal, critically damped (kd^2 = 4 kp); the paper's kp = 0.3, kd = 0.4 break the
 # paper's own gain conditions, see docs/errata.md E12.

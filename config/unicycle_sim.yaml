@@ -54,9 +54,13 @@ marker_map_file: ""
 # With a map the simulator also publishes ground_truth/collision (std_msgs/Bool, latched): true once the disc of
 # footprint_radius_m (m, > 0) touches an occupied, unknown or out-of-map cell (FCL, exact); the drone then crashes:
 # it stops dead and ignores cmd_vel. Needs no camera. Fault injection for tests: publish std_msgs/Float64 on
-# sim/camera_blackout = seconds from now during which no marker is seen (grey frames / empty observations).
+# sim/camera_blackout = seconds from now during which no marker is seen (grey frames / empty observations), or on
+# sim/camera_stop = seconds from now during which no frame is published at all (a dead camera).
 map_file: ""
 footprint_radius_m: 0.25
+# /diagnostics (once a second of sim time): cmd_vel below this rate (Hz, > 0; the controller sends 20 Hz) is WARN,
+# none for 5 s ERROR; odom and the camera below half their rates are WARN, none for 5 s ERROR.
+min_cmd_vel_rate_hz: 5.0
 # Frame rate in sim time (Hz, > 0). Frames are rendered on their own thread; one still pending when the next is due
 # is dropped (and counted in the loop report), the integration loop never waits for it.
 camera_rate_hz: 30.0

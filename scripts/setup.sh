@@ -14,6 +14,7 @@ packages=(
   libtf2-ros-dev libtf2-geometry-msgs-dev
   libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libsensor-msgs-dev libvisualization-msgs-dev
   libactionlib-msgs-dev libmove-base-msgs-dev libros-rosgraph-msgs-dev
+  libdiagnostic-updater-dev libdiagnostic-aggregator-dev libdiagnostic-aggregator-tools python3-diagnostic-msgs
   python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-sensor-msgs python3-visualization-msgs
   python3-actionlib-msgs python3-move-base-msgs python3-rosgraph-msgs
   python3-rostest librostest-dev rosbash python3-roslaunch python3-actionlib python3-tf2-ros

@@ -20,6 +20,7 @@
   <arg name="ideal_observations" default="false" doc="true: no detector (the simulator publishes observations)"/>
   <arg name="prediction_source" default="odom" doc="the EKF's prediction: odom | cmd_vel"/>
   <arg name="collision_topic" default="ground_truth/collision" doc="'' on a real drone"/>
+  <arg name="diagnostics_aggregator" default="true" doc="group every node's /diagnostics on /diagnostics_agg"/>
 
   <node unless="$(arg ideal_observations)" pkg="uav_mdp_nav" type="aruco_detector" name="aruco_detector"
         output="screen">
@@ -74,5 +75,10 @@
     <param name="default_algorithm" value="$(arg algorithm)"/>
     <param name="map_file" value="$(arg map_file)"/>
     <param name="collision_topic" value="$(arg collision_topic)"/>
+  </node>
+
+  <node if="$(arg diagnostics_aggregator)" pkg="diagnostic_aggregator" type="aggregator_node"
+        name="diagnostic_aggregator">
+    <rosparam command="load" file="$(find uav_mdp_nav)/config/diagnostics_aggregator.yaml"/>
   </node>
 </launch>

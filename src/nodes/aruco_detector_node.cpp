@@ -4,7 +4,8 @@
 // Subscribes: camera/image_raw (sensor_msgs/Image: mono8, or bgr8/rgb8 converted to grey), camera/camera_info
 //             (sensor_msgs/CameraInfo: the intrinsics K, the distortion D and the image size; images wait for the
 //             first one)
-// Publishes:  markers/observations (uav_mdp_nav/MarkerObservationArray, stamped with the image's stamp and frame)
+// Publishes:  markers/observations (uav_mdp_nav/MarkerObservationArray, stamped with the image's stamp and frame),
+//             /diagnostics (the camera's rate, the camera_info)
 // Ids the marker map does not know are reported once each and dropped; images that cannot be used (encoding, size,
 // empty) are reported (throttled) and skipped. Parameters: see config/aruco_detector.yaml.
 #include <algorithm>
@@ -25,6 +26,7 @@
 #include "uav_mdp_nav/core/localization/localization_flight.h"
 #include "uav_mdp_nav/ros/aruco_detector_node_params.h"
 #include "uav_mdp_nav/ros/log_throttle.h"
+#include "uav_mdp_nav/ros/node_diagnostics.h"
 #include "uav_mdp_nav/ros/observation_conversions.h"
 #include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/node_main.h"
@@ -116,9 +118,24 @@ class ArucoDetectorNode
 {
 public:
   ArucoDetectorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : nh_(nh), image_transport_(nh), markers_(loadMarkerMapParam(pnh, "marker_map_file", true))
+    : nh_(nh), image_transport_(nh), diagnostics_(nh, pnh), markers_(loadMarkerMapParam(pnh, "marker_map_file", true))
   {
     settings_ = loadValidFields<ArucoDetectorNodeParams>(pnh);
+    camera_rate_ = &diagnostics_.addRate("camera/image_raw", settings_.min_camera_rate_hz);
+    diagnostics_.add("camera_info",
+                     [this](DiagnosticStatus& status)
+                     {
+                       if (detector_)
+                       {
+                         status.summary(DiagnosticStatus::OK, "intrinsics received");
+                       }
+                       else
+                       {
+                         status.summary(DiagnosticStatus::WARN, rejected_camera_info_.empty()
+                                                                    ? "no camera_info yet: images are skipped"
+                                                                    : "camera_info rejected: " + rejected_camera_info_);
+                       }
+                     });
     // Validated now with a default camera, so a bad value stops the node at start, not at the first camera_info.
     PinholeCamera placeholder;
     placeholder.height_m = settings_.camera_height_m;
@@ -213,6 +230,7 @@ private:
   void onImage(const sensor_msgs::Image::ConstPtr& msg)
   {
     const auto start = std::chrono::steady_clock::now();
+    camera_rate_->tick();
     if (!detector_)
     {
       // Repeated (throttled), not once: a camera_info that never becomes valid must stay visible in the log.
@@ -276,6 +294,8 @@ private:
   ros::Subscriber info_sub_;
   ros::Publisher observations_pub_;
   ros::WallTimer stats_timer_;
+  NodeDiagnostics diagnostics_;
+  StreamRate* camera_rate_ = nullptr;
 
   const MarkerMap markers_;  // before detector_, which keeps a reference to it
   ArucoDetectorParams params_;

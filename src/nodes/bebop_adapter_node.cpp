@@ -6,7 +6,8 @@
 // Publishes:  bebop/cmd_vel (geometry_msgs/Twist, normalized to [-1, 1], at command_rate_hz: the driver zeroes a
 //             command older than its own cmd_vel_timeout, 0.2 s), odom (nav_msgs/Odometry: planar pose,
 //             twist.linear.x = V, twist.angular.z = w, as ekf_localization consumes), bebop/takeoff and bebop/land
-//             (std_msgs/Empty: auto_takeoff at start, land_on_shutdown on Ctrl-C)
+//             (std_msgs/Empty: auto_takeoff at start, land_on_shutdown on Ctrl-C), /diagnostics (the rates of
+//             cmd_vel, bebop/odom and bebop/cmd_vel)
 // Without a fresh valid cmd_vel (none yet, older than cmd_vel_timeout_s, or NaN/inf) it keeps sending the zero
 // command: the Bebop hovers in place on its own. Parameters: see config/bebop_adapter.yaml.
 #include <atomic>
@@ -24,6 +25,7 @@
 #include "uav_mdp_nav/ros/bebop_adapter_params.h"
 #include "uav_mdp_nav/ros/conversions.h"
 #include "uav_mdp_nav/ros/log_throttle.h"
+#include "uav_mdp_nav/ros/node_diagnostics.h"
 #include "uav_mdp_nav/ros/node_main.h"
 #include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/param_loading.h"
@@ -72,9 +74,12 @@ class BebopAdapterNode
 {
 public:
   BebopAdapterNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : nh_(nh), scaling_(loadScalingParams(pnh)), odometry_(loadOdometryParams(pnh))
+    : nh_(nh), diagnostics_(nh, pnh), scaling_(loadScalingParams(pnh)), odometry_(loadOdometryParams(pnh))
   {
     settings_ = loadValidFields<BebopAdapterParams>(pnh);
+    cmd_vel_rate_ = &diagnostics_.addRate("cmd_vel", settings_.min_cmd_vel_rate_hz);
+    bebop_odom_rate_ = &diagnostics_.addRate("bebop/odom", settings_.min_bebop_odom_rate_hz);
+    bebop_cmd_rate_ = &diagnostics_.addRate("bebop/cmd_vel", 0.5 * settings_.command_rate_hz);
 
     bebop_cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("bebop/cmd_vel", 1);
     takeoff_pub_ = nh_.advertise<std_msgs::Empty>("bebop/takeoff", 1);
@@ -104,6 +109,7 @@ public:
 private:
   void onCommand(const geometry_msgs::Twist::ConstPtr& msg)
   {
+    cmd_vel_rate_->tick();
     last_command_time_ = ros::WallTime::now();
     has_command_ = true;
     ++stats_.commands;
@@ -133,6 +139,7 @@ private:
 
   void onBebopOdometry(const nav_msgs::Odometry::ConstPtr& msg)
   {
+    bebop_odom_rate_->tick();
     ++stats_.odom_in;
     std::string problem = firstNonFiniteField(msg->pose.pose);
     if (!problem.empty())
@@ -206,6 +213,7 @@ private:
     }
     timed_out_ = has_command_ && !fresh;
     bebop_cmd_pub_.publish(toTwist(command));
+    bebop_cmd_rate_->tick();
   }
 
   void tryTakeoff()
@@ -257,6 +265,8 @@ private:
   ros::Publisher bebop_cmd_pub_, takeoff_pub_, land_pub_, odom_pub_;
   ros::Subscriber cmd_sub_, bebop_odom_sub_;
   ros::WallTimer command_timer_, stats_timer_;
+  NodeDiagnostics diagnostics_;
+  StreamRate *cmd_vel_rate_ = nullptr, *bebop_odom_rate_ = nullptr, *bebop_cmd_rate_ = nullptr;
 
   const BebopCommandScaling scaling_;
   BebopOdometryAdapter odometry_;

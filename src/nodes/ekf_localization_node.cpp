@@ -7,11 +7,13 @@
 //             "2D Pose Estimate")
 // Publishes:  belief (geometry_msgs/PoseWithCovarianceStamped in map_frame at publish_rate_hz), tf map_frame ->
 //             odom_frame (REP-105: belief o (odom -> base_link)^-1), and tf odom_frame -> base_frame from the odom
-//             message when publish_odom_tf
+//             message when publish_odom_tf, /diagnostics (the prediction input's and the belief's rates, the
+//             belief's position std and marker corrections)
 // Inputs with NaN/inf are rejected (throttled error naming the field); the belief goes on predicting. Parameters:
 // see config/ekf_localization.yaml.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <set>
 
@@ -25,9 +27,11 @@
 #include "uav_mdp_nav/MarkerObservationArray.h"
 #include "uav_mdp_nav/core/common/pose2d.h"
 #include "uav_mdp_nav/core/localization/timed_ekf.h"
+#include "uav_mdp_nav/core/mission/localization_hold.h"
 #include "uav_mdp_nav/core/motion/unicycle_model.h"
 #include "uav_mdp_nav/ros/conversions.h"
 #include "uav_mdp_nav/ros/ekf_localization_params.h"
+#include "uav_mdp_nav/ros/node_diagnostics.h"
 #include "uav_mdp_nav/ros/log_throttle.h"
 #include "uav_mdp_nav/ros/observation_conversions.h"
 #include "uav_mdp_nav/ros/node_main.h"
@@ -66,9 +70,15 @@ class EkfLocalizationNode
 {
 public:
   EkfLocalizationNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : nh_(nh), markers_(loadMarkerMapParam(pnh, "marker_map_file", true)), filter_(loadTimedEkfParams(pnh))
+    : nh_(nh),
+      diagnostics_(nh, pnh),
+      markers_(loadMarkerMapParam(pnh, "marker_map_file", true)),
+      filter_(loadTimedEkfParams(pnh))
   {
     settings_ = loadValidFields<EkfNodeParams>(pnh);
+    prediction_rate_ = &diagnostics_.addRate(settings_.prediction_source, settings_.min_prediction_rate_hz);
+    belief_rate_ = &diagnostics_.addRate("belief", 0.5 * settings_.publish_rate_hz);
+    diagnostics_.add("belief", [this](DiagnosticStatus& status) { reportBelief(status); });
     Pose2D initial{settings_.initial_x, settings_.initial_y, settings_.initial_theta};
     loadStartStateParam(pnh, &initial);
     const Eigen::Vector3d sigma(settings_.initial_sigma_x_m, settings_.initial_sigma_y_m,
@@ -114,6 +124,10 @@ private:
       UAV_ERROR_THROTTLE(1.0, "ekf_localization: rejected odom: pose.pose.orientation: %s", quaternion_problem.c_str());
       return;
     }
+    if (settings_.prediction_source == "odom")
+    {
+      prediction_rate_->tick();
+    }
     const double stamp_s = msg->header.stamp.toSec();
     odom_pose_ = fromMsg(msg->pose.pose);
     odom_velocity_ = fromMsg(msg->twist.twist);
@@ -138,6 +152,7 @@ private:
       UAV_ERROR_THROTTLE(1.0, "ekf_localization: rejected cmd_vel with non-finite %s", bad.c_str());
       return;
     }
+    prediction_rate_->tick();
     // A Twist has no stamp: the command is in effect from its receipt on.
     reportInputProblem("cmd_vel", filter_.addVelocityCommand(ros::Time::now().toSec(), fromMsg(*msg)));
   }
@@ -267,6 +282,32 @@ private:
     msg.pose.pose = toMsg(belief.pose());
     msg.pose.covariance = planarCovarianceToMsg(belief.covariance());
     belief_pub_.publish(msg);
+    belief_rate_->tick();
+    position_std_m_ = beliefPositionStd(belief.covariance());
+  }
+
+  void reportBelief(DiagnosticStatus& status) const
+  {
+    char text[160];
+    std::snprintf(text, sizeof(text), "position std %.3f m", position_std_m_);
+    if (!(position_std_m_ <= settings_.position_std_error_m))
+    {
+      status.summary(DiagnosticStatus::ERROR, std::string(text) + " above position_std_error_m");
+    }
+    else if (position_std_m_ > settings_.position_std_warn_m)
+    {
+      status.summary(DiagnosticStatus::WARN, std::string(text) + " above position_std_warn_m");
+    }
+    else if (warned_prediction_only_)  // OK: a drone may fly a while with no marker in view (the std says how bad)
+    {
+      status.summary(DiagnosticStatus::OK, std::string(text) + ", no marker correction for max_prediction_only_s");
+    }
+    else
+    {
+      status.summary(DiagnosticStatus::OK, text);
+    }
+    status.add("position std (m)", position_std_m_);
+    status.add("last marker correction (s)", filter_.lastCorrectionTime().value_or(-1.0));
   }
 
   void warnWithoutCorrections(double now_s)
@@ -296,6 +337,9 @@ private:
   ros::Subscriber odom_sub_, cmd_sub_, observations_sub_, initial_pose_sub_;
   ros::Timer timer_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
+  NodeDiagnostics diagnostics_;
+  StreamRate *prediction_rate_ = nullptr, *belief_rate_ = nullptr;
+  double position_std_m_ = 0.0;  // of the last belief published
 
   const MarkerMap markers_;
   TimedEkf filter_;

@@ -6,6 +6,7 @@
 // Publishes (latched): policy (uav_mdp_nav/Policy), plan/path (nav_msgs/Path),
 //                      plan/markers (visualization_msgs/MarkerArray: hops red -> green by p, the path)
 // Service: plan (uav_mdp_nav/Plan)
+// Diagnostics: /diagnostics (the estimate: WARN until it is ready; the last plan request and its answer)
 // Parameters: config/mdp_planner.yaml. The map comes from the file `map_file` (the one roadmap_builder loads),
 // not from /map: the cache key hashes the file, and the distance field is built from the map's own cells.
 #include <atomic>
@@ -30,6 +31,7 @@
 #include "uav_mdp_nav/core/planning/planner.h"
 #include "uav_mdp_nav/core/estimation/roadmap_estimation.h"
 #include "uav_mdp_nav/ros/map_conversions.h"
+#include "uav_mdp_nav/ros/node_diagnostics.h"
 #include "uav_mdp_nav/ros/node_main.h"
 #include "uav_mdp_nav/ros/param_loading.h"
 #include "uav_mdp_nav/ros/plan_conversions.h"
@@ -45,8 +47,9 @@ public:
   /// The flown nodes' files, loaded whole (launch/include/navigation.launch): their other keys are not ours.
   static std::vector<std::string> borrowedParamNamespaces() { return {"controller", "ekf", "detector"}; }
 
-  MdpPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+  MdpPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : diagnostics_(nh, pnh)
   {
+    diagnostics_.add("estimate", [this](DiagnosticStatus& status) { reportEstimate(status); });
     const PlannerNodeParams settings = loadPlannerNodeParams(pnh);
     const std::string& map_file = settings.map_file;
     footprint_radius_m_ = settings.footprint_radius_m;
@@ -213,7 +216,36 @@ private:
     ready_ = Estimated{planner, roadmap.frameId()};
   }
 
+  /// The estimate's state (WARN until ready) and the last plan request's answer.
+  void reportEstimate(DiagnosticStatus& status)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (ready_.planner && !estimating_ && !pending_)
+    {
+      status.summary(DiagnosticStatus::OK, "transition estimate ready");
+    }
+    else
+    {
+      const std::size_t total = hops_total_.load();
+      char text[96];
+      std::snprintf(text, sizeof(text), "transition estimate not ready (%zu of %zu hops)", hops_done_.load(), total);
+      status.summary(DiagnosticStatus::WARN, total > 0 ? text : "waiting for the roadmap");
+    }
+    status.add("last plan (s)", last_plan_s_);
+    status.add("last plan answer", last_plan_answer_);
+  }
+
   bool onPlan(uav_mdp_nav::Plan::Request& request, uav_mdp_nav::Plan::Response& response)
+  {
+    answerPlan(request, response);
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_plan_s_ = ros::Time::now().toSec();
+    last_plan_answer_ = std::to_string(request.start_state) + " -> " + std::to_string(request.goal_state) + ": " +
+                        (response.success ? "ok" : response.message);
+    return true;
+  }
+
+  void answerPlan(const uav_mdp_nav::Plan::Request& request, uav_mdp_nav::Plan::Response& response)
   {
     setFailure(PlannerStatus::NotReady, "", &response);
     Estimated ready;
@@ -226,7 +258,7 @@ private:
         char text[96];
         std::snprintf(text, sizeof(text), "transition estimate not ready (%.0f%% done)", percent);
         setFailure(PlannerStatus::NotReady, text, &response);
-        return true;
+        return;
       }
       ready = ready_;
     }
@@ -235,7 +267,7 @@ private:
     {
       setFailure(PlannerStatus::BadAlgorithm,
                  "algorithm: unknown '" + request.algorithm + "' (astar, mdp_r1 or mdp_r2)", &response);
-      return true;
+      return;
     }
     for (const auto& [id, field, status] :
          {std::tuple<int, const char*, PlannerStatus>{request.start_state, "start_state", PlannerStatus::BadStart},
@@ -245,7 +277,7 @@ private:
       {
         setFailure(status, std::string(field) + ": " + std::to_string(id) + " is not a state of the roadmap",
                    &response);
-        return true;
+        return;
       }
     }
     if (request.use_start_heading && std::isinf(request.start_heading_rad))
@@ -253,7 +285,7 @@ private:
       setFailure(PlannerStatus::BadStart,
                  "start heading must be finite (or NaN: unknown), got " + std::to_string(request.start_heading_rad),
                  &response);
-      return true;
+      return;
     }
     try
     {
@@ -264,7 +296,7 @@ private:
       {
         setFailure(PlannerStatus::NotWorthFlying, result.message, &response);
         response.value = result.value_at_start;
-        return true;
+        return;
       }
       toResponse(result, &response);
       const ros::Time stamp = ros::Time::now();
@@ -281,7 +313,6 @@ private:
     {
       setFailure(PlannerStatus::Unreachable, e.what(), &response);
     }
-    return true;
   }
 
   double footprint_radius_m_ = 0.0;  // 0: the roadmap message's
@@ -300,9 +331,13 @@ private:
   std::atomic<std::size_t> hops_done_{0}, hops_total_{0};
   std::thread worker_;
 
+  double last_plan_s_ = -1.0;  // guarded by mutex_; -1: none yet
+  std::string last_plan_answer_ = "none";
+
   ros::Publisher policy_pub_, path_pub_, markers_pub_;
   ros::Subscriber roadmap_sub_;
   ros::ServiceServer plan_server_;
+  NodeDiagnostics diagnostics_;
 };
 }  // namespace uav_mdp_nav
 

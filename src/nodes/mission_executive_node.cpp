@@ -1,12 +1,16 @@
 // mission_executive: flies the planner's policy through the switching controller; every flight decision is the core
 // MissionSupervisor's (docs/mission_supervisor.md), called through ros/executive_supervision.h. ROS I/O only.
 // Action servers: navigate (uav_mdp_nav/NavigateToState), move_base (move_base_msgs/MoveBase: a pose goal, taken
-//                 to the nearest state; the outcome in the actionlib state and its text)
-// Subscribes: move_base_simple/goal (geometry_msgs/PoseStamped, rviz "2D Nav Goal"), roadmap (uav_mdp_nav/Roadmap),
+//                 to the nearest state, SUCCEEDED within xy/yaw_goal_tolerance; the outcome in the actionlib state
+//                 and its text)
+// Subscribes: move_base_simple/goal (geometry_msgs/PoseStamped, rviz "2D Nav Goal": relayed to move_base/goal),
+//             roadmap (uav_mdp_nav/Roadmap),
 //             belief (geometry_msgs/PoseWithCovarianceStamped), controller/status (uav_mdp_nav/ControllerStatus),
 //             collision_topic (std_msgs/Bool; ground_truth/collision in simulation, nothing on a real drone)
-// Publishes:  controller/target (geometry_msgs/PoseStamped), controller/stop (std_msgs/Empty),
-//             mission/status (uav_mdp_nav/MissionStatus at status_rate_hz), initialpose (after a localization gap)
+// Publishes:  controller/target (geometry_msgs/PoseStamped), controller/stop (std_msgs/Empty), move_base/goal (the
+// relay),
+//             mission/status (uav_mdp_nav/MissionStatus at status_rate_hz), initialpose (after a localization gap),
+//             /diagnostics (the belief's rate, the mission phase)
 // Calls:      plan (uav_mdp_nav/Plan)
 // One mission at a time: a newer goal on any input preempts the running one (its result says PREEMPTED).
 // Goal inputs: ros/mission_goal_inbox.h, ros/mission_goal_resolution.h; status: ros/mission_reporter.h.
@@ -34,6 +38,7 @@
 #include "uav_mdp_nav/ros/mission_goal_inbox.h"
 #include "uav_mdp_nav/ros/mission_goal_resolution.h"
 #include "uav_mdp_nav/ros/mission_reporter.h"
+#include "uav_mdp_nav/ros/node_diagnostics.h"
 #include "uav_mdp_nav/ros/param_loading.h"
 #include "uav_mdp_nav/ros/plan_client.h"
 
@@ -61,14 +66,22 @@ public:
       supervision_(params_.supervisor, params_.map_frame),
       goals_(nh, [this] { stopDrone("cancel / preempt request"); }),
       reporter_(nh, params_.map_frame, params_.status_rate_hz),
-      map_(loadGoalCheckMap(pnh, params_.map_file))
+      map_(loadGoalCheckMap(pnh, params_.map_file)),
+      diagnostics_(nh, pnh),
+      belief_rate_(diagnostics_.addRate("belief", params_.min_belief_rate_hz))
   {
+    diagnostics_.add("mission", [this](DiagnosticStatus& status) { reportMission(status); });
     target_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("controller/target", 10);
     stop_pub_ = nh_.advertise<std_msgs::Empty>("controller/stop", 10);
     initial_pose_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("initialpose", 1);
     roadmap_sub_ = nh_.subscribe("roadmap", 1, &MissionExecutiveNode::onRoadmap, this);
-    belief_sub_ = nh_.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
-        "belief", 10, [this](const auto& msg) { supervision_.onBelief(*msg, ros::Time::now().toSec()); });
+    belief_sub_ =
+        nh_.subscribe<geometry_msgs::PoseWithCovarianceStamped>("belief", 10,
+                                                                [this](const auto& msg)
+                                                                {
+                                                                  belief_rate_.tick();
+                                                                  supervision_.onBelief(*msg, ros::Time::now().toSec());
+                                                                });
     controller_sub_ = nh_.subscribe<uav_mdp_nav::ControllerStatus>(
         "controller/status", 10,
         [this](const auto& msg) { supervision_.onControllerStatus(*msg, ros::Time::now().toSec()); });
@@ -322,6 +335,10 @@ private:
       result->final_state = step.end == MissionEnd::Succeeded ? goal.goal_state : out.current_state;
       result->flight_time_s = (now - flight_start).toSec();
       result->reattachments = static_cast<std::uint32_t>(supervision_.reattachments());
+      if (step.end == MissionEnd::Succeeded && m.pose_goal)
+      {
+        return poseGoalEnding(m, goal);
+      }
       if (step.end != MissionEnd::None)
       {
         return {outcomeOf(step.end), step.end == MissionEnd::Succeeded ? "" : step.reason};
@@ -352,12 +369,35 @@ private:
     }
   }
 
+  /// The mission's phase: OK but HOLDING (localization lost) and ABORTED (the last mission failed), WARN.
+  void reportMission(DiagnosticStatus& status)
+  {
+    const uav_mdp_nav::MissionStatus mission = reporter_.current();
+    const bool warn =
+        mission.phase == uav_mdp_nav::MissionStatus::HOLDING || mission.phase == uav_mdp_nav::MissionStatus::ABORTED;
+    status.summary(warn ? DiagnosticStatus::WARN : DiagnosticStatus::OK,
+                   mission.phase_name + (mission.message.empty() ? "" : ": " + mission.message));
+    status.add("goal state", mission.goal_state);
+    status.add("current state", mission.current_state);
+  }
+
+  /// A pose goal at its state: SUCCESS only within the goal tolerances of the requested pose; the message says how
+  /// far either way.
+  Ending poseGoalEnding(const Mission& m, const ResolvedGoal& goal)
+  {
+    const PoseGoalArrival arrival =
+        poseGoalArrival(m, goal, supervision_.belief(), params_.xy_goal_tolerance_m, params_.yaw_goal_tolerance_rad);
+    return {arrival.within_tolerance ? Outcome::SUCCESS : Outcome::OUTSIDE_GOAL_TOLERANCE, arrival.text};
+  }
+
   ros::NodeHandle nh_;
   ExecutiveParams params_;
   ExecutiveSupervision supervision_;
   MissionGoalInbox goals_;
   MissionReporter reporter_;
   std::unique_ptr<OccupancyMap> map_;
+  NodeDiagnostics diagnostics_;
+  StreamRate& belief_rate_;
   ros::Publisher target_pub_, stop_pub_, initial_pose_pub_;
   ros::Subscriber roadmap_sub_, belief_sub_, controller_sub_, collision_sub_;
   ros::ServiceClient plan_client_;

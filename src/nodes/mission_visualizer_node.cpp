@@ -6,7 +6,7 @@
 //             roadmap (uav_mdp_nav/Roadmap), policy (uav_mdp_nav/Policy)
 // Publishes:  visualization/trajectory/ground_truth, visualization/trajectory/belief (nav_msgs/Path, growing,
 //             restarted when time jumps back), visualization/aruco_markers (MarkerArray, latched),
-//             visualization/policy (MarkerArray, latched)
+//             visualization/policy (MarkerArray, latched), /diagnostics (what it has drawn)
 // Parameters: config/mission_visualizer.yaml.
 #include <memory>
 #include <set>
@@ -26,6 +26,7 @@
 #include "uav_mdp_nav/ros/log_throttle.h"
 #include "uav_mdp_nav/ros/map_conversions.h"
 #include "uav_mdp_nav/ros/mission_visualizer_params.h"
+#include "uav_mdp_nav/ros/node_diagnostics.h"
 #include "uav_mdp_nav/ros/node_main.h"
 #include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/param_loading.h"
@@ -95,8 +96,16 @@ private:
 class MissionVisualizerNode
 {
 public:
-  MissionVisualizerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+  MissionVisualizerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : diagnostics_(nh, pnh)
   {
+    diagnostics_.add("drawing",
+                     [this](DiagnosticStatus& status)
+                     {
+                       status.summary(DiagnosticStatus::OK, std::string(roadmap_ ? "roadmap" : "no roadmap") + ", " +
+                                                                (policy_ ? "policy" : "no policy") + " received");
+                       status.add("ground-truth poses", ground_truth_count_);
+                       status.add("belief poses", belief_count_);
+                     });
     const TrajectoryDecimatorParams params = loadValidFields<TrajectoryDecimatorParams>(pnh);
     settings_ = loadValidFields<MissionVisualizerParams>(pnh);
     const double publish_period_s = settings_.publish_period_s;
@@ -123,6 +132,7 @@ public:
 private:
   void onGroundTruth(const nav_msgs::Odometry::ConstPtr& msg)
   {
+    ++ground_truth_count_;
     if (ground_truth_->add(msg->header, msg->pose.pose))
     {
       scheduleRepublish();
@@ -131,6 +141,7 @@ private:
 
   void onBelief(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg)
   {
+    ++belief_count_;
     if (belief_->add(msg->header, msg->pose.pose))
     {
       scheduleRepublish();
@@ -213,6 +224,8 @@ private:
   ros::Publisher aruco_pub_, policy_pub_;
   ros::Subscriber ground_truth_sub_, belief_sub_, roadmap_sub_, policy_sub_;
   ros::WallTimer republish_timer_;
+  int ground_truth_count_ = 0, belief_count_ = 0;
+  NodeDiagnostics diagnostics_;
 };
 
 }  // namespace uav_mdp_nav

@@ -2,10 +2,12 @@
 // footprint (FCL), and publishes both. Thin node around core OccupancyMap, FclCollisionChecker, buildPrmRoadmap.
 //
 // Publishes (latched): map (nav_msgs/OccupancyGrid), roadmap (uav_mdp_nav/Roadmap),
-//                      roadmap/markers (visualization_msgs/MarkerArray)
+//                      roadmap/markers (visualization_msgs/MarkerArray); /diagnostics (the roadmap published)
 // Parameters: see config/roadmap_builder.yaml. A missing or malformed map or roadmap, or a roadmap whose states
 // or edges collide, stops the node at start with an error naming the file, field or state ids.
 #include <chrono>
+#include <memory>
+#include <string>
 
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
@@ -16,6 +18,7 @@
 #include "uav_mdp_nav/core/roadmap/prm_builder.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
 #include "uav_mdp_nav/ros/map_conversions.h"
+#include "uav_mdp_nav/ros/node_diagnostics.h"
 #include "uav_mdp_nav/ros/node_main.h"
 #include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/param_loading.h"
@@ -74,6 +77,13 @@ public:
     roadmap_msg.header.stamp = stamp;
     roadmap_pub_.publish(roadmap_msg);
     markers_pub_.publish(roadmapMarkers(roadmap));
+    diagnostics_ = std::make_unique<NodeDiagnostics>(nh, pnh);
+    const std::string summary = std::to_string(roadmap.nodeCount()) + " states, " +
+                                std::to_string(roadmap.edgeCount()) + " edges, " + std::to_string(components) +
+                                " component" + (components == 1 ? "" : "s");
+    diagnostics_->add(
+        "roadmap", [summary, connected = components == 1](DiagnosticStatus& status)
+        { status.summary(connected ? DiagnosticStatus::OK : DiagnosticStatus::WARN, "published: " + summary); });
   }
 
 private:
@@ -124,6 +134,7 @@ private:
   }
 
   ros::Publisher map_pub_, roadmap_pub_, markers_pub_;
+  std::unique_ptr<NodeDiagnostics> diagnostics_;  // once the roadmap is out: a node that fails to build it exits
 };
 }  // namespace uav_mdp_nav
 

@@ -4,7 +4,8 @@
 // Subscribes: pose_topic (nav_msgs/Odometry or geometry_msgs/PoseWithCovarianceStamped, parameter pose_type),
 //             controller/target (geometry_msgs/PoseStamped, in world_frame),
 //             controller/stop (std_msgs/Empty: drop the target and hold still, IDLE, until the next target)
-// Publishes:  cmd_vel (geometry_msgs/Twist at control_rate_hz), controller/status (uav_mdp_nav/ControllerStatus)
+// Publishes:  cmd_vel (geometry_msgs/Twist at control_rate_hz), controller/status (uav_mdp_nav/ControllerStatus),
+//             /diagnostics (the pose's and cmd_vel's rates, the mode: WARN while STOPPED)
 // It publishes zero velocity and says why (status.reason, log) whenever the pose is missing, stale or invalid, or
 // the target was rejected. Parameters: see config/switching_controller.yaml.
 #include <limits>
@@ -21,6 +22,7 @@
 #include "uav_mdp_nav/ControllerStatus.h"
 #include "uav_mdp_nav/core/motion/switching_controller.h"
 #include "uav_mdp_nav/ros/conversions.h"
+#include "uav_mdp_nav/ros/node_diagnostics.h"
 #include "uav_mdp_nav/ros/node_main.h"
 #include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/param_loading.h"
@@ -34,7 +36,7 @@ class SwitchingControllerNode
 {
 public:
   SwitchingControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : nh_(nh), cmd_pub_(nh.advertise<geometry_msgs::Twist>("cmd_vel", 10))
+    : nh_(nh), cmd_pub_(nh.advertise<geometry_msgs::Twist>("cmd_vel", 10)), diagnostics_(nh, pnh)
   {
     status_pub_ = nh_.advertise<uav_mdp_nav::ControllerStatus>("controller/status", 10);
     try
@@ -56,6 +58,9 @@ public:
     {
       pose_sub_ = nh_.subscribe(settings_.pose_topic, 10, &SwitchingControllerNode::onPoseWithCovariance, this);
     }
+    pose_rate_ = &diagnostics_.addRate(settings_.pose_topic, settings_.min_pose_rate_hz);
+    cmd_vel_rate_ = &diagnostics_.addRate("cmd_vel", 0.5 * settings_.control_rate_hz);
+    diagnostics_.add("control", [this](DiagnosticStatus& status) { reportMode(status); });
     target_sub_ = nh_.subscribe("controller/target", 10, &SwitchingControllerNode::onTarget, this);
     stop_sub_ = nh_.subscribe("controller/stop", 10, &SwitchingControllerNode::onStop, this);
     timer_ = nh_.createTimer(ros::Duration(1.0 / settings_.control_rate_hz), &SwitchingControllerNode::onTimer, this);
@@ -83,6 +88,7 @@ private:
 
   void onPose(const std_msgs::Header& header, const geometry_msgs::Pose& pose)
   {
+    pose_rate_->tick();
     std::lock_guard<std::mutex> lock(mutex_);
     std::string problem = firstNonFiniteField(pose);
     if (!problem.empty())
@@ -234,13 +240,25 @@ private:
                            ? "STOPPED"
                            : toString(static_cast<ControlMode>(status.mode));
     cmd_pub_.publish(status.command);
+    cmd_vel_rate_->tick();
     status_pub_.publish(status);
+    last_status_ = status;
+  }
+
+  void reportMode(DiagnosticStatus& status)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const bool stopped = last_status_.mode == uav_mdp_nav::ControllerStatus::STOPPED;
+    status.summary(stopped ? DiagnosticStatus::WARN : DiagnosticStatus::OK,
+                   last_status_.mode_name + (last_status_.reason.empty() ? "" : ": " + last_status_.reason));
   }
 
   ros::NodeHandle nh_;
   ros::Publisher cmd_pub_, status_pub_;
   ros::Subscriber pose_sub_, target_sub_, stop_sub_;
   ros::Timer timer_;
+  NodeDiagnostics diagnostics_;
+  StreamRate *pose_rate_ = nullptr, *cmd_vel_rate_ = nullptr;
 
   std::mutex mutex_;  // callbacks and the timer may run on different spinner threads
   std::optional<SwitchingController> controller_;
@@ -249,6 +267,7 @@ private:
   bool has_pose_ = false;
   std::string pose_problem_, target_problem_, last_reason_, stop_reason_;
   ControlMode last_mode_ = ControlMode::Idle;
+  uav_mdp_nav::ControllerStatus last_status_;  // for /diagnostics
 
   SwitchingControllerNodeParams settings_;
 };

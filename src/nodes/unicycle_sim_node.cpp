@@ -11,13 +11,16 @@
 //             hide them), or with publish_ideal_observations markers/observations (uav_mdp_nav/MarkerObservationArray)
 //             sampled from eq. 5-6; all stamped with the sim time of the pose they show, frame camera_frame.
 // The camera (SimCamera, sim_camera.h) renders on its own thread, so the 100 Hz loop never waits for it.
-// Fault injection: sim/camera_blackout (std_msgs/Float64, seconds from now during which no marker is seen).
+// Fault injection: sim/camera_blackout (std_msgs/Float64, seconds from now during which no marker is seen),
+// sim/camera_stop (std_msgs/Float64, seconds from now during which no camera frame is published at all).
+// /diagnostics: the rates of cmd_vel (received), odom and the camera (published).
 // start_state + roadmap_file put the drone at a roadmap state (initial_theta stays).
 // Parameters: see config/unicycle_sim.yaml.
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include <nav_msgs/Odometry.h>
@@ -34,6 +37,7 @@
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/motion/unicycle_simulator.h"
 #include "uav_mdp_nav/ros/conversions.h"
+#include "uav_mdp_nav/ros/node_diagnostics.h"
 #include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/param_loading.h"
 #include "uav_mdp_nav/ros/sim_camera.h"
@@ -46,9 +50,12 @@ using namespace core;  // this file glues the core to ROS
 class UnicycleSimNode
 {
 public:
-  UnicycleSimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), simulator_(loadSimulatorParams(pnh))
+  UnicycleSimNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh), diagnostics_(nh, pnh), simulator_(loadSimulatorParams(pnh))
   {
     settings_ = loadValidFields<SimNodeParams>(pnh);
+    cmd_vel_rate_ = &diagnostics_.addRate("cmd_vel", settings_.min_cmd_vel_rate_hz);
+    odom_rate_ = &diagnostics_.addRate("odom", 0.5 * settings_.odom_rate_hz);
     nh_.param("/use_sim_time", use_sim_time_, false);
     if (!use_sim_time_ && settings_.real_time_factor != 1.0)
     {
@@ -118,11 +125,17 @@ public:
       {
         next_frame_s += 1.0 / camera_->rateHz();
         Pose2D pose;
+        bool stopped = false;
         {
           std::lock_guard<std::mutex> lock(mutex_);
           pose = simulator_.pose();
+          stopped = time_s < camera_stopped_until_s_;
         }
-        camera_->requestFrame(pose, stamp);
+        if (!stopped)
+        {
+          camera_->requestFrame(pose, stamp);
+          camera_rate_->tick();
+        }
       }
       report.update(time_s, settings_.real_time_factor, settings_.report_period_s, *this);
       rate.sleep();
@@ -216,25 +229,44 @@ private:
       return;
     }
     camera_ = std::make_unique<SimCamera>(nh_, camera, markers, line_of_sight);
+    camera_rate_ = &diagnostics_.addRate("camera", 0.5 * camera_->rateHz());
     blackout_sub_ = nh_.subscribe("sim/camera_blackout", 10, &UnicycleSimNode::onBlackout, this);
+    camera_stop_sub_ = nh_.subscribe("sim/camera_stop", 10, &UnicycleSimNode::onCameraStop, this);
+  }
+
+  /// A fault's end (sim time): now + msg->data seconds, or nothing (logged) when the duration is not finite and >= 0.
+  std::optional<double> faultEnd(const std_msgs::Float64& msg, const char* topic)
+  {
+    if (!(std::isfinite(msg.data) && msg.data >= 0.0))
+    {
+      ROS_ERROR("unicycle_sim: rejected %s %f: must be finite and >= 0 s", topic, msg.data);
+      return std::nullopt;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    return now_s_ + msg.data;
   }
 
   /// Fault injection: no marker is seen for the next msg->data seconds of sim time.
   void onBlackout(const std_msgs::Float64::ConstPtr& msg)
   {
-    if (!(std::isfinite(msg->data) && msg->data >= 0.0))
+    if (const std::optional<double> until_s = faultEnd(*msg, "sim/camera_blackout"))
     {
-      ROS_ERROR("unicycle_sim: rejected sim/camera_blackout %f: must be finite and >= 0 s", msg->data);
-      return;
+      camera_->setBlackoutUntil(*until_s);
+      ROS_WARN("unicycle_sim: camera blackout for %.1f s (until sim time %.2f s): no marker is seen", msg->data,
+               *until_s);
     }
-    double now_s = 0.0;
+  }
+
+  /// Fault injection: no camera frame at all for the next msg->data seconds of sim time (a dead camera driver).
+  void onCameraStop(const std_msgs::Float64::ConstPtr& msg)
+  {
+    if (const std::optional<double> until_s = faultEnd(*msg, "sim/camera_stop"))
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      now_s = now_s_;
+      camera_stopped_until_s_ = *until_s;
+      ROS_WARN("unicycle_sim: camera stopped for %.1f s (until sim time %.2f s): no frame is published", msg->data,
+               *until_s);
     }
-    camera_->setBlackoutUntil(now_s + msg->data);
-    ROS_WARN("unicycle_sim: camera blackout for %.1f s (until sim time %.2f s): no marker is seen", msg->data,
-             now_s + msg->data);
   }
 
   /// Once the footprint touches an occupied cell the drone has crashed: it stops dead and ignores commands.
@@ -275,6 +307,7 @@ private:
 
   void onCommand(const geometry_msgs::Twist::ConstPtr& msg)
   {
+    cmd_vel_rate_->tick();
     std::lock_guard<std::mutex> lock(mutex_);
     const std::string bad_field = firstNonFiniteField(*msg);
     if (!bad_field.empty())
@@ -345,14 +378,17 @@ private:
     msg.pose.pose = toMsg(dead_reckoned_);
     msg.twist.twist = toMsg(reading.velocity);
     odom_pub_.publish(msg);
+    odom_rate_->tick();
   }
 
   ros::NodeHandle nh_;
   ros::Publisher ground_truth_pub_, odom_pub_, clock_pub_;
   ros::Subscriber cmd_sub_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
+  NodeDiagnostics diagnostics_;
+  StreamRate *cmd_vel_rate_ = nullptr, *odom_rate_ = nullptr, *camera_rate_ = nullptr;
 
-  std::mutex mutex_;  // guards simulator_ and now_s_ between the loop and the cmd_vel callback
+  std::mutex mutex_;  // guards simulator_, now_s_ and camera_stopped_until_s_ between the loop and the callbacks
   UnicycleSimulator simulator_;
   double now_s_ = 0.0;
   Pose2D dead_reckoned_;
@@ -368,7 +404,8 @@ private:
   bool crashed_ = false;  // guarded by mutex_ (written by the loop, read by the cmd_vel callback)
   // The camera (only with marker_map_file).
   std::unique_ptr<SimCamera> camera_;
-  ros::Subscriber blackout_sub_;
+  ros::Subscriber blackout_sub_, camera_stop_sub_;
+  double camera_stopped_until_s_ = -1.0;  // sim time
 };
 }  // namespace uav_mdp_nav
 

@@ -3,8 +3,9 @@
 // (The full mission executive replaces it once the planner exists.)
 //
 // Subscribes: controller/status (uav_mdp_nav/ControllerStatus), ground_truth/odom (nav_msgs/Odometry)
-// Publishes:  controller/target (geometry_msgs/PoseStamped)
+// Publishes:  controller/target (geometry_msgs/PoseStamped), /diagnostics (the waypoint flown, WARN after a timeout)
 // Parameters: waypoints ([[x, y, theta], ...]), settle_time_s, waypoint_timeout_s, world_frame, summary_file
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "uav_mdp_nav/ControllerStatus.h"
 #include "uav_mdp_nav/core/motion/switching_controller.h"
 #include "uav_mdp_nav/ros/conversions.h"
+#include "uav_mdp_nav/ros/node_diagnostics.h"
 #include "uav_mdp_nav/ros/node_main.h"
 #include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/waypoint_follower_params.h"
@@ -67,8 +69,19 @@ std::vector<Pose2D> loadWaypoints(const ros::NodeHandle& pnh)
 class WaypointFollowerNode
 {
 public:
-  WaypointFollowerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), waypoints_(loadWaypoints(pnh))
+  WaypointFollowerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh), waypoints_(loadWaypoints(pnh)), diagnostics_(nh, pnh)
   {
+    diagnostics_.add(
+        "waypoints",
+        [this](DiagnosticStatus& status)
+        {
+          const std::size_t timed_out =
+              std::count_if(outcomes_.begin(), outcomes_.end(), [](const Outcome& o) { return !o.arrived; });
+          status.summary(timed_out > 0 ? DiagnosticStatus::WARN : DiagnosticStatus::OK,
+                         "waypoint " + std::to_string(std::min(current_ + 1, waypoints_.size())) + "/" +
+                             std::to_string(waypoints_.size()) + ", " + std::to_string(timed_out) + " timed out");
+        });
     settings_ = loadValidFields<WaypointFollowerParams>(pnh);
     target_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("controller/target", 1, true);
     status_sub_ = nh_.subscribe("controller/status", 10, &WaypointFollowerNode::onStatus, this);
@@ -200,6 +213,7 @@ private:
   ros::Time sent_time_, arrived_since_;
   std::vector<Outcome> outcomes_;
   WaypointFollowerParams settings_;
+  NodeDiagnostics diagnostics_;
 };
 }  // namespace uav_mdp_nav
 

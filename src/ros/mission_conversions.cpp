@@ -37,6 +37,8 @@ const char* outcomeName(std::uint32_t outcome)
       return "MISSED_HOPS";
     case uav_mdp_nav::NavigateToStateResult::OFF_ROADMAP:
       return "OFF_ROADMAP";
+    case uav_mdp_nav::NavigateToStateResult::OUTSIDE_GOAL_TOLERANCE:
+      return "OUTSIDE_GOAL_TOLERANCE";
     case uav_mdp_nav::NavigateToStateResult::LOST_LOCALIZATION:
       return "LOST_LOCALIZATION";
     case uav_mdp_nav::NavigateToStateResult::SHUTDOWN:

@@ -35,6 +35,7 @@ void setResult(Server& server, const MissionEnding& ending, const Result& result
 MissionGoalInbox::MissionGoalInbox(ros::NodeHandle nh, std::function<void()> on_cancel)
   : navigate_server_(nh, "navigate", false), move_base_server_(nh, "move_base", false)
 {
+  move_base_goal_pub_ = nh.advertise<move_base_msgs::MoveBaseActionGoal>("move_base/goal", 1);
   simple_goal_sub_ = nh.subscribe("move_base_simple/goal", 1, &MissionGoalInbox::onSimpleGoal, this);
   navigate_server_.registerPreemptCallback(on_cancel);
   move_base_server_.registerPreemptCallback(std::move(on_cancel));
@@ -44,9 +45,13 @@ MissionGoalInbox::MissionGoalInbox(ros::NodeHandle nh, std::function<void()> on_
 
 void MissionGoalInbox::onSimpleGoal(const geometry_msgs::PoseStamped::ConstPtr& msg)
 {
-  std::lock_guard<std::mutex> lock(mutex_);
-  topic_goal_ = *msg;
-  ROS_INFO("mission_executive: goal on move_base_simple/goal (%.2f, %.2f)", msg->pose.position.x, msg->pose.position.y);
+  // As move_base relays it: an empty goal id and stamp, which the action server fills in.
+  move_base_msgs::MoveBaseActionGoal action_goal;
+  action_goal.header.stamp = ros::Time::now();
+  action_goal.goal.target_pose = *msg;
+  move_base_goal_pub_.publish(action_goal);
+  ROS_INFO("mission_executive: goal on move_base_simple/goal (%.2f, %.2f), relayed to move_base", msg->pose.position.x,
+           msg->pose.position.y);
 }
 
 std::optional<MissionRequest> MissionGoalInbox::next()
@@ -74,15 +79,6 @@ std::optional<MissionRequest> MissionGoalInbox::next()
     ROS_INFO("mission_executive: move_base goal (%.2f, %.2f)", m.pose.pose.position.x, m.pose.pose.position.y);
     return m;
   }
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (topic_goal_)
-  {
-    m.source = MissionRequest::Source::Topic;
-    m.pose_goal = true;
-    m.pose = *topic_goal_;
-    topic_goal_.reset();
-    return m;
-  }
   return std::nullopt;
 }
 
@@ -90,11 +86,6 @@ std::optional<MissionEnding> MissionGoalInbox::interruption(const MissionRequest
 {
   const bool navigate_new = navigate_server_.isNewGoalAvailable();
   const bool move_base_new = move_base_server_.isNewGoalAvailable();
-  bool topic_new = false;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    topic_new = topic_goal_.has_value();
-  }
   using Source = MissionRequest::Source;
   if (running.source == Source::Navigate && navigate_server_.isPreemptRequested() && !navigate_new)
   {
@@ -104,12 +95,10 @@ std::optional<MissionEnding> MissionGoalInbox::interruption(const MissionRequest
   {
     return MissionEnding{Outcome::CANCELED, "cancelled by the move_base client"};
   }
-  if (navigate_new || move_base_new || topic_new)
+  if (navigate_new || move_base_new)
   {
     return MissionEnding{Outcome::PREEMPTED,
-                         std::string("preempted by a new goal on ") + (navigate_new    ? "navigate"
-                                                                       : move_base_new ? "move_base"
-                                                                                       : "move_base_simple/goal")};
+                         std::string("preempted by a new goal on ") + (navigate_new ? "navigate" : "move_base")};
   }
   return std::nullopt;
 }

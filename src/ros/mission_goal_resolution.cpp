@@ -1,10 +1,12 @@
 #include "uav_mdp_nav/ros/mission_goal_resolution.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include <ros/console.h>
 
+#include "uav_mdp_nav/core/common/angles.h"
 #include "uav_mdp_nav/core/roadmap/goal_snap.h"
 #include "uav_mdp_nav/ros/conversions.h"
 #include "uav_mdp_nav/ros/param_loading.h"
@@ -84,6 +86,38 @@ ResolvedGoal resolveMissionGoal(const MissionRequest& request, const core::Roadm
   ROS_INFO("mission_executive: goal pose (%.2f, %.2f) taken to state %d (%.2f m away)", pose.position.x,
            pose.position.y, snap.state, snap.distance_m);
   return goal;
+}
+
+PoseGoalArrival poseGoalArrival(const MissionRequest& request, const ResolvedGoal& goal, const core::Pose2D& belief,
+                                double xy_goal_tolerance_m, double yaw_goal_tolerance_rad)
+{
+  const geometry_msgs::Point& requested = request.pose.pose.position;
+  PoseGoalArrival arrival;
+  arrival.snap_distance_m = goal.snap_distance_m;
+  arrival.xy_error_m = std::hypot(belief.x - requested.x, belief.y - requested.y);
+  // A pose goal's goal_heading_rad is its requested yaw (NaN for a zero quaternion).
+  arrival.yaw_error_rad = std::isnan(goal.goal_heading_rad)
+                              ? std::numeric_limits<double>::quiet_NaN()
+                              : std::abs(core::wrapAngle(belief.theta - goal.goal_heading_rad));
+  const bool xy_ok = arrival.xy_error_m <= xy_goal_tolerance_m;
+  const bool yaw_ok = std::isnan(arrival.yaw_error_rad) || arrival.yaw_error_rad <= yaw_goal_tolerance_rad;
+  arrival.within_tolerance = xy_ok && yaw_ok;
+  char yaw_text[48] = "no yaw requested";
+  if (!std::isnan(arrival.yaw_error_rad))
+  {
+    std::snprintf(yaw_text, sizeof(yaw_text), "%.2f rad", arrival.yaw_error_rad);
+  }
+  char text[320];
+  std::snprintf(text, sizeof(text),
+                "arrived at state %d (%.2f m from the requested pose); the belief is %.2f m, %s from it "
+                "(xy_goal_tolerance %.2f m, yaw_goal_tolerance %.2f rad)%s",
+                goal.goal_state, arrival.snap_distance_m, arrival.xy_error_m, yaw_text, xy_goal_tolerance_m,
+                yaw_goal_tolerance_rad,
+                arrival.within_tolerance ? ""
+                : xy_ok                  ? ": outside the yaw tolerance"
+                                         : ": outside the xy tolerance");
+  arrival.text = text;
+  return arrival;
 }
 
 }  // namespace uav_mdp_nav

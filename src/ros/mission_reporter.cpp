@@ -155,4 +155,10 @@ std::string MissionReporter::finished(const MissionEnding& ending, const Navigat
   return text;
 }
 
+uav_mdp_nav::MissionStatus MissionReporter::current()
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  return status_;
+}
+
 }  // namespace uav_mdp_nav

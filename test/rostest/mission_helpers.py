@@ -27,6 +27,8 @@ class MissionObserver:
         self.truth_stamp = None  # sim time of self.truth
         self.truth_log = []  # (wall time, x, y, theta)
         self.cmd_log = []  # (wall time, v, w)
+        self.cmd_sim_log = []  # (sim time of receipt, v, w): Twist has no stamp
+        self.truth_sim_log = []  # (stamp, x, y, commanded v, commanded w): the simulator's twist is the command flown
         self.phases = []  # phase names in order of change
         self.status = None
         self.roadmap = None
@@ -46,6 +48,8 @@ class MissionObserver:
             self.truth = (p.position.x, p.position.y, yaw_of(p.orientation))
             self.truth_stamp = msg.header.stamp.to_sec()
             self.truth_log.append((time.time(),) + self.truth)
+            self.truth_sim_log.append((self.truth_stamp, p.position.x, p.position.y, msg.twist.twist.linear.x,
+                                       msg.twist.twist.angular.z))
 
     def on_belief(self, msg):
         p = msg.pose.pose
@@ -60,6 +64,7 @@ class MissionObserver:
     def on_cmd(self, msg):
         with self.lock:
             self.cmd_log.append((time.time(), msg.linear.x, msg.angular.z))
+            self.cmd_sim_log.append((rospy.get_rostime().to_sec(), msg.linear.x, msg.angular.z))
 
     def on_status(self, msg):
         with self.lock:
@@ -130,6 +135,12 @@ class MissionObserver:
         with self.lock:
             log = [p for p in self.truth_log if p[0] >= wall_start]
         return max((math.hypot(p[1] - log[0][1], p[2] - log[0][2]) for p in log), default=0.0)
+
+    def sim_logs_since(self, sim_start):
+        """cmd_vel and ground truth entries at or after a sim time."""
+        with self.lock:
+            return ([c for c in self.cmd_sim_log if c[0] >= sim_start],
+                    [t for t in self.truth_sim_log if t[0] >= sim_start])
 
     def commands_since(self, wall_start):
         with self.lock:

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """rostest: the executive's three inputs fly the drone to the goal (rviz's move_base_simple/goal, the navigate
 action with feedback, move_base_msgs/MoveBase), and a cancel stops the drone at once (zero cmd_vel, ground truth
-still, outcome CANCELED)."""
+still, outcome CANCELED): also a move_base_simple/goal, relayed into the move_base action server, cancelled on
+move_base/cancel."""
 import math
 import sys
 import time
@@ -9,7 +10,7 @@ import unittest
 
 import rospy
 import rostest
-from actionlib_msgs.msg import GoalStatus
+from actionlib_msgs.msg import GoalID, GoalStatus, GoalStatusArray
 
 from mission_helpers import MissionObserver, outcome_name
 from rostest_helpers import wait_for
@@ -19,6 +20,7 @@ REACHED_M = 0.2  # ideal observations: the belief is within a few cm; this bound
 # truth) is mission_sim.test's. The heading bound is looser because state 2 facing south has no marker in view: its
 # final turn is dead-reckoned, and a belief at the goal heading can be a tenth of a radian off by ground truth.
 HEADING_RAD = 0.2
+STOP_WITHIN_S = 0.5  # sim time from a cancel on move_base/cancel to zero cmd_vel and a drone at rest (issue 16)
 
 
 class MissionInterfacesTest(unittest.TestCase):
@@ -36,6 +38,7 @@ class MissionInterfacesTest(unittest.TestCase):
         self.assertTrue(o.wait_phase(("PLANNING", "TURNING", "HOPPING"), 60.0), o.phases)
         self.assertTrue(o.wait_phase(("SUCCEEDED", "ABORTED", "CANCELED"), 300.0), o.phases)
         self.assertEqual(o.status.phase_name, "SUCCEEDED", o.status.message)
+        self.assertIn("arrived at state 6 (0.14 m from the requested pose)", o.status.message)
         self.assertEqual(o.status.goal_state, 6)
         distance, heading_error = o.error_to(6, 0.0)
         self.assertLess(distance, REACHED_M, o.describe())
@@ -92,6 +95,58 @@ class MissionInterfacesTest(unittest.TestCase):
         self.assertGreater(len(commands), 10)
         self.assertTrue(all(v == 0.0 and w == 0.0 for _, v, w in commands), commands[:5])
         self.assertLess(o.moved_since(since), 0.1)  # hover noise only: flying would be 1.2 m
+        self.assertEqual(o.status.phase_name, "CANCELED")
+
+    def test_5_cancel_of_a_move_base_simple_goal_stops_the_drone(self):
+        o = self.observer
+        statuses = []
+        status_sub = rospy.Subscriber("/move_base/status", GoalStatusArray, statuses.append, queue_size=50)
+        cancel_pub = rospy.Publisher("/move_base/cancel", GoalID, queue_size=1)
+        x, y = o.roadmap[24]
+        o.send_simple_goal(x, y, 0.0)
+
+        def active_goal():
+            for array in statuses[-3:]:
+                for s in array.status_list:
+                    if s.status == GoalStatus.ACTIVE:
+                        return s.goal_id
+            return None
+
+        self.assertTrue(wait_for(lambda: active_goal() is not None, 60.0), "no ACTIVE goal on /move_base/status")
+        self.assertTrue(o.wait_phase(("HOPPING",), 200.0), o.phases)
+        time.sleep(2.0)  # well into the hop: flying at speed
+        moving = o.commands_since(time.time() - 1.0)
+        self.assertTrue(any(abs(v) > 0.05 for _, v, _ in moving), "not flying before the cancel")
+        self.assertTrue(wait_for(lambda: cancel_pub.get_num_connections() > 0, 30.0), "no move_base/cancel subscriber")
+        goal_id = active_goal()
+        cancel_sim_s = rospy.get_rostime().to_sec()
+        cancel_pub.publish(GoalID(id=goal_id.id))
+
+        def final_status():
+            for s in (statuses[-1].status_list if statuses else []):
+                if s.goal_id.id == goal_id.id and s.status not in (GoalStatus.ACTIVE, GoalStatus.PREEMPTING):
+                    return s
+            return None
+
+        self.assertTrue(wait_for(lambda: final_status() is not None, 30.0), "the goal stayed active after the cancel")
+        self.assertEqual(final_status().status, GoalStatus.PREEMPTED, final_status().text)
+        self.assertIn("CANCELED", final_status().text)
+        self.assertTrue(wait_for(lambda: rospy.get_rostime().to_sec() > cancel_sim_s + STOP_WITHIN_S + 3.0, 30.0))
+        status_sub.unregister()
+        commands, truth = o.sim_logs_since(cancel_sim_s)
+        stopped_s = cancel_sim_s + STOP_WITHIN_S
+        first_zero = next((t for t, v, w in commands if v == 0.0 and w == 0.0), None)
+        self.assertIsNotNone(first_zero, "no zero cmd_vel after the cancel")
+        self.assertLessEqual(first_zero, stopped_s, "first zero cmd_vel %.2f s after the cancel" %
+                             (first_zero - cancel_sim_s))
+        late = [c for c in commands if c[0] >= stopped_s]
+        self.assertGreater(len(late), 10)
+        self.assertTrue(all(v == 0.0 and w == 0.0 for _, v, w in late), late[:5])
+        at_rest = [t for t in truth if t[0] >= stopped_s]
+        self.assertGreater(len(at_rest), 10)
+        self.assertTrue(all(v == 0.0 and w == 0.0 for _, _, _, v, w in at_rest), at_rest[:5])  # flying nothing
+        moved = max(math.hypot(t[1] - at_rest[0][1], t[2] - at_rest[0][2]) for t in at_rest)
+        self.assertLess(moved, 0.1)  # hover noise only over 3 s: flying would be over 1 m
         self.assertEqual(o.status.phase_name, "CANCELED")
 
 

@@ -14,6 +14,7 @@ struct ArucoDetectorNodeParams
 {
   double camera_height_m = core::PinholeCamera().height_m;
   double stats_period_s = 30.0;  // wall time
+  double min_camera_rate_hz = 5.0;
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const { return core::checkFields("aruco_detector parameter", *this).error(); }
@@ -27,6 +28,10 @@ void visitFields(ArucoDetectorNodeParams& p, Visitor& v)
           p.camera_height_m);
   v.field(param("stats_period_s", "s", "period of the processing-time log line (wall time)").positive(),
           p.stats_period_s);
+  v.field(param("min_camera_rate_hz", "Hz",
+                "`/diagnostics`: camera images below this rate are WARN, none for 5 s ERROR (the node's time)")
+              .positive(),
+          p.min_camera_rate_hz);
 }
 
 }  // namespace uav_mdp_nav

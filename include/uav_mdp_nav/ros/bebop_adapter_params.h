@@ -19,6 +19,8 @@ struct BebopAdapterParams
   double stats_period_s = 30.0;  // wall time
   std::string odom_frame = "odom";
   std::string base_frame = "base_link";
+  double min_cmd_vel_rate_hz = 5.0;
+  double min_bebop_odom_rate_hz = 2.0;
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const { return core::checkFields("bebop_adapter parameter", *this).error(); }
@@ -48,6 +50,14 @@ void visitFields(BebopAdapterParams& p, Visitor& v)
                 "frame_id of our `odom` (REP-105); `ekf_localization` publishes `odom_frame` -> `base_frame` from it"),
           p.odom_frame);
   v.field(param("base_frame", "", "child_frame_id of our `odom`"), p.base_frame);
+  v.field(param("min_cmd_vel_rate_hz", "Hz", "`/diagnostics`: `cmd_vel` below this rate is WARN, none for 5 s ERROR")
+              .positive(),
+          p.min_cmd_vel_rate_hz);
+  v.field(param("min_bebop_odom_rate_hz", "Hz",
+                "`/diagnostics`: `bebop/odom` below this rate is WARN (the driver's is about 5 Hz), none for 5 s "
+                "ERROR")
+              .positive(),
+          p.min_bebop_odom_rate_hz);
 }
 
 }  // namespace uav_mdp_nav

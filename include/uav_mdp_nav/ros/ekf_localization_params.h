@@ -25,6 +25,9 @@ struct EkfNodeParams
   std::string base_frame = "base_link";
   bool publish_odom_tf = true;
   bool publish_map_odom_tf = true;
+  double min_prediction_rate_hz = 2.0;
+  double position_std_warn_m = 0.3;
+  double position_std_error_m = 0.5;
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const
@@ -32,6 +35,9 @@ struct EkfNodeParams
     return core::checkFields("ekf_localization parameter", *this)
         .require(prediction_source == "odom" || prediction_source == "cmd_vel",
                  "'prediction_source' must be 'odom' or 'cmd_vel', got '" + prediction_source + "'")
+        .require(position_std_warn_m <= position_std_error_m,
+                 "'position_std_warn_m' must be <= 'position_std_error_m', got " + std::to_string(position_std_warn_m) +
+                     " > " + std::to_string(position_std_error_m))
         .error();
   }
 };
@@ -64,6 +70,19 @@ void visitFields(EkfNodeParams& p, Visitor& v)
                 "publish `map_frame` -> `odom_frame` at `publish_rate_hz` (needs odom "
                 "messages)"),
           p.publish_map_odom_tf);
+  v.field(param("min_prediction_rate_hz", "Hz",
+                "`/diagnostics`: the prediction input (`odom` or `cmd_vel`) below this rate is WARN, none for 5 s "
+                "ERROR")
+              .positive(),
+          p.min_prediction_rate_hz);
+  v.field(param("position_std_warn_m", "m",
+                "`/diagnostics`: a belief position std (sqrt of the larger eigenvalue of its x-y covariance) above "
+                "this is WARN")
+              .positive(),
+          p.position_std_warn_m);
+  v.field(param("position_std_error_m", "m", "... above this ERROR (the executive holds the drone at its own limit)")
+              .positive(),
+          p.position_std_error_m);
 }
 
 }  // namespace uav_mdp_nav

@@ -25,10 +25,13 @@ struct ExecutiveParams
   double plan_timeout_s = 600.0;     // wall time
   double plan_retry_period_s = 2.0;  // wall time
   double goal_snap_radius_m = 1.0;
+  double xy_goal_tolerance_m = 0.2;     // move_base's xy_goal_tolerance
+  double yaw_goal_tolerance_rad = 0.1;  // move_base's yaw_goal_tolerance
   std::string map_file;
   double footprint_radius_m = 0.0;  // 0: the roadmap message's
   std::string collision_topic = "ground_truth/collision";
   std::string map_frame = "map";
+  double min_belief_rate_hz = 5.0;
   core::MissionSupervisorParams supervisor;
 
   /// Empty when valid, otherwise a message naming the bad field.
@@ -58,6 +61,16 @@ void visitFields(ExecutiveParams& p, Visitor& v)
   v.field(param("goal_snap_radius_m", "m", "a pose goal is taken to the nearest state within this, else INVALID_GOAL")
               .positive(),
           p.goal_snap_radius_m);
+  v.field(param("xy_goal_tolerance_m", "m",
+                "a pose goal SUCCEEDS only with the belief at arrival this close to the requested position, else "
+                "OUTSIDE_GOAL_TOLERANCE (move_base's `xy_goal_tolerance`)")
+              .positive(),
+          p.xy_goal_tolerance_m);
+  v.field(param("yaw_goal_tolerance_rad", "rad",
+                "... and its heading this close to the requested yaw (a zero quaternion: not checked; move_base's "
+                "`yaw_goal_tolerance`)")
+              .positive(),
+          p.yaw_goal_tolerance_rad);
   v.field(param("map_file", "",
                 "map_server YAML: a pose goal where the footprint collides is INVALID_GOAL; empty: no "
                 "check"),
@@ -68,6 +81,10 @@ void visitFields(ExecutiveParams& p, Visitor& v)
       param("collision_topic", "", "`std_msgs/Bool` topic reporting a collision; empty: not subscribed (a real drone)"),
       p.collision_topic);
   v.field(param("map_frame", "", "frame of beliefs, goals and targets"), p.map_frame);
+  v.field(param("min_belief_rate_hz", "Hz",
+                "`/diagnostics`: `belief` below this rate is WARN, none for 5 s ERROR (sim time in simulation)")
+              .positive(),
+          p.min_belief_rate_hz);
   v.group("", p.supervisor);  // the supervision settings under the same flat keys
 }
 

@@ -1,14 +1,15 @@
 #pragma once
 
-// The mission executive's three goal inputs as one inbox: the navigate action (uav_mdp_nav/NavigateToState), the
-// move_base action (move_base_msgs/MoveBase) and the move_base_simple/goal topic (rviz's "2D Nav Goal"). The
-// newest goal wins; a cancel or a newer goal interrupts the running mission; the result goes back to where the goal
-// came from (the outcome code and its text in the actionlib state).
+// The mission executive's goal inputs as one inbox: the navigate action (uav_mdp_nav/NavigateToState) and the
+// move_base action (move_base_msgs/MoveBase). A goal on the move_base_simple/goal topic (rviz's "2D Nav Goal") is
+// relayed into the move_base action server as move_base does it (a MoveBaseActionGoal on move_base/goal), so it has
+// a status on move_base/status and move_base/cancel stops it. The newest goal wins; a cancel or a newer goal
+// interrupts the running mission; the result goes back to where the goal came from (the outcome code and its text
+// in the actionlib state).
 #include <cmath>
 #include <cstdint>
 #include <functional>
 #include <limits>
-#include <mutex>
 #include <optional>
 #include <string>
 
@@ -27,8 +28,7 @@ struct MissionRequest
   enum class Source
   {
     Navigate,
-    MoveBase,
-    Topic,
+    MoveBase,  ///< also move_base_simple/goal, relayed
   };
   Source source = Source::Navigate;
   int goal_state = -1;
@@ -48,7 +48,7 @@ struct MissionEnding
 class MissionGoalInbox
 {
 public:
-  /// Advertises navigate and move_base and subscribes move_base_simple/goal on nh. `on_cancel` runs (in an
+  /// Advertises navigate and move_base and relays move_base_simple/goal on nh into move_base. `on_cancel` runs (in an
   /// actionlib thread) when a client cancels or preempts: stop the drone at once, before the worker notices.
   MissionGoalInbox(ros::NodeHandle nh, std::function<void()> on_cancel);
 
@@ -58,7 +58,7 @@ public:
   /// Why the running mission must end now: its client cancelled it, or a newer goal arrived on any input.
   std::optional<MissionEnding> interruption(const MissionRequest& running);
 
-  /// Sends the result back to the goal's action server with `text` as its status text (nothing for the topic).
+  /// Sends the result back to the goal's action server with `text` as its status text.
   void finish(const MissionRequest& request, const MissionEnding& ending, const NavigateToStateResult& result,
               const std::string& text);
 
@@ -72,8 +72,7 @@ private:
   actionlib::SimpleActionServer<NavigateToStateAction> navigate_server_;
   actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction> move_base_server_;
   ros::Subscriber simple_goal_sub_;
-  std::mutex mutex_;  // guards topic_goal_ (spinner thread) against the worker
-  std::optional<geometry_msgs::PoseStamped> topic_goal_;
+  ros::Publisher move_base_goal_pub_;  // move_base/goal: the relay into move_base_server_
 };
 
 }  // namespace uav_mdp_nav

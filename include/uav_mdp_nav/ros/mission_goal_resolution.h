@@ -7,6 +7,7 @@
 
 #include <ros/node_handle.h>
 
+#include "uav_mdp_nav/core/common/pose2d.h"
 #include "uav_mdp_nav/core/map/footprint_collision.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
@@ -30,5 +31,20 @@ std::unique_ptr<core::OccupancyMap> loadGoalCheckMap(const ros::NodeHandle& pnh,
 ResolvedGoal resolveMissionGoal(const MissionRequest& request, const core::Roadmap& roadmap,
                                 const core::FclCollisionChecker* checker, const std::string& map_frame,
                                 double goal_snap_radius_m);
+
+/// Where a pose goal's mission ended against the requested pose: the belief's distance and heading error to it.
+struct PoseGoalArrival
+{
+  double snap_distance_m = 0.0;  ///< the goal state's distance to the requested position
+  double xy_error_m = 0.0;       ///< the belief's
+  double yaw_error_rad = 0.0;    ///< |wrapped| belief heading minus the requested yaw; NaN: no yaw requested
+  bool within_tolerance = true;  ///< xy_error_m <= xy_goal_tolerance_m and (no yaw or yaw_error_rad <= yaw tolerance)
+  std::string text;              ///< "arrived at state 6, 0.14 m from the requested pose; ..."
+};
+
+/// A pose goal arrived at `goal.goal_state`: how far the belief is from `request.pose` (xy and yaw), against the
+/// tolerances (m, rad).
+PoseGoalArrival poseGoalArrival(const MissionRequest& request, const ResolvedGoal& goal, const core::Pose2D& belief,
+                                double xy_goal_tolerance_m, double yaw_goal_tolerance_rad);
 
 }  // namespace uav_mdp_nav

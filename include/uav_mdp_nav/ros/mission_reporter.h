@@ -36,6 +36,8 @@ public:
   /// The mission ended so: the status's outcome and phase (SUCCEEDED, CANCELED or ABORTED), the log line; returns
   /// the result's text, e.g. "COLLISION (104): why".
   std::string finished(const MissionEnding& ending, const NavigateToStateResult& result);
+  /// The status as last set (for /diagnostics).
+  uav_mdp_nav::MissionStatus current();
 
 private:
   void publish();

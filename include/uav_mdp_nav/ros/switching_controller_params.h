@@ -16,6 +16,7 @@ struct SwitchingControllerNodeParams
   std::string pose_type = "odometry";
   double pose_timeout_s = 0.5;
   std::string world_frame = "map";
+  double min_pose_rate_hz = 5.0;
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const
@@ -39,6 +40,10 @@ void visitFields(SwitchingControllerNodeParams& p, Visitor& v)
           p.pose_type);
   v.field(param("pose_timeout_s", "s", "a pose older than this stops the drone").positive(), p.pose_timeout_s);
   v.field(param("world_frame", "", "frame poses and targets must be in"), p.world_frame);
+  v.field(param("min_pose_rate_hz", "Hz",
+                "`/diagnostics`: the pose input below this rate is WARN, none for 5 s ERROR (the node's time)")
+              .positive(),
+          p.min_pose_rate_hz);
 }
 
 }  // namespace uav_mdp_nav

@@ -24,6 +24,7 @@ struct SimNodeParams
   double report_period_s = 30.0;  // wall time
   std::string map_file;
   double footprint_radius_m = 0.25;
+  double min_cmd_vel_rate_hz = 5.0;
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const { return core::checkFields("unicycle_sim parameter", *this).error(); }
@@ -56,6 +57,10 @@ void visitFields(SimNodeParams& p, Visitor& v)
                 "map_server YAML: its walls hide markers, and it enables `ground_truth/collision`; empty: neither"),
           p.map_file);
   v.field(param("footprint_radius_m", "m", "disc radius of the collision truth").positive(), p.footprint_radius_m);
+  v.field(param("min_cmd_vel_rate_hz", "Hz",
+                "`/diagnostics`: `cmd_vel` below this rate is WARN, none for 5 s ERROR (sim time with `use_sim_time`)")
+              .positive(),
+          p.min_cmd_vel_rate_hz);
 }
 
 }  // namespace uav_mdp_nav

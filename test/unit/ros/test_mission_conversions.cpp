@@ -1,6 +1,6 @@
 // The mission executive's codes and parameters (no master): every outcome code has its own name, follower aborts
 // and phases map to outcome codes and MissionStatus phases, the position std of a covariance, and parameter
-// validation naming the field.
+// validation naming the field, and a pose goal's arrival against the goal tolerances.
 #include <cmath>
 #include <limits>
 #include <set>
@@ -10,6 +10,7 @@
 
 #include "uav_mdp_nav/ros/mission_conversions.h"
 #include "uav_mdp_nav/ros/mission_executive_params.h"
+#include "uav_mdp_nav/ros/mission_goal_resolution.h"
 
 namespace
 {
@@ -21,9 +22,10 @@ using Status = uav_mdp_nav::MissionStatus;
 TEST(MissionConversions, EveryOutcomeHasItsOwnName)
 {
   const std::uint32_t codes[] = {
-      Result::SUCCESS,   Result::FAILURE,     Result::CANCELED,       Result::INVALID_START,     Result::INVALID_GOAL,
-      Result::NO_PLAN,   Result::NOT_READY,   Result::INTERNAL_ERROR, Result::PREEMPTED,         Result::TIMEOUT,
-      Result::COLLISION, Result::MISSED_HOPS, Result::OFF_ROADMAP,    Result::LOST_LOCALIZATION, Result::SHUTDOWN};
+      Result::SUCCESS,      Result::FAILURE,           Result::CANCELED,  Result::INVALID_START,
+      Result::INVALID_GOAL, Result::NO_PLAN,           Result::NOT_READY, Result::INTERNAL_ERROR,
+      Result::PREEMPTED,    Result::TIMEOUT,           Result::COLLISION, Result::MISSED_HOPS,
+      Result::OFF_ROADMAP,  Result::LOST_LOCALIZATION, Result::SHUTDOWN,  Result::OUTSIDE_GOAL_TOLERANCE};
   std::set<std::string> names;
   std::set<std::uint32_t> unique_codes;
   for (std::uint32_t code : codes)
@@ -86,4 +88,42 @@ TEST(MissionConversions, ParametersAreValidatedNamingTheField)
   params = ExecutiveParams();
   params.supervisor.final_settle_s = std::numeric_limits<double>::quiet_NaN();
   EXPECT_NE(params.validate().find("'final_settle_s'"), std::string::npos) << params.validate();
+  params = ExecutiveParams();
+  params.xy_goal_tolerance_m = 0.0;
+  EXPECT_NE(params.validate().find("'xy_goal_tolerance_m'"), std::string::npos) << params.validate();
+}
+
+TEST(MissionConversions, PoseGoalArrivalMeasuresTheBeliefAgainstTheRequestedPose)
+{
+  MissionRequest request;
+  request.pose_goal = true;
+  request.pose.pose.position.x = 1.0;
+  request.pose.pose.position.y = 2.0;
+  ResolvedGoal goal;
+  goal.goal_state = 12;
+  goal.goal_heading_rad = 3.0;
+  goal.snap_distance_m = 0.41;
+  // The belief at the state 0.41 m away, heading 0.02 rad across the +-pi seam from the requested yaw.
+  PoseGoalArrival far = poseGoalArrival(request, goal, core::Pose2D{1.0, 2.41, 3.02 - 2.0 * M_PI}, 0.2, 0.1);
+  EXPECT_NEAR(far.xy_error_m, 0.41, 1e-9);
+  EXPECT_NEAR(far.yaw_error_rad, 0.02, 1e-9);
+  EXPECT_FALSE(far.within_tolerance);
+  EXPECT_NE(far.text.find("arrived at state 12 (0.41 m from the requested pose)"), std::string::npos) << far.text;
+  EXPECT_NE(far.text.find("outside the xy tolerance"), std::string::npos) << far.text;
+
+  goal.snap_distance_m = 0.1;
+  PoseGoalArrival near = poseGoalArrival(request, goal, core::Pose2D{1.06, 2.08, 3.0}, 0.2, 0.1);
+  EXPECT_NEAR(near.xy_error_m, 0.1, 1e-9);
+  EXPECT_TRUE(near.within_tolerance) << near.text;
+  EXPECT_EQ(near.text.find("outside"), std::string::npos) << near.text;
+
+  PoseGoalArrival turned = poseGoalArrival(request, goal, core::Pose2D{1.0, 2.0, 2.8}, 0.2, 0.1);
+  EXPECT_FALSE(turned.within_tolerance);
+  EXPECT_NE(turned.text.find("outside the yaw tolerance"), std::string::npos) << turned.text;
+
+  goal.goal_heading_rad = std::numeric_limits<double>::quiet_NaN();  // a zero quaternion: no yaw to check
+  PoseGoalArrival any_heading = poseGoalArrival(request, goal, core::Pose2D{1.0, 2.0, 2.8}, 0.2, 0.1);
+  EXPECT_TRUE(std::isnan(any_heading.yaw_error_rad));
+  EXPECT_TRUE(any_heading.within_tolerance) << any_heading.text;
+  EXPECT_NE(any_heading.text.find("no yaw requested"), std::string::npos) << any_heading.text;
 }
