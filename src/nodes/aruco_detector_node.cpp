@@ -122,20 +122,7 @@ public:
   {
     settings_ = loadValidFields<ArucoDetectorNodeParams>(pnh);
     camera_rate_ = &diagnostics_.addRate("camera/image_raw", settings_.min_camera_rate_hz);
-    diagnostics_.add("camera_info",
-                     [this](DiagnosticStatus& status)
-                     {
-                       if (detector_)
-                       {
-                         status.summary(DiagnosticStatus::OK, "intrinsics received");
-                       }
-                       else
-                       {
-                         status.summary(DiagnosticStatus::WARN, rejected_camera_info_.empty()
-                                                                    ? "no camera_info yet: images are skipped"
-                                                                    : "camera_info rejected: " + rejected_camera_info_);
-                       }
-                     });
+    diagnostics_.add("camera_info", [this](DiagnosticStatus& status) { reportCameraInfo(status); });
     // Validated now with a default camera, so a bad value stops the node at start, not at the first camera_info.
     PinholeCamera placeholder;
     placeholder.height_m = settings_.camera_height_m;
@@ -152,6 +139,22 @@ public:
   }
 
 private:
+  void reportCameraInfo(DiagnosticStatus& status) const
+  {
+    if (detector_)
+    {
+      status.summary(DiagnosticStatus::OK, "intrinsics received");
+    }
+    else if (rejected_camera_info_.empty())
+    {
+      status.summary(DiagnosticStatus::WARN, "no camera_info yet: images are skipped");
+    }
+    else
+    {
+      status.summary(DiagnosticStatus::WARN, "camera_info rejected: " + rejected_camera_info_);
+    }
+  }
+
   void onCameraInfo(const sensor_msgs::CameraInfo::ConstPtr& msg)
   {
     PinholeCamera camera;

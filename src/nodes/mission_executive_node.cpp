@@ -4,11 +4,11 @@
 //                 to the nearest state, SUCCEEDED within xy/yaw_goal_tolerance; the outcome in the actionlib state
 //                 and its text)
 // Subscribes: move_base_simple/goal (geometry_msgs/PoseStamped, rviz "2D Nav Goal": relayed to move_base/goal),
-//             roadmap (uav_mdp_nav/Roadmap),
-//             belief (geometry_msgs/PoseWithCovarianceStamped), controller/status (uav_mdp_nav/ControllerStatus),
-//             collision_topic (std_msgs/Bool; ground_truth/collision in simulation, nothing on a real drone)
-// Publishes:  controller/target (geometry_msgs/PoseStamped), controller/stop (std_msgs/Empty), move_base/goal (the
-// relay),
+//             roadmap (uav_mdp_nav/Roadmap), belief (geometry_msgs/PoseWithCovarianceStamped), controller/status
+//             (uav_mdp_nav/ControllerStatus), collision_topic (std_msgs/Bool; ground_truth/collision in simulation,
+//             nothing on a real drone)
+// Publishes:  controller/target (geometry_msgs/PoseStamped), controller/stop (std_msgs/Empty),
+//             move_base/goal (move_base_msgs/MoveBaseActionGoal: the relay of move_base_simple/goal),
 //             mission/status (uav_mdp_nav/MissionStatus at status_rate_hz), initialpose (after a localization gap),
 //             /diagnostics (the belief's rate, the mission phase)
 // Calls:      plan (uav_mdp_nav/Plan)
@@ -75,13 +75,7 @@ public:
     stop_pub_ = nh_.advertise<std_msgs::Empty>("controller/stop", 10);
     initial_pose_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("initialpose", 1);
     roadmap_sub_ = nh_.subscribe("roadmap", 1, &MissionExecutiveNode::onRoadmap, this);
-    belief_sub_ =
-        nh_.subscribe<geometry_msgs::PoseWithCovarianceStamped>("belief", 10,
-                                                                [this](const auto& msg)
-                                                                {
-                                                                  belief_rate_.tick();
-                                                                  supervision_.onBelief(*msg, ros::Time::now().toSec());
-                                                                });
+    belief_sub_ = nh_.subscribe("belief", 10, &MissionExecutiveNode::onBelief, this);
     controller_sub_ = nh_.subscribe<uav_mdp_nav::ControllerStatus>(
         "controller/status", 10,
         [this](const auto& msg) { supervision_.onControllerStatus(*msg, ros::Time::now().toSec()); });
@@ -132,6 +126,12 @@ private:
     {
       ROS_ERROR("mission_executive: roadmap rejected: %s", e.what());
     }
+  }
+
+  void onBelief(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg)
+  {
+    belief_rate_.tick();
+    supervision_.onBelief(*msg, ros::Time::now().toSec());
   }
 
   void onCollision(const std_msgs::Bool::ConstPtr& msg)

@@ -98,14 +98,7 @@ class MissionVisualizerNode
 public:
   MissionVisualizerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : diagnostics_(nh, pnh)
   {
-    diagnostics_.add("drawing",
-                     [this](DiagnosticStatus& status)
-                     {
-                       status.summary(DiagnosticStatus::OK, std::string(roadmap_ ? "roadmap" : "no roadmap") + ", " +
-                                                                (policy_ ? "policy" : "no policy") + " received");
-                       status.add("ground-truth poses", ground_truth_count_);
-                       status.add("belief poses", belief_count_);
-                     });
+    diagnostics_.add("drawing", [this](DiagnosticStatus& status) { reportDrawing(status); });
     const TrajectoryDecimatorParams params = loadValidFields<TrajectoryDecimatorParams>(pnh);
     settings_ = loadValidFields<MissionVisualizerParams>(pnh);
     const double publish_period_s = settings_.publish_period_s;
@@ -130,6 +123,14 @@ public:
   }
 
 private:
+  void reportDrawing(DiagnosticStatus& status) const
+  {
+    status.summary(DiagnosticStatus::OK, std::string(roadmap_ ? "roadmap" : "no roadmap") + ", " +
+                                             (policy_ ? "policy" : "no policy") + " received");
+    status.add("ground-truth poses", ground_truth_count_);
+    status.add("belief poses", belief_count_);
+  }
+
   void onGroundTruth(const nav_msgs::Odometry::ConstPtr& msg)
   {
     ++ground_truth_count_;

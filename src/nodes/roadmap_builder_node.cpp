@@ -78,12 +78,11 @@ public:
     roadmap_pub_.publish(roadmap_msg);
     markers_pub_.publish(roadmapMarkers(roadmap));
     diagnostics_ = std::make_unique<NodeDiagnostics>(nh, pnh);
-    const std::string summary = std::to_string(roadmap.nodeCount()) + " states, " +
+    const std::string summary = "published: " + std::to_string(roadmap.nodeCount()) + " states, " +
                                 std::to_string(roadmap.edgeCount()) + " edges, " + std::to_string(components) +
                                 " component" + (components == 1 ? "" : "s");
-    diagnostics_->add(
-        "roadmap", [summary, connected = components == 1](DiagnosticStatus& status)
-        { status.summary(connected ? DiagnosticStatus::OK : DiagnosticStatus::WARN, "published: " + summary); });
+    const auto level = components == 1 ? DiagnosticStatus::OK : DiagnosticStatus::WARN;
+    diagnostics_->add("roadmap", [summary, level](DiagnosticStatus& status) { status.summary(level, summary); });
   }
 
 private:

@@ -72,16 +72,7 @@ public:
   WaypointFollowerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(nh), waypoints_(loadWaypoints(pnh)), diagnostics_(nh, pnh)
   {
-    diagnostics_.add(
-        "waypoints",
-        [this](DiagnosticStatus& status)
-        {
-          const std::size_t timed_out =
-              std::count_if(outcomes_.begin(), outcomes_.end(), [](const Outcome& o) { return !o.arrived; });
-          status.summary(timed_out > 0 ? DiagnosticStatus::WARN : DiagnosticStatus::OK,
-                         "waypoint " + std::to_string(std::min(current_ + 1, waypoints_.size())) + "/" +
-                             std::to_string(waypoints_.size()) + ", " + std::to_string(timed_out) + " timed out");
-        });
+    diagnostics_.add("waypoints", [this](DiagnosticStatus& status) { reportWaypoints(status); });
     settings_ = loadValidFields<WaypointFollowerParams>(pnh);
     target_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("controller/target", 1, true);
     status_sub_ = nh_.subscribe("controller/status", 10, &WaypointFollowerNode::onStatus, this);
@@ -98,6 +89,15 @@ private:
     double time_s = 0.0;
     TargetError error;
   };
+
+  void reportWaypoints(DiagnosticStatus& status) const
+  {
+    const auto timed_out =
+        std::count_if(outcomes_.begin(), outcomes_.end(), [](const Outcome& o) { return !o.arrived; });
+    status.summary(timed_out > 0 ? DiagnosticStatus::WARN : DiagnosticStatus::OK,
+                   "waypoint " + std::to_string(std::min(current_ + 1, waypoints_.size())) + "/" +
+                       std::to_string(waypoints_.size()) + ", " + std::to_string(timed_out) + " timed out");
+  }
 
   void onStatus(const uav_mdp_nav::ControllerStatus::ConstPtr& msg) { status_ = *msg; }
   void onGroundTruth(const nav_msgs::Odometry::ConstPtr& msg)

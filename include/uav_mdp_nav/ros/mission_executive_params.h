@@ -62,13 +62,13 @@ void visitFields(ExecutiveParams& p, Visitor& v)
               .positive(),
           p.goal_snap_radius_m);
   v.field(param("xy_goal_tolerance_m", "m",
-                "a pose goal SUCCEEDS only with the belief at arrival this close to the requested position, else "
-                "OUTSIDE_GOAL_TOLERANCE (move_base's `xy_goal_tolerance`)")
+                "a pose goal SUCCEEDS only when the state it is taken to is this close to the requested position, "
+                "else OUTSIDE_GOAL_TOLERANCE (move_base's `xy_goal_tolerance`)")
               .positive(),
           p.xy_goal_tolerance_m);
   v.field(param("yaw_goal_tolerance_rad", "rad",
-                "... and its heading this close to the requested yaw (a zero quaternion: not checked; move_base's "
-                "`yaw_goal_tolerance`)")
+                "... and the belief's heading at arrival this close to the requested yaw (a zero quaternion: not "
+                "checked; move_base's `yaw_goal_tolerance`)")
               .positive(),
           p.yaw_goal_tolerance_rad);
   v.field(param("map_file", "",

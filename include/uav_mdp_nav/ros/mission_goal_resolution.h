@@ -32,18 +32,19 @@ ResolvedGoal resolveMissionGoal(const MissionRequest& request, const core::Roadm
                                 const core::FclCollisionChecker* checker, const std::string& map_frame,
                                 double goal_snap_radius_m);
 
-/// Where a pose goal's mission ended against the requested pose: the belief's distance and heading error to it.
+/// Where a pose goal's mission ended against the requested pose: its state's distance, the belief's distance and
+/// heading error.
 struct PoseGoalArrival
 {
   double snap_distance_m = 0.0;  ///< the goal state's distance to the requested position
   double xy_error_m = 0.0;       ///< the belief's
   double yaw_error_rad = 0.0;    ///< |wrapped| belief heading minus the requested yaw; NaN: no yaw requested
-  bool within_tolerance = true;  ///< xy_error_m <= xy_goal_tolerance_m and (no yaw or yaw_error_rad <= yaw tolerance)
+  bool within_tolerance = true;  ///< snap_distance_m <= xy tolerance and (no yaw or yaw_error_rad <= yaw tolerance)
   std::string text;              ///< "arrived at state 6, 0.14 m from the requested pose; ..."
 };
 
-/// A pose goal arrived at `goal.goal_state`: how far the belief is from `request.pose` (xy and yaw), against the
-/// tolerances (m, rad).
+/// A pose goal arrived at `goal.goal_state`: how far the state and the belief are from `request.pose`, against the
+/// tolerances (m, rad): the state's distance against the xy tolerance, the belief's heading against the yaw one.
 PoseGoalArrival poseGoalArrival(const MissionRequest& request, const ResolvedGoal& goal, const core::Pose2D& belief,
                                 double xy_goal_tolerance_m, double yaw_goal_tolerance_rad);
 

@@ -116,6 +116,10 @@ TEST(MissionConversions, PoseGoalArrivalMeasuresTheBeliefAgainstTheRequestedPose
   EXPECT_NEAR(near.xy_error_m, 0.1, 1e-9);
   EXPECT_TRUE(near.within_tolerance) << near.text;
   EXPECT_EQ(near.text.find("outside"), std::string::npos) << near.text;
+  // The position is judged on the state: a belief the controller left 0.15 m beyond it still succeeds.
+  PoseGoalArrival belief_off = poseGoalArrival(request, goal, core::Pose2D{1.0, 2.25, 3.0}, 0.2, 0.1);
+  EXPECT_NEAR(belief_off.xy_error_m, 0.25, 1e-9);
+  EXPECT_TRUE(belief_off.within_tolerance) << belief_off.text;
 
   PoseGoalArrival turned = poseGoalArrival(request, goal, core::Pose2D{1.0, 2.0, 2.8}, 0.2, 0.1);
   EXPECT_FALSE(turned.within_tolerance);
