@@ -137,6 +137,8 @@ class MissionInterfacesTest(unittest.TestCase):
         stopped_s = cancel_sim_s + STOP_WITHIN_S
         first_zero = next((t for t, v, w in commands if v == 0.0 and w == 0.0), None)
         self.assertIsNotNone(first_zero, "no zero cmd_vel after the cancel")
+        rospy.loginfo("move_base/cancel at %.2f s of sim time: first zero cmd_vel %.2f s later", cancel_sim_s,
+                      first_zero - cancel_sim_s)
         self.assertLessEqual(first_zero, stopped_s, "first zero cmd_vel %.2f s after the cancel" %
                              (first_zero - cancel_sim_s))
         late = [c for c in commands if c[0] >= stopped_s]
