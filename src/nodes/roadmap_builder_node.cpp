@@ -2,12 +2,14 @@
 // footprint (FCL), and publishes both. Thin node around core OccupancyMap, FclCollisionChecker, buildPrmRoadmap.
 //
 // Publishes (latched): map (nav_msgs/OccupancyGrid), roadmap (uav_mdp_nav/Roadmap),
-//                      roadmap/markers (visualization_msgs/MarkerArray)
+//                      roadmap/markers (visualization_msgs/MarkerArray); /diagnostics (the roadmap published)
 // Parameters: see config/roadmap_builder.yaml. A missing or malformed map or roadmap, a map with no free space
 // for the footprint, or a roadmap whose states or edges collide, stops the node at start with an error naming the
 // file, field or state ids. A free-space region that does not hold exactly one roadmap component is warned about
 // with its bounding box.
 #include <chrono>
+#include <memory>
+#include <string>
 
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
@@ -20,6 +22,7 @@
 #include "uav_mdp_nav/core/roadmap/region_coverage.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
 #include "uav_mdp_nav/ros/map_conversions.h"
+#include "uav_mdp_nav/ros/node_diagnostics.h"
 #include "uav_mdp_nav/ros/node_main.h"
 #include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/param_loading.h"
@@ -82,6 +85,12 @@ public:
     roadmap_msg.header.stamp = stamp;
     roadmap_pub_.publish(roadmap_msg);
     markers_pub_.publish(roadmapMarkers(roadmap));
+    diagnostics_ = std::make_unique<NodeDiagnostics>(nh, pnh);
+    const std::string summary = "published: " + std::to_string(roadmap.nodeCount()) + " states, " +
+                                std::to_string(roadmap.edgeCount()) + " edges, " + std::to_string(components) +
+                                " component" + (components == 1 ? "" : "s");
+    const auto level = components == 1 ? DiagnosticStatus::OK : DiagnosticStatus::WARN;
+    diagnostics_->add("roadmap", [summary, level](DiagnosticStatus& status) { status.summary(level, summary); });
   }
 
 private:
@@ -145,6 +154,7 @@ private:
   }
 
   ros::Publisher map_pub_, roadmap_pub_, markers_pub_;
+  std::unique_ptr<NodeDiagnostics> diagnostics_;  // once the roadmap is out: a node that fails to build it exits
 };
 }  // namespace uav_mdp_nav
 
