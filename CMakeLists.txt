@@ -283,6 +283,17 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/tools/test_calibration_study.py --evaluate ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/evaluate --gtest_output=xml:${UAV_STUDY_RESULT}"
     DEPENDENCIES evaluate)
 
+  # The rosdep keys of package.xml against a copy of rosdistro's entries (test/data/rosdep_base_subset.yaml).
+  set(UAV_ROSDEP_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_rosdep_keys.xml)
+  catkin_run_tests_target(python test_rosdep_keys rosunit-test_rosdep_keys.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/tools/test_rosdep_keys.py --gtest_output=xml:${UAV_ROSDEP_RESULT}")
+
+  # The install space alone (only its setup.bash sourced): no symlinks, the libraries, every launch file's files and
+  # nodes, and a short ideal-observation mission. Needs the install target run first (colcon build does).
+  set(UAV_INSTALL_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_install_space.xml)
+  catkin_run_tests_target(python test_install_space rosunit-test_install_space.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/install/test_install_space.py --install-prefix ${CMAKE_INSTALL_PREFIX} --gtest_output=xml:${UAV_INSTALL_RESULT}")
+
   # ROS glue tests (message conversions, parameter loading; no master needed either).
   function(uav_add_ros_unit_test name)
     uav_add_unit_test(${name} ${ARGN})
@@ -314,6 +325,13 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/sim_faults.test)
 endif()
 
+# ---------------------------------------------------------------- install space
+# The nodes and tools (installed by uav_add_node / uav_add_tool) load both libraries at run time; catkin_package
+# exports uav_mdp_nav_core to dependent packages.
+install(TARGETS uav_mdp_nav_core uav_mdp_nav_ros
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(DIRECTORY launch config maps rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # Python nodes started by the launch files (rosrun / roslaunch find them in devel and install space).

@@ -37,21 +37,22 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>roslaunch</exec_depend>
 
-  <!-- Core library (ROS-free) -->
+  <!-- Core library (ROS-free). rosdep keys of this file: test_rosdep_keys, docs/install.md -->
   <depend>eigen</depend>
-  <depend>opencv</depend> <!-- with the contrib aruco module: libopencv-contrib-dev -->
+  <depend>libopencv-dev</depend>
+  <depend>libopencv-contrib-dev</depend> <!-- the aruco module -->
   <depend>ompl</depend>
-  <depend>fcl</depend>
+  <depend>libfcl-dev</depend>
   <depend>yaml-cpp</depend>
   <depend>boost</depend>
   <depend>tbb</depend>
   <build_depend>nlohmann-json-dev</build_depend>
-  <build_depend>cli11</build_depend>
+  <build_depend>cli11</build_depend> <!-- rosdep: Debian only, no Ubuntu focal binary -->
 
   <!-- Tests, benchmarks and scripts -->
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
-  <test_depend>google-benchmark</test_depend>
+  <test_depend>benchmark</test_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

@@ -49,9 +49,16 @@ echo "setup: building in $ws"
 # hashed relative to it), so a second workspace or a re-run after a small change compiles only what changed.
 export CCACHE_BASEDIR="$here"
 mkdir -p "$ws/log"
-if ! colcon build --base-paths src --symlink-install \
+# The install space holds copies, not symlinks into the build and source trees, so that everything run from it
+# checks the install rules. A workspace built with --symlink-install keeps its symlinks (colcon does not replace
+# them, and CATKIN_SYMLINK_INSTALL stays in the CMake cache): drop that install prefix once and turn the option off.
+if [ -n "$(find "$ws/install/uav_mdp_nav" -type l -print -quit 2>/dev/null)" ]; then
+  echo "setup: removing the symlinked install space $ws/install/uav_mdp_nav (built with --symlink-install)"
+  rm -rf "$ws/install/uav_mdp_nav"
+fi
+if ! colcon build --base-paths src \
     --cmake-args -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_ENABLE_TESTING=ON \
-      -DCMAKE_CXX_COMPILER_LAUNCHER=ccache \
+      -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCATKIN_SYMLINK_INSTALL=OFF \
     > "$ws/log/build_output.txt" 2>&1; then
   tail -n 60 "$ws/log/build_output.txt"
   echo "setup: build failed; full log in $ws/log/build_output.txt" >&2
