@@ -19,6 +19,7 @@ import json
 import os
 import re
 import shutil
+import signal
 import socket
 import subprocess
 import sys
@@ -62,8 +63,20 @@ def run_installed(prefix, command, home, timeout_s=120.0, extra_env=None):
            "ROS_LOG_DIR": os.path.join(home, "log"), "LANG": "C.UTF-8"}
     env.update(extra_env or {})
     script = "source %s && %s" % (setup_bash(prefix), command)
-    return subprocess.run(["/bin/bash", "-c", script], env=env, cwd=home, stdout=subprocess.PIPE,
-                          stderr=subprocess.STDOUT, universal_newlines=True, timeout=timeout_s)
+    # A session of its own, so that a timeout ends roslaunch and every node it started, not only the shell.
+    process = subprocess.Popen(["/bin/bash", "-c", script], env=env, cwd=home, stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, universal_newlines=True, start_new_session=True)
+    try:
+        output, _ = process.communicate(timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        os.killpg(process.pid, signal.SIGINT)
+        try:
+            output, _ = process.communicate(timeout=30.0)
+        except subprocess.TimeoutExpired:
+            os.killpg(process.pid, signal.SIGKILL)
+            output, _ = process.communicate()
+        output += "\n(timed out after %.0f s: %s)" % (timeout_s, command)
+    return subprocess.CompletedProcess(process.args, process.returncode, output)
 
 
 def resolve_launch_file(path, arguments):
