@@ -50,8 +50,9 @@ echo "setup: building in $ws"
 export CCACHE_BASEDIR="$here"
 mkdir -p "$ws/log"
 # The install space holds copies, not symlinks into the build and source trees, so that everything run from it
-# checks the install rules. A workspace built with --symlink-install keeps its symlinks (colcon does not replace
-# them, and CATKIN_SYMLINK_INSTALL stays in the CMake cache): drop that install prefix once and turn the option off.
+# checks the install rules. A workspace built with --symlink-install would keep its symlinks (CMake's install finds
+# each one "Up-to-date" through the link, and CATKIN_SYMLINK_INSTALL stays in the CMake cache): drop that install
+# prefix once and turn the option off.
 if [ -n "$(find "$ws/install/uav_mdp_nav" -type l -print -quit 2>/dev/null)" ]; then
   echo "setup: removing the symlinked install space $ws/install/uav_mdp_nav (built with --symlink-install)"
   rm -rf "$ws/install/uav_mdp_nav"
