@@ -1,46 +1,73 @@
 #!/usr/bin/env bash
-# Checks that the package builds and installs with catkin_make as well as with colcon: a temporary catkin workspace
-# whose src/uav_mdp_nav links to this repository, `catkin_make` then `catkin_make install`, then the installed
-# `plan --help` with only install/setup.bash sourced (a clean environment: no devel space, no colcon workspace).
-# With --keep the workspace stays (its path is printed); otherwise it is removed. Exit 0 only if all three pass.
-# Not part of scripts/run_tests.sh (a second full build); docs/install.md. Needs the Debian packages of setup.sh.
-# Usage: scripts/check_catkin_make.sh [--keep]
+# Checks that the package builds and installs with catkin_make as well as with colcon: a fresh catkin workspace
+# (.ws_catkin_make/, or UAV_MDP_NAV_CATKIN_WS) whose src/uav_mdp_nav links to this repository, `catkin_make`, then
+# `catkin_make install`, then the installed `plan --help` with only install/setup.bash sourced, then
+# test/install/test_install_space.py on that install space (no symlinks, every launch file resolved, a short
+# mission). Each step runs in a clean environment (env -i: no colcon workspace, no devel space sourced).
+# Exit 0 only if every step passes. scripts/run_tests.sh runs it after colcon test (--junit); docs/install.md.
+# Usage: scripts/check_catkin_make.sh [--keep] [--junit FILE]
+#   --keep        leave the workspace in place (it is removed at the next run)
+#   --junit FILE  also write the outcome as one JUnit test case (for scripts/count_test_results.py)
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH  # Debian's python3 (with catkin_pkg) before any pyenv one
 keep=false
-[ "${1:-}" = --keep ] && keep=true
+junit=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --keep) keep=true ;;
+    --junit) junit=${2:?--junit needs a file}; shift ;;
+    *) echo "check_catkin_make: unknown argument $1 (usage: check_catkin_make.sh [--keep] [--junit FILE])" >&2; exit 2 ;;
+  esac
+  shift
+done
 
-ws=$(mktemp -d "${TMPDIR:-/tmp}/uav_mdp_nav_catkin_make.XXXXXX")
+# Laid out like colcon's .ws/ (src/uav_mdp_nav links to the repository, the package's build and devel directories in
+# build/uav_mdp_nav/): ccache, with the repository as its base directory as in setup.sh, then sees the same
+# relative paths and reuses the objects setup.sh compiled.
+ws=${UAV_MDP_NAV_CATKIN_WS:-$here/.ws_catkin_make}
+rm -rf "$ws"
 $keep || trap 'rm -rf "$ws"' EXIT
 mkdir -p "$ws/src"
 ln -s "$here" "$ws/src/uav_mdp_nav"
 log=$ws/catkin_make.log
-# The same layout relative to the build directory as colcon's workspace (build/uav_mdp_nav, src/uav_mdp_nav), so
-# ccache finds the objects scripts/setup.sh compiled.
-export CCACHE_BASEDIR=$ws
+clean_env=(env -i PATH=/usr/bin:/bin:/usr/sbin:/sbin HOME="$HOME" LANG=C.UTF-8 CCACHE_BASEDIR="$here"
+  ${CCACHE_DIR:+CCACHE_DIR="$CCACHE_DIR"} ${TMPDIR:+TMPDIR="$TMPDIR"})
 start=$(date +%s)
 cd "$ws"
-step() {
-  echo "check_catkin_make: $1"
-  shift
-  if ! "$@" >> "$log" 2>&1; then
-    tail -n 40 "$log"
-    echo "check_catkin_make: FAILED: $*  (log: $log)" >&2
-    exit 1
-  fi
+
+write_junit() {  # write_junit FAILURE_MESSAGE ('' = passed)
+  [ -n "$junit" ] || return 0
+  mkdir -p "$(dirname "$junit")"
+  local failure="" message
+  message=$(printf '%s' "$1" | sed -e 's/&/\&amp;/g' -e 's/</\&lt;/g' -e 's/"/\&quot;/g')
+  [ -z "$1" ] || failure="<failure message=\"$message\"/>"
+  printf '<?xml version="1.0" encoding="UTF-8"?>\n<testsuite name="check_catkin_make" tests="1" failures="%d">\n  <testcase classname="check_catkin_make" name="catkin_make_install_space" time="%d">%s</testcase>\n</testsuite>\n' \
+    "$([ -z "$1" ] && echo 0 || echo 1)" "$(($(date +%s) - start))" "$failure" > "$junit"
 }
-cmake_args=(-DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fail() {
+  echo "check_catkin_make: FAILED: $1 (log: $log)" >&2
+  write_junit "$1 (log: $log)"
+  exit 1
+}
+step() {  # step DESCRIPTION COMMAND...
+  echo "check_catkin_make: $1"
+  local what=$1
+  shift
+  "${clean_env[@]}" "$@" >> "$log" 2>&1 || { tail -n 40 "$log"; fail "$what"; }
+}
+
+cmake_args=(-DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_CXX_COMPILER_LAUNCHER=ccache
+  -DCATKIN_DEVEL_PREFIX="$ws/build/uav_mdp_nav/devel")
 step "catkin_make in $ws" catkin_make "${cmake_args[@]}"
 step "catkin_make install" catkin_make install "${cmake_args[@]}"
 step "install/lib/uav_mdp_nav/plan --help with only install/setup.bash sourced" \
-  env -i PATH=/usr/bin:/bin HOME="$ws" /bin/bash -c \
-  "source '$ws/install/setup.bash' && '$ws/install/lib/uav_mdp_nav/plan' --help"
-if [ -n "$(find "$ws/install" -type l -print -quit)" ]; then
-  echo "check_catkin_make: FAILED: the install space holds symlinks: $(find "$ws/install" -type l | head -n 3)" >&2
-  exit 1
-fi
-echo "check_catkin_make: OK in $(($(date +%s) - start)) s (catkin_make, catkin_make install, plan --help)"
+  /bin/bash -c "source '$ws/install/setup.bash' && '$ws/install/lib/uav_mdp_nav/plan' --help"
+links=$(find "$ws/install" -type l | head -n 3)
+[ -z "$links" ] || fail "the install space holds symlinks: $links"
+step "test_install_space on $ws/install (no symlinks, the launch files, a short mission)" \
+  /usr/bin/python3 "$here/test/install/test_install_space.py" --text --install-prefix "$ws/install"
+write_junit ""
+echo "check_catkin_make: OK in $(($(date +%s) - start)) s (catkin_make, catkin_make install, plan --help, test_install_space)"
 $keep && echo "check_catkin_make: workspace kept in $ws"
 exit 0

@@ -18,4 +18,9 @@ colcon test --event-handlers console_direct+ --return-code-on-test-failure \
   --ctest-args --output-on-failure > "$ws/log/test_output.txt" 2>&1
 colcon_status=$?
 echo "run_tests: full log in $ws/log/test_output.txt"
+# catkin_make and catkin_make install in a workspace of their own, then the install-space test on that install space
+# (about 2 minutes: ccache holds the objects colcon just compiled; docs/install.md).
+bash "$here/scripts/check_catkin_make.sh" --junit "$results/uav_mdp_nav/check_catkin_make.xml" \
+  > "$ws/log/check_catkin_make.txt" 2>&1
+echo "run_tests: catkin_make check log in $ws/log/check_catkin_make.txt"
 /usr/bin/python3 "$here/scripts/count_test_results.py" "$results" "$colcon_status"
