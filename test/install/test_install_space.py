@@ -191,7 +191,8 @@ class InstallSpaceTest(unittest.TestCase):
                     started[name] = os.path.realpath(executable) if os.path.isabs(executable) else executable
         for node in ("unicycle_sim", "ekf_localization", "roadmap_builder", "mdp_planner", "switching_controller",
                      "mission_executive", "mission_client"):
-            self.assertTrue(any(name.startswith(node + "-") for name in started), "%s not started: %s" % (node, started))
+            self.assertTrue(any(name.startswith(node + "-") for name in started),
+                            "%s not started: %s" % (node, started))
         ours = {name: exe for name, exe in started.items()
                 if exe.startswith(REPO + os.sep) or os.path.basename(os.path.dirname(exe)) == PACKAGE}
         self.assertGreaterEqual(len(ours), 7, started)
