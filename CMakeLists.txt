@@ -13,6 +13,7 @@ set(UAV_WARNINGS -Wall -Wextra)
 set(ROS_COMPONENTS
   roscpp std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs actionlib_msgs move_base_msgs
   rosgraph_msgs actionlib tf2 tf2_ros tf2_geometry_msgs cv_bridge image_transport rosbag)
+list(APPEND ROS_COMPONENTS diagnostic_msgs diagnostic_updater)  # every node's /diagnostics
 find_package(catkin REQUIRED COMPONENTS message_generation ${ROS_COMPONENTS})
 
 find_package(Eigen3 REQUIRED)
@@ -60,6 +61,7 @@ set(UAV_CORE_SOURCES
   src/core/common/statistics.cpp
   # map
   src/core/map/footprint_collision.cpp
+  src/core/map/free_space_regions.cpp
   src/core/map/line_of_sight.cpp
   src/core/map/occupancy_map.cpp
   # motion
@@ -77,7 +79,11 @@ set(UAV_CORE_SOURCES
   src/core/localization/ideal_observations.cpp
   src/core/localization/localization_flight.cpp
   src/core/localization/simulated_localization.cpp
+  src/core/localization/marker_coverage.cpp
   src/core/localization/marker_map.cpp
+  src/core/localization/marker_map_check.cpp
+  src/core/localization/marker_placement.cpp
+  src/core/localization/marker_sheet.cpp
   src/core/localization/observation_model.cpp
   src/core/localization/pinhole_camera.cpp
   src/core/localization/timed_ekf.cpp
@@ -85,6 +91,8 @@ set(UAV_CORE_SOURCES
   src/core/roadmap/goal_snap.cpp
   src/core/roadmap/hop.cpp
   src/core/roadmap/prm_builder.cpp
+  src/core/roadmap/region_coverage.cpp
+  src/core/roadmap/seeded_samplers.cpp
   src/core/roadmap/roadmap.cpp
   # mission
   src/core/mission/localization_hold.cpp
@@ -149,6 +157,7 @@ add_library(uav_mdp_nav_ros
   src/ros/mission_goal_inbox.cpp
   src/ros/mission_goal_resolution.cpp
   src/ros/mission_reporter.cpp
+  src/ros/node_diagnostics.cpp
 )
 target_include_directories(uav_mdp_nav_ros PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(uav_mdp_nav_ros PUBLIC uav_mdp_nav_core ${catkin_LIBRARIES})
@@ -189,6 +198,7 @@ uav_add_tool(localization_eval src/tools/localization_eval.cpp)
 uav_add_tool(plan src/tools/plan.cpp)
 uav_add_tool(evaluate src/tools/evaluate.cpp)
 uav_add_tool(param_docs src/tools/param_docs.cpp)
+uav_add_tool(marker_tool src/tools/marker_tool.cpp)
 
 # ---------------------------------------------------------------- benchmarks (Google Benchmark)
 find_package(benchmark QUIET)
@@ -232,8 +242,10 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_footprint_collision test/unit/core/test_footprint_collision.cpp)
   uav_add_unit_test(test_roadmap test/unit/core/test_roadmap.cpp)
   uav_add_unit_test(test_prm_builder test/unit/core/test_prm_builder.cpp)
+  uav_add_unit_test(test_narrow_passage_roadmaps test/unit/core/test_narrow_passage_roadmaps.cpp)
   uav_add_unit_test(test_observation_model test/unit/core/test_observation_model.cpp)
   uav_add_unit_test(test_marker_map test/unit/core/test_marker_map.cpp)
+  uav_add_unit_test(test_marker_placement test/unit/core/test_marker_placement.cpp)
   uav_add_unit_test(test_aruco_detection test/unit/core/test_aruco_detection.cpp)
   uav_add_unit_test(test_ekf test/unit/core/test_ekf.cpp)
   uav_add_unit_test(test_shipped_files test/unit/core/test_shipped_files.cpp)
@@ -272,6 +284,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_tool_test(test_evaluate_tool test/unit/tools/test_evaluate_tool.cpp evaluate)
   uav_add_unit_test(test_param_fields test/unit/core/test_param_fields.cpp)
   uav_add_tool_test(test_param_docs test/unit/tools/test_param_docs.cpp param_docs)
+  uav_add_tool_test(test_marker_tool test/unit/tools/test_marker_tool.cpp marker_tool)
   # The documentation: README.md at most 300 lines, its docs/ paths and every relative link of the pages resolve,
   # a page per node and tool linked from the README. A Python unittest; rosunit writes the JUnit result.
   set(UAV_DOCS_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_docs.xml)
@@ -283,6 +296,17 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(python test_calibration_study rosunit-test_calibration_study.xml
     COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/tools/test_calibration_study.py --evaluate ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/evaluate --gtest_output=xml:${UAV_STUDY_RESULT}"
     DEPENDENCIES evaluate)
+
+  # The rosdep keys of package.xml against a copy of rosdistro's entries (test/data/rosdep_base_subset.yaml).
+  set(UAV_ROSDEP_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_rosdep_keys.xml)
+  catkin_run_tests_target(python test_rosdep_keys rosunit-test_rosdep_keys.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/tools/test_rosdep_keys.py --gtest_output=xml:${UAV_ROSDEP_RESULT}")
+
+  # The install space alone (only its setup.bash sourced): no symlinks, the libraries, every launch file's files and
+  # nodes, and a short ideal-observation mission. Needs the install target run first (colcon build does).
+  set(UAV_INSTALL_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_install_space.xml)
+  catkin_run_tests_target(python test_install_space rosunit-test_install_space.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/install/test_install_space.py --install-prefix ${CMAKE_INSTALL_PREFIX} --gtest_output=xml:${UAV_INSTALL_RESULT}")
 
   # ROS glue tests (message conversions, parameter loading; no master needed either).
   function(uav_add_ros_unit_test name)
@@ -313,8 +337,16 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/mission_interfaces.test)
   add_rostest(test/rostest/mission_faults.test)
   add_rostest(test/rostest/sim_faults.test)
+  add_rostest(test/rostest/mission_diagnostics.test)
 endif()
 
+# ---------------------------------------------------------------- install space
+# The nodes and tools (installed by uav_add_node / uav_add_tool) load both libraries at run time; catkin_package
+# exports uav_mdp_nav_core to dependent packages.
+install(TARGETS uav_mdp_nav_core uav_mdp_nav_ros
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(DIRECTORY launch config maps rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # Python nodes started by the launch files (rosrun / roslaunch find them in devel and install space).
