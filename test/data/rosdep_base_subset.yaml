@@ -69,6 +69,7 @@ noetic_packages:
   catkin: catkin 0.8.12-1
   cv_bridge: vision_opencv 1.16.2-1
   diagnostic_msgs: common_msgs 1.13.2-1
+  diagnostic_aggregator: diagnostics 1.12.1-1
   diagnostic_updater: diagnostics 1.12.1-1
   geometry_msgs: common_msgs 1.13.2-1
   image_transport: image_common 1.12.1-1

@@ -187,7 +187,7 @@ TEST(EvaluateTool, APlanBelowMinSuccessIsNotFlownAndSaysWhy)
   // The executive's min_success_probability: a plan predicted below it is refused naming the option and both
   // numbers, as mission_executive would end the mission NO_PLAN; one at or above it flies.
   const ToolRun run = runEvaluate(
-      "--start 10 --goal 14 --runs 2 --algorithms mdp_r1 --noise high --min-success 0.9999 "
+      "--start 10 --goal 14 --runs 2 --algorithms mdp_r1 --noise very_high --min-success 0.9999 "
       "--quiet");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const nlohmann::json r1 = nlohmann::json::parse(run.out)["mdp_r1"];

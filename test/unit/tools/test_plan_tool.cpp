@@ -32,8 +32,9 @@ TEST(PlanTool, AllAlgorithmsAsJsonAndTheCacheIsReusedAfterARestart)
   EXPECT_FALSE(report["estimation"]["from_cache"].get<bool>());
   EXPECT_GT(report["estimation_time_s"].get<double>(), 0.0);
   EXPECT_EQ(report["estimation"]["hops"].get<int>(), 84);
-  // Progress, plain lines (not a TTY): 84 hops, then 28 states x 6 turn bins x 2 phase tables.
-  EXPECT_NE(first.err.find("420/420 hops and phase cells"), std::string::npos) << first.err;
+  // Progress, plain lines (not a TTY): 84 hops; their phases are flown on from the hops' arrivals (EKF belief, the
+  // default), so there are no phase cells of their own.
+  EXPECT_NE(first.err.find("84/84 hops and phase cells"), std::string::npos) << first.err;
   for (const char* algorithm : {"astar", "mdp_r1", "mdp_r2"})
   {
     const nlohmann::json& result = report["results"][algorithm];
@@ -215,7 +216,9 @@ TEST(PlanTool, EkfMeasuredHopStart)
   ASSERT_TRUE(measured.is_object()) << ekf.dump();
   EXPECT_EQ(measured["hops"].get<int>(), 84);
   EXPECT_GT(measured["offset_position_std_m"].get<double>(), 0.01);
-  EXPECT_EQ(ekf["start_offset_position_std_m"], measured["offset_position_std_m"]);
+  // The hop starts anchored on the belief: its offset is the belief's measured one.
+  EXPECT_TRUE(ekf["belief_anchored_start"].get<bool>());
+  EXPECT_EQ(ekf["start_offset_position_std_m"], measured["belief_offset_position_std_m"]);
   EXPECT_EQ(ekf["initial_heading_std_rad"], measured["belief_heading_std_rad"]);
   const ToolRun again = runPlan(flags);
   ASSERT_EQ(again.exit_code, 0) << again.err;
