@@ -52,8 +52,8 @@ std::vector<PhaseState> phaseStates(const std::vector<Hop>& hops);
 int phaseSamples(const TransitionEstimatorParams& params);
 
 /// The rollouts of one cell. Rollout i turns to the heading of the state's hop i/2 (cycling) from that heading
-/// minus (i even) or plus (i odd) the bin's centre. EKF belief: the true start is the state plus the hop start's
-/// offset, the belief drawn around it as a hop from the state starts (ekf_rollout.atState), flown by flySupervised
+/// minus (i even) or plus (i odd) the bin's centre. EKF belief: the start drawn as a hop from the state starts
+/// (ekf_rollout.atState: anchored on the belief when measured, redrawn out of walls), flown by flySupervised
 /// (holds, the settle window; timeout (max_reattachments + 1) x min_hop_timeout_s: the follower's deadline and its
 /// re-attachments to the same state). Gauss-Markov / exact: the closed loop from the state on
 /// the belief-error model; the final alignment is the turn alone (no settle window: no filter to move the belief).
