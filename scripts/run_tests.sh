@@ -23,4 +23,9 @@ echo "run_tests: full log in $ws/log/test_output.txt"
 bash "$here/scripts/check_catkin_make.sh" --junit "$results/uav_mdp_nav/check_catkin_make.xml" \
   > "$ws/log/check_catkin_make.txt" 2>&1
 echo "run_tests: catkin_make check log in $ws/log/check_catkin_make.txt"
+# Every file parser under libFuzzer, 3,000 inputs each (a few minutes; the figures in docs/fuzzing.md are the
+# script's default 20,000).
+bash "$here/scripts/fuzz_parsers.sh" --runs 3000 --junit "$results/uav_mdp_nav/fuzz_parsers.xml" \
+  > "$ws/log/fuzz_parsers.txt" 2>&1
+echo "run_tests: fuzz log in $ws/log/fuzz_parsers.txt"
 /usr/bin/python3 "$here/scripts/count_test_results.py" "$results" "$colcon_status"

@@ -143,6 +143,10 @@ std::vector<HopEstimate> loadRoadmapTransitions(const std::string& path, PhaseRi
   for (auto it = root["transitions"].begin(); it != root["transitions"].end(); ++it, ++i)
   {
     const std::string where = file + ": transitions[" + std::to_string(i) + "]";
+    if (!it->IsMap())
+    {
+      throw RoadmapError(where + ": must be a mapping {from, to, probability, samples, ci95, ...}");
+    }
     HopEstimate e;
     e.from = field<int>(*it, "from", where);
     e.to = field<int>(*it, "to", where);

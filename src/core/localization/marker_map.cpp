@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -174,9 +175,9 @@ MarkerMapFile MarkerMap::readYaml(const std::string& path)
     }
     MarkerPose marker;
     const double id = readNumber(entry, "id", entry_where);
-    if (id != std::floor(id))
+    if (id != std::floor(id) || id < 0.0 || id > static_cast<double>(std::numeric_limits<int>::max()))
     {
-      throw std::runtime_error(entry_where + ": field 'id' must be an integer");
+      throw std::runtime_error(entry_where + ": field 'id' must be a non-negative integer");
     }
     marker.id = static_cast<int>(id);
     marker.x = readNumber(entry, "x", entry_where);

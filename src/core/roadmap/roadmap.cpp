@@ -28,6 +28,10 @@ std::string shortestDouble(double value)
 template <typename T>
 T readEntryField(const YAML::Node& entry, const std::string& key, const std::string& where)
 {
+  if (!entry.IsMap())  // yaml-cpp's operator[] throws its own error, without the file, on anything else
+  {
+    throw RoadmapError(where + ": must be a mapping with field '" + key + "'");
+  }
   const YAML::Node value = entry[key];
   if (!value)
   {

@@ -118,6 +118,12 @@ TEST(MarkerMap, MalformedFilesNameTheFileAndField)
   expectLoadError("fractional_id",
                   "dictionary: DICT_4X4_50\nmarkers:\n  - {id: 1.5, x: 0, y: 0, yaw: 0, size_m: 0.2}\n",
                   {"markers[0]", "'id'", "integer"});
+  // Found by fuzz_marker_map: an id beyond int's range was converted before it was checked.
+  expectLoadError("huge_id",
+                  "dictionary: DICT_4X4_50\nmarkers:\n  - {id: 666666666666666, x: 0, y: 0, yaw: 0, size_m: 0.2}\n",
+                  {"markers[0]", "'id'", "non-negative integer"});
+  expectLoadError("negative_id", "dictionary: DICT_4X4_50\nmarkers:\n  - {id: -3, x: 0, y: 0, yaw: 0, size_m: 0.2}\n",
+                  {"markers[0]", "'id'", "non-negative integer"});
   expectLoadError("id_beyond_dictionary",
                   "dictionary: DICT_4X4_50\nmarkers:\n  - {id: 50, x: 0, y: 0, yaw: 0, size_m: 0.2}\n",
                   {"markers[0]", "'id'", "DICT_4X4_50"});

@@ -144,6 +144,9 @@ TEST_F(RoadmapFileTest, LoadRejectsBadInput)
   expectError(std::string(kHeader) + nodes + "  - {id: 0, x: 2, y: 0}\nedges: []\n", {"nodes[2]", "'id'", "duplicate"});
   expectError(std::string(kHeader) + "nodes:\n  - {id: 0, y: 0}\nedges: []\n", {"nodes[0]", "'x'"});
   expectError(std::string(kHeader) + "nodes:\n  - {id: 0.5, x: 0, y: 0}\nedges: []\n", {"nodes[0]", "'id'"});
+  // Found by fuzz_roadmap: an entry that is not a mapping escaped as yaml-cpp's own error, without the file.
+  expectError(std::string(kHeader) + "nodes:\n  - 7\nedges: []\n", {"nodes[0]", "mapping"});
+  expectError(std::string(kHeader) + nodes + "edges:\n  - [0, 1]\n", {"edges[0]", "mapping"});
   expectError(std::string(kHeader) + "nodes:\n  - {id: 0, x: .nan, y: 0}\nedges: []\n", {"nodes[0]", "'x'", "finite"});
   expectError(std::string(kHeader) + nodes +
                   "edges:\n  - {from: 0, to: 1, length_m: 1}\n  - {from: 0, to: 7, "

@@ -253,6 +253,27 @@ TEST(RoadmapTransitionsFile, WrittenBackAndStillARoadmap)
   EXPECT_THROW(loadRoadmapTransitions(shippedMap("paper_room_roadmap.yaml")), RoadmapError);
 }
 
+// Found by fuzz_transitions: an entry that is not a mapping escaped as yaml-cpp's own error, without the file.
+TEST(RoadmapTransitionsFile, AnEntryThatIsNotAMappingIsRefusedNamingTheFileAndEntry)
+{
+  const std::string path = freshTestDirectory("scalar_entry") + ".yaml";
+  {
+    std::ofstream out(path);
+    out << "transitions:\n  - 7\n";
+  }
+  try
+  {
+    loadRoadmapTransitions(path);
+    ADD_FAILURE() << "a scalar entry was read";
+  }
+  catch (const RoadmapError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("transitions[0]"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
 TEST(TransitionCacheKey, BeliefModelsAndEveryEkfRolloutSettingAndTheMarkerMapChangeTheKey)
 {
   const PaperRoom room;
