@@ -105,10 +105,13 @@ set(UAV_CORE_SOURCES
   src/core/estimation/phase_continuation.cpp
   src/core/estimation/phase_risk_estimation.cpp
   src/core/estimation/hop_start_measurement.cpp
+  src/core/estimation/hop_estimate_store.cpp
+  src/core/estimation/hop_reach.cpp
   src/core/estimation/roadmap_estimation.cpp
   src/core/estimation/roadmap_transitions_file.cpp
   src/core/estimation/transition_cache.cpp
   src/core/estimation/transition_estimator.cpp
+  src/core/estimation/transitions_parts.cpp
   # planning
   src/core/planning/arrival_heading_mdp.cpp
   src/core/planning/astar.cpp
@@ -270,6 +273,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_turn_pricing test/unit/core/test_turn_pricing.cpp)
   uav_add_unit_test(test_planner_clock test/unit/core/test_planner_clock.cpp)
   uav_add_unit_test(test_transition_cache test/unit/core/test_transition_cache.cpp)
+  uav_add_unit_test(test_incremental_estimation test/unit/core/test_incremental_estimation.cpp)
   uav_add_unit_test(test_paper_room_planning test/unit/core/test_paper_room_planning.cpp)
   uav_add_unit_test(test_ekf_rollout test/unit/core/test_ekf_rollout.cpp)
   uav_add_unit_test(test_phase_risk_estimation test/unit/core/test_phase_risk_estimation.cpp)
@@ -296,6 +300,12 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(python test_calibration_study rosunit-test_calibration_study.xml
     COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/tools/test_calibration_study.py --evaluate ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/evaluate --gtest_output=xml:${UAV_STUDY_RESULT}"
     DEPENDENCIES evaluate)
+
+  # Sharded estimation: plan --shard I/4 run by GNU parallel, merged, compared byte for byte with one process.
+  set(UAV_SHARD_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_sharded_estimation.xml)
+  catkin_run_tests_target(python test_sharded_estimation rosunit-test_sharded_estimation.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/tools/test_sharded_estimation.py --plan ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/plan --gtest_output=xml:${UAV_SHARD_RESULT}"
+    DEPENDENCIES plan)
 
   # The rosdep keys of package.xml against a copy of rosdistro's entries (test/data/rosdep_base_subset.yaml).
   set(UAV_ROSDEP_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_rosdep_keys.xml)

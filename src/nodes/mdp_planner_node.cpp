@@ -194,8 +194,9 @@ private:
     }
     else
     {
-      ROS_INFO("mdp_planner: transition estimate done: %ld rollouts in %.2f s%s", estimate.rollouts,
-               estimate.estimation_time_s, cache_ ? (", cached in " + estimate.cache_file).c_str() : "");
+      ROS_INFO("mdp_planner: transition estimate done: %ld rollouts in %.2f s, reused %zu of %zu hops%s",
+               estimate.rollouts, estimate.estimation_time_s, estimate.reused_hops, estimate.estimates.size(),
+               cache_ ? (", cached in " + estimate.cache_file).c_str() : "");
     }
     if (estimate.hop_start)
     {

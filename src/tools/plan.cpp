@@ -27,6 +27,7 @@
 #include "uav_mdp_nav/core/roadmap/region_coverage.h"
 #include "uav_mdp_nav/core/estimation/roadmap_estimation.h"
 #include "uav_mdp_nav/core/estimation/roadmap_transitions_file.h"
+#include "uav_mdp_nav/core/estimation/transitions_parts.h"
 
 namespace
 {
@@ -71,6 +72,19 @@ nlohmann::json resultToJson(const PlanResult& result)
           {"iterations", result.iterations}};
 }
 
+/// "I/N" with 0 <= I < N.
+HopShard parseShard(const std::string& text)
+{
+  HopShard shard;
+  char extra = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%c", &shard.index, &shard.count, &extra) != 2 || shard.count < 1 ||
+      shard.index < 0 || shard.index >= shard.count)
+  {
+    throw std::invalid_argument("--shard must be I/N with 0 <= I < N, got '" + text + "'");
+  }
+  return shard;
+}
+
 void printSummary(const PlanResult& result)
 {
   std::cout << toString(result.algorithm) << ": ";
@@ -103,13 +117,22 @@ int main(int argc, char** argv)
   PlannerParams planner_params;
   bool hop_times_only = false, paper = false;
   double start_heading = std::numeric_limits<double>::quiet_NaN();
-  app.add_option("--map", map_path, "map_server YAML of the map")->required()->check(CLI::ExistingFile);
+  std::string shard_text;
+  std::vector<std::string> merge_paths;
+  auto* map_option = app.add_option("--map", map_path, "map_server YAML of the map")->check(CLI::ExistingFile);
   app.add_option("--roadmap", roadmap_path, "roadmap YAML")->required()->check(CLI::ExistingFile);
-  app.add_option("--start", start_id, "start state id")->required();
+  auto* start_option = app.add_option("--start", start_id, "start state id");
   app.add_option("--start-heading", start_heading,
                  "the drone's heading at the start, rad (prices the first turn; "
                  "default: unknown, the first turn is free)");
-  app.add_option("--goal", goal_id, "goal state id")->required();
+  auto* goal_option = app.add_option("--goal", goal_id, "goal state id");
+  app.add_option("--shard", shard_text,
+                 "estimate only shard I of N (0 <= I < N, a stable hash of each hop) and write it to "
+                 "--write-transitions as a part for --merge; no plan");
+  app.add_option("--merge", merge_paths,
+                 "join the parts of --shard 0/N .. N-1/N into --write-transitions (the one-process file, byte for "
+                 "byte); no estimate, no plan")
+      ->check(CLI::ExistingFile);
   app.add_option("--algorithm", algorithm_name, "astar, mdp_r1, mdp_r2 or all")->capture_default_str();
   DeclaredOptions estimator_options(app);  // --samples, --margin, --seed, --dt, --belief-*, --ekf-*, ...
   estimator_options.add(params);
@@ -141,6 +164,34 @@ int main(int argc, char** argv)
 
   try
   {
+    const bool sharded = !shard_text.empty();
+    const bool merging = !merge_paths.empty();
+    if ((sharded || merging) && write_transitions_path.empty())
+    {
+      throw std::invalid_argument(std::string(sharded ? "--shard" : "--merge") + " needs --write-transitions");
+    }
+    if (sharded && merging)
+    {
+      throw std::invalid_argument("--shard and --merge are two steps: give one of them");
+    }
+    if (merging)
+    {
+      const Roadmap roadmap = Roadmap::load(roadmap_path);
+      const MergedTransitions merged = mergeTransitionsParts(merge_paths, roadmap);
+      saveRoadmapWithTransitions(write_transitions_path, roadmap, merged.estimates, merged.phase_risks);
+      std::cerr << "plan: merged " << merge_paths.size() << " parts, " << merged.estimates.size() << " hops, into "
+                << write_transitions_path << std::endl;
+      return 0;
+    }
+    if (map_option->count() == 0)
+    {
+      throw std::invalid_argument("--map is required");
+    }
+    if (!sharded && (start_option->count() == 0 || goal_option->count() == 0))
+    {
+      throw std::invalid_argument("--start and --goal are required (unless --shard or --merge)");
+    }
+    const HopShard shard = sharded ? parseShard(shard_text) : HopShard{};
     std::vector<PlanningAlgorithm> algorithms;
     if (algorithm_name == "all")
     {
@@ -204,23 +255,42 @@ int main(int argc, char** argv)
 
     const OccupancyMap map = OccupancyMap::loadFromYaml(map_path);
     const Roadmap roadmap = Roadmap::load(roadmap_path);
-    requireRoadmapStates(roadmap, roadmap_path, start_id, goal_id);
     const DistanceFieldChecker checker(map, footprint_radius_m);
-    // Before the estimate, which can take minutes: a goal no roadmap path reaches is an error at once.
-    const std::string unreachable = reachabilityProblem(roadmap, FreeSpaceRegions(checker), start_id, goal_id);
-    if (!unreachable.empty())
+    if (!sharded)
     {
-      throw PlanningError(roadmap_path + ": " + unreachable);
+      requireRoadmapStates(roadmap, roadmap_path, start_id, goal_id);
+      // Before the estimate, which can take minutes: a goal no roadmap path reaches is an error at once.
+      const std::string unreachable = reachabilityProblem(roadmap, FreeSpaceRegions(checker), start_id, goal_id);
+      if (!unreachable.empty())
+      {
+        throw PlanningError(roadmap_path + ": " + unreachable);
+      }
     }
     const TransitionCache cache(cache_dir);
     ProgressBar progress("estimating", "hops and phase cells", "rollouts", params.samples,
                          params.adaptive ? "<= " : "");
+    const std::string map_yaml_bytes = readFileBytes(map_path);
     const RoadmapEstimate estimate =
-        estimateRoadmap(checker, readFileBytes(map_path), map, roadmap, params, no_cache ? nullptr : &cache,
-                        quiet ? std::function<void(std::size_t, std::size_t)>{} : std::ref(progress));
+        estimateRoadmap(checker, map_yaml_bytes, map, roadmap, params, no_cache ? nullptr : &cache,
+                        quiet ? std::function<void(std::size_t, std::size_t)>{} : std::ref(progress), shard);
     for (const std::string& warning : estimate.warnings)
     {
       std::cerr << "plan: warning: " << warning << std::endl;
+    }
+    if (!quiet)
+    {
+      std::cerr << "plan: reused " << estimate.reused_hops << " of " << estimate.estimates.size() << " hops"
+                << (sharded ? " of shard " + shard_text : std::string()) << std::endl;
+    }
+    if (sharded)
+    {
+      saveTransitionsPart(
+          write_transitions_path,
+          transitionsPartIdentity(map_yaml_bytes, map, roadmap, params, footprint_radius_m, estimate.hop_start), shard,
+          estimate.estimates);
+      std::cerr << "plan: shard " << shard_text << ": " << estimate.estimates.size() << " hops written to "
+                << write_transitions_path << std::endl;
+      return 0;
     }
     if (!write_transitions_path.empty())
     {
@@ -243,6 +313,7 @@ int main(int argc, char** argv)
           {"rollouts_per_s", estimate.estimation_time_s > 0 ? estimate.rollouts / estimate.estimation_time_s : 0.0},
           {"seed", params.seed},
           {"from_cache", estimate.from_cache},
+          {"reused_hops", estimate.reused_hops},
           {"cache_file", estimate.cache_file},
           {"cache_key", hex16(estimate.cache_key)},
           {"belief_model", toString(params.belief_model)},
@@ -298,8 +369,9 @@ int main(int argc, char** argv)
     }
     else
     {
-      std::printf("estimate: %zu hops, %s in %.2f s\n", estimate.estimates.size(),
-                  estimate.from_cache ? "from the cache" : "estimated", estimate.estimation_time_s);
+      std::printf("estimate: %zu hops, %s in %.2f s (reused %zu of %zu hops)\n", estimate.estimates.size(),
+                  estimate.from_cache ? "from the cache" : "estimated", estimate.estimation_time_s,
+                  estimate.reused_hops, estimate.estimates.size());
       if (estimate.hop_start)
       {
         std::printf("%s\n", measuredHopStartText(estimate).c_str());

@@ -24,9 +24,9 @@ namespace
 // Bump when the meaning of an estimate changes (the manoeuvre, the rollout, the success test), so that old
 // entries miss instead of being reused.
 constexpr const char* kEstimateModelVersion =
-    "uav_mdp_nav/transition_estimate/7 (turn-then-switching, OU belief, nominal time >= dt; declared fields as JSON; "
+    "uav_mdp_nav/transition_estimate/8 (turn-then-switching, OU belief, nominal time >= dt; declared fields as JSON; "
     "supervised outcomes and phase risks; range-squared detector noise; belief-anchored hop start; phases flown on "
-    "from the hops' arrivals)";
+    "from the hops' arrivals; per-hop keys)";
 constexpr const char* kCacheSchema = "uav_mdp_nav/transition_cache";
 constexpr int kCacheVersion = 1;
 
@@ -185,12 +185,14 @@ nlohmann::json estimateKeyJson(const TransitionEstimatorParams& params)
   return json;
 }
 
-std::uint64_t transitionCacheKey(const std::string& map_yaml_bytes, const OccupancyMap& map, const Roadmap& roadmap,
-                                 const TransitionEstimatorParams& params, double footprint_radius_m)
+const char* estimateModelVersion()
+{
+  return kEstimateModelVersion;
+}
+
+std::uint64_t mapContentKey(const std::string& map_yaml_bytes, const OccupancyMap& map)
 {
   StableHash hash;
-  hash.addString(kEstimateModelVersion);
-
   hash.addString("map");
   hash.addString(map_yaml_bytes);
   hash.addInt(map.width());
@@ -199,7 +201,12 @@ std::uint64_t transitionCacheKey(const std::string& map_yaml_bytes, const Occupa
   hash.addDouble(map.originX());
   hash.addDouble(map.originY());
   hash.addBytes(map.data().data(), map.data().size());
+  return hash.value();
+}
 
+std::uint64_t roadmapKey(const Roadmap& roadmap)
+{
+  StableHash hash;
   hash.addString("roadmap");
   std::vector<RoadmapNode> nodes = roadmap.nodes();
   std::sort(nodes.begin(), nodes.end(), [](const RoadmapNode& a, const RoadmapNode& b) { return a.id < b.id; });
@@ -222,7 +229,16 @@ std::uint64_t transitionCacheKey(const std::string& map_yaml_bytes, const Occupa
     hash.addInt(a);
     hash.addInt(b);
   }
+  return hash.value();
+}
 
+std::uint64_t transitionCacheKey(const std::string& map_yaml_bytes, const OccupancyMap& map, const Roadmap& roadmap,
+                                 const TransitionEstimatorParams& params, double footprint_radius_m)
+{
+  StableHash hash;
+  hash.addString(kEstimateModelVersion);
+  hash.addInt(static_cast<std::int64_t>(mapContentKey(map_yaml_bytes, map)));
+  hash.addInt(static_cast<std::int64_t>(roadmapKey(roadmap)));
   hash.addString("estimator");
   hash.addString(estimateKeyJson(params).dump());
   hash.addDouble(footprint_radius_m);
@@ -239,6 +255,62 @@ std::string defaultTransitionCacheDir()
   return std::string(home != nullptr && *home != '\0' ? home : ".") + "/.cache/uav_mdp_nav/transition_cache";
 }
 
+namespace
+{
+nlohmann::json phaseCellToJson(const PhaseRiskCell& c)
+{
+  return {{"samples", c.samples},       {"successes", c.successes},
+          {"collisions", c.collisions}, {"lost_localization", c.lost_localization},
+          {"timeouts", c.timeouts},     {"mean_time_s", finiteOrNull(c.mean_time_s)}};
+}
+
+/// Throws std::runtime_error (prefixed by `where`) on a missing field or counts that do not add up.
+PhaseRiskCell phaseCellFromJson(const nlohmann::json& c, const std::string& where)
+{
+  PhaseRiskCell cell;
+  cell.samples = requireField<int>(c, "samples");
+  cell.successes = requireField<int>(c, "successes");
+  cell.collisions = requireField<int>(c, "collisions");
+  cell.lost_localization = requireField<int>(c, "lost_localization");
+  cell.timeouts = requireField<int>(c, "timeouts");
+  cell.mean_time_s = numberOr(c, "mean_time_s", std::nan(""));
+  if (cell.samples < 0 || cell.successes + cell.collisions + cell.lost_localization + cell.timeouts != cell.samples)
+  {
+    throw std::runtime_error(where + ": inconsistent counts");
+  }
+  return cell;
+}
+
+nlohmann::json phaseCellsToJson(const std::vector<PhaseRiskCell>& cells)
+{
+  nlohmann::json list = nlohmann::json::array();
+  for (const PhaseRiskCell& c : cells)
+  {
+    list.push_back(phaseCellToJson(c));
+  }
+  return list;
+}
+
+std::vector<PhaseRiskCell> phaseCellsFromJson(const nlohmann::json& json, const char* field)
+{
+  std::vector<PhaseRiskCell> cells;
+  if (!json.contains(field))
+  {
+    return cells;
+  }
+  const nlohmann::json& list = json.at(field);
+  if (!list.is_array())
+  {
+    throw std::runtime_error(std::string("field '") + field + "' must be a list of cells");
+  }
+  for (std::size_t bin = 0; bin < list.size(); ++bin)
+  {
+    cells.push_back(phaseCellFromJson(list.at(bin), std::string(field) + "[" + std::to_string(bin) + "]"));
+  }
+  return cells;
+}
+}  // namespace
+
 nlohmann::json hopEstimateToJson(const HopEstimate& estimate)
 {
   nlohmann::json reattached = nlohmann::json::array();
@@ -246,19 +318,29 @@ nlohmann::json hopEstimateToJson(const HopEstimate& estimate)
   {
     reattached.push_back({r.state, r.count});
   }
-  return {{"from", estimate.from},
-          {"to", estimate.to},
-          {"probability", estimate.probability},
-          {"samples", estimate.samples},
-          {"successes", estimate.successes},
-          {"collisions", estimate.collisions},
-          {"misses", estimate.misses},
-          {"lost_localization", estimate.lost_localization},
-          {"timeouts", estimate.timeouts},
-          {"reattached", reattached},
-          {"ci95", {estimate.ci95_low, estimate.ci95_high}},
-          {"mean_time_s", finiteOrNull(estimate.mean_time_s)},
-          {"nominal_time_s", finiteOrNull(estimate.nominal_time_s)}};
+  nlohmann::json json = {{"from", estimate.from},
+                         {"to", estimate.to},
+                         {"probability", estimate.probability},
+                         {"samples", estimate.samples},
+                         {"successes", estimate.successes},
+                         {"collisions", estimate.collisions},
+                         {"misses", estimate.misses},
+                         {"lost_localization", estimate.lost_localization},
+                         {"timeouts", estimate.timeouts},
+                         {"reattached", reattached},
+                         {"ci95", {estimate.ci95_low, estimate.ci95_high}},
+                         {"mean_time_s", finiteOrNull(estimate.mean_time_s)},
+                         {"nominal_time_s", finiteOrNull(estimate.nominal_time_s)}};
+  // The phases flown on from the hop's arrivals, when flown: what phaseRisksFromHops sums.
+  if (!estimate.turn_after.empty())
+  {
+    json["turn_after"] = phaseCellsToJson(estimate.turn_after);
+  }
+  if (!estimate.final_align_after.empty())
+  {
+    json["final_align_after"] = phaseCellsToJson(estimate.final_align_after);
+  }
+  return json;
 }
 
 namespace
@@ -274,17 +356,7 @@ nlohmann::json phaseTableToJson(const PhaseRiskTable& table)
   nlohmann::json states = nlohmann::json::array();
   for (const auto& [state, row] : table.cells())
   {
-    nlohmann::json cells = nlohmann::json::array();
-    for (const PhaseRiskCell& c : row)
-    {
-      cells.push_back({{"samples", c.samples},
-                       {"successes", c.successes},
-                       {"collisions", c.collisions},
-                       {"lost_localization", c.lost_localization},
-                       {"timeouts", c.timeouts},
-                       {"mean_time_s", finiteOrNull(c.mean_time_s)}});
-    }
-    states.push_back({{"state", state}, {"cells", cells}});
+    states.push_back({{"state", state}, {"cells", phaseCellsToJson(row)}});
   }
   return {{"bins", table.bins()}, {"states", states}};
 }
@@ -308,20 +380,8 @@ PhaseRiskTable phaseTableFromJson(const nlohmann::json& json)
     }
     for (int bin = 0; bin < bins; ++bin)
     {
-      const nlohmann::json& c = cells.at(bin);
-      PhaseRiskCell cell;
-      cell.samples = requireField<int>(c, "samples");
-      cell.successes = requireField<int>(c, "successes");
-      cell.collisions = requireField<int>(c, "collisions");
-      cell.lost_localization = requireField<int>(c, "lost_localization");
-      cell.timeouts = requireField<int>(c, "timeouts");
-      cell.mean_time_s = numberOr(c, "mean_time_s", std::nan(""));
-      if (cell.samples < 0 || cell.successes + cell.collisions + cell.lost_localization + cell.timeouts != cell.samples)
-      {
-        throw std::runtime_error("state " + std::to_string(state) + " bin " + std::to_string(bin) +
-                                 ": inconsistent counts");
-      }
-      table.set(state, bin, cell);
+      table.set(state, bin,
+                phaseCellFromJson(cells.at(bin), "state " + std::to_string(state) + " bin " + std::to_string(bin)));
     }
   }
   return table;
@@ -431,6 +491,8 @@ HopEstimate hopEstimateFromJson(const nlohmann::json& json)
   estimate.ci95_high = ci[1];
   estimate.mean_time_s = numberOr(json, "mean_time_s", std::nan(""));
   estimate.nominal_time_s = numberOr(json, "nominal_time_s", std::numeric_limits<double>::infinity());
+  estimate.turn_after = phaseCellsFromJson(json, "turn_after");
+  estimate.final_align_after = phaseCellsFromJson(json, "final_align_after");
   if (estimate.samples < 1 ||
       estimate.successes + estimate.collisions + estimate.misses + estimate.lost_localization + estimate.timeouts !=
           estimate.samples ||

@@ -20,12 +20,23 @@ namespace uav_mdp_nav
 {
 namespace core
 {
+/// One of `count` parts of the hops (hopShard): a process of a cluster job estimates only its own.
+struct HopShard
+{
+  int index = 0;
+  int count = 1;  ///< 1: every hop
+};
+
 struct RoadmapEstimate
 {
-  std::vector<HopEstimate> estimates;  ///< one per directedHops(roadmap), same order
-  PhaseRisks phase_risks;              ///< the turns in place and the final alignment (empty: not estimated)
+  /// One per directedHops(roadmap), same order (with a shard: the shard's hops only, in that order).
+  std::vector<HopEstimate> estimates;
+  PhaseRisks phase_risks;  ///< the turns in place and the final alignment (empty: not estimated)
   std::uint64_t cache_key = 0;
-  bool from_cache = false;
+  bool from_cache = false;  ///< the whole estimate was read from the cache
+  /// Hops whose estimate was read from the cache (every hop when from_cache; otherwise those an edit of the map or
+  /// roadmap did not reach: hop_reach.h), of estimates.size().
+  std::size_t reused_hops = 0;
   std::string cache_file;  ///< empty without a cache
   /// Non-fatal trouble with the cache: an unusable entry that was recomputed, or a store that failed.
   std::vector<std::string> warnings;
@@ -37,15 +48,19 @@ struct RoadmapEstimate
 };
 
 /// Estimates every directed hop of the roadmap (Algorithm 1) on the distance field, or reads them from `cache`
-/// (null: no cache) under transitionCacheKey(...); a fresh estimate is stored. `progress(done, total)` as in
-/// estimateTransitions. With params.belief_model = Ekf, params.ekf_rollout.markers must be set; the line of
-/// sight is the map's (walls_hide_markers) or none, whatever params.ekf_rollout.line_of_sight holds. With
-/// ekf_rollout.hop_start = Measured, measureHopStart runs first (its time counts in estimation_time_s). Throws
-/// std::invalid_argument for invalid params.
+/// (null: no cache): the whole estimate under transitionCacheKey(...), else each hop under its own key
+/// (hopEstimateKeys, in the HopEstimateStore of the cache's directory), estimating only the hops not found; a fresh
+/// estimate is stored both ways. With shard.count > 1 only the hops of shard.index (hopShard) are estimated (the
+/// supervisor's states and the phases' headings are still the whole roadmap's), and phases not flown on are refused.
+/// `progress(done, total)` as in estimateTransitions. With params.belief_model = Ekf, params.ekf_rollout.markers must
+/// be set; the line of sight is the map's (walls_hide_markers) or none, whatever params.ekf_rollout.line_of_sight
+/// holds. With ekf_rollout.hop_start = Measured, measureHopStart runs first (its time counts in estimation_time_s).
+/// Throws std::invalid_argument for invalid params.
 RoadmapEstimate estimateRoadmap(const DistanceFieldChecker& checker, const std::string& map_yaml_bytes,
                                 const OccupancyMap& map, const Roadmap& roadmap,
                                 const TransitionEstimatorParams& params, const TransitionCache* cache,
-                                const std::function<void(std::size_t, std::size_t)>& progress = {});
+                                const std::function<void(std::size_t, std::size_t)>& progress = {},
+                                const HopShard& shard = {});
 
 }  // namespace core
 }  // namespace uav_mdp_nav

@@ -43,9 +43,16 @@ std::string readFileBytes(const std::string& path);
 /// content with belief_model ekf. `threads` is not in it: results do not depend on it.
 nlohmann::json estimateKeyJson(const TransitionEstimatorParams& params);
 
-/// The cache key of an estimate: the map (its YAML bytes and the decoded grid, which covers the image), the
-/// roadmap (positions by id, edges as sorted id pairs: the same graph in another order is the same key),
-/// estimateKeyJson(params) and the footprint radius.
+/// The estimate model's version string: part of every key, bumped when the meaning of an estimate changes.
+const char* estimateModelVersion();
+
+/// The map's content: its YAML bytes and the decoded grid (which covers the image).
+std::uint64_t mapContentKey(const std::string& map_yaml_bytes, const OccupancyMap& map);
+/// The roadmap: positions by id, edges as sorted id pairs (the same graph in another order is the same key).
+std::uint64_t roadmapKey(const Roadmap& roadmap);
+
+/// The cache key of a whole estimate: the model version, mapContentKey, roadmapKey, estimateKeyJson(params) and the
+/// footprint radius. (Each hop also has a key of its own over what it reads: hop_reach.h.)
 std::uint64_t transitionCacheKey(const std::string& map_yaml_bytes, const OccupancyMap& map, const Roadmap& roadmap,
                                  const TransitionEstimatorParams& params, double footprint_radius_m);
 

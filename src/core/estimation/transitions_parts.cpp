@@ -1,0 +1,231 @@
+#include "uav_mdp_nav/core/estimation/transitions_parts.h"
+
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+#include "uav_mdp_nav/core/estimation/phase_continuation.h"
+#include "uav_mdp_nav/core/estimation/hop_reach.h"
+#include "uav_mdp_nav/core/estimation/transition_cache.h"
+#include "uav_mdp_nav/core/roadmap/hop.h"
+
+namespace uav_mdp_nav
+{
+namespace core
+{
+namespace
+{
+constexpr const char* kPartSchema = "uav_mdp_nav/transitions_part";
+constexpr int kPartVersion = 1;
+
+std::string hex16(std::uint64_t value)
+{
+  char text[17];
+  std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(value));
+  return text;
+}
+
+struct Part
+{
+  std::string path;
+  nlohmann::json identity;
+  HopShard shard;
+  std::vector<HopEstimate> estimates;
+};
+
+Part readPart(const std::string& path)
+{
+  Part part;
+  part.path = path;
+  std::ifstream file(path);
+  if (!file)
+  {
+    throw std::runtime_error("transitions part '" + path + "': cannot be read");
+  }
+  try
+  {
+    const nlohmann::json root = nlohmann::json::parse(file);
+    if (!root.is_object() || root.value("schema", "") != kPartSchema || root.value("version", 0) != kPartVersion)
+    {
+      throw std::runtime_error(std::string("not a transitions part (schema ") + kPartSchema + ", version " +
+                               std::to_string(kPartVersion) + ")");
+    }
+    part.identity = root.at("identity");
+    part.shard.index = root.at("shard").at("index").get<int>();
+    part.shard.count = root.at("shard").at("count").get<int>();
+    const nlohmann::json& hops = root.at("hops");
+    for (std::size_t i = 0; i < hops.size(); ++i)
+    {
+      try
+      {
+        part.estimates.push_back(hopEstimateFromJson(hops.at(i)));
+      }
+      catch (const std::exception& e)
+      {
+        throw std::runtime_error("hops[" + std::to_string(i) + "]: " + e.what());
+      }
+    }
+  }
+  catch (const std::exception& e)
+  {
+    throw std::runtime_error("transitions part '" + path + "': " + e.what());
+  }
+  return part;
+}
+
+/// The first field where two identities differ, "estimator/<field>" for the estimator's (empty: none).
+std::string firstDifference(const nlohmann::json& a, const nlohmann::json& b)
+{
+  for (const char* field : {"map_key", "roadmap_key", "footprint_radius_m", "hop_start"})
+  {
+    if (a.value(field, nlohmann::json()) != b.value(field, nlohmann::json()))
+    {
+      return field;
+    }
+  }
+  const nlohmann::json ea = a.value("estimator", nlohmann::json::object());
+  const nlohmann::json eb = b.value("estimator", nlohmann::json::object());
+  std::map<std::string, int> keys;
+  for (const auto& [key, value] : ea.items())
+  {
+    keys[key] = 0;
+  }
+  for (const auto& [key, value] : eb.items())
+  {
+    keys[key] = 0;
+  }
+  for (const auto& [key, unused] : keys)
+  {
+    if (ea.value(key, nlohmann::json()) != eb.value(key, nlohmann::json()))
+    {
+      return "estimator/" + key;
+    }
+  }
+  return a == b ? std::string() : std::string("identity");
+}
+}  // namespace
+
+nlohmann::json transitionsPartIdentity(const std::string& map_yaml_bytes, const OccupancyMap& map,
+                                       const Roadmap& roadmap, const TransitionEstimatorParams& params,
+                                       double footprint_radius_m, const std::optional<HopStartMeasurement>& hop_start)
+{
+  return {{"model", estimateModelVersion()},
+          {"map_key", hex16(mapContentKey(map_yaml_bytes, map))},
+          {"roadmap_key", hex16(roadmapKey(roadmap))},
+          {"estimator", estimateKeyJson(params)},
+          {"footprint_radius_m", footprint_radius_m},
+          {"hop_start", hop_start ? hopStartToJson(*hop_start) : nlohmann::json(nullptr)}};
+}
+
+void saveTransitionsPart(const std::string& path, const nlohmann::json& identity, const HopShard& shard,
+                         const std::vector<HopEstimate>& estimates)
+{
+  nlohmann::json hops = nlohmann::json::array();
+  for (const HopEstimate& estimate : estimates)
+  {
+    hops.push_back(hopEstimateToJson(estimate));
+  }
+  const nlohmann::json root = {{"schema", kPartSchema},
+                               {"version", kPartVersion},
+                               {"identity", identity},
+                               {"shard", {{"index", shard.index}, {"count", shard.count}}},
+                               {"hops", hops}};
+  std::ofstream file(path);
+  file << root.dump() << "\n";
+  if (!file)
+  {
+    throw std::runtime_error("transitions part '" + path + "': cannot be written");
+  }
+}
+
+MergedTransitions mergeTransitionsParts(const std::vector<std::string>& paths, const Roadmap& roadmap)
+{
+  if (paths.empty())
+  {
+    throw std::runtime_error("no transitions parts to merge");
+  }
+  std::vector<Part> parts;
+  for (const std::string& path : paths)
+  {
+    parts.push_back(readPart(path));
+  }
+  const Part& first = parts.front();
+  if (first.identity.value("roadmap_key", "") != hex16(roadmapKey(roadmap)))
+  {
+    throw std::runtime_error("transitions part '" + first.path + "': estimated on another roadmap (roadmap_key " +
+                             first.identity.value("roadmap_key", "?") + ", the roadmap given has " +
+                             hex16(roadmapKey(roadmap)) + ")");
+  }
+  const int count = first.shard.count;
+  std::vector<const Part*> by_index(static_cast<std::size_t>(std::max(count, 0)), nullptr);
+  for (const Part& part : parts)
+  {
+    const std::string difference = firstDifference(first.identity, part.identity);
+    if (!difference.empty())
+    {
+      const nlohmann::json a = difference.rfind("estimator/", 0) == 0
+                                   ? first.identity["estimator"].value(difference.substr(10), nlohmann::json())
+                                   : first.identity.value(difference, nlohmann::json());
+      const nlohmann::json b = difference.rfind("estimator/", 0) == 0
+                                   ? part.identity["estimator"].value(difference.substr(10), nlohmann::json())
+                                   : part.identity.value(difference, nlohmann::json());
+      throw std::runtime_error("transitions part '" + part.path + "': field '" + difference + "' is " + b.dump() +
+                               ", in '" + first.path + "' it is " + a.dump() + ": the parts are not of one estimate");
+    }
+    if (part.shard.count != count || part.shard.index < 0 || part.shard.index >= count)
+    {
+      throw std::runtime_error("transitions part '" + part.path + "': shard " + std::to_string(part.shard.index) + "/" +
+                               std::to_string(part.shard.count) + " does not belong to the " + std::to_string(count) +
+                               " shards of '" + first.path + "'");
+    }
+    if (by_index[part.shard.index] != nullptr)
+    {
+      throw std::runtime_error("transitions part '" + part.path + "': shard " + std::to_string(part.shard.index) +
+                               " is also given as '" + by_index[part.shard.index]->path + "'");
+    }
+    by_index[part.shard.index] = &part;
+  }
+  for (int index = 0; index < count; ++index)
+  {
+    if (by_index[index] == nullptr)
+    {
+      throw std::runtime_error("shard " + std::to_string(index) + "/" + std::to_string(count) +
+                               " is missing from the parts to merge");
+    }
+  }
+  std::map<std::pair<int, int>, const HopEstimate*> by_hop;
+  for (const Part& part : parts)
+  {
+    for (const HopEstimate& estimate : part.estimates)
+    {
+      by_hop[{estimate.from, estimate.to}] = &estimate;
+    }
+  }
+  MergedTransitions merged;
+  for (const Hop& hop : directedHops(roadmap))
+  {
+    const auto found = by_hop.find({hop.from, hop.to});
+    if (found == by_hop.end())
+    {
+      throw std::runtime_error("transitions part '" + by_index[hopShard(hop.from, hop.to, count)]->path +
+                               "': has no estimate of hop (" + std::to_string(hop.from) + " -> " +
+                               std::to_string(hop.to) + ")");
+    }
+    merged.estimates.push_back(*found->second);
+  }
+  if (by_hop.size() != merged.estimates.size())
+  {
+    throw std::runtime_error("the parts hold hops the roadmap does not have");
+  }
+  const nlohmann::json& estimator = first.identity.at("estimator");
+  if (estimator.value("estimate_phases", false))
+  {
+    // Only phases flown on from the hops' arrivals are sharded (estimateRoadmap refuses the others).
+    merged.phase_risks = phaseRisksFromHops(merged.estimates, estimator.at("phase_turn_bins").get<int>());
+  }
+  return merged;
+}
+
+}  // namespace core
+}  // namespace uav_mdp_nav
