@@ -24,6 +24,7 @@ packages=(
   colcon python3-colcon-ros python3-colcon-cmake python3-colcon-bash
   python3-matplotlib python3-numpy python3-yaml
   xvfb xauth libgl1-mesa-dri imagemagick x11-utils python3-pil
+  parallel
 )
 
 missing=()

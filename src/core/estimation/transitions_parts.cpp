@@ -77,7 +77,7 @@ Part readPart(const std::string& path)
 /// The first field where two identities differ, "estimator/<field>" for the estimator's (empty: none).
 std::string firstDifference(const nlohmann::json& a, const nlohmann::json& b)
 {
-  for (const char* field : {"map_key", "roadmap_key", "footprint_radius_m", "hop_start"})
+  for (const char* field : {"model", "map_key", "roadmap_key", "footprint_radius_m", "hop_start"})
   {
     if (a.value(field, nlohmann::json()) != b.value(field, nlohmann::json()))
     {

@@ -73,11 +73,12 @@ class ShardedEstimation(unittest.TestCase):
         self.assertIn(other, result.stderr)
 
     def test_a_part_of_another_map_is_refused_naming_the_field(self):
-        room = os.path.join(self.dir, "room.yaml")
+        room = os.path.join(self.dir, "room.yaml")  # the same grid, other YAML bytes
+        shutil.copy(os.path.join(MAPS, "paper_room.pgm"), self.dir)
         with open(os.path.join(MAPS, "paper_room.yaml")) as f:
-            text = f.read().replace("image: paper_room.pgm", "image: " + os.path.join(MAPS, "paper_room.pgm"))
+            text = f.read()
         with open(room, "w") as f:
-            f.write(text + "# another map file: other YAML bytes\n")
+            f.write(text + "# another map file\n")
         other = os.path.join(self.dir, "map_part_3.json")
         flags = estimate_flags()
         flags[flags.index("--map") + 1] = room
