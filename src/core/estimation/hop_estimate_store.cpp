@@ -1,16 +1,13 @@
 #include "uav_mdp_nav/core/estimation/hop_estimate_store.h"
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <sstream>
 #include <stdexcept>
-
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
+#include "uav_mdp_nav/core/estimation/cache_files.h"
 #include "uav_mdp_nav/core/estimation/transition_cache.h"
 
 namespace uav_mdp_nav
@@ -21,13 +18,6 @@ namespace
 {
 constexpr const char* kStoreSchema = "uav_mdp_nav/hop_estimates";
 constexpr int kStoreVersion = 1;
-
-std::string hex16(std::uint64_t value)
-{
-  char text[17];
-  std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(value));
-  return text;
-}
 }  // namespace
 
 std::uint64_t hopStoreKey(const TransitionEstimatorParams& params, double footprint_radius_m)
@@ -42,7 +32,7 @@ std::uint64_t hopStoreKey(const TransitionEstimatorParams& params, double footpr
 
 std::string HopEstimateStore::path() const
 {
-  return directory_ + "/hops_" + hex16(store_key_) + ".json";
+  return directory_ + "/hops_" + hexKey(store_key_) + ".json";
 }
 
 std::unordered_map<std::uint64_t, HopEstimate> HopEstimateStore::load(std::string* warning) const
@@ -58,7 +48,7 @@ std::unordered_map<std::uint64_t, HopEstimate> HopEstimateStore::load(std::strin
   {
     const nlohmann::json root = nlohmann::json::parse(file);
     if (!root.is_object() || root.value("schema", "") != kStoreSchema || root.value("version", 0) != kStoreVersion ||
-        root.value("key", "") != hex16(store_key_))
+        root.value("key", "") != hexKey(store_key_))
     {
       throw std::runtime_error("unknown schema, version or key");
     }
@@ -95,7 +85,7 @@ void HopEstimateStore::add(const std::unordered_map<std::uint64_t, HopEstimate>&
   std::map<std::string, const HopEstimate*> sorted;  // a stable file for a stable content
   for (const auto& [key, estimate] : all)
   {
-    sorted[hex16(key)] = &estimate;
+    sorted[hexKey(key)] = &estimate;
   }
   nlohmann::json hops = nlohmann::json::object();
   for (const auto& [key, estimate] : sorted)
@@ -103,31 +93,14 @@ void HopEstimateStore::add(const std::unordered_map<std::uint64_t, HopEstimate>&
     hops[key] = hopEstimateToJson(*estimate);
   }
   const nlohmann::json root = {
-      {"schema", kStoreSchema}, {"version", kStoreVersion}, {"key", hex16(store_key_)}, {"hops", hops}};
+      {"schema", kStoreSchema}, {"version", kStoreVersion}, {"key", hexKey(store_key_)}, {"hops", hops}};
   std::error_code error;
   std::filesystem::create_directories(directory_, error);
   if (error)
   {
     throw std::runtime_error("cannot create the transition cache directory '" + directory_ + "': " + error.message());
   }
-  const std::string file_path = path();
-  // Unique per process and call: two writers must not share a temporary file.
-  std::ostringstream temporary;
-  temporary << file_path << ".tmp." << std::hex << reinterpret_cast<std::uintptr_t>(&estimates) << "." << ::getpid();
-  {
-    std::ofstream file(temporary.str());
-    file << root.dump() << "\n";
-    if (!file)
-    {
-      throw std::runtime_error("cannot write the hop estimate store '" + temporary.str() + "'");
-    }
-  }
-  std::filesystem::rename(temporary.str(), file_path, error);
-  if (error)
-  {
-    std::filesystem::remove(temporary.str(), error);
-    throw std::runtime_error("cannot write the hop estimate store '" + file_path + "'");
-  }
+  writeFileAtomically(path(), root.dump() + "\n", "hop estimate store");
 }
 
 }  // namespace core

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "uav_mdp_nav/core/estimation/phase_continuation.h"
+#include "uav_mdp_nav/core/estimation/cache_files.h"
 #include "uav_mdp_nav/core/estimation/transition_cache.h"
 
 namespace uav_mdp_nav
@@ -85,11 +86,7 @@ std::vector<std::uint64_t> hopEstimateKeys(const OccupancyMap& map, const std::v
   common.addString("hop");
   common.addString(estimateKeyJson(params).dump());
   common.addDouble(footprint_radius_m);
-  common.addInt(map.width());
-  common.addInt(map.height());
-  common.addDouble(map.resolution());
-  common.addDouble(map.originX());
-  common.addDouble(map.originY());
+  addMapFrame(map, &common);
 
   const std::unordered_map<int, StatePosition> state_map = hopStates(all_hops);
   std::vector<std::pair<int, StatePosition>> states(state_map.begin(), state_map.end());

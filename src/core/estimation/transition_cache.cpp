@@ -15,6 +15,8 @@
 
 #include <unistd.h>
 
+#include "uav_mdp_nav/core/estimation/cache_files.h"
+
 namespace uav_mdp_nav
 {
 namespace core
@@ -136,6 +138,44 @@ std::string readFileBytes(const std::string& path)
   return bytes.str();
 }
 
+std::string hexKey(std::uint64_t key)
+{
+  std::ostringstream text;
+  text << std::hex << std::setw(16) << std::setfill('0') << key;
+  return text.str();
+}
+
+void writeFileAtomically(const std::string& path, const std::string& text, const std::string& what)
+{
+  // Unique per process and call: two writers of the same path must not share a temporary file.
+  std::ostringstream temporary;
+  temporary << path << ".tmp." << std::hex << reinterpret_cast<std::uintptr_t>(&text) << "." << ::getpid();
+  {
+    std::ofstream file(temporary.str());
+    file << text;
+    if (!file)
+    {
+      throw std::runtime_error("cannot write the " + what + " '" + temporary.str() + "'");
+    }
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary.str(), path, error);
+  if (error)
+  {
+    std::filesystem::remove(temporary.str(), error);
+    throw std::runtime_error("cannot write the " + what + " '" + path + "'");
+  }
+}
+
+void addMapFrame(const OccupancyMap& map, StableHash* hash)
+{
+  hash->addInt(map.width());
+  hash->addInt(map.height());
+  hash->addDouble(map.resolution());
+  hash->addDouble(map.originX());
+  hash->addDouble(map.originY());
+}
+
 nlohmann::json estimateKeyJson(const TransitionEstimatorParams& params)
 {
   nlohmann::json json = estimateFieldsJson(params);
@@ -195,11 +235,7 @@ std::uint64_t mapContentKey(const std::string& map_yaml_bytes, const OccupancyMa
   StableHash hash;
   hash.addString("map");
   hash.addString(map_yaml_bytes);
-  hash.addInt(map.width());
-  hash.addInt(map.height());
-  hash.addDouble(map.resolution());
-  hash.addDouble(map.originX());
-  hash.addDouble(map.originY());
+  addMapFrame(map, &hash);
   hash.addBytes(map.data().data(), map.data().size());
   return hash.value();
 }
@@ -506,9 +542,7 @@ HopEstimate hopEstimateFromJson(const nlohmann::json& json)
 
 std::string TransitionCache::pathFor(std::uint64_t key) const
 {
-  std::ostringstream name;
-  name << directory_ << "/transitions_" << std::hex << std::setw(16) << std::setfill('0') << key << ".json";
-  return name.str();
+  return directory_ + "/transitions_" + hexKey(key) + ".json";
 }
 
 bool TransitionCache::load(std::uint64_t key, const std::vector<Hop>& hops, std::vector<HopEstimate>* estimates,
@@ -528,9 +562,7 @@ bool TransitionCache::load(std::uint64_t key, const std::vector<Hop>& hops, std:
     {
       throw std::runtime_error("unknown schema or version");
     }
-    std::ostringstream key_text;
-    key_text << std::hex << std::setw(16) << std::setfill('0') << key;
-    if (requireField<std::string>(root, "key") != key_text.str())
+    if (requireField<std::string>(root, "key") != hexKey(key))
     {
       throw std::runtime_error("the key inside does not match the file name");
     }
@@ -596,31 +628,12 @@ void TransitionCache::store(std::uint64_t key, const std::vector<HopEstimate>& e
   {
     hops.push_back(hopEstimateToJson(estimate));
   }
-  std::ostringstream key_text;
-  key_text << std::hex << std::setw(16) << std::setfill('0') << key;
-  nlohmann::json root = {{"schema", kCacheSchema}, {"version", kCacheVersion}, {"key", key_text.str()}, {"hops", hops}};
+  nlohmann::json root = {{"schema", kCacheSchema}, {"version", kCacheVersion}, {"key", hexKey(key)}, {"hops", hops}};
   if (!extra.is_null())
   {
     root["extra"] = extra;
   }
-  const std::string path = pathFor(key);
-  // Unique per process and thread: two writers of the same key must not share a temporary file.
-  std::ostringstream temporary;
-  temporary << path << ".tmp." << std::hex << reinterpret_cast<std::uintptr_t>(&estimates) << "." << ::getpid();
-  {
-    std::ofstream file(temporary.str());
-    file << root.dump(1) << "\n";
-    if (!file)
-    {
-      throw std::runtime_error("cannot write the transition cache file '" + temporary.str() + "'");
-    }
-  }
-  std::filesystem::rename(temporary.str(), path, error);
-  if (error)
-  {
-    std::filesystem::remove(temporary.str(), error);
-    throw std::runtime_error("cannot write the transition cache file '" + path + "'");
-  }
+  writeFileAtomically(pathFor(key), root.dump(1) + "\n", "transition cache file");
 }
 
 }  // namespace core

@@ -1,12 +1,12 @@
 #include "uav_mdp_nav/core/estimation/transitions_parts.h"
 
-#include <cstdio>
 #include <fstream>
 #include <map>
 #include <stdexcept>
 
 #include "uav_mdp_nav/core/estimation/phase_continuation.h"
 #include "uav_mdp_nav/core/estimation/hop_reach.h"
+#include "uav_mdp_nav/core/estimation/cache_files.h"
 #include "uav_mdp_nav/core/estimation/transition_cache.h"
 #include "uav_mdp_nav/core/roadmap/hop.h"
 
@@ -18,13 +18,6 @@ namespace
 {
 constexpr const char* kPartSchema = "uav_mdp_nav/transitions_part";
 constexpr int kPartVersion = 1;
-
-std::string hex16(std::uint64_t value)
-{
-  char text[17];
-  std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(value));
-  return text;
-}
 
 struct Part
 {
@@ -111,8 +104,8 @@ nlohmann::json transitionsPartIdentity(const std::string& map_yaml_bytes, const 
                                        double footprint_radius_m, const std::optional<HopStartMeasurement>& hop_start)
 {
   return {{"model", estimateModelVersion()},
-          {"map_key", hex16(mapContentKey(map_yaml_bytes, map))},
-          {"roadmap_key", hex16(roadmapKey(roadmap))},
+          {"map_key", hexKey(mapContentKey(map_yaml_bytes, map))},
+          {"roadmap_key", hexKey(roadmapKey(roadmap))},
           {"estimator", estimateKeyJson(params)},
           {"footprint_radius_m", footprint_radius_m},
           {"hop_start", hop_start ? hopStartToJson(*hop_start) : nlohmann::json(nullptr)}};
@@ -151,11 +144,11 @@ MergedTransitions mergeTransitionsParts(const std::vector<std::string>& paths, c
     parts.push_back(readPart(path));
   }
   const Part& first = parts.front();
-  if (first.identity.value("roadmap_key", "") != hex16(roadmapKey(roadmap)))
+  if (first.identity.value("roadmap_key", "") != hexKey(roadmapKey(roadmap)))
   {
     throw std::runtime_error("transitions part '" + first.path + "': estimated on another roadmap (roadmap_key " +
                              first.identity.value("roadmap_key", "?") + ", the roadmap given has " +
-                             hex16(roadmapKey(roadmap)) + ")");
+                             hexKey(roadmapKey(roadmap)) + ")");
   }
   const int count = first.shard.count;
   std::vector<const Part*> by_index(static_cast<std::size_t>(std::max(count, 0)), nullptr);

@@ -62,13 +62,23 @@ TransitionEstimatorParams gaussMarkovParams(int samples)
   return params;
 }
 
+/// The noise preset "very_high" of plan --noise (eta 0.3, sigma 0.1).
+TransitionEstimatorParams veryHighNoise(TransitionEstimatorParams params)
+{
+  params.noise.eta_v = params.noise.eta_w = 0.3;
+  params.noise.sigma_v = params.noise.sigma_w = 0.1;
+  return params;
+}
+
 /// The flight boxes are where the rollouts fly: every tested centre of every hop (the hop, the turn in place and the
-/// final alignment flown on at s') within kHopSpreadBoundM of the hop's ends, for both belief models.
+/// final alignment flown on at s') within kHopSpreadBoundM of the hop's ends, for both belief models, at the default
+/// and at the very high noise.
 TEST(HopReach, RolloutsStayInTheFlightBox)
 {
   const auto& room = paperRoom();
   const std::vector<Hop> hops = directedHops(room.roadmap);
-  for (TransitionEstimatorParams params : {ekfParams(40), gaussMarkovParams(40)})
+  for (TransitionEstimatorParams params :
+       {ekfParams(40), gaussMarkovParams(40), veryHighNoise(ekfParams(40)), veryHighNoise(gaussMarkovParams(40))})
   {
     params.ekf_rollout.line_of_sight = mapLineOfSight(room.map);
     params.supervision.attach = attachRule(hopStates(hops), params.supervision.supervisor);
@@ -87,8 +97,9 @@ TEST(HopReach, RolloutsStayInTheFlightBox)
       outside += checker.outside;
       worst_m = std::max(worst_m, checker.worst_m);
     }
-    std::printf("%s: %ld tested centres, %ld outside the flight boxes, the farthest %.3f m from the hop's ends\n",
-                toString(params.belief_model), queries, outside, worst_m);
+    std::printf(
+        "%s, eta_v %.1f: %ld tested centres, %ld outside the flight boxes, the farthest %.3f m from the hop's ends\n",
+        toString(params.belief_model), params.noise.eta_v, queries, outside, worst_m);
     EXPECT_GT(queries, 1000L * static_cast<long>(hops.size()) / 100);
     EXPECT_EQ(outside, 0);
     EXPECT_GT(worst_m, 0.0);

@@ -1,0 +1,26 @@
+#pragma once
+
+// What the cache's files share: the spelling of a key, the atomic write, the map's frame in a key.
+#include <cstdint>
+#include <string>
+
+#include "uav_mdp_nav/core/estimation/transition_cache.h"
+#include "uav_mdp_nav/core/map/occupancy_map.h"
+
+namespace uav_mdp_nav
+{
+namespace core
+{
+
+/// A key as the cache's files name it: 16 lower-case hex digits.
+std::string hexKey(std::uint64_t key);
+
+/// Writes `text` to a temporary file beside `path` (unique per process and call) and renames it into place, so a
+/// crash never leaves half a file. Throws std::runtime_error "cannot write the <what> '<path>'" on failure.
+void writeFileAtomically(const std::string& path, const std::string& text, const std::string& what);
+
+/// The grid's frame: width, height, resolution and origin.
+void addMapFrame(const OccupancyMap& map, StableHash* hash);
+
+}  // namespace core
+}  // namespace uav_mdp_nav
