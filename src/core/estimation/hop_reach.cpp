@@ -63,18 +63,28 @@ void addHopStart(const EkfRolloutParams& ekf, StableHash* hash)
 }
 }  // namespace
 
-ReachBox hopFlightBox(const Hop& hop)
+double hopSpreadBoundM(const TransitionEstimatorParams& params)
 {
-  const ReachBox ends{std::min(hop.from_x, hop.to_x), std::min(hop.from_y, hop.to_y), std::max(hop.from_x, hop.to_x),
-                      std::max(hop.from_y, hop.to_y)};
-  return ends.inflated(kHopSpreadBoundM);
+  const MotionNoiseParams& noise = params.noise;
+  return 1.0 + 2.0 * std::max(noise.eta_v, noise.eta_w) + 2.0 * std::max(noise.sigma_v, noise.sigma_w);
+}
+
+ReachBox hopEndsBox(const Hop& hop)
+{
+  return {std::min(hop.from_x, hop.to_x), std::min(hop.from_y, hop.to_y), std::max(hop.from_x, hop.to_x),
+          std::max(hop.from_y, hop.to_y)};
+}
+
+ReachBox hopFlightBox(const Hop& hop, const TransitionEstimatorParams& params)
+{
+  return hopEndsBox(hop).inflated(hopSpreadBoundM(params));
 }
 
 ReachBox hopMapBox(const Hop& hop, const TransitionEstimatorParams& params, double footprint_radius_m,
                    double resolution_m)
 {
   const double sight_m = params.belief_model == BeliefModel::Ekf ? params.ekf_rollout.observations.max_range_m : 0.0;
-  return hopFlightBox(hop).inflated(footprint_radius_m + 2.0 * resolution_m + sight_m);
+  return hopFlightBox(hop, params).inflated(footprint_radius_m + 2.0 * resolution_m + sight_m);
 }
 
 std::vector<std::uint64_t> hopEstimateKeys(const OccupancyMap& map, const std::vector<Hop>& all_hops,
@@ -108,7 +118,7 @@ std::vector<std::uint64_t> hopEstimateKeys(const OccupancyMap& map, const std::v
       hash.addDouble(coordinate);
     }
     addCells(map, hopMapBox(hop, params, footprint_radius_m, map.resolution()), &hash);
-    addStates(states, hopFlightBox(hop).inflated(attach_m), &hash);
+    addStates(states, hopFlightBox(hop, params).inflated(attach_m), &hash);
     hash.addString("next_headings");
     const auto next = outgoing.find(hop.to);
     if (next != outgoing.end())

@@ -27,7 +27,8 @@ using uav_mdp_nav::test::TempDir;
 struct BoxWatchingChecker
 {
   const DistanceFieldChecker& field;
-  ReachBox ends;  ///< the box of the hop's two ends
+  ReachBox ends;          ///< the box of the hop's two ends
+  double spread_m = 0.0;  ///< hopSpreadBoundM
   mutable long queries = 0;
   mutable long outside = 0;      ///< outside hopFlightBox
   mutable double worst_m = 0.0;  ///< the farthest any centre strayed from `ends`
@@ -37,7 +38,7 @@ struct BoxWatchingChecker
     ++queries;
     const double stray = std::max({ends.min_x - x, x - ends.max_x, ends.min_y - y, y - ends.max_y, 0.0});
     worst_m = std::max(worst_m, stray);
-    outside += stray > kHopSpreadBoundM ? 1 : 0;
+    outside += stray > spread_m ? 1 : 0;
     return field.isFree(x, y);
   }
 };
@@ -71,7 +72,7 @@ TransitionEstimatorParams veryHighNoise(TransitionEstimatorParams params)
 }
 
 /// The flight boxes are where the rollouts fly: every tested centre of every hop (the hop, the turn in place and the
-/// final alignment flown on at s') within kHopSpreadBoundM of the hop's ends, for both belief models, at the default
+/// final alignment flown on at s') within hopSpreadBoundM of the hop's ends, for both belief models, at the default
 /// and at the very high noise.
 TEST(HopReach, RolloutsStayInTheFlightBox)
 {
@@ -91,7 +92,7 @@ TEST(HopReach, RolloutsStayInTheFlightBox)
     double worst_m = 0.0;
     for (const Hop& hop : hops)
     {
-      BoxWatchingChecker checker{room.field, hopFlightBox(hop).inflated(-kHopSpreadBoundM)};
+      BoxWatchingChecker checker{room.field, hopEndsBox(hop), hopSpreadBoundM(params)};
       estimateHop(checker, hop, params);
       queries += checker.queries;
       outside += checker.outside;

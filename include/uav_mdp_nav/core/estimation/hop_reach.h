@@ -19,10 +19,12 @@ namespace uav_mdp_nav
 namespace core
 {
 /// How far a rollout's true pose is taken to stray from the box of its hop's two ends (the start offset, the
-/// lateral spread along the hop, the overshoot at s', the turn in place and the final alignment there). A
-/// heuristic, not a bound: the noise is unbounded; test_incremental_estimation checks that every pose the rollouts
-/// of paper_room's hops test stays within it.
-constexpr double kHopSpreadBoundM = 1.0;
+/// lateral spread along the hop, the overshoot at s', the turn in place and the final alignment there): 1 m plus
+/// 2 m per unit of the larger eta and of the larger sigma of eq. 4 (1.22 m at the default noise, 1.8 m at the very
+/// high). A heuristic, not a bound: the noise is unbounded; test_incremental_estimation checks that every pose the
+/// rollouts of paper_room's hops test stays within it (the farthest: 0.16 m at the default noise, 1.2 m at the very
+/// high).
+double hopSpreadBoundM(const TransitionEstimatorParams& params);
 
 /// An axis-aligned box in world coordinates (metres).
 struct ReachBox
@@ -37,8 +39,10 @@ struct ReachBox
   ReachBox inflated(double by_m) const { return {min_x - by_m, min_y - by_m, max_x + by_m, max_y + by_m}; }
 };
 
-/// Where the hop's rollouts fly (the footprint's centre): the box of s and s' inflated by kHopSpreadBoundM.
-ReachBox hopFlightBox(const Hop& hop);
+/// The box of the hop's two ends.
+ReachBox hopEndsBox(const Hop& hop);
+/// Where the hop's rollouts fly (the footprint's centre): hopEndsBox inflated by hopSpreadBoundM(params).
+ReachBox hopFlightBox(const Hop& hop, const TransitionEstimatorParams& params);
 
 /// The map region the hop's estimate reads: the flight box inflated by the footprint radius and two cells (the
 /// collision test at a centre reads the cells within the footprint), and with belief_model ekf also by the camera's
