@@ -25,6 +25,7 @@ find_package(TBB REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Boost REQUIRED)
+find_package(hwy REQUIRED)  # Google Highway: the rollouts in SIMD lanes (estimation/rollout_lanes.h)
 
 # ---------------------------------------------------------------- messages, services, actions
 set(UAV_MSG_FILES
@@ -107,6 +108,7 @@ set(UAV_CORE_SOURCES
   src/core/estimation/hop_start_measurement.cpp
   src/core/estimation/roadmap_estimation.cpp
   src/core/estimation/roadmap_transitions_file.cpp
+  src/core/estimation/rollout_lanes.cpp
   src/core/estimation/transition_cache.cpp
   src/core/estimation/transition_estimator.cpp
   # planning
@@ -139,6 +141,13 @@ target_link_libraries(uav_mdp_nav_core PUBLIC ${OpenCV_LIBS} ${OMPL_LIBRARIES} f
 target_compile_options(uav_mdp_nav_core PRIVATE ${UAV_WARNINGS})
 target_link_libraries(uav_mdp_nav_core PUBLIC nlohmann_json::nlohmann_json)
 set_target_properties(uav_mdp_nav_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The rollout lanes are compiled for one SIMD target, this file alone (the scalar path keeps the default flags, so
+# its results do not change with the machine): the target's name enters the transition cache's key.
+# HWY_COMPILE_ONLY_STATIC: Highway's static dispatch, HWY_STATIC_TARGET chosen by these flags.
+set(UAV_MDP_NAV_LANES_ARCH "native" CACHE STRING "-march of the rollout lanes (native, x86-64-v3, x86-64-v4, ...)")
+set_source_files_properties(src/core/estimation/rollout_lanes.cpp PROPERTIES
+  COMPILE_OPTIONS "-march=${UAV_MDP_NAV_LANES_ARCH}" COMPILE_DEFINITIONS "HWY_COMPILE_ONLY_STATIC=1")
+target_link_libraries(uav_mdp_nav_core PRIVATE hwy::hwy)
 
 # ---------------------------------------------------------------- ROS glue (conversions, parameter loading)
 add_library(uav_mdp_nav_ros
@@ -238,6 +247,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_core_layering test/unit/core/test_core_layering.cpp)
   uav_add_unit_test(test_formatting test/unit/core/test_formatting.cpp)
   uav_add_unit_test(test_transition_estimator test/unit/core/test_transition_estimator.cpp)
+  uav_add_unit_test(test_rollout_lanes test/unit/core/test_rollout_lanes.cpp)
   uav_add_unit_test(test_occupancy_map test/unit/core/test_occupancy_map.cpp)
   uav_add_unit_test(test_footprint_collision test/unit/core/test_footprint_collision.cpp)
   uav_add_unit_test(test_roadmap test/unit/core/test_roadmap.cpp)

@@ -5,6 +5,7 @@
 // algorithm. Figures in docs/planning_notes.md.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
@@ -17,6 +18,7 @@
 #include "uav_mdp_nav/core/planning/random_geometric_graph.h"
 #include "uav_mdp_nav/core/planning/roadmap_graph.h"
 #include "uav_mdp_nav/core/estimation/roadmap_estimation.h"
+#include "uav_mdp_nav/core/estimation/rollout_lanes.h"
 #include "uav_mdp_nav/core/estimation/transition_estimator.h"
 #include "paper_room.h"
 
@@ -64,8 +66,9 @@ void runRollouts(benchmark::State& state, TransitionEstimatorParams params)
 }
 
 /// Closed-loop steps per second of the same rollouts (the belief error makes rollouts longer as well: the
-/// controller chases a belief that keeps moving, so rollouts/s alone overstates the per-step cost).
-void runSteps(benchmark::State& state, const EstimationErrorParams& belief_error)
+/// controller chases a belief that keeps moving, so rollouts/s alone overstates the per-step cost), the scalar
+/// path: one rollout after another.
+void runScalarSteps(benchmark::State& state, const EstimationErrorParams& belief_error)
 {
   const PaperRoom& room = paperRoom();
   TransitionEstimatorParams params;
@@ -92,13 +95,57 @@ void runSteps(benchmark::State& state, const EstimationErrorParams& belief_error
   state.counters["steps_per_rollout"] = static_cast<double>(steps) / static_cast<double>(rollouts);
 }
 
+/// The same rollouts in SIMD lanes (rollout_lanes.h): 64 rollouts of a hop per call, the hops in turn, one core.
+void runLaneSteps(benchmark::State& state, const EstimationErrorParams& belief_error)
+{
+  constexpr int kRolloutsPerHop = 64;
+  const PaperRoom& room = paperRoom();
+  TransitionEstimatorParams params;
+  ClosedLoopConfig loop;
+  loop.estimation_error = belief_error;
+  loop.max_time_s = 60.0;
+  std::vector<std::uint64_t> streams;
+  std::vector<LaneRolloutEnd> ends(kRolloutsPerHop);
+  long steps = 0, rollouts = 0;
+  std::size_t next_hop = 0;
+  for (auto _ : state)
+  {
+    const Hop& hop = room.hops[next_hop];
+    next_hop = (next_hop + 1) % room.hops.size();
+    LaneHopFlight flight = laneHopFlight(room.field, hopStartPose(hop), hopTargetPose(hop), params, loop);
+    const int first = static_cast<int>(rollouts);
+    laneRolloutStreams(1, hop, first, first + kRolloutsPerHop, &streams);
+    flight.rollout_states = streams.data();
+    flight.first_rollout = first;
+    flight.end_rollout = first + kRolloutsPerHop;
+    flyRolloutLanes(flight, ends.data());
+    for (const LaneRolloutEnd& end : ends)
+    {
+      steps += end.steps;
+    }
+    rollouts += kRolloutsPerHop;
+    benchmark::DoNotOptimize(ends.data());
+  }
+  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.counters["steps_per_rollout"] = static_cast<double>(steps) / static_cast<double>(rollouts);
+  state.SetLabel(std::string(laneSimdTarget()) + ", " + std::to_string(laneCount()) + " lanes");
+}
+
 void BM_StepsPaperRoomBeliefError(benchmark::State& state)
 {
-  runSteps(state, planningEstimationError());
+  runLaneSteps(state, planningEstimationError());
 }
 void BM_StepsPaperRoomTruePose(benchmark::State& state)
 {
-  runSteps(state, EstimationErrorParams{});
+  runLaneSteps(state, EstimationErrorParams{});
+}
+void BM_StepsPaperRoomBeliefError_Scalar(benchmark::State& state)
+{
+  runScalarSteps(state, planningEstimationError());
+}
+void BM_StepsPaperRoomTruePose_Scalar(benchmark::State& state)
+{
+  runScalarSteps(state, EstimationErrorParams{});
 }
 
 void BM_RolloutsPaperRoomBeliefError(benchmark::State& state)
@@ -111,6 +158,12 @@ void BM_RolloutsPaperRoomTruePose(benchmark::State& state)
 {
   TransitionEstimatorParams params;
   params.estimation_error = EstimationErrorParams{};
+  runRollouts(state, params);
+}
+void BM_RolloutsPaperRoomBeliefError_Scalar(benchmark::State& state)
+{
+  TransitionEstimatorParams params;
+  params.simd_lanes = false;
   runRollouts(state, params);
 }
 
@@ -279,9 +332,12 @@ void BM_PlanRandomRoadmap(benchmark::State& state)
 }  // namespace
 
 BENCHMARK(BM_RolloutsPaperRoomBeliefError);
+BENCHMARK(BM_RolloutsPaperRoomBeliefError_Scalar);
 BENCHMARK(BM_RolloutsPaperRoomTruePose);
 BENCHMARK(BM_StepsPaperRoomBeliefError);
+BENCHMARK(BM_StepsPaperRoomBeliefError_Scalar);
 BENCHMARK(BM_StepsPaperRoomTruePose);
+BENCHMARK(BM_StepsPaperRoomTruePose_Scalar);
 BENCHMARK(BM_RolloutsPaperRoomEkf);
 BENCHMARK(BM_StepsPaperRoomEkf);
 BENCHMARK(BM_EstimatePaperRoomRoadmap)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);

@@ -20,7 +20,7 @@ packages=(
   python3-rostest librostest-dev rosbash python3-roslaunch python3-actionlib python3-tf2-ros
   libcv-bridge-dev libimage-transport-dev libdynamic-reconfigure-config-init-mutex-dev rviz
   libopencv-dev libopencv-contrib-dev libompl-dev libfcl-dev libeigen3-dev libyaml-cpp-dev
-  libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libtbb-dev
+  libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libtbb-dev libhwy-dev
   colcon python3-colcon-ros python3-colcon-cmake python3-colcon-bash
   python3-matplotlib python3-numpy python3-yaml
   xvfb xauth libgl1-mesa-dri imagemagick x11-utils python3-pil

@@ -15,6 +15,8 @@
 
 #include <unistd.h>
 
+#include "uav_mdp_nav/core/estimation/rollout_lanes.h"
+
 namespace uav_mdp_nav
 {
 namespace core
@@ -154,6 +156,15 @@ nlohmann::json estimateKeyJson(const TransitionEstimatorParams& params)
   if (params.belief_model == BeliefModel::Exact)
   {
     json["belief_model"] = toString(BeliefModel::GaussMarkov);
+  }
+  // The lanes fly the gauss_markov and exact rollouts: their SIMD target is part of what the estimate depends on.
+  if (params.belief_model == BeliefModel::Ekf)
+  {
+    json.erase("simd_lanes");
+  }
+  else if (params.simd_lanes)
+  {
+    json["simd_target"] = laneSimdTarget();
   }
   if (params.belief_model != BeliefModel::Ekf)
   {

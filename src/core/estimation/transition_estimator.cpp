@@ -5,6 +5,8 @@
 #include <limits>
 #include <sstream>
 
+#include "uav_mdp_nav/core/estimation/rollout_lanes.h"
+
 namespace uav_mdp_nav
 {
 namespace core
@@ -88,6 +90,93 @@ bool parseBeliefModel(const std::string& text, BeliefModel* model)
     }
   }
   return false;
+}
+
+LaneHopFlight laneHopFlight(const DistanceFieldChecker& field, const Pose2D& start, const Pose2D& target,
+                            const TransitionEstimatorParams& params, const ClosedLoopConfig& loop)
+{
+  LaneHopFlight flight;
+  flight.grid.clearance = field.clearanceGrid().data();
+  flight.grid.cols = field.gridCols();
+  flight.grid.rows = field.gridRows();
+  flight.grid.origin_x_m = field.gridOriginX();
+  flight.grid.origin_y_m = field.gridOriginY();
+  flight.grid.cells_per_m = field.gridCellsPerMetre();
+  flight.grid.radius_m = field.freeClearanceThreshold();
+  flight.start_x = start.x;
+  flight.start_y = start.y;
+  flight.start_theta = start.theta;
+  flight.target_x = target.x;
+  flight.target_y = target.y;
+  flight.target_theta = target.theta;
+  flight.dt_s = loop.dt_s;
+  flight.max_steps = static_cast<long>(loop.max_time_s / loop.dt_s + 0.5);  // as flyClosedLoop counts them
+  const ControllerParams& c = params.controller;
+  flight.kp1 = c.kp1;
+  flight.kp2 = c.kp2;
+  flight.kd1 = c.kd1;
+  flight.kd2 = c.kd2;
+  flight.min_compensator_speed_mps = c.min_compensator_speed_mps;
+  flight.heading_gain_radps = c.heading_gain_radps;
+  flight.heading_shape = c.heading_shape;
+  flight.switch_radius_m = c.switch_radius_m;
+  flight.approach_radius_m = c.approach_radius_m;
+  flight.heading_tolerance_rad = c.heading_tolerance_rad;
+  flight.max_linear_speed_mps = c.max_linear_speed_mps;
+  flight.max_angular_speed_radps = c.max_angular_speed_radps;
+  flight.eta_v = params.noise.eta_v;
+  flight.eta_w = params.noise.eta_w;
+  flight.sigma_v = params.noise.sigma_v;
+  flight.sigma_w = params.noise.sigma_w;
+  flight.noise_per_rollout = params.noise.mode == NoiseMode::PerRollout;
+  if (loop.estimation_error.enabled())
+  {
+    flight.belief_position_std_m = loop.estimation_error.position_std_m;
+    flight.belief_heading_std_rad = loop.estimation_error.heading_std_rad;
+    flight.belief_correlation_time_s = loop.estimation_error.correlation_time_s;
+  }
+  return flight;
+}
+
+void laneRolloutStreams(std::uint64_t seed, const Hop& hop, int first, int end, std::vector<std::uint64_t>* states)
+{
+  states->resize(4 * static_cast<std::size_t>(end - first));
+  for (int i = first; i < end; ++i)
+  {
+    const Xoshiro256Plus stream(rolloutSeed(seed, hop.from, hop.to, i));
+    std::copy(stream.state(), stream.state() + 4, states->begin() + 4 * (i - first));
+  }
+}
+
+void detail::sampleLaneRollouts(const DistanceFieldChecker& field, const Hop& hop,
+                                const TransitionEstimatorParams& params, const Pose2D& start, const Pose2D& target,
+                                const ClosedLoopConfig& loop, const PolicyFollower& attach, HopEstimate* estimate)
+{
+  LaneHopFlight flight = laneHopFlight(field, start, target, params, loop);
+  std::vector<std::uint64_t> states;
+  std::vector<LaneRolloutEnd> ends;
+  sampleRolloutBatches(
+      params,
+      [&](int first, int end, const auto& count)
+      {
+        laneRolloutStreams(params.seed, hop, first, end, &states);
+        ends.assign(static_cast<std::size_t>(end - first), LaneRolloutEnd{});
+        flight.rollout_states = states.data();
+        flight.first_rollout = first;
+        flight.end_rollout = end;
+        flyRolloutLanes(flight, ends.data());
+        for (const LaneRolloutEnd& lane : ends)
+        {
+          ClosedLoopResult ended;
+          ended.final_pose = {lane.x, lane.y, lane.theta};
+          ended.steps = lane.steps;
+          ended.time_s = static_cast<double>(lane.steps) * loop.dt_s;
+          ended.arrived = lane.arrived;
+          ended.stopped_by_visitor = lane.collided;
+          count(judgeHopFlight(ended, ended.final_pose, target, params, attach));
+        }
+      },
+      estimate);
 }
 
 Pose2D hopStartPose(const Hop& hop)

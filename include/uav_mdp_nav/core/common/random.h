@@ -34,6 +34,9 @@ public:
     return result;
   }
 
+  /// The four state words (what a vectorised copy of the generator starts from, estimation/rollout_lanes.h).
+  const std::uint64_t* state() const { return s_; }
+
   /// Uniform double in [0, 1) from the top 53 bits.
   double uniform01() { return static_cast<double>((*this)() >> 11) * 0x1.0p-53; }
 

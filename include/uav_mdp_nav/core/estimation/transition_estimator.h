@@ -9,15 +9,18 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/common/parallel.h"
 #include "uav_mdp_nav/core/common/statistics.h"
+#include "uav_mdp_nav/core/map/footprint_collision.h"
 #include "uav_mdp_nav/core/motion/closed_loop.h"
 #include "uav_mdp_nav/core/roadmap/hop.h"
 #include "uav_mdp_nav/core/estimation/ekf_rollout.h"
 #include "uav_mdp_nav/core/estimation/phase_continuation.h"
+#include "uav_mdp_nav/core/estimation/rollout_lanes.h"
 #include "uav_mdp_nav/core/estimation/supervised_rollout.h"
 
 namespace uav_mdp_nav
@@ -47,6 +50,9 @@ struct TransitionEstimatorParams
   int adaptive_batch = 25;
   std::uint64_t seed = 1;
   int threads = 0;  ///< 0: every core
+  /// The true-pose and belief-error rollouts on the distance field fly in SIMD lanes (rollout_lanes.h); false: the
+  /// scalar closed loop, one rollout after another. The EKF rollouts are scalar either way.
+  bool simd_lanes = true;
 
   ControllerParams controller;
   MotionNoiseParams noise;
@@ -89,6 +95,12 @@ void visitFields(TransitionEstimatorParams& p, Visitor& v)
               .atLeast(0)
               .cli("--threads"),
           p.threads);
+  v.field(param("simd_lanes", "",
+                "fly the gauss_markov and exact rollouts in SIMD lanes (false: the scalar path; the two agree in "
+                "distribution, not rollout by rollout)")
+              .estimate()
+              .cli("--simd-lanes"),
+          p.simd_lanes);
   v.field(param("dt_s", "s", "control and integration step of the rollouts").positive().estimate().cli("--dt"), p.dt_s);
   v.field(param("time_limit_factor", "", "a rollout may fly this many times the hop's noise-free time")
               .atLeast(1.0)
@@ -135,6 +147,11 @@ double nominalTraverseTime(const Hop& hop, const TransitionEstimatorParams& para
 /// 1's time_limit_factor x nominal.
 double hopTimeLimit(const TransitionEstimatorParams& params, double nominal_time_s);
 
+/// The lanes' description of a hop's closed loop (rollout_lanes.h): the field's grid, the hop, params' controller,
+/// noise and loop.estimation_error, loop's step and time limit; the rollouts' range and streams are left to set.
+LaneHopFlight laneHopFlight(const DistanceFieldChecker& field, const Pose2D& start, const Pose2D& target,
+                            const TransitionEstimatorParams& params, const ClosedLoopConfig& loop);
+
 /// How one hop rollout ended, as the supervisor counts it.
 struct HopRolloutOutcome
 {
@@ -165,51 +182,59 @@ inline std::uint64_t rolloutSeed(std::uint64_t seed, int from, int to, int rollo
   return RandomSource::streamSeed(RandomSource::streamSeed(seed, hop_key), static_cast<std::uint64_t>(rollout));
 }
 
+/// The lanes' streams of rollouts [first, end) of the hop (LaneHopFlight::rollout_states): each rollout's
+/// Xoshiro256Plus seeded by rolloutSeed, as the scalar path seeds its RandomSource.
+void laneRolloutStreams(std::uint64_t seed, const Hop& hop, int first, int end, std::vector<std::uint64_t>* states);
+
 namespace detail
 {
-/// Algorithm 1's sampling loop (in batches in adaptive mode), one template for every belief model so that each
-/// compiles it with its own rollout inlined: rollout i of the hop draws from a fresh RandomSource seeded by
-/// rolloutSeed, restarts `motion` with it and flies `flyRollout(rng)`, a HopRolloutOutcome counted into `estimate`.
-template <typename FlyRollout>
-[[gnu::always_inline]] inline void sampleRollouts(const Hop& hop, const TransitionEstimatorParams& params,
-                                                  NoisyUnicycle* motion, const FlyRollout& flyRollout,
-                                                  HopEstimate* estimate)
+/// Counts one rollout's outcome into `estimate` (the mean time and the re-attachments kept aside until the end).
+struct RolloutTally
 {
   double time_sum_s = 0.0;
   std::map<int, int> reattached;
+
+  void count(const HopRolloutOutcome& outcome, HopEstimate* estimate)
+  {
+    switch (outcome.end)
+    {
+      case HopRolloutOutcome::End::Success:
+        ++estimate->successes;
+        time_sum_s += outcome.time_s;
+        break;
+      case HopRolloutOutcome::End::Collision:
+        ++estimate->collisions;
+        break;
+      case HopRolloutOutcome::End::Miss:
+        ++estimate->misses;
+        if (outcome.reattached >= 0)
+        {
+          ++reattached[outcome.reattached];
+        }
+        break;
+      case HopRolloutOutcome::End::LostLocalization:
+        ++estimate->lost_localization;
+        break;
+      case HopRolloutOutcome::End::Timeout:
+        ++estimate->timeouts;
+        break;
+    }
+  }
+};
+
+/// Algorithm 1's sampling loop (in batches in adaptive mode): `flyBatch(first, end, count)` flies rollouts [first,
+/// end) of the hop and calls count(outcome) for each, in any order; the estimate is counted from them.
+template <typename FlyBatch>
+[[gnu::always_inline]] inline void sampleRolloutBatches(const TransitionEstimatorParams& params,
+                                                        const FlyBatch& flyBatch, HopEstimate* estimate)
+{
+  RolloutTally tally;
+  const auto count = [&tally, estimate](const HopRolloutOutcome& outcome) { tally.count(outcome, estimate); };
   const int batch = params.adaptive ? params.adaptive_batch : params.samples;
   while (estimate->samples < params.samples)
   {
     const int batch_end = std::min(params.samples, estimate->samples + batch);
-    for (int i = estimate->samples; i < batch_end; ++i)
-    {
-      RandomSource rng(rolloutSeed(params.seed, hop.from, hop.to, i));
-      motion->startRollout(rng);
-      const HopRolloutOutcome outcome = flyRollout(rng);
-      switch (outcome.end)
-      {
-        case HopRolloutOutcome::End::Success:
-          ++estimate->successes;
-          time_sum_s += outcome.time_s;
-          break;
-        case HopRolloutOutcome::End::Collision:
-          ++estimate->collisions;
-          break;
-        case HopRolloutOutcome::End::Miss:
-          ++estimate->misses;
-          if (outcome.reattached >= 0)
-          {
-            ++reattached[outcome.reattached];
-          }
-          break;
-        case HopRolloutOutcome::End::LostLocalization:
-          ++estimate->lost_localization;
-          break;
-        case HopRolloutOutcome::End::Timeout:
-          ++estimate->timeouts;
-          break;
-      }
-    }
+    flyBatch(estimate->samples, batch_end, count);
     estimate->samples = batch_end;
     wilsonInterval(estimate->successes, estimate->samples, 1.96, &estimate->ci95_low, &estimate->ci95_high);
     if (params.adaptive && estimate->ci95_high - estimate->ci95_low < params.adaptive_ci_width)
@@ -220,13 +245,41 @@ template <typename FlyRollout>
   estimate->probability = static_cast<double>(estimate->successes) / estimate->samples;
   if (estimate->successes > 0)
   {
-    estimate->mean_time_s = time_sum_s / estimate->successes;
+    estimate->mean_time_s = tally.time_sum_s / estimate->successes;
   }
-  for (const auto& [state, count] : reattached)
+  for (const auto& [state, visits] : tally.reattached)
   {
-    estimate->reattached.push_back({state, count});
+    estimate->reattached.push_back({state, visits});
   }
 }
+
+/// The scalar sampling loop, one template for every belief model so that each compiles it with its own rollout
+/// inlined: rollout i of the hop draws from a fresh RandomSource seeded by rolloutSeed, restarts `motion` with it
+/// and flies `flyRollout(rng)`, a HopRolloutOutcome counted into `estimate`. The rollouts fly in order.
+template <typename FlyRollout>
+[[gnu::always_inline]] inline void sampleRollouts(const Hop& hop, const TransitionEstimatorParams& params,
+                                                  NoisyUnicycle* motion, const FlyRollout& flyRollout,
+                                                  HopEstimate* estimate)
+{
+  sampleRolloutBatches(
+      params,
+      [&](int first, int end, const auto& count)
+      {
+        for (int i = first; i < end; ++i)
+        {
+          RandomSource rng(rolloutSeed(params.seed, hop.from, hop.to, i));
+          motion->startRollout(rng);
+          count(flyRollout(rng));
+        }
+      },
+      estimate);
+}
+
+/// The true-pose / belief-error rollouts of a hop in SIMD lanes (rollout_lanes.h) on the distance field, judged as
+/// ClosedLoopRollout judges the scalar ones.
+void sampleLaneRollouts(const DistanceFieldChecker& field, const Hop& hop, const TransitionEstimatorParams& params,
+                        const Pose2D& start, const Pose2D& target, const ClosedLoopConfig& loop,
+                        const PolicyFollower& attach, HopEstimate* estimate);
 
 /// One rollout of the Gauss-Markov / true-pose belief models: the closed loop of closed_loop.h, stopped at the first
 /// collision. Forced inline, with flyClosedLoop, so that the whole rollout compiles into the sampling loop (~8% fewer
@@ -381,6 +434,14 @@ HopEstimate estimateHop(const FootprintChecker& checker, const Hop& hop, const T
   // Unconditionally (Exact was dispatched above): a condition here made GCC stop inlining flyClosedLoop into
   // this loop, ~6% fewer rollouts/s.
   loop.estimation_error = params.estimation_error;
+  if constexpr (std::is_same_v<FootprintChecker, DistanceFieldChecker>)
+  {
+    if (params.simd_lanes)
+    {
+      detail::sampleLaneRollouts(checker, hop, params, start, target, loop, attach, &estimate);
+      return estimate;
+    }
+  }
   const detail::ClosedLoopRollout<FootprintChecker> rollout{checker, start,   target, params.controller,
                                                             loop,    &motion, params, attach};
   detail::sampleRollouts(hop, params, &motion, rollout, &estimate);

@@ -103,6 +103,10 @@ public:
   double gridCellsPerMetre() const { return inv_cell_m_; }
   double gridOriginX() const { return origin_x_m_; }
   double gridOriginY() const { return origin_y_m_; }
+  /// The clearance of every sub-cell, row-major, and the value a free one exceeds (what isFree compares): the
+  /// rollout lanes gather from it (estimation/rollout_lanes.h).
+  const std::vector<float>& clearanceGrid() const { return clearance_; }
+  float freeClearanceThreshold() const { return radius_f_; }
   /// True if isFree() holds everywhere in the sub-cell (col, row), which must lie in the grid.
   bool isGridCellFree(int col, int row) const
   {
