@@ -51,7 +51,7 @@
   <depend>tbb</depend>
   <build_depend>nlohmann-json-dev</build_depend>
   <build_depend>cli11</build_depend> <!-- rosdep: Debian only, no Ubuntu focal binary -->
-  <depend>libhwy-dev</depend> <!-- Google Highway: the rollouts in SIMD lanes (runtime: libhwy1) -->
+  <!-- Google Highway (libhwy-dev, the rollouts in SIMD lanes) has no rosdep key: scripts/setup.sh installs it -->
 
   <!-- Tests, benchmarks and scripts -->
   <test_depend>rostest</test_depend>

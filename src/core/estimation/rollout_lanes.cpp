@@ -113,6 +113,7 @@ struct Lanes
   LaneRandom rng;
 };
 
+/// Flies one LaneHopFlight: every lane steps together; a lane whose rollout ended is recorded and refilled.
 class HopLanes
 {
 public:
@@ -201,11 +202,7 @@ private:
     const M restart = hn::AndNot(hn::Eq(l->mode, hn::Set(d, kDfl)), dfl);
     if (!hn::AllFalse(d, restart))
     {
-      // DflController::reset: xi = +-min speed, forward if the target lies ahead of the seen pose.
-      const V ahead = hn::Add(hn::Mul(hn::Sub(hn::Set(d, f_.target_x), seen_x), hn::Cos(d, seen_theta)),
-                              hn::Mul(hn::Sub(hn::Set(d, f_.target_y), seen_y), hn::Sin(d, seen_theta)));
-      const V min_speed = hn::Set(d, f_.min_compensator_speed_mps);
-      l->xi = hn::IfThenElse(restart, hn::IfThenElse(hn::Ge(ahead, hn::Zero(d)), min_speed, hn::Neg(min_speed)), l->xi);
+      l->xi = restartCompensator(restart, seen_x, seen_y, seen_theta, l->xi);
     }
     // DflController::compute, eqs. 18-19.
     const V ce = hn::Cos(d, error_theta), se = hn::Sin(d, error_theta);
@@ -374,10 +371,17 @@ private:
     const V seen_x = hn::Add(hn::Set(d, f_.start_x), error_x);
     const V seen_y = hn::Add(hn::Set(d, f_.start_y), error_y);
     const V seen_theta = wrap(d, hn::Add(hn::Set(d, f_.start_theta), error_theta));
+    l->xi = restartCompensator(start, seen_x, seen_y, seen_theta, l->xi);
+  }
+
+  /// DflController::reset on the `restart` lanes: xi = +-min speed, forward if the target lies ahead of the seen pose.
+  V restartCompensator(M restart, V seen_x, V seen_y, V seen_theta, V xi) const
+  {
+    const D d = d_;
     const V ahead = hn::Add(hn::Mul(hn::Sub(hn::Set(d, f_.target_x), seen_x), hn::Cos(d, seen_theta)),
                             hn::Mul(hn::Sub(hn::Set(d, f_.target_y), seen_y), hn::Sin(d, seen_theta)));
     const V min_speed = hn::Set(d, f_.min_compensator_speed_mps);
-    l->xi = hn::IfThenElse(start, hn::IfThenElse(hn::Ge(ahead, hn::Zero(d)), min_speed, hn::Neg(min_speed)), l->xi);
+    return hn::IfThenElse(restart, hn::IfThenElse(hn::Ge(ahead, hn::Zero(d)), min_speed, hn::Neg(min_speed)), xi);
   }
 
   const D d_{};
