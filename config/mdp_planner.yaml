@@ -18,7 +18,7 @@ samples: 200                  # rollouts per directed hop (m of Algorithm 1; the
 margin_m: 0.2                 # r of Algorithm 1 (m): a rollout ending >= r from s' failed, > 0
 seed: 1                       # base seed (>= 0): same seed, map, roadmap and parameters => the same estimate
 threads: 0                    # worker threads, 0 = every core; the estimate does not depend on it
-simd_lanes: true              # true: the gauss_markov and exact rollouts fly in SIMD lanes (one rollout per lane);
+simd_lanes: true              # true: the gauss_markov and exact rollouts on the distance field fly in SIMD lanes;
                               # false: the scalar path (the two agree in distribution, not rollout by rollout)
 dt_s: 0.05                    # control and integration step of the rollouts (s), > 0
 time_limit_factor: 2.0        # a rollout may fly this many times the hop's noise-free time, >= 1 (with
