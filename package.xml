@@ -51,6 +51,7 @@
   <depend>tbb</depend>
   <build_depend>nlohmann-json-dev</build_depend>
   <build_depend>cli11</build_depend> <!-- rosdep: Debian only, no Ubuntu focal binary -->
+  <!-- Google Highway (libhwy-dev, the rollouts in SIMD lanes) has no rosdep key: scripts/setup.sh installs it -->
 
   <!-- Tests, benchmarks and scripts -->
   <test_depend>rostest</test_depend>
