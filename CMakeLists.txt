@@ -58,10 +58,12 @@ safe_execute_process(COMMAND ${GENERATE_ENVIRONMENT_CACHE_COMMAND})
 # No catkin include directories or libraries here: the core must build without ROS (docs/style.md 1).
 set(UAV_CORE_SOURCES
   # common
+  src/core/common/stable_hash.cpp
   src/core/common/statistics.cpp
   # map
   src/core/map/footprint_collision.cpp
   src/core/map/free_space_regions.cpp
+  src/core/map/map_fingerprint.cpp
   src/core/map/line_of_sight.cpp
   src/core/map/occupancy_map.cpp
   # motion
@@ -90,6 +92,7 @@ set(UAV_CORE_SOURCES
   # roadmap
   src/core/roadmap/goal_snap.cpp
   src/core/roadmap/hop.cpp
+  src/core/roadmap/map_bundle.cpp
   src/core/roadmap/prm_builder.cpp
   src/core/roadmap/region_coverage.cpp
   src/core/roadmap/seeded_samplers.cpp
@@ -145,6 +148,7 @@ add_library(uav_mdp_nav_ros
   src/ros/conversions.cpp
   src/ros/param_loading.cpp
   src/ros/map_conversions.cpp
+  src/ros/map_source.cpp
   src/ros/observation_conversions.cpp
   src/ros/plan_client.cpp
   src/ros/plan_conversions.cpp
@@ -199,6 +203,7 @@ uav_add_tool(plan src/tools/plan.cpp)
 uav_add_tool(evaluate src/tools/evaluate.cpp)
 uav_add_tool(param_docs src/tools/param_docs.cpp)
 uav_add_tool(marker_tool src/tools/marker_tool.cpp)
+uav_add_tool(map_bundle src/tools/map_bundle.cpp)
 
 # ---------------------------------------------------------------- benchmarks (Google Benchmark)
 find_package(benchmark QUIET)
@@ -253,6 +258,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_localization_hold test/unit/core/test_localization_hold.cpp)
   uav_add_unit_test(test_policy_outcomes test/unit/core/test_policy_outcomes.cpp)
   uav_add_unit_test(test_goal_snap test/unit/core/test_goal_snap.cpp)
+  uav_add_unit_test(test_map_bundle test/unit/core/test_map_bundle.cpp)
   # The command-line tools, run as a user would (exit codes, JSON, files): uav_add_tool_test(name file TOOLS...).
   function(uav_add_tool_test name file)
     uav_add_unit_test(${name} ${file})
@@ -285,6 +291,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_param_fields test/unit/core/test_param_fields.cpp)
   uav_add_tool_test(test_param_docs test/unit/tools/test_param_docs.cpp param_docs)
   uav_add_tool_test(test_marker_tool test/unit/tools/test_marker_tool.cpp marker_tool)
+  uav_add_tool_test(test_map_bundle_tool test/unit/tools/test_map_bundle_tool.cpp map_bundle)
   # The documentation: README.md at most 300 lines, its docs/ paths and every relative link of the pages resolve,
   # a page per node and tool linked from the README. A Python unittest; rosunit writes the JUnit result.
   set(UAV_DOCS_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_docs.xml)
@@ -296,6 +303,13 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(python test_calibration_study rosunit-test_calibration_study.xml
     COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/tools/test_calibration_study.py --evaluate ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/evaluate --gtest_output=xml:${UAV_STUDY_RESULT}"
     DEPENDENCIES evaluate)
+
+  # A mission on a map the test draws outside the package (mission.launch with map_file, start_xy, goal_xy; the
+  # roadmap and markers generated), and the launch refusing a goal no path reaches and a marker map of another map.
+  set(UAV_OWN_MAP_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_own_map_mission.xml)
+  catkin_run_tests_target(python test_own_map_mission rosunit-test_own_map_mission.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/tools/test_own_map_mission.py --gtest_output=xml:${UAV_OWN_MAP_RESULT}"
+    DEPENDENCIES map_bundle unicycle_sim roadmap_builder mdp_planner ekf_localization switching_controller mission_executive)
 
   # The rosdep keys of package.xml against a copy of rosdistro's entries (test/data/rosdep_base_subset.yaml).
   set(UAV_ROSDEP_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_rosdep_keys.xml)
@@ -330,6 +344,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/sim_camera.test)
   add_rostest(test/rostest/sim_ideal_observations.test)
   add_rostest(test/rostest/mdp_planner.test)
+  add_rostest(test/rostest/map_topic.test)
   add_rostest(test/rostest/bebop_adapter.test)
   add_rostest(test/rostest/bebop_mission.test)
   add_rostest(test/rostest/replay_rviz.test)

@@ -1,9 +1,12 @@
 # mdp_planner: Monte Carlo transitions (Algorithm 1) over the latest /roadmap, then A* / MDP-R1 / MDP-R2 on request.
-# Every key is optional but map_file; the value shown is the default.
+# Every key is optional but map_file or map_topic; the value shown is the default.
 
-# map_server-format YAML of the map the roadmap lives in: the same file roadmap_builder loads. Read from the file
-# (not /map) because the transition cache key hashes its bytes and the distance field is built from its cells.
+# map_server-format YAML of the map the roadmap lives in: the same file roadmap_builder loads. The transition cache
+# key hashes its bytes and the decoded cells; the distance field is built from its cells.
 # map_file: $(find uav_mdp_nav)/maps/paper_room.yaml   (set by the launch file)
+# Without map_file: the nav_msgs/OccupancyGrid topic of the roadmap's map (a map_server, a SLAM node), waited for
+# ("waiting for the map on /map" every 5 s); the cache key then hashes its cells alone.
+map_topic: map
 
 # Radius of the drone's disc footprint (m). 0 = the footprint_radius_m the roadmap message was checked with.
 footprint_radius_m: 0.0

@@ -3,13 +3,18 @@
      belief, executive) + optionally a bag and a mission client. With goal >= 0 the client sends one
      NavigateToState goal, prints one summary line and ends the launch; with goal = -1 the executive waits for
      goals (navigate / move_base actions, rviz "2D Nav Goal" on /move_base_simple/goal).
-       roslaunch uav_mdp_nav mission.launch start:=0 goal:=15 -->
+       roslaunch uav_mdp_nav mission.launch start:=0 goal:=15
+     Any map: map_file:=/path/m.yaml (its roadmap and markers generated into bundle_dir unless given), start and goal
+     as points snapped to the nearest state of their free-space region (docs/own_map.md):
+       roslaunch uav_mdp_nav mission.launch map_file:=/path/m.yaml start_xy:=0.5,0.5 goal_xy:=3.0,2.5,1.57 -->
 <launch>
   <arg name="map" default="paper_room" doc="map name: maps/NAME.yaml with NAME_markers.yaml and NAME_roadmap.yaml"/>
   <arg name="start" default="0" doc="roadmap state the drone (and the EKF) start at"/>
   <arg name="start_theta" default="0.0" doc="start heading (rad)"/>
   <arg name="goal" default="-1" doc="goal state for the mission client; -1 = no client, wait for goals"/>
   <arg name="goal_theta" default="0.0" doc="final heading at the goal (rad); 'nan' keeps the last hop's"/>
+  <arg name="start_xy" default="" doc="x,y: the drone and the EKF start exactly here (instead of at state `start`)"/>
+  <arg name="goal_xy" default="" doc="x,y[,theta]: the goal, snapped to the nearest reachable state (instead of `goal`)"/>
   <arg name="algorithm" default="mdp_r1" doc="astar | mdp_r1 | mdp_r2"/>
   <arg name="seed" default="1" doc="motion, pixel and estimation noise seed"/>
   <arg name="real_time_factor" default="1.0" doc="sim time speed-up (the rendered camera and detector cost CPU)"/>
@@ -28,13 +33,28 @@
   <arg name="summary_file" default="" doc="the client also writes its summary line here"/>
   <arg name="result_timeout_s" default="900.0" doc="the client gives up after this much wall time"/>
 
-  <arg name="map_file" value="$(find uav_mdp_nav)/maps/$(arg map).yaml"/>
-  <arg name="marker_map_file" value="$(find uav_mdp_nav)/maps/$(arg map)_markers.yaml"/>
-  <arg name="roadmap_file" default="$(find uav_mdp_nav)/maps/$(arg map)_roadmap.yaml" doc="override the map's roadmap"/>
+  <arg name="package_map_file" value="$(find uav_mdp_nav)/maps/$(arg map).yaml"/>
+  <arg name="map_file" default="$(arg package_map_file)" doc="map_server YAML (default: the package's map)"/>
+  <arg name="marker_map_file" default="$(eval find('uav_mdp_nav') + '/maps/' + arg('map') + '_markers.yaml' if arg('map_file') == arg('package_map_file') else '')"
+       doc="'' = generated for the map and roadmap into bundle_dir (the package's map: its own)"/>
+  <arg name="roadmap_file" default="$(eval find('uav_mdp_nav') + '/maps/' + arg('map') + '_roadmap.yaml' if arg('map_file') == arg('package_map_file') else '')"
+       doc="'' = generated for the map into bundle_dir (the package's map: its own)"/>
+  <arg name="bundle_dir" default="" doc="generated roadmaps and markers; '' = $ROS_HOME/uav_mdp_nav/generated"/>
+  <!-- Checks map, roadmap and markers together and generates the missing ones (src/tools/map_bundle.cpp) while the
+       launch is read, before any node starts; a mismatch stops the launch with the file named. -->
+  <arg name="map_bundle" value="rosrun uav_mdp_nav map_bundle --map '$(arg map_file)' --roadmap '$(arg roadmap_file)' --markers '$(arg marker_map_file)' --cache-dir '$(arg bundle_dir)'"/>
+  <arg name="start_option" value="$(eval '--start-xy ' + arg('start_xy') if arg('start_xy') else '--start ' + str(arg('start')))"/>
+  <arg name="goal_option" value="$(eval '--goal-xy ' + arg('goal_xy') if arg('goal_xy') else '--goal ' + str(arg('goal')))"/>
+  <arg name="start_state" value="$(eval -1 if arg('start_xy') else arg('start'))"/>
+  <arg name="has_goal" value="$(eval arg('goal_xy') != '' or int(arg('goal')) >= 0)"/>
 
   <arg name="camera_topics" value="$(eval '/camera/image_raw /camera/camera_info' if arg('record_camera') else '')"/>
 
   <param name="/use_sim_time" value="true"/>
+  <!-- The mission client's goal, first: the goal (and the start) checked on the roadmap, so that a goal no path
+       reaches from the start stops the launch before anything else is read. -->
+  <param if="$(arg has_goal)" name="mission_client/goal_state" type="int" command="$(arg map_bundle) $(arg start_option) $(arg goal_option) --print goal_state"/>
+  <param if="$(arg has_goal)" name="mission_client/goal_snap" type="str" command="$(arg map_bundle) $(arg start_option) $(arg goal_option) --print goal_snap"/>
 
   <!-- Started with the rest but subscribed to explicit topics, so latched messages (map, roadmap, policy, ...)
        reach it whenever their publishers come up. -->
@@ -48,10 +68,12 @@
     <rosparam command="load" file="$(find uav_mdp_nav)/config/unicycle_sim.yaml"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="seed" value="$(arg seed)"/>
-    <param name="start_state" value="$(arg start)"/>
-    <param name="roadmap_file" value="$(arg roadmap_file)"/>
+    <param name="start_state" value="$(arg start_state)"/>
+    <param name="roadmap_file" command="$(arg map_bundle) --print roadmap_file"/>
+    <param if="$(eval arg('start_xy') != '')" name="initial_x" type="double" value="$(eval arg('start_xy').split(',')[0])"/>
+    <param if="$(eval arg('start_xy') != '')" name="initial_y" type="double" value="$(eval arg('start_xy').split(',')[1])"/>
     <param name="initial_theta" value="$(arg start_theta)"/>
-    <param name="marker_map_file" value="$(arg marker_map_file)"/>
+    <param name="marker_map_file" command="$(arg map_bundle) --print marker_map_file"/>
     <param name="map_file" value="$(arg map_file)"/>
     <param name="camera_rate_hz" value="$(arg camera_rate_hz)"/>
     <param name="publish_images" value="$(eval not arg('ideal_observations'))"/>
@@ -62,7 +84,8 @@
     <arg name="map_file" value="$(arg map_file)"/>
     <arg name="marker_map_file" value="$(arg marker_map_file)"/>
     <arg name="roadmap_file" value="$(arg roadmap_file)"/>
-    <arg name="start" value="$(arg start)"/>
+    <arg name="start" value="$(arg start_state)"/>
+    <arg name="start_xy" value="$(arg start_xy)"/>
     <arg name="start_theta" value="$(arg start_theta)"/>
     <arg name="algorithm" value="$(arg algorithm)"/>
     <arg name="samples" value="$(arg samples)"/>
@@ -72,13 +95,13 @@
     <arg name="belief_correlation_time_s" value="$(arg belief_correlation_time_s)"/>
     <arg name="use_cache" value="$(arg use_cache)"/>
     <arg name="cache_dir" value="$(arg cache_dir)"/>
+    <arg name="bundle_dir" value="$(arg bundle_dir)"/>
     <arg name="ideal_observations" value="$(arg ideal_observations)"/>
   </include>
 
-  <node if="$(eval int(arg('goal')) >= 0)" pkg="uav_mdp_nav" type="mission_client.py" name="mission_client"
+  <node if="$(arg has_goal)" pkg="uav_mdp_nav" type="mission_client.py" name="mission_client"
         output="screen" required="true">
-    <param name="goal_state" value="$(arg goal)"/>
-    <param name="goal_heading_rad" value="$(arg goal_theta)" type="double"/>
+    <param name="goal_heading_rad" value="$(eval arg('goal_xy').split(',')[2] if len(arg('goal_xy').split(',')) == 3 else arg('goal_theta'))" type="double"/>
     <param name="algorithm" value="$(arg algorithm)"/>
     <param name="bag" value="$(eval arg('bag') if arg('record') else '')"/>
     <param name="summary_file" value="$(arg summary_file)"/>
@@ -88,5 +111,6 @@
   <!-- rviz/mission.rviz + mission_visualizer (trajectories, ArUco markers, policy arrows). -->
   <include if="$(arg rviz)" file="$(find uav_mdp_nav)/launch/include/visualization.launch">
     <arg name="marker_map_file" value="$(arg marker_map_file)"/>
+    <arg name="map_bundle" value="$(arg map_bundle)"/>
   </include>
 </launch>

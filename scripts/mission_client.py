@@ -5,8 +5,8 @@ it to ~summary_file too, then exits (0 on SUCCESS, 1 otherwise). mission.launch 
 required="true" so the launch ends with it.
 
 Parameters (private): goal_state (int, required), goal_heading_rad (float, NaN = keep the heading), algorithm
-('' = the executive's default), bag (shown in the summary), summary_file, result_timeout_s (wall time, 900),
-server_timeout_s (wall time, 120)."""
+('' = the executive's default), goal_snap (how a goal point was taken to goal_state, shown in the summary; ''),
+bag (shown in the summary), summary_file, result_timeout_s (wall time, 900), server_timeout_s (wall time, 120)."""
 import math
 import sys
 import time
@@ -45,6 +45,7 @@ def main():
     goal_state = int(rospy.get_param("~goal_state"))
     heading = float(rospy.get_param("~goal_heading_rad", float("nan")))
     algorithm = rospy.get_param("~algorithm", "")
+    goal_snap = str(rospy.get_param("~goal_snap", ""))
     bag = rospy.get_param("~bag", "")
     summary_file = rospy.get_param("~summary_file", "")
     result_timeout_s = float(rospy.get_param("~result_timeout_s", 900.0))
@@ -60,7 +61,8 @@ def main():
             return finish("mission: NOT_READY: no navigate action server after %.0f s" % server_timeout_s,
                           summary_file, False)
     goal = NavigateToStateGoal(goal_state=goal_state, algorithm=algorithm, goal_heading_rad=heading)
-    rospy.loginfo("mission_client: goal state %d (heading %s), algorithm '%s'", goal_state, heading, algorithm)
+    rospy.loginfo("mission_client: goal state %d (heading %s), algorithm '%s'%s", goal_state, heading, algorithm,
+                  " (" + goal_snap + ")" if goal_snap else "")
     client.send_goal(goal)
     wall_goal = time.time()
     while client.get_state() in (GoalStatus.PENDING, GoalStatus.ACTIVE):
@@ -88,8 +90,9 @@ def main():
             error = "final error %.3f m / %.3f rad (ground truth at (%.3f, %.3f, %.3f))" % (
                 dist, head, p.position.x, p.position.y, yaw_of(p.orientation))
     name = OUTCOME_NAMES.get(result.outcome, str(result.outcome))
-    line = "mission: %s (%d) to state %d%s, flight %.1f s sim (%.0f s wall), %s, re-attachments %d, bag %s" % (
-        name, result.outcome, goal_state, "" if not result.message else " [" + result.message + "]",
+    line = "mission: %s (%d) to state %d%s%s, flight %.1f s sim (%.0f s wall), %s, re-attachments %d, bag %s" % (
+        name, result.outcome, goal_state, " (" + goal_snap + ")" if goal_snap.startswith("goal_xy") else "",
+        "" if not result.message else " [" + result.message + "]",
         result.flight_time_s, wall_s, error, result.reattachments, bag if bag else "none")
     return finish(line, summary_file, result.outcome == NavigateToStateResult.SUCCESS)
 

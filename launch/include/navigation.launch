@@ -5,9 +5,13 @@
 <launch>
   <arg name="map" default="paper_room" doc="map name: maps/NAME.yaml, NAME_markers.yaml, NAME_roadmap.yaml"/>
   <arg name="map_file" default="$(find uav_mdp_nav)/maps/$(arg map).yaml"/>
-  <arg name="marker_map_file" default="$(find uav_mdp_nav)/maps/$(arg map)_markers.yaml"/>
-  <arg name="roadmap_file" default="$(find uav_mdp_nav)/maps/$(arg map)_roadmap.yaml"/>
+  <arg name="marker_map_file" default="$(find uav_mdp_nav)/maps/$(arg map)_markers.yaml" doc="'' = generated"/>
+  <arg name="roadmap_file" default="$(find uav_mdp_nav)/maps/$(arg map)_roadmap.yaml" doc="'' = generated"/>
+  <arg name="bundle_dir" default="" doc="generated roadmaps and markers; '' = $ROS_HOME/uav_mdp_nav/generated"/>
+  <!-- The three files checked together, the missing ones generated, before any node starts (map_bundle tool). -->
+  <arg name="map_bundle" value="rosrun uav_mdp_nav map_bundle --map '$(arg map_file)' --roadmap '$(arg roadmap_file)' --markers '$(arg marker_map_file)' --cache-dir '$(arg bundle_dir)'"/>
   <arg name="start" default="-1" doc="roadmap state the EKF starts at (-1: its initial_x/y)"/>
+  <arg name="start_xy" default="" doc="x,y: the EKF starts here (with start -1)"/>
   <arg name="start_theta" default="0.0" doc="the EKF's initial heading (rad)"/>
   <arg name="algorithm" default="mdp_r1" doc="the executive's default algorithm: astar | mdp_r1 | mdp_r2"/>
   <arg name="samples" default="300" doc="Monte Carlo rollouts per directed hop (cached on disk)"/>
@@ -25,7 +29,7 @@
   <node unless="$(arg ideal_observations)" pkg="uav_mdp_nav" type="aruco_detector" name="aruco_detector"
         output="screen">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/aruco_detector.yaml"/>
-    <param name="marker_map_file" value="$(arg marker_map_file)"/>
+    <param name="marker_map_file" command="$(arg map_bundle) --print marker_map_file"/>
   </node>
 
   <!-- respawn: a respawned EKF starts at `start` again; the executive holds the drone and re-initialises it on
@@ -33,17 +37,19 @@
   <node pkg="uav_mdp_nav" type="ekf_localization" name="ekf_localization" output="screen" respawn="true"
         respawn_delay="1">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/ekf_localization.yaml"/>
-    <param name="marker_map_file" value="$(arg marker_map_file)"/>
+    <param name="marker_map_file" command="$(arg map_bundle) --print marker_map_file"/>
     <param name="prediction_source" value="$(arg prediction_source)"/>
     <param name="start_state" value="$(arg start)"/>
-    <param name="roadmap_file" value="$(arg roadmap_file)"/>
+    <param name="roadmap_file" command="$(arg map_bundle) --print roadmap_file"/>
+    <param if="$(eval arg('start_xy') != '')" name="initial_x" type="double" value="$(eval arg('start_xy').split(',')[0])"/>
+    <param if="$(eval arg('start_xy') != '')" name="initial_y" type="double" value="$(eval arg('start_xy').split(',')[1])"/>
     <param name="initial_theta" value="$(arg start_theta)"/>
   </node>
 
   <node pkg="uav_mdp_nav" type="roadmap_builder" name="roadmap_builder" output="screen">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/roadmap_builder.yaml"/>
     <param name="map_file" value="$(arg map_file)"/>
-    <param name="roadmap_file" value="$(arg roadmap_file)"/>
+    <param name="roadmap_file" command="$(arg map_bundle) --print roadmap_file"/>
   </node>
 
   <node pkg="uav_mdp_nav" type="mdp_planner" name="mdp_planner" output="screen">
@@ -54,7 +60,7 @@
     <rosparam command="load" file="$(find uav_mdp_nav)/config/aruco_detector.yaml" ns="detector"/>
     <param name="map_file" value="$(arg map_file)"/>
     <!-- The rollouts' EKF sees these markers (belief_model ekf, the calibrated default of mdp_planner.yaml). -->
-    <param name="marker_map_file" value="$(arg marker_map_file)"/>
+    <param name="marker_map_file" command="$(arg map_bundle) --print marker_map_file"/>
     <param name="belief_model" value="$(arg belief_model)"/>
     <param name="samples" value="$(arg samples)"/>
     <param name="seed" value="$(arg seed)"/>

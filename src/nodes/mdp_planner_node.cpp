@@ -2,13 +2,14 @@
 // transition cache, on a worker thread) and answers plan requests with A*, MDP-R1 or MDP-R2. Thin node around
 // core::estimateRoadmap and core::Planner.
 //
-// Subscribes: roadmap (uav_mdp_nav/Roadmap, latched by roadmap_builder)
+// Subscribes: roadmap (uav_mdp_nav/Roadmap, latched by roadmap_builder); without map_file, map_topic once
+//             (nav_msgs/OccupancyGrid)
 // Publishes (latched): policy (uav_mdp_nav/Policy), plan/path (nav_msgs/Path),
 //                      plan/markers (visualization_msgs/MarkerArray: hops red -> green by p, the path)
 // Service: plan (uav_mdp_nav/Plan)
 // Diagnostics: /diagnostics (the estimate: WARN until it is ready; the last plan request and its answer)
-// Parameters: config/mdp_planner.yaml. The map comes from the file `map_file` (the one roadmap_builder loads),
-// not from /map: the cache key hashes the file, and the distance field is built from the map's own cells.
+// Parameters: config/mdp_planner.yaml. The map comes from the file `map_file` (the one roadmap_builder loads), or
+// without it from the first message on `map_topic` (waited for); the cache key hashes the cells (and the file).
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
@@ -31,6 +32,7 @@
 #include "uav_mdp_nav/core/planning/planner.h"
 #include "uav_mdp_nav/core/estimation/roadmap_estimation.h"
 #include "uav_mdp_nav/ros/map_conversions.h"
+#include "uav_mdp_nav/ros/map_source.h"
 #include "uav_mdp_nav/ros/node_diagnostics.h"
 #include "uav_mdp_nav/ros/node_main.h"
 #include "uav_mdp_nav/ros/param_loading.h"
@@ -51,12 +53,13 @@ public:
   {
     diagnostics_.add("estimate", [this](DiagnosticStatus& status) { reportEstimate(status); });
     const PlannerNodeParams settings = loadPlannerNodeParams(pnh);
-    const std::string& map_file = settings.map_file;
     footprint_radius_m_ = settings.footprint_radius_m;
     estimator_params_ = loadTransitionEstimatorParams(pnh);
     planner_params_ = loadPlannerParams(pnh, estimator_params_);
-    map_yaml_bytes_ = readFileBytes(map_file);
-    map_ = std::make_unique<OccupancyMap>(OccupancyMap::loadFromYaml(map_file));
+    MapSource source = loadMapSource(nh, settings.map_file, settings.map_topic, "mdp_planner");
+    map_yaml_bytes_ = std::move(source.yaml_bytes);
+    map_ = std::make_unique<OccupancyMap>(std::move(source.map));
+    const std::string& map_name = source.description;
     if (settings.use_cache)
     {
       cache_ = std::make_unique<TransitionCache>(settings.cache_dir.empty() ? defaultTransitionCacheDir()
@@ -67,7 +70,7 @@ public:
       ROS_INFO(
           "mdp_planner: map %s, %d samples per hop, belief model ekf (%zu markers, camera %.1f Hz, walls %s "
           "markers), cache %s",
-          map_file.c_str(), estimator_params_.samples, estimator_params_.ekf_rollout.markers->markers().size(),
+          map_name.c_str(), estimator_params_.samples, estimator_params_.ekf_rollout.markers->markers().size(),
           estimator_params_.ekf_rollout.camera_rate_hz,
           estimator_params_.ekf_rollout.walls_hide_markers ? "hide" : "do not hide",
           cache_ ? cache_->directory().c_str() : "off");
@@ -77,7 +80,7 @@ public:
       ROS_INFO(
           "mdp_planner: map %s, %d samples per hop, belief model %s, belief error %.3f m / %.3f rad / %.1f s, "
           "cache %s",
-          map_file.c_str(), estimator_params_.samples, toString(estimator_params_.belief_model),
+          map_name.c_str(), estimator_params_.samples, toString(estimator_params_.belief_model),
           estimator_params_.estimation_error.position_std_m, estimator_params_.estimation_error.heading_std_rad,
           estimator_params_.estimation_error.correlation_time_s, cache_ ? cache_->directory().c_str() : "off");
     }

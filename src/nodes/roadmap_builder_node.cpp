@@ -1,8 +1,12 @@
-// roadmap_builder: loads a map_server map, loads or builds (OMPL PRM) the roadmap, checks it with the drone's
-// footprint (FCL), and publishes both. Thin node around core OccupancyMap, FclCollisionChecker, buildPrmRoadmap.
+// roadmap_builder: loads a map_server map (or takes the first map on map_topic), loads or builds (OMPL PRM) the
+// roadmap, checks it with the drone's footprint (FCL), and publishes both, serving the map as map_server does.
+// Thin node around core OccupancyMap, FclCollisionChecker, buildPrmRoadmap.
 //
-// Publishes (latched): map (nav_msgs/OccupancyGrid), roadmap (uav_mdp_nav/Roadmap),
-//                      roadmap/markers (visualization_msgs/MarkerArray); /diagnostics (the roadmap published)
+// Subscribes: without map_file, map_topic until its first message (nav_msgs/OccupancyGrid)
+// Publishes (latched): map (nav_msgs/OccupancyGrid; only with map_file), map_metadata (nav_msgs/MapMetaData),
+//                      roadmap (uav_mdp_nav/Roadmap), roadmap/markers (visualization_msgs/MarkerArray);
+//                      /diagnostics (the roadmap published)
+// Service: static_map (nav_msgs/GetMap), as map_server: amcl or a costmap can share the map
 // Parameters: see config/roadmap_builder.yaml. A missing or malformed map or roadmap, a map with no free space
 // for the footprint, or a roadmap whose states or edges collide, stops the node at start with an error naming the
 // file, field or state ids. A free-space region that does not hold exactly one roadmap component is warned about
@@ -11,6 +15,8 @@
 #include <memory>
 #include <string>
 
+#include <nav_msgs/GetMap.h>
+#include <nav_msgs/MapMetaData.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -22,6 +28,7 @@
 #include "uav_mdp_nav/core/roadmap/region_coverage.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
 #include "uav_mdp_nav/ros/map_conversions.h"
+#include "uav_mdp_nav/ros/map_source.h"
 #include "uav_mdp_nav/ros/node_diagnostics.h"
 #include "uav_mdp_nav/ros/node_main.h"
 #include "uav_mdp_nav/ros/param_fields_ros.h"
@@ -38,18 +45,19 @@ public:
   RoadmapBuilderNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   {
     const RoadmapBuilderParams settings = loadValidFields<RoadmapBuilderParams>(pnh);
-    const std::string& map_file = settings.map_file;
     const std::string& roadmap_file = settings.roadmap_file;
     const std::string& save_roadmap_file = settings.save_roadmap_file;
     const std::string& frame_id = settings.frame_id;
     const double footprint_radius_m = settings.footprint_radius_m;
     const PrmParams prm = loadPrmParams(pnh, frame_id);  // read even with a roadmap file: its keys are ours
 
+    const MapSource source = loadMapSource(nh, settings.map_file, settings.map_topic, "roadmap_builder");
+    const OccupancyMap& map = source.map;
+    const std::string& map_name = source.description;
     const auto start = std::chrono::steady_clock::now();
-    const OccupancyMap map = OccupancyMap::loadFromYaml(map_file);
     const DistanceFieldChecker field(map, footprint_radius_m);
     const FclCollisionChecker fcl_checker(map, footprint_radius_m);
-    core::Roadmap roadmap = roadmap_file.empty() ? buildRoadmap(prm, map_file, map, field, fcl_checker)
+    core::Roadmap roadmap = roadmap_file.empty() ? buildRoadmap(prm, map_name, map, field, fcl_checker)
                                                  : loadRoadmap(roadmap_file, fcl_checker);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!save_roadmap_file.empty())
@@ -62,7 +70,7 @@ public:
     ROS_INFO(
         "roadmap_builder: map %s (%d x %d cells at %.3f m), roadmap with %zu states, %zu edges, %zu component%s "
         "over %zu free-space component%s, footprint radius %.2f m, in %.2f s",
-        map_file.c_str(), map.width(), map.height(), map.resolution(), roadmap.nodeCount(), roadmap.edgeCount(),
+        map_name.c_str(), map.width(), map.height(), map.resolution(), roadmap.nodeCount(), roadmap.edgeCount(),
         components, components == 1 ? "" : "s", coverage.regions.size(), coverage.regions.size() == 1 ? "" : "s",
         footprint_radius_m, seconds);
     for (const std::size_t r : coverage.disconnected)
@@ -73,14 +81,20 @@ public:
           coverage.regions[r].boundingBoxText().c_str(), coverage.components_per_region[r]);
     }
 
-    map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
+    metadata_pub_ = nh.advertise<nav_msgs::MapMetaData>("map_metadata", 1, true);
     roadmap_pub_ = nh.advertise<uav_mdp_nav::Roadmap>("roadmap", 1, true);
     markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("roadmap/markers", 1, true);
     const ros::Time stamp = ros::Time::now();
-    nav_msgs::OccupancyGrid grid = toMsg(map, frame_id);
-    grid.header.stamp = stamp;
-    grid.info.map_load_time = stamp;
-    map_pub_.publish(grid);
+    grid_ = toMsg(map, frame_id);
+    grid_.header.stamp = stamp;
+    grid_.info.map_load_time = stamp;
+    if (!source.from_topic)  // a topic map already has its publisher
+    {
+      map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
+      map_pub_.publish(grid_);
+    }
+    metadata_pub_.publish(grid_.info);
+    static_map_server_ = nh.advertiseService("static_map", &RoadmapBuilderNode::onStaticMap, this);
     uav_mdp_nav::Roadmap roadmap_msg = toMsg(roadmap, footprint_radius_m);
     roadmap_msg.header.stamp = stamp;
     roadmap_pub_.publish(roadmap_msg);
@@ -94,6 +108,12 @@ public:
   }
 
 private:
+  bool onStaticMap(nav_msgs::GetMap::Request&, nav_msgs::GetMap::Response& response)
+  {
+    response.map = grid_;
+    return true;
+  }
+
   static core::Roadmap loadRoadmap(const std::string& roadmap_file, const FclCollisionChecker& fcl_checker)
   {
     core::Roadmap roadmap = core::Roadmap::load(roadmap_file);
@@ -126,7 +146,7 @@ private:
     return params;
   }
 
-  static core::Roadmap buildRoadmap(const PrmParams& params, const std::string& map_file, const OccupancyMap& map,
+  static core::Roadmap buildRoadmap(const PrmParams& params, const std::string& map_name, const OccupancyMap& map,
                                     const DistanceFieldChecker& field, const FclCollisionChecker& fcl_checker)
   {
     seedOmplOnce(params.seed);
@@ -139,7 +159,7 @@ private:
     }
     catch (const RoadmapError& e)
     {
-      throw RoadmapError(map_file + ": " + e.what());
+      throw RoadmapError(map_name + ": " + e.what());
     }
     if (result.connecting_nodes > 0)
     {
@@ -153,7 +173,9 @@ private:
     return result.roadmap;
   }
 
-  ros::Publisher map_pub_, roadmap_pub_, markers_pub_;
+  ros::Publisher map_pub_, metadata_pub_, roadmap_pub_, markers_pub_;
+  ros::ServiceServer static_map_server_;
+  nav_msgs::OccupancyGrid grid_;                  // the map as published and served
   std::unique_ptr<NodeDiagnostics> diagnostics_;  // once the roadmap is out: a node that fails to build it exits
 };
 }  // namespace uav_mdp_nav

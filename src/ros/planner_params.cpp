@@ -11,7 +11,8 @@ namespace uav_mdp_nav
 std::string PlannerNodeParams::validate() const
 {
   return core::checkFields("mdp_planner parameter", *this)
-      .require(!map_file.empty(), "'map_file' is required (a map_server YAML file)")
+      .require(!map_file.empty() || !map_topic.empty(),
+               "'map_file' (a map_server YAML file) or 'map_topic' (a nav_msgs/OccupancyGrid topic) is required")
       .error();
 }
 

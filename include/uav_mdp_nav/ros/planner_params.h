@@ -19,7 +19,8 @@ namespace uav_mdp_nav
 /// The node's own settings: the map and the transition cache's place.
 struct PlannerNodeParams
 {
-  std::string map_file;
+  std::string map_file;             // empty: the map of map_topic
+  std::string map_topic = "map";    // read only without map_file
   double footprint_radius_m = 0.0;  // 0: the roadmap message's
   bool use_cache = true;
   std::string cache_dir;  // empty: defaultTransitionCacheDir()
@@ -33,9 +34,13 @@ void visitFields(PlannerNodeParams& p, Visitor& v)
 {
   using core::param;
   v.field(param("map_file", "",
-                "map_server YAML of the roadmap's map, the file `roadmap_builder` loads; required (set by the launch "
-                "files)"),
+                "map_server YAML of the roadmap's map, the file `roadmap_builder` loads; empty: the first message on "
+                "`map_topic` (set by the launch files)"),
           p.map_file);
+  v.field(param("map_topic", "",
+                "without `map_file`: the nav_msgs/OccupancyGrid topic of the roadmap's map, waited for (the transition "
+                "cache then keys on its cells alone)"),
+          p.map_topic);
   v.field(param("footprint_radius_m", "m", "the drone's disc radius; 0 = the roadmap message's `footprint_radius_m`")
               .nonNegative(),
           p.footprint_radius_m);

@@ -12,7 +12,8 @@ namespace uav_mdp_nav
 {
 struct RoadmapBuilderParams
 {
-  std::string map_file;
+  std::string map_file;           // empty: the map of map_topic
+  std::string map_topic = "map";  // read only without map_file
   std::string roadmap_file;       // empty: build a PRM
   std::string save_roadmap_file;  // empty: don't
   std::string frame_id = "map";
@@ -22,7 +23,8 @@ struct RoadmapBuilderParams
   std::string validate() const
   {
     return core::checkFields("roadmap_builder parameter", *this)
-        .require(!map_file.empty(), "'map_file' is required (a map_server YAML file)")
+        .require(!map_file.empty() || !map_topic.empty(),
+                 "'map_file' (a map_server YAML file) or 'map_topic' (a nav_msgs/OccupancyGrid topic) is required")
         .error();
   }
 };
@@ -32,9 +34,13 @@ void visitFields(RoadmapBuilderParams& p, Visitor& v)
 {
   using core::param;
   v.field(param("map_file", "",
-                "map_server YAML (image, resolution, origin [x, y, 0], negate, thresholds, mode); required (set by "
-                "the launch files)"),
+                "map_server YAML (image, resolution, origin [x, y, 0], negate, thresholds, mode); empty: the first "
+                "message on `map_topic` (set by the launch files)"),
           p.map_file);
+  v.field(param("map_topic", "",
+                "without `map_file`: the nav_msgs/OccupancyGrid topic of the map (a map_server, a SLAM node), waited "
+                "for; the map is then not republished on `map`"),
+          p.map_topic);
   v.field(param("roadmap_file", "", "roadmap YAML to load; empty: build a PRM"), p.roadmap_file);
   v.field(param("save_roadmap_file", "", "write the roadmap in use (loaded or built) here; empty: don't"),
           p.save_roadmap_file);

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "uav_mdp_nav/core/common/stable_hash.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/roadmap/phase_risk.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
@@ -18,21 +19,6 @@ namespace uav_mdp_nav
 {
 namespace core
 {
-/// FNV-1a, 64 bit: byte-order-explicit, so the same input gives the same key in every run and on every machine
-/// (std::hash promises neither).
-class StableHash
-{
-public:
-  void addBytes(const void* data, std::size_t size);
-  void addString(const std::string& text);  ///< length first, so ("ab","c") != ("a","bc")
-  void addInt(std::int64_t value);
-  void addDouble(double value);  ///< the IEEE bits, -0.0 folded into 0.0
-  std::uint64_t value() const { return hash_; }
-
-private:
-  std::uint64_t hash_ = 0xcbf29ce484222325ULL;
-};
-
 /// The bytes of a file; throws std::runtime_error naming it if it cannot be read.
 std::string readFileBytes(const std::string& path);
 

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "uav_mdp_nav/core/map/footprint_collision.h"
+#include "uav_mdp_nav/core/map/free_space_regions.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
 
 namespace uav_mdp_nav
@@ -23,6 +24,13 @@ struct GoalSnap
 /// max_distance_m. The error names the point and the reason.
 GoalSnap snapGoalToState(const Roadmap& roadmap, const FootprintChecker* checker, double x, double y,
                          double max_distance_m);
+
+/// The roadmap state nearest to (x, y) among the states in the point's own free-space region (a state behind a
+/// wall is never taken, however near), for the start and goal points of a mission (start_xy, goal_xy). Refused
+/// when the point is not finite, the footprint fits nowhere near it (no region holds it) or its region holds no
+/// state. The error begins with `what` ("start_xy (1, 2)") and says why.
+GoalSnap snapPointToReachableState(const Roadmap& roadmap, const FreeSpaceRegions& free_space, double x, double y,
+                                   const std::string& what);
 
 }  // namespace core
 }  // namespace uav_mdp_nav

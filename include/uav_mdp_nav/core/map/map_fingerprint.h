@@ -1,0 +1,20 @@
+#pragma once
+
+// What identifies a map whatever file or topic it came from: its grid (size, resolution, origin, cells).
+#include <cstdint>
+
+#include "uav_mdp_nav/core/common/stable_hash.h"
+#include "uav_mdp_nav/core/map/occupancy_map.h"
+
+namespace uav_mdp_nav
+{
+namespace core
+{
+/// Adds the grid to the hash: width, height, resolution, origin x and y, then the cells row by row.
+void addMapCells(const OccupancyMap& map, StableHash* hash);
+
+/// The hash of addMapCells alone: equal for the same grid loaded from a file or received on a topic.
+std::uint64_t mapCellsHash(const OccupancyMap& map);
+
+}  // namespace core
+}  // namespace uav_mdp_nav
