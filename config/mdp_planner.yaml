@@ -4,9 +4,10 @@
 # map_server-format YAML of the map the roadmap lives in: the same file roadmap_builder loads. The transition cache
 # key hashes its bytes and the decoded cells; the distance field is built from its cells.
 # map_file: $(find uav_mdp_nav)/maps/paper_room.yaml   (set by the launch file)
-# Without map_file: the nav_msgs/OccupancyGrid topic of the roadmap's map (a map_server, a SLAM node), waited for
-# ("waiting for the map on /map" every 5 s); the cache key then hashes its cells alone.
-map_topic: map
+# Without map_file: the nav_msgs/OccupancyGrid topic of the roadmap's map (a map_server, a SLAM node; e.g. map),
+# waited for ("waiting for the map on /map" at once and every 5 s); the cache key then hashes its cells alone.
+# "" = none: map_file is required.
+map_topic: ""
 
 # Radius of the drone's disc footprint (m). 0 = the footprint_radius_m the roadmap message was checked with.
 footprint_radius_m: 0.0

@@ -1,12 +1,13 @@
-# roadmap_builder: map + roadmap for the planner. Every key is optional but map_file; the value shown is the default.
+# roadmap_builder: map + roadmap for the planner. Every key is optional but map_file (or map_topic); the value shown is the default.
 
 # map_server-format YAML (image, resolution, origin [x, y, 0], negate, occupied_thresh, free_thresh, mode).
 # Occupied, unknown and out-of-map cells all block the drone.
 # map_file: $(find uav_mdp_nav)/maps/paper_room.yaml   (set by the launch file)
-# Without map_file: the nav_msgs/OccupancyGrid topic the map comes from (a map_server, a SLAM node), waited for
-# ("waiting for the map on /map" every 5 s); the map is then not republished on `map`. Either way the node serves
-# static_map (nav_msgs/GetMap) and publishes map_metadata, as map_server does.
-map_topic: map
+# Without map_file: the nav_msgs/OccupancyGrid topic the map comes from (a map_server, a SLAM node; e.g. map), waited
+# for ("waiting for the map on /map" at once and every 5 s); the map is then not republished on `map`. "" = none:
+# map_file is required. Either way the node serves static_map (nav_msgs/GetMap) and publishes map_metadata, as
+# map_server does.
+map_topic: ""
 
 # A roadmap YAML (frame_id, nodes [{id, x, y}], edges [{from, to, length_m}]) to load instead of building one.
 # Every state and edge is checked against the map with the footprint; a collision stops the node.

@@ -20,7 +20,7 @@ namespace uav_mdp_nav
 struct PlannerNodeParams
 {
   std::string map_file;             // empty: the map of map_topic
-  std::string map_topic = "map";    // read only without map_file
+  std::string map_topic;            // read only without map_file; empty: none
   double footprint_radius_m = 0.0;  // 0: the roadmap message's
   bool use_cache = true;
   std::string cache_dir;  // empty: defaultTransitionCacheDir()

@@ -13,7 +13,7 @@ namespace uav_mdp_nav
 struct RoadmapBuilderParams
 {
   std::string map_file;           // empty: the map of map_topic
-  std::string map_topic = "map";  // read only without map_file
+  std::string map_topic;          // read only without map_file; empty: none
   std::string roadmap_file;       // empty: build a PRM
   std::string save_roadmap_file;  // empty: don't
   std::string frame_id = "map";
