@@ -41,8 +41,9 @@
        doc="'' = generated for the map into bundle_dir (the package's map: its own)"/>
   <arg name="bundle_dir" default="" doc="generated roadmaps and markers; '' = $ROS_HOME/uav_mdp_nav/generated"/>
   <!-- Checks map, roadmap and markers together and generates the missing ones (src/tools/map_bundle.cpp) while the
-       launch is read, before any node starts; a mismatch stops the launch with the file named. -->
-  <arg name="map_bundle" value="rosrun uav_mdp_nav map_bundle --map '$(arg map_file)' --roadmap '$(arg roadmap_file)' --markers '$(arg marker_map_file)' --cache-dir '$(arg bundle_dir)'"/>
+       launch is read, before any node starts; a mismatch stops the launch with the file named. $(find PKG)/NAME is
+       the executable NAME of the devel or install space (not rosrun, which asks when it finds several). -->
+  <arg name="map_bundle" value="$(find uav_mdp_nav)/map_bundle --map '$(arg map_file)' --roadmap '$(arg roadmap_file)' --markers '$(arg marker_map_file)' --cache-dir '$(arg bundle_dir)'"/>
   <arg name="start_option" value="$(eval '--start-xy ' + arg('start_xy') if arg('start_xy') else '--start ' + str(arg('start')))"/>
   <arg name="goal_option" value="$(eval '--goal-xy ' + arg('goal_xy') if arg('goal_xy') else '--goal ' + str(arg('goal')))"/>
   <arg name="start_state" value="$(eval -1 if arg('start_xy') else arg('start'))"/>

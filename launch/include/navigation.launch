@@ -9,7 +9,7 @@
   <arg name="roadmap_file" default="$(find uav_mdp_nav)/maps/$(arg map)_roadmap.yaml" doc="'' = generated"/>
   <arg name="bundle_dir" default="" doc="generated roadmaps and markers; '' = $ROS_HOME/uav_mdp_nav/generated"/>
   <!-- The three files checked together, the missing ones generated, before any node starts (map_bundle tool). -->
-  <arg name="map_bundle" value="rosrun uav_mdp_nav map_bundle --map '$(arg map_file)' --roadmap '$(arg roadmap_file)' --markers '$(arg marker_map_file)' --cache-dir '$(arg bundle_dir)'"/>
+  <arg name="map_bundle" value="$(find uav_mdp_nav)/map_bundle --map '$(arg map_file)' --roadmap '$(arg roadmap_file)' --markers '$(arg marker_map_file)' --cache-dir '$(arg bundle_dir)'"/>
   <arg name="start" default="-1" doc="roadmap state the EKF starts at (-1: its initial_x/y)"/>
   <arg name="start_xy" default="" doc="x,y: the EKF starts here (with start -1)"/>
   <arg name="start_theta" default="0.0" doc="the EKF's initial heading (rad)"/>

@@ -20,6 +20,8 @@ import sys
 import tempfile
 import unittest
 
+import roslib.packages
+
 PACKAGE = "uav_mdp_nav"
 LAUNCH_TIMEOUT_S = 600.0  # wall-time guard; the mission runs on sim time
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
@@ -83,7 +85,8 @@ class OwnMapMission(unittest.TestCase):
                                 extra_env={"ROS_MASTER_URI": "http://localhost:%d" % port})
 
     def bundle(self, arguments):
-        code, output = self.run_command(["rosrun", PACKAGE, "map_bundle", "--cache-dir", self.bundle_dir,
+        tool = roslib.packages.find_node(PACKAGE, "map_bundle")[0]  # the first of devel / install, as roslaunch
+        code, output = self.run_command([tool, "--cache-dir", self.bundle_dir,
                                          "--roadmap", "", "--markers", ""] + arguments, timeout_s=120.0)
         self.assertEqual(code, 0, output)
         return json.loads(output[output.index("{"):])
