@@ -7,6 +7,7 @@
 #include "uav_mdp_nav/core/estimation/phase_continuation.h"
 #include "uav_mdp_nav/core/estimation/cache_files.h"
 #include "uav_mdp_nav/core/estimation/transition_cache.h"
+#include "uav_mdp_nav/core/map/map_fingerprint.h"
 
 namespace uav_mdp_nav
 {

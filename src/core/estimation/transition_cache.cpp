@@ -17,6 +17,7 @@
 
 #include "uav_mdp_nav/core/estimation/cache_files.h"
 #include "uav_mdp_nav/core/estimation/rollout_lanes.h"
+#include "uav_mdp_nav/core/map/map_fingerprint.h"
 
 namespace uav_mdp_nav
 {
@@ -88,45 +89,6 @@ void eraseKeysStartingWith(nlohmann::json* json, const std::string& prefix)
 }
 }  // namespace
 
-void StableHash::addBytes(const void* data, std::size_t size)
-{
-  const auto* bytes = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < size; ++i)
-  {
-    hash_ ^= bytes[i];
-    hash_ *= 0x100000001b3ULL;
-  }
-}
-
-void StableHash::addString(const std::string& text)
-{
-  addInt(static_cast<std::int64_t>(text.size()));
-  addBytes(text.data(), text.size());
-}
-
-void StableHash::addInt(std::int64_t value)
-{
-  // Little-endian byte by byte, whatever the machine's order.
-  const auto bits = static_cast<std::uint64_t>(value);
-  unsigned char bytes[8];
-  for (int i = 0; i < 8; ++i)
-  {
-    bytes[i] = static_cast<unsigned char>(bits >> (8 * i));
-  }
-  addBytes(bytes, sizeof(bytes));
-}
-
-void StableHash::addDouble(double value)
-{
-  if (value == 0.0)
-  {
-    value = 0.0;  // -0.0 and 0.0 behave the same in every rollout
-  }
-  std::uint64_t bits;
-  std::memcpy(&bits, &value, sizeof(bits));
-  addInt(static_cast<std::int64_t>(bits));
-}
-
 std::string readFileBytes(const std::string& path)
 {
   std::ifstream file(path, std::ios::binary);
@@ -166,15 +128,6 @@ void writeFileAtomically(const std::string& path, const std::string& text, const
     std::filesystem::remove(temporary.str(), error);
     throw std::runtime_error("cannot write the " + what + " '" + path + "'");
   }
-}
-
-void addMapFrame(const OccupancyMap& map, StableHash* hash)
-{
-  hash->addInt(map.width());
-  hash->addInt(map.height());
-  hash->addDouble(map.resolution());
-  hash->addDouble(map.originX());
-  hash->addDouble(map.originY());
 }
 
 nlohmann::json estimateKeyJson(const TransitionEstimatorParams& params)
@@ -245,8 +198,7 @@ std::uint64_t mapContentKey(const std::string& map_yaml_bytes, const OccupancyMa
   StableHash hash;
   hash.addString("map");
   hash.addString(map_yaml_bytes);
-  addMapFrame(map, &hash);
-  hash.addBytes(map.data().data(), map.data().size());
+  addMapCells(map, &hash);
   return hash.value();
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 
-// What the cache's files share: the spelling of a key, the atomic write, the map's frame in a key.
+// What the cache's files share: the spelling of a key, the atomic write.
 #include <cstdint>
 #include <string>
 
@@ -18,9 +18,6 @@ std::string hexKey(std::uint64_t key);
 /// Writes `text` to a temporary file beside `path` (unique per process and call) and renames it into place, so a
 /// crash never leaves half a file. Throws std::runtime_error "cannot write the <what> '<path>'" on failure.
 void writeFileAtomically(const std::string& path, const std::string& text, const std::string& what);
-
-/// The grid's frame: width, height, resolution and origin.
-void addMapFrame(const OccupancyMap& map, StableHash* hash);
 
 }  // namespace core
 }  // namespace uav_mdp_nav
