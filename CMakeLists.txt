@@ -95,6 +95,7 @@ set(UAV_CORE_SOURCES
   src/core/roadmap/seeded_samplers.cpp
   src/core/roadmap/roadmap.cpp
   # mission
+  src/core/mission/heartbeat_watchdog.cpp
   src/core/mission/localization_hold.cpp
   src/core/mission/mission_supervisor.cpp
   src/core/mission/planner_reply.cpp
@@ -182,6 +183,7 @@ uav_add_node(mdp_planner src/nodes/mdp_planner_node.cpp)
 uav_add_node(bebop_adapter src/nodes/bebop_adapter_node.cpp)
 uav_add_node(mission_visualizer src/nodes/mission_visualizer_node.cpp)
 uav_add_node(mission_executive src/nodes/mission_executive_node.cpp)
+uav_add_node(cmd_vel_watchdog src/nodes/cmd_vel_watchdog_node.cpp)
 
 # ---------------------------------------------------------------- command-line tools (ROS-free)
 function(uav_add_tool name)
@@ -251,6 +253,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_shipped_files test/unit/core/test_shipped_files.cpp)
   uav_add_unit_test(test_policy_follower test/unit/core/test_policy_follower.cpp)
   uav_add_unit_test(test_localization_hold test/unit/core/test_localization_hold.cpp)
+  uav_add_unit_test(test_heartbeat_watchdog test/unit/core/test_heartbeat_watchdog.cpp)
   uav_add_unit_test(test_policy_outcomes test/unit/core/test_policy_outcomes.cpp)
   uav_add_unit_test(test_goal_snap test/unit/core/test_goal_snap.cpp)
   # The command-line tools, run as a user would (exit codes, JSON, files): uav_add_tool_test(name file TOOLS...).
@@ -323,6 +326,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/rostest/controller_sim.test)
   add_rostest(test/rostest/controller_bad_input.test)
+  add_rostest(test/rostest/cmd_vel_watchdog.test)
   add_rostest(test/rostest/roadmap_builder.test)
   add_rostest(test/rostest/localization_sim.test)
   add_rostest(test/rostest/localization_bad_input.test)

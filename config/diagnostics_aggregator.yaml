@@ -17,7 +17,7 @@ analyzers:
   flight:
     type: diagnostic_aggregator/GenericAnalyzer
     path: Flight
-    contains: ['switching_controller:', 'mission_executive:']
+    contains: ['switching_controller:', 'cmd_vel_watchdog:', 'mission_executive:']
   drone:
     type: diagnostic_aggregator/GenericAnalyzer
     path: Drone

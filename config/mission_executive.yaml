@@ -8,6 +8,9 @@ default_algorithm: mdp_r1
 update_rate_hz: 10.0
 # Rate of mission/status (Hz, > 0; wall time, so it is published before sim time starts too).
 status_rate_hz: 5.0
+# Rate of heartbeat (std_msgs/Header; Hz, > 0; sim time): cmd_vel_watchdog on the drone side holds the drone when
+# none arrived within its heartbeat_timeout_s (0.5 s), so keep several heartbeats within that.
+heartbeat_rate_hz: 10.0
 
 # Before planning: wait this long (s of wall time, > 0) for the roadmap, a fresh certain belief and the controller
 # (its status and its target/stop subscriptions), else NOT_READY naming what is missing.

@@ -1,5 +1,6 @@
 <!-- The navigation stack without the drone: aruco_detector (unless ideal observations), ekf_localization
-     (respawned if it dies), roadmap_builder, mdp_planner, switching_controller on the belief and mission_executive.
+     (respawned if it dies), roadmap_builder, mdp_planner, switching_controller on the belief, cmd_vel_watchdog and
+     mission_executive.
      Included by mission.launch (with unicycle_sim); a real-drone launch includes it with remaps to the driver's
      topics. Topics are relative: push it into a namespace or remap as needed. -->
 <launch>
@@ -21,9 +22,16 @@
   <arg name="prediction_source" default="odom" doc="the EKF's prediction: odom | cmd_vel"/>
   <arg name="collision_topic" default="ground_truth/collision" doc="'' on a real drone"/>
   <arg name="diagnostics_aggregator" default="true" doc="group every node's /diagnostics on /diagnostics_agg"/>
+  <!-- Two hosts (docs/two_hosts.md): the drone side (detector, EKF, controller, cmd_vel_watchdog) and the ground
+       side (roadmap builder, planner, executive, aggregator), each on its <machine>; '' = the local host. -->
+  <arg name="drone_side" default="true" doc="start the drone host's nodes"/>
+  <arg name="ground_side" default="true" doc="start the ground station's nodes"/>
+  <arg name="drone_machine" default="" doc="machine name of the drone host ('' = local)"/>
+  <arg name="ground_machine" default="" doc="machine name of the ground station ('' = local)"/>
 
+  <group if="$(arg drone_side)">
   <node unless="$(arg ideal_observations)" pkg="uav_mdp_nav" type="aruco_detector" name="aruco_detector"
-        output="screen">
+        output="screen" machine="$(arg drone_machine)">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/aruco_detector.yaml"/>
     <param name="marker_map_file" value="$(arg marker_map_file)"/>
   </node>
@@ -31,7 +39,7 @@
   <!-- respawn: a respawned EKF starts at `start` again; the executive holds the drone and re-initialises it on
        initialpose with the last good belief. -->
   <node pkg="uav_mdp_nav" type="ekf_localization" name="ekf_localization" output="screen" respawn="true"
-        respawn_delay="1">
+        respawn_delay="1" machine="$(arg drone_machine)">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/ekf_localization.yaml"/>
     <param name="marker_map_file" value="$(arg marker_map_file)"/>
     <param name="prediction_source" value="$(arg prediction_source)"/>
@@ -40,13 +48,17 @@
     <param name="initial_theta" value="$(arg start_theta)"/>
   </node>
 
-  <node pkg="uav_mdp_nav" type="roadmap_builder" name="roadmap_builder" output="screen">
+  </group>
+
+  <group if="$(arg ground_side)">
+  <node pkg="uav_mdp_nav" type="roadmap_builder" name="roadmap_builder" output="screen"
+        machine="$(arg ground_machine)">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/roadmap_builder.yaml"/>
     <param name="map_file" value="$(arg map_file)"/>
     <param name="roadmap_file" value="$(arg roadmap_file)"/>
   </node>
 
-  <node pkg="uav_mdp_nav" type="mdp_planner" name="mdp_planner" output="screen">
+  <node pkg="uav_mdp_nav" type="mdp_planner" name="mdp_planner" output="screen" machine="$(arg ground_machine)">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/mdp_planner.yaml"/>
     <!-- The flown nodes' settings, from their own files: the rollouts fly this controller, EKF and detector. -->
     <rosparam command="load" file="$(find uav_mdp_nav)/config/switching_controller.yaml" ns="controller"/>
@@ -64,13 +76,29 @@
     <param name="cache_dir" value="$(arg cache_dir)"/>
   </node>
 
-  <node pkg="uav_mdp_nav" type="switching_controller" name="switching_controller" output="screen">
+  </group>
+
+  <group if="$(arg drone_side)">
+  <node pkg="uav_mdp_nav" type="switching_controller" name="switching_controller" output="screen"
+        machine="$(arg drone_machine)">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/switching_controller.yaml"/>
     <param name="pose_topic" value="belief"/>
     <param name="pose_type" value="pose_with_covariance"/>
+    <remap from="cmd_vel" to="controller/cmd_vel"/>
   </node>
 
-  <node pkg="uav_mdp_nav" type="mission_executive" name="mission_executive" output="screen">
+  <!-- Between the controller and the drone: zero cmd_vel while the executive's heartbeat is older than
+       heartbeat_timeout_s (a lost link to the ground station, a dead executive). -->
+  <node pkg="uav_mdp_nav" type="cmd_vel_watchdog" name="cmd_vel_watchdog" output="screen"
+        machine="$(arg drone_machine)">
+    <rosparam command="load" file="$(find uav_mdp_nav)/config/cmd_vel_watchdog.yaml"/>
+    <remap from="cmd_vel_in" to="controller/cmd_vel"/>
+  </node>
+  </group>
+
+  <group if="$(arg ground_side)">
+  <node pkg="uav_mdp_nav" type="mission_executive" name="mission_executive" output="screen"
+        machine="$(arg ground_machine)">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/mission_executive.yaml"/>
     <param name="default_algorithm" value="$(arg algorithm)"/>
     <param name="map_file" value="$(arg map_file)"/>
@@ -78,7 +106,8 @@
   </node>
 
   <node if="$(arg diagnostics_aggregator)" pkg="diagnostic_aggregator" type="aggregator_node"
-        name="diagnostic_aggregator">
+        name="diagnostic_aggregator" machine="$(arg ground_machine)">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/diagnostics_aggregator.yaml"/>
   </node>
+  </group>
 </launch>

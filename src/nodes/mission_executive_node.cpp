@@ -10,7 +10,8 @@
 // Publishes:  controller/target (geometry_msgs/PoseStamped), controller/stop (std_msgs/Empty),
 //             move_base/goal (move_base_msgs/MoveBaseActionGoal: the relay of move_base_simple/goal),
 //             mission/status (uav_mdp_nav/MissionStatus at status_rate_hz), initialpose (after a localization gap),
-//             /diagnostics (the belief's rate, the mission phase)
+//             /diagnostics (the belief's rate, the mission phase), heartbeat (std_msgs/Header at heartbeat_rate_hz of
+//             node time, stamped now: cmd_vel_watchdog holds the drone when it stops, docs/two_hosts.md)
 // Calls:      plan (uav_mdp_nav/Plan)
 // One mission at a time: a newer goal on any input preempts the running one (its result says PREEMPTED).
 // Goal inputs: ros/mission_goal_inbox.h, ros/mission_goal_resolution.h; status: ros/mission_reporter.h.
@@ -26,6 +27,7 @@
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
 #include <std_msgs/Empty.h>
+#include <std_msgs/Header.h>
 
 #include "uav_mdp_nav/Roadmap.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
@@ -84,6 +86,9 @@ public:
       collision_sub_ = nh_.subscribe(params_.collision_topic, 10, &MissionExecutiveNode::onCollision, this);
     }
     plan_client_ = nh_.serviceClient<uav_mdp_nav::Plan>("plan");
+    heartbeat_pub_ = nh_.advertise<std_msgs::Header>("heartbeat", 10);
+    heartbeat_timer_ = nh_.createTimer(ros::Duration(1.0 / params_.heartbeat_rate_hz),
+                                       [this](const ros::TimerEvent& /*event*/) { sendHeartbeat(); });
     worker_ = std::thread([this] { workerLoop(); });
     ROS_INFO("mission_executive: ready (default algorithm %s, %.0f Hz, collision topic '%s')",
              params_.default_algorithm.c_str(), params_.update_rate_hz, params_.collision_topic.c_str());
@@ -149,6 +154,13 @@ private:
   }
 
   // ------------------------------------------------------------------ outputs
+  void sendHeartbeat()
+  {
+    std_msgs::Header heartbeat;
+    heartbeat.stamp = ros::Time::now();
+    heartbeat_pub_.publish(heartbeat);
+  }
+
   void stopDrone(const std::string& why)
   {
     stop_pub_.publish(std_msgs::Empty());
@@ -398,9 +410,10 @@ private:
   std::unique_ptr<OccupancyMap> map_;
   NodeDiagnostics diagnostics_;
   StreamRate& belief_rate_;
-  ros::Publisher target_pub_, stop_pub_, initial_pose_pub_;
+  ros::Publisher target_pub_, stop_pub_, initial_pose_pub_, heartbeat_pub_;
   ros::Subscriber roadmap_sub_, belief_sub_, controller_sub_, collision_sub_;
   ros::ServiceClient plan_client_;
+  ros::Timer heartbeat_timer_;
 
   std::mutex mutex_;  // guards the roadmap and its checker (spinner threads) against the worker
   std::optional<core::Roadmap> roadmap_;

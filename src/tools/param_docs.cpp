@@ -26,6 +26,7 @@
 #include "uav_mdp_nav/core/roadmap/prm_builder.h"
 #include "uav_mdp_nav/core/visualization/trajectory_decimator.h"
 #include "uav_mdp_nav/ros/bebop_adapter_params.h"
+#include "uav_mdp_nav/ros/cmd_vel_watchdog_params.h"
 #include "uav_mdp_nav/ros/ekf_localization_params.h"
 #include "uav_mdp_nav/ros/mission_executive_params.h"
 #include "uav_mdp_nav/ros/aruco_detector_node_params.h"
@@ -79,6 +80,7 @@ json nodeDeclarations()
   append(nodes["bebop_adapter"], BebopCommandScalingParams{});
   append(nodes["bebop_adapter"], BebopOdometryParams{});
   append(nodes["mission_executive"], uav_mdp_nav::ExecutiveParams{});
+  append(nodes["cmd_vel_watchdog"], uav_mdp_nav::CmdVelWatchdogParams{});
   return nodes;
 }
 

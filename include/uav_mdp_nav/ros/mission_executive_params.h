@@ -21,6 +21,7 @@ struct ExecutiveParams
   std::string default_algorithm = "mdp_r1";
   double update_rate_hz = 10.0;
   double status_rate_hz = 5.0;
+  double heartbeat_rate_hz = 10.0;
   double startup_timeout_s = 120.0;  // wall time
   double plan_timeout_s = 600.0;     // wall time
   double plan_retry_period_s = 2.0;  // wall time
@@ -51,6 +52,10 @@ void visitFields(ExecutiveParams& p, Visitor& v)
   v.field(param("status_rate_hz", "Hz", "rate of `mission/status` (wall time, so it runs before sim time starts)")
               .positive(),
           p.status_rate_hz);
+  v.field(param("heartbeat_rate_hz", "Hz",
+                "rate of `heartbeat` (node time): the drone side's `cmd_vel_watchdog` holds the drone when it stops")
+              .positive(),
+          p.heartbeat_rate_hz);
   v.field(param("startup_timeout_s", "s",
                 "wall time to wait for the roadmap, a fresh certain belief and the controller before NOT_READY")
               .positive(),

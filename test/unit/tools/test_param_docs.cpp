@@ -54,8 +54,9 @@ TEST(ParamDocs, JsonListsEveryDeclaredNodeWithItsFields)
   const ToolRun run = runTool("param_docs", "");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const nlohmann::json nodes = nlohmann::json::parse(run.out);
-  for (const char* node : {"switching_controller", "ekf_localization", "aruco_detector", "unicycle_sim", "mdp_planner",
-                           "roadmap_builder", "mission_visualizer", "bebop_adapter", "mission_executive"})
+  for (const char* node :
+       {"switching_controller", "ekf_localization", "aruco_detector", "unicycle_sim", "mdp_planner", "roadmap_builder",
+        "mission_visualizer", "bebop_adapter", "mission_executive", "cmd_vel_watchdog"})
   {
     ASSERT_TRUE(nodes.contains(node)) << node;
     EXPECT_GE(nodes[node].size(), 3u) << node;

@@ -1,0 +1,46 @@
+<!-- The drone's host of a two-host flight (docs/two_hosts.md): unicycle_sim (the drone; on a real drone its driver)
+     and the drone side of launch/include/navigation.launch (detector, EKF, switching_controller, cmd_vel_watchdog).
+     The ground station runs launch/ground_host.launch against the same master; each host pins ROS_IP to its
+     address on the drone's network and points ROS_MASTER_URI at the master.
+       ROS_IP=10.0.0.2 ROS_MASTER_URI=http://10.0.0.1:11311 roslaunch uav_mdp_nav drone_host.launch start:=0 -->
+<launch>
+  <arg name="map" default="paper_room" doc="map name: maps/NAME.yaml with NAME_markers.yaml and NAME_roadmap.yaml"/>
+  <arg name="start" default="0" doc="roadmap state the drone (and the EKF) start at"/>
+  <arg name="start_theta" default="0.0" doc="start heading (rad)"/>
+  <arg name="seed" default="1" doc="motion and pixel noise seed"/>
+  <arg name="real_time_factor" default="1.0" doc="sim time speed-up"/>
+  <arg name="ideal_observations" default="false" doc="true: eq. 5-6 observations instead of camera + detector"/>
+  <arg name="camera_rate_hz" default="15.0" doc="camera frames per second of sim time"/>
+
+  <arg name="map_file" value="$(find uav_mdp_nav)/maps/$(arg map).yaml"/>
+  <arg name="marker_map_file" value="$(find uav_mdp_nav)/maps/$(arg map)_markers.yaml"/>
+  <arg name="roadmap_file" default="$(find uav_mdp_nav)/maps/$(arg map)_roadmap.yaml" doc="override the map's roadmap"/>
+
+  <!-- The simulator publishes /clock from this host: while the link is down the ground station's clock stops. -->
+  <param name="/use_sim_time" value="true"/>
+
+  <node pkg="uav_mdp_nav" type="unicycle_sim" name="unicycle_sim" output="screen">
+    <rosparam command="load" file="$(find uav_mdp_nav)/config/unicycle_sim.yaml"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="start_state" value="$(arg start)"/>
+    <param name="roadmap_file" value="$(arg roadmap_file)"/>
+    <param name="initial_theta" value="$(arg start_theta)"/>
+    <param name="marker_map_file" value="$(arg marker_map_file)"/>
+    <param name="map_file" value="$(arg map_file)"/>
+    <param name="camera_rate_hz" value="$(arg camera_rate_hz)"/>
+    <param name="publish_images" value="$(eval not arg('ideal_observations'))"/>
+    <param name="publish_ideal_observations" value="$(arg ideal_observations)"/>
+  </node>
+
+  <include file="$(find uav_mdp_nav)/launch/include/navigation.launch">
+    <arg name="drone_side" value="true"/>
+    <arg name="ground_side" value="false"/>
+    <arg name="map_file" value="$(arg map_file)"/>
+    <arg name="marker_map_file" value="$(arg marker_map_file)"/>
+    <arg name="roadmap_file" value="$(arg roadmap_file)"/>
+    <arg name="start" value="$(arg start)"/>
+    <arg name="start_theta" value="$(arg start_theta)"/>
+    <arg name="ideal_observations" value="$(arg ideal_observations)"/>
+  </include>
+</launch>
