@@ -311,6 +311,12 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(python test_install_space rosunit-test_install_space.xml
     COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/install/test_install_space.py --install-prefix ${CMAKE_INSTALL_PREFIX} --gtest_output=xml:${UAV_INSTALL_RESULT}")
 
+  # Two hosts in two network namespaces (root: ip netns; skipped otherwise), one master, the link dropped for 3 s
+  # mid-flight: the drone stops within the watchdog's timeout and the mission ends cleanly (docs/two_hosts.md).
+  set(UAV_TWO_HOSTS_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_two_hosts.xml)
+  catkin_run_tests_target(python test_two_hosts rosunit-test_two_hosts.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/two_hosts/test_two_hosts.py --gtest_output=xml:${UAV_TWO_HOSTS_RESULT}")
+
   # ROS glue tests (message conversions, parameter loading; no master needed either).
   function(uav_add_ros_unit_test name)
     uav_add_unit_test(${name} ${ARGN})

@@ -33,8 +33,8 @@ import unittest
 HEARTBEAT_TIMEOUT_S = 0.5  # config/cmd_vel_watchdog.yaml
 STOP_SLACK_S = 0.5  # sim time for the last heartbeat in flight, the stop timer and the simulator's step
 DROP_WALL_S = 3.0
-STILL_WINDOW_S = 0.5  # the drone is still when it moves less than STILL_M in any window this long
-STILL_M = 0.02
+STILL_WINDOW_S = 0.5  # the drone is still when it moves less than STILL_M in any window this long: a third of its
+STILL_M = 0.05  # cruise (0.3-0.4 m/s), three times the simulator's motion noise at rest (about 0.015 m)
 MOVING_MPS = 0.05
 END_WITHIN_SIM_S = 150.0  # a resumption may hold, turn in place and re-attach (min_hop_timeout_s 30 s)
 WALL_GUARD_S = 900.0  # the whole run; the mission itself runs on sim time
@@ -151,6 +151,8 @@ class TwoHostsTest(unittest.TestCase):
             cls.fly()
         finally:
             cls.cleanup()
+        if cls.summary is not None and cls.result is not None and "end_sim_s" in cls.result:
+            shutil.rmtree(cls.tmp, ignore_errors=True)  # kept for a look when the run failed
 
     @classmethod
     def cleanup(cls):
@@ -209,12 +211,21 @@ class TwoHostsTest(unittest.TestCase):
         self.assertGreater(moving, MOVING_MPS * STILL_WINDOW_S, "the drone was not moving when the link dropped")
         still_from = r["drop_sim_s"] + HEARTBEAT_TIMEOUT_S + STOP_SLACK_S
         self.assertGreater(r["up_sim_s"] - still_from, 1.0, "the drop was too short in sim time: %s" % r)
+        print("two hosts: phases (sim s) %s" % r["phases"])
         moved, samples = speeds_ok(odom, still_from, r["up_sim_s"])
         print("two hosts: drop at %.2f s sim, link back at %.2f s; from %.2f s the drone moved at most %.4f m in "
               "%.1f s windows (%d truth samples)" % (r["drop_sim_s"], r["up_sim_s"], still_from, moved,
                                                     STILL_WINDOW_S, samples))
         self.assertGreater(samples, 20)
         self.assertLess(moved, STILL_M)
+        # What the drone was told (the watchdog's cmd_vel on the drone host): zero from the timeout on, exactly.
+        held = [c for c in r["commands"] if still_from <= c[0] <= r["up_sim_s"]]
+        self.assertGreater(len(held), 20)
+        self.assertEqual([c for c in held if c[1:] != [0.0, 0.0]], [])
+        last_moving = max((c[0] for c in r["commands"] if r["drop_sim_s"] <= c[0] <= r["up_sim_s"] and
+                           c[1:] != [0.0, 0.0]), default=r["drop_sim_s"])
+        print("two hosts: the last non-zero cmd_vel %.2f s of sim time after the drop" % (last_moving -
+                                                                                         r["drop_sim_s"]))
 
     def test_3_the_mission_ends_cleanly_after_the_link_returns(self):
         self.assertIsNotNone(self.summary, "no mission summary\n" + self.logs)
@@ -237,29 +248,42 @@ class TwoHostsTest(unittest.TestCase):
 def monitor(args):
     """Inside the drone's namespace: record the truth, drop the link mid-hop, restore it, wait for the summary."""
     import rospy
+    from geometry_msgs.msg import Twist
     from nav_msgs.msg import Odometry
     from uav_mdp_nav.msg import MissionStatus
 
     rospy.init_node("two_hosts_monitor")
     lock = threading.Lock()
-    odom, phases = [], []
+    odom, phases, commands = [], [], []
 
     def on_odom(msg):
         with lock:
             odom.append((msg.header.stamp.to_sec(), msg.pose.pose.position.x, msg.pose.pose.position.y))
 
+    def sim_now():
+        """The drone's sim time: the latest truth stamp (this node may have started before /use_sim_time was set)."""
+        with lock:
+            return odom[-1][0] if odom else float("nan")
+
     def on_status(msg):
+        now = sim_now()
         with lock:
             if not phases or phases[-1][1] != msg.phase_name:
-                phases.append((rospy.get_rostime().to_sec(), msg.phase_name))
+                phases.append((now, msg.phase_name))
+
+    def on_command(msg):
+        now = sim_now()
+        with lock:
+            commands.append((now, msg.linear.x, msg.angular.z))
 
     rospy.Subscriber("/ground_truth/odom", Odometry, on_odom, queue_size=200)
+    rospy.Subscriber("/cmd_vel", Twist, on_command, queue_size=200)
     rospy.Subscriber("/mission/status", MissionStatus, on_status, queue_size=10)
     result = {}
 
     def write(error=None):
         with lock:
-            result.update(odom=list(odom), phases=list(phases))
+            result.update(odom=list(odom), phases=list(phases), commands=list(commands))
         if error:
             result["error"] = error
         with open(args.monitor, "w") as f:
@@ -278,10 +302,10 @@ def monitor(args):
         if time.time() > deadline or rospy.is_shutdown() or os.path.exists(args.summary):
             return write("never saw the drone moving in HOPPING (phases %s)" % phases)
         time.sleep(0.05)
-    result["drop_sim_s"] = rospy.get_rostime().to_sec()
+    result["drop_sim_s"] = sim_now()
     subprocess.run(["ip", "-n", args.drone_ns, "link", "set", args.drone_veth, "down"], check=True)
     time.sleep(DROP_WALL_S)
-    result["up_sim_s"] = rospy.get_rostime().to_sec()
+    result["up_sim_s"] = sim_now()
     subprocess.run(["ip", "-n", args.drone_ns, "link", "set", args.drone_veth, "up"], check=True)
     for command in json.loads(args.routes):
         subprocess.run(command, check=True)
@@ -289,8 +313,8 @@ def monitor(args):
         if time.time() > deadline or rospy.is_shutdown():
             return write("no mission summary after the link returned")
         time.sleep(0.05)
-    result["end_sim_s"] = rospy.get_rostime().to_sec()
-    rospy.sleep(0.5)
+    result["end_sim_s"] = sim_now()
+    time.sleep(0.5)
     return write()
 
 
