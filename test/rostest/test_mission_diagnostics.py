@@ -17,7 +17,7 @@ from mission_helpers import MissionObserver
 from rostest_helpers import wait_for
 
 NODES = ("unicycle_sim", "aruco_detector", "ekf_localization", "roadmap_builder", "mdp_planner",
-         "switching_controller", "mission_executive")
+         "switching_controller", "cmd_vel_watchdog", "mission_executive")
 CAMERA_RATE = "aruco_detector: camera/image_raw rate"
 # The rate window is 5 updates of 1 s: no image for 5 s is ERROR; 3 s of margin for the update period and receipt.
 ERROR_WITHIN_S = 8.0
