@@ -143,6 +143,8 @@ class TwoHostsTest(unittest.TestCase):
     def setUpClass(cls):
         if os.geteuid() != 0 or shutil.which("ip") is None:
             raise unittest.SkipTest("needs root and iproute2 (ip netns)")
+        # A SIGTERM (a test runner's timeout) unwinds through the finally below, so the namespaces go too.
+        signal.signal(signal.SIGTERM, lambda *_: sys.exit("test_two_hosts: terminated"))
         cls.tmp = tempfile.mkdtemp(prefix="uav_two_hosts_")
         cls.link = Link()
         cls.hosts = []
