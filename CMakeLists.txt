@@ -99,6 +99,7 @@ set(UAV_CORE_SOURCES
   src/core/roadmap/seeded_samplers.cpp
   src/core/roadmap/roadmap.cpp
   # mission
+  src/core/mission/heartbeat_watchdog.cpp
   src/core/mission/localization_hold.cpp
   src/core/mission/mission_supervisor.cpp
   src/core/mission/planner_reply.cpp
@@ -198,6 +199,7 @@ uav_add_node(mdp_planner src/nodes/mdp_planner_node.cpp)
 uav_add_node(bebop_adapter src/nodes/bebop_adapter_node.cpp)
 uav_add_node(mission_visualizer src/nodes/mission_visualizer_node.cpp)
 uav_add_node(mission_executive src/nodes/mission_executive_node.cpp)
+uav_add_node(cmd_vel_watchdog src/nodes/cmd_vel_watchdog_node.cpp)
 
 # ---------------------------------------------------------------- command-line tools (ROS-free)
 function(uav_add_tool name)
@@ -269,6 +271,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_shipped_files test/unit/core/test_shipped_files.cpp)
   uav_add_unit_test(test_policy_follower test/unit/core/test_policy_follower.cpp)
   uav_add_unit_test(test_localization_hold test/unit/core/test_localization_hold.cpp)
+  uav_add_unit_test(test_heartbeat_watchdog test/unit/core/test_heartbeat_watchdog.cpp)
   uav_add_unit_test(test_policy_outcomes test/unit/core/test_policy_outcomes.cpp)
   uav_add_unit_test(test_goal_snap test/unit/core/test_goal_snap.cpp)
   uav_add_unit_test(test_map_bundle test/unit/core/test_map_bundle.cpp)
@@ -341,6 +344,12 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(python test_install_space rosunit-test_install_space.xml
     COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/install/test_install_space.py --install-prefix ${CMAKE_INSTALL_PREFIX} --gtest_output=xml:${UAV_INSTALL_RESULT}")
 
+  # Two hosts in two network namespaces (root: ip netns; skipped otherwise), one master, the link dropped for 3 s
+  # mid-flight: the drone stops within the watchdog's timeout and the mission ends cleanly (docs/two_hosts.md).
+  set(UAV_TWO_HOSTS_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_two_hosts.xml)
+  catkin_run_tests_target(python test_two_hosts rosunit-test_two_hosts.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/two_hosts/test_two_hosts.py --gtest_output=xml:${UAV_TWO_HOSTS_RESULT}")
+
   # ROS glue tests (message conversions, parameter loading; no master needed either).
   function(uav_add_ros_unit_test name)
     uav_add_unit_test(${name} ${ARGN})
@@ -356,6 +365,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/rostest/controller_sim.test)
   add_rostest(test/rostest/controller_bad_input.test)
+  add_rostest(test/rostest/cmd_vel_watchdog.test)
   add_rostest(test/rostest/roadmap_builder.test)
   add_rostest(test/rostest/localization_sim.test)
   add_rostest(test/rostest/localization_bad_input.test)
