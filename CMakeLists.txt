@@ -143,6 +143,7 @@ set_target_properties(uav_mdp_nav_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # ---------------------------------------------------------------- ROS glue (conversions, parameter loading)
 add_library(uav_mdp_nav_ros
   src/ros/conversions.cpp
+  src/ros/frame_transforms.cpp
   src/ros/param_loading.cpp
   src/ros/map_conversions.cpp
   src/ros/observation_conversions.cpp
@@ -335,6 +336,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/replay_rviz.test)
   add_rostest(test/rostest/mission_sim.test)
   add_rostest(test/rostest/mission_interfaces.test)
+  add_rostest(test/rostest/mission_goal_frames.test)
   add_rostest(test/rostest/mission_faults.test)
   add_rostest(test/rostest/sim_faults.test)
   add_rostest(test/rostest/mission_diagnostics.test)

@@ -39,10 +39,12 @@ odom_twist_frame: body
 yaw_rate_source: pose_difference
 # Messages further apart than this (s, > 0) are not differenced: the next one starts afresh.
 max_odom_gap_s: 1.0
-# frame_id and child_frame_id of our odom (REP-105). ekf_localization publishes odom_frame -> base_frame from it,
-# so start the driver with publish_odom_tf false.
+# frame_id and child_frame_id of our odom (REP-105).
 odom_frame: odom
 base_frame: base_link
+# Publish tf odom_frame -> base_frame from each odom message, at its stamp (REP-105: the odometry source's tf), so
+# start the driver with its own publish_odom_tf false.
+publish_odom_tf: true
 # /diagnostics (once a second): cmd_vel below min_cmd_vel_rate_hz (Hz, > 0; the controller sends 20 Hz) and the
 # driver's bebop/odom below min_bebop_odom_rate_hz (Hz, > 0; about 5 Hz) are WARN, none for 5 s ERROR; bebop/cmd_vel
 # below half command_rate_hz is WARN.

@@ -63,14 +63,19 @@ publish_rate_hz: 20.0
 # controller's own pose_timeout_s looks at message age, not at this.
 max_prediction_only_s: 5.0
 
-# REP-105 frames. map -> odom = belief o (odom -> base_link)^-1, with odom -> base_link from the odom message.
+# REP-105 frames. map -> odom = belief o (odom -> base_link)^-1, with odom -> base_link from the odom message
+# (the odometry source, unicycle_sim or bebop_adapter, publishes that tf; docs/frames.md).
 map_frame: map
 odom_frame: odom
 base_frame: base_link
-# Publish tf odom -> base_link from each odom message (nothing else does in this stack).
-publish_odom_tf: true
 # Publish tf map -> odom at publish_rate_hz (needs odom messages).
 publish_map_odom_tf: true
+# map -> odom is stamped this far ahead of now, as amcl's transform_tolerance, so that a lookup of map -> base_link
+# at the current time finds it between two publications (s, >= 0).
+transform_tolerance_s: 0.1
+# An initialpose in another frame than map_frame is brought into map_frame through tf; wait up to this long for the
+# transform, then reject it naming the frames (s, >= 0).
+transform_timeout_s: 0.1
 
 # /diagnostics (once a second of the node's time). The prediction input (odom, or cmd_vel with prediction_source
 # cmd_vel) is WARN below min_prediction_rate_hz (Hz, > 0; the simulator's odom is 4 Hz, the Bebop's 5 Hz) and ERROR

@@ -66,6 +66,10 @@ min_success_probability: 0.0
 collision_topic: ground_truth/collision
 # Frame of beliefs, goals and targets.
 map_frame: map
+# A pose goal in another frame (odom, base_link, ...) is brought into map_frame through tf at its stamp (the latest
+# transform when unstamped), waiting up to this long for it (s of sim time, >= 0); missing: INVALID_GOAL naming the
+# frames.
+goal_transform_timeout_s: 0.5
 # /diagnostics (once a second of the node's time): belief below this rate (Hz, > 0; the EKF publishes 20 Hz) is WARN,
 # none for 5 s ERROR; the mission's phase is OK but HOLDING and ABORTED, which are WARN.
 min_belief_rate_hz: 5.0

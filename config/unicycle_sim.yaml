@@ -42,6 +42,9 @@ base_frame: base_link
 # tf child frame of the ground truth (kept apart from base_link, which belongs to the localizer).
 ground_truth_frame: base_link_ground_truth
 publish_ground_truth_tf: true
+# Publish tf odom_frame -> base_frame from each odom message, at its stamp (REP-105: the odometry source's tf; the
+# EKF publishes map -> odom on top of it).
+publish_odom_tf: true
 
 # Loop report: every this many seconds of wall time the simulator logs how fast sim time really ran against wall
 # time (and the camera's frame count); it warns when below 90% of real_time_factor (s, > 0).

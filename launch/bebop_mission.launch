@@ -36,7 +36,7 @@
       <param name="bebop_ip" value="$(arg bebop_ip)"/>
       <param name="camera_info_url" value="package://bebop_driver/data/bebop2_camera_calib.yaml"/>
       <rosparam command="load" file="$(find bebop_driver)/config/defaults.yaml"/>
-      <!-- ekf_localization publishes odom -> base_link from the adapter's planar odom. -->
+      <!-- bebop_adapter publishes odom -> base_link from its planar odom. -->
       <param name="publish_odom_tf" value="false"/>
       <param name="PilotingSettingsMaxTiltCurrent" value="$(arg max_tilt_deg)"/>
       <param name="SpeedSettingsMaxRotationSpeedCurrent" value="$(arg max_rotation_speed_deg_s)"/>

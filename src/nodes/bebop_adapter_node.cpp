@@ -5,7 +5,8 @@
 //             the driver's, about 5 Hz)
 // Publishes:  bebop/cmd_vel (geometry_msgs/Twist, normalized to [-1, 1], at command_rate_hz: the driver zeroes a
 //             command older than its own cmd_vel_timeout, 0.2 s), odom (nav_msgs/Odometry: planar pose,
-//             twist.linear.x = V, twist.angular.z = w, as ekf_localization consumes), bebop/takeoff and bebop/land
+//             twist.linear.x = V, twist.angular.z = w, as ekf_localization consumes) and its tf odom_frame ->
+//             base_frame at the odom stamp (REP-105; publish_odom_tf), bebop/takeoff and bebop/land
 //             (std_msgs/Empty: auto_takeoff at start, land_on_shutdown on Ctrl-C), /diagnostics (the rates of
 //             cmd_vel, bebop/odom and bebop/cmd_vel)
 // Without a fresh valid cmd_vel (none yet, older than cmd_vel_timeout_s, or NaN/inf) it keeps sending the zero
@@ -19,11 +20,13 @@
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <std_msgs/Empty.h>
+#include <tf2_ros/transform_broadcaster.h>
 
 #include "uav_mdp_nav/core/bebop/bebop_command_scaling.h"
 #include "uav_mdp_nav/core/bebop/bebop_odometry.h"
 #include "uav_mdp_nav/ros/bebop_adapter_params.h"
 #include "uav_mdp_nav/ros/conversions.h"
+#include "uav_mdp_nav/ros/frame_transforms.h"
 #include "uav_mdp_nav/ros/log_throttle.h"
 #include "uav_mdp_nav/ros/node_diagnostics.h"
 #include "uav_mdp_nav/ros/node_main.h"
@@ -180,6 +183,10 @@ private:
     out.twist.twist = toMsg(result.reading->velocity);
     out.twist.twist.linear.y = result.reading->lateral_speed_mps;  // for inspection; the unicycle EKF ignores it
     odom_pub_.publish(out);
+    if (settings_.publish_odom_tf)
+    {
+      tf_broadcaster_.sendTransform(odometryTransform(out));
+    }
     ++stats_.odom_out;
   }
 
@@ -265,6 +272,7 @@ private:
   ros::Publisher bebop_cmd_pub_, takeoff_pub_, land_pub_, odom_pub_;
   ros::Subscriber cmd_sub_, bebop_odom_sub_;
   ros::WallTimer command_timer_, stats_timer_;
+  tf2_ros::TransformBroadcaster tf_broadcaster_;
   NodeDiagnostics diagnostics_;
   StreamRate *cmd_vel_rate_ = nullptr, *bebop_odom_rate_ = nullptr, *bebop_cmd_rate_ = nullptr;
 

@@ -6,9 +6,10 @@
 //             (uav_mdp_nav/MarkerObservationArray); initialpose (geometry_msgs/PoseWithCovarianceStamped, rviz
 //             "2D Pose Estimate")
 // Publishes:  belief (geometry_msgs/PoseWithCovarianceStamped in map_frame at publish_rate_hz), tf map_frame ->
-//             odom_frame (REP-105: belief o (odom -> base_link)^-1), and tf odom_frame -> base_frame from the odom
-//             message when publish_odom_tf, /diagnostics (the prediction input's and the belief's rates, the
-//             belief's position std and marker corrections)
+//             odom_frame (REP-105: belief o (odom -> base_link)^-1, stamped transform_tolerance_s ahead like amcl's;
+//             odom_frame -> base_frame is the odometry source's), /diagnostics (the prediction input's and the
+//             belief's rates, the belief's position std and marker corrections)
+// An initialpose in another frame than map_frame is brought into it through tf (docs/frames.md).
 // Inputs with NaN/inf are rejected (throttled error naming the field); the belief goes on predicting. Parameters:
 // see config/ekf_localization.yaml.
 #include <algorithm>
@@ -22,7 +23,9 @@
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_broadcaster.h>
+#include <tf2_ros/transform_listener.h>
 
 #include "uav_mdp_nav/MarkerObservationArray.h"
 #include "uav_mdp_nav/core/common/pose2d.h"
@@ -31,6 +34,7 @@
 #include "uav_mdp_nav/core/motion/unicycle_model.h"
 #include "uav_mdp_nav/ros/conversions.h"
 #include "uav_mdp_nav/ros/ekf_localization_params.h"
+#include "uav_mdp_nav/ros/frame_transforms.h"
 #include "uav_mdp_nav/ros/node_diagnostics.h"
 #include "uav_mdp_nav/ros/log_throttle.h"
 #include "uav_mdp_nav/ros/observation_conversions.h"
@@ -50,19 +54,6 @@ constexpr double kClockJumpBackS = 1.0;
 TimedEkfParams loadTimedEkfParams(const ros::NodeHandle& pnh)
 {
   return loadValidFields(pnh, localizationNodeFilterDefaults());
-}
-
-geometry_msgs::TransformStamped toTransform(const Pose2D& pose, const ros::Time& stamp, const std::string& parent,
-                                            const std::string& child)
-{
-  geometry_msgs::TransformStamped tf;
-  tf.header.stamp = stamp;
-  tf.header.frame_id = parent;
-  tf.child_frame_id = child;
-  tf.transform.translation.x = pose.x;
-  tf.transform.translation.y = pose.y;
-  tf.transform.rotation = quaternionFromYaw(pose.theta);
-  return tf;
 }
 }  // namespace
 
@@ -133,11 +124,6 @@ private:
     odom_velocity_ = fromMsg(msg->twist.twist);
     odom_stamp_s_ = stamp_s;
     has_odom_ = true;
-    if (settings_.publish_odom_tf)
-    {
-      tf_broadcaster_.sendTransform(
-          toTransform(odom_pose_, msg->header.stamp, settings_.odom_frame, settings_.base_frame));
-    }
     if (settings_.prediction_source == "odom")
     {
       reportInputProblem("odom", filter_.addVelocityReading(stamp_s, odom_velocity_));
@@ -214,21 +200,22 @@ private:
 
   void onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg)
   {
+    geometry_msgs::PoseWithCovarianceStamped in_map = *msg;
     std::string problem = firstNonFiniteField(msg->pose.pose);
     if (!problem.empty())
     {
       problem = "non-finite pose.pose." + problem;
     }
-    else if (!msg->header.frame_id.empty() && msg->header.frame_id != settings_.map_frame)
-    {
-      problem = "frame '" + msg->header.frame_id + "', expected '" + settings_.map_frame + "'";
-    }
     else if (!(problem = checkQuaternion(msg->pose.pose.orientation)).empty())
     {
       problem = "pose.pose.orientation: " + problem;
     }
-    const Eigen::Matrix3d covariance = planarCovarianceFromMsg(msg->pose.covariance);
-    const Pose2D pose = fromMsg(msg->pose.pose);
+    else
+    {
+      problem = transformToFrame(tf_buffer_, settings_.map_frame, settings_.transform_timeout_s, &in_map);
+    }
+    const Eigen::Matrix3d covariance = planarCovarianceFromMsg(in_map.pose.covariance);
+    const Pose2D pose = fromMsg(in_map.pose.pose);
     // The filter's time restarts at the message's stamp (now, when unstamped as rviz may send it).
     const double stamp_s = msg->header.stamp.isZero() ? ros::Time::now().toSec() : msg->header.stamp.toSec();
     if (problem.empty())
@@ -268,8 +255,10 @@ private:
       // odom -> base_link at now: the last odom pose dead-reckoned on with its velocity (the odom is at 4 Hz).
       const Pose2D odom_to_base =
           unicycle::propagate(odom_pose_, odom_velocity_, std::max(0.0, std::min(now_s - odom_stamp_s_, 1.0)));
-      tf_broadcaster_.sendTransform(
-          toTransform(compose(belief.pose(), inverse(odom_to_base)), now, settings_.map_frame, settings_.odom_frame));
+      // Future-dated like amcl's: a consumer looking up map -> base_link until the next publication finds it.
+      tf_broadcaster_.sendTransform(toTransformMsg(compose(belief.pose(), inverse(odom_to_base)),
+                                                   now + ros::Duration(settings_.transform_tolerance_s),
+                                                   settings_.map_frame, settings_.odom_frame));
     }
     warnWithoutCorrections(now_s);
   }
@@ -337,6 +326,8 @@ private:
   ros::Subscriber odom_sub_, cmd_sub_, observations_sub_, initial_pose_sub_;
   ros::Timer timer_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_{tf_buffer_};
   NodeDiagnostics diagnostics_;
   StreamRate *prediction_rate_ = nullptr, *belief_rate_ = nullptr;
   double position_std_m_ = 0.0;  // of the last belief published

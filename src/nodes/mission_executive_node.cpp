@@ -13,6 +13,8 @@
 //             /diagnostics (the belief's rate, the mission phase)
 // Calls:      plan (uav_mdp_nav/Plan)
 // One mission at a time: a newer goal on any input preempts the running one (its result says PREEMPTED).
+// A pose goal in another frame than map_frame is brought into it through tf at its stamp (INVALID_GOAL naming the
+// frames when the transform is missing; docs/frames.md).
 // Goal inputs: ros/mission_goal_inbox.h, ros/mission_goal_resolution.h; status: ros/mission_reporter.h.
 // Parameters: config/mission_executive.yaml.
 #include <atomic>
@@ -26,12 +28,15 @@
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
 #include <std_msgs/Empty.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 
 #include "uav_mdp_nav/Roadmap.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/planning/planner.h"
 #include "uav_mdp_nav/ros/conversions.h"
 #include "uav_mdp_nav/ros/executive_supervision.h"
+#include "uav_mdp_nav/ros/frame_transforms.h"
 #include "uav_mdp_nav/ros/map_conversions.h"
 #include "uav_mdp_nav/ros/mission_conversions.h"
 #include "uav_mdp_nav/ros/mission_executive_params.h"
@@ -248,12 +253,23 @@ private:
     {
       return {Outcome::COLLISION, "the drone has crashed (" + params_.collision_topic + " is true)"};
     }
+    // A pose goal in any frame (odom, base_link, ...) is flown as its pose in map_frame at its stamp.
+    Mission in_map = m;
+    if (m.pose_goal)
+    {
+      const std::string error =
+          transformToFrame(tf_buffer_, params_.map_frame, params_.goal_transform_timeout_s, &in_map.pose);
+      if (!error.empty())
+      {
+        return {Outcome::INVALID_GOAL, "goal pose: " + error};
+      }
+    }
     core::Roadmap roadmap;
     ResolvedGoal goal;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       roadmap = *roadmap_;
-      goal = resolveMissionGoal(m, roadmap, checker_.get(), params_.map_frame, params_.goal_snap_radius_m);
+      goal = resolveMissionGoal(in_map, roadmap, checker_.get(), params_.map_frame, params_.goal_snap_radius_m);
     }
     if (!goal.error.empty())
     {
@@ -280,7 +296,7 @@ private:
       return call.interrupted ? ending : Ending{outcomeOf(call.end), call.message};
     }
     supervision_.setPolicy(call.reply);
-    return fly(m, call.reply, goal, result);
+    return fly(in_map, call.reply, goal, result);
   }
 
   bool waitUntilReady(const Mission& m, Ending* ending)
@@ -401,6 +417,8 @@ private:
   ros::Publisher target_pub_, stop_pub_, initial_pose_pub_;
   ros::Subscriber roadmap_sub_, belief_sub_, controller_sub_, collision_sub_;
   ros::ServiceClient plan_client_;
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_{tf_buffer_};
 
   std::mutex mutex_;  // guards the roadmap and its checker (spinner threads) against the worker
   std::optional<core::Roadmap> roadmap_;

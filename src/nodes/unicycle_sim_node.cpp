@@ -3,7 +3,8 @@
 // Subscribes: cmd_vel (geometry_msgs/Twist; linear.x = V, angular.z = w; non-finite values stop the drone)
 // Publishes:  ground_truth/odom (nav_msgs/Odometry, frame map_frame: the true pose, evaluation only; its twist is
 //             the command being flown), odom (nav_msgs/Odometry at odom_rate_hz: noisy velocity readings like the
-//             Bebop's optical flow, with a pose dead-reckoned from them in odom_frame), /clock when use_sim_time,
+//             Bebop's optical flow, with a pose dead-reckoned from them in odom_frame) and its tf odom_frame ->
+//             base_frame (REP-105: the odometry source publishes it, at the odom stamp), /clock when use_sim_time,
 //             tf map_frame -> ground_truth_frame; with map_file, ground_truth/collision (std_msgs/Bool, latched:
 //             true once the footprint_radius_m disc touches an occupied cell; the drone then stays put, crashed).
 //             With marker_map_file set, the front camera at camera_rate_hz: camera/image_raw (sensor_msgs/Image mono8)
@@ -37,6 +38,7 @@
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/motion/unicycle_simulator.h"
 #include "uav_mdp_nav/ros/conversions.h"
+#include "uav_mdp_nav/ros/frame_transforms.h"
 #include "uav_mdp_nav/ros/node_diagnostics.h"
 #include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/param_loading.h"
@@ -378,6 +380,10 @@ private:
     msg.pose.pose = toMsg(dead_reckoned_);
     msg.twist.twist = toMsg(reading.velocity);
     odom_pub_.publish(msg);
+    if (settings_.publish_odom_tf)
+    {
+      tf_broadcaster_.sendTransform(odometryTransform(msg));
+    }
     odom_rate_->tick();
   }
 

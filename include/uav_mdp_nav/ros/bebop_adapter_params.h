@@ -19,6 +19,7 @@ struct BebopAdapterParams
   double stats_period_s = 30.0;  // wall time
   std::string odom_frame = "odom";
   std::string base_frame = "base_link";
+  bool publish_odom_tf = true;
   double min_cmd_vel_rate_hz = 5.0;
   double min_bebop_odom_rate_hz = 2.0;
 
@@ -46,10 +47,12 @@ void visitFields(BebopAdapterParams& p, Visitor& v)
       param("land_on_shutdown", "", "on Ctrl-C send the zero command, then `bebop/land`; false: only the zero command"),
       p.land_on_shutdown);
   v.field(param("stats_period_s", "s", "period of the statistics line (wall time)").positive(), p.stats_period_s);
-  v.field(param("odom_frame", "",
-                "frame_id of our `odom` (REP-105); `ekf_localization` publishes `odom_frame` -> `base_frame` from it"),
-          p.odom_frame);
+  v.field(param("odom_frame", "", "frame_id of our `odom` (REP-105)"), p.odom_frame);
   v.field(param("base_frame", "", "child_frame_id of our `odom`"), p.base_frame);
+  v.field(param("publish_odom_tf", "",
+                "publish `odom_frame` -> `base_frame` from each `odom` message, at its stamp (start the driver with "
+                "its own `publish_odom_tf` false)"),
+          p.publish_odom_tf);
   v.field(param("min_cmd_vel_rate_hz", "Hz", "`/diagnostics`: `cmd_vel` below this rate is WARN, none for 5 s ERROR")
               .positive(),
           p.min_cmd_vel_rate_hz);

@@ -23,8 +23,9 @@ struct EkfNodeParams
   std::string map_frame = "map";
   std::string odom_frame = "odom";
   std::string base_frame = "base_link";
-  bool publish_odom_tf = true;
   bool publish_map_odom_tf = true;
+  double transform_tolerance_s = 0.1;
+  double transform_timeout_s = 0.1;
   double min_prediction_rate_hz = 2.0;
   double position_std_warn_m = 0.3;
   double position_std_error_m = 0.5;
@@ -64,12 +65,20 @@ void visitFields(EkfNodeParams& p, Visitor& v)
   v.field(param("map_frame", "", "REP-105 map frame"), p.map_frame);
   v.field(param("odom_frame", "", "REP-105 odom frame"), p.odom_frame);
   v.field(param("base_frame", "", "the drone's body frame"), p.base_frame);
-  v.field(param("publish_odom_tf", "", "publish `odom_frame` -> `base_frame` from each odom message"),
-          p.publish_odom_tf);
   v.field(param("publish_map_odom_tf", "",
-                "publish `map_frame` -> `odom_frame` at `publish_rate_hz` (needs odom "
-                "messages)"),
+                "publish `map_frame` -> `odom_frame` at `publish_rate_hz` (needs odom messages; `odom_frame` -> "
+                "`base_frame` is the odometry source's)"),
           p.publish_map_odom_tf);
+  v.field(param("transform_tolerance_s", "s",
+                "`map_frame` -> `odom_frame` is stamped this far ahead of now (amcl's transform_tolerance), so that "
+                "lookups at the current time find it between publications")
+              .nonNegative(),
+          p.transform_tolerance_s);
+  v.field(param("transform_timeout_s", "s",
+                "wait up to this long for the tf bringing an `initialpose` in another frame into `map_frame`; "
+                "rejected with the frames named when it is missing")
+              .nonNegative(),
+          p.transform_timeout_s);
   v.field(param("min_prediction_rate_hz", "Hz",
                 "`/diagnostics`: the prediction input (`odom` or `cmd_vel`) below this rate is WARN, none for 5 s "
                 "ERROR")

@@ -31,6 +31,7 @@ struct ExecutiveParams
   double footprint_radius_m = 0.0;  // 0: the roadmap message's
   std::string collision_topic = "ground_truth/collision";
   std::string map_frame = "map";
+  double goal_transform_timeout_s = 0.5;
   double min_belief_rate_hz = 5.0;
   core::MissionSupervisorParams supervisor;
 
@@ -81,6 +82,12 @@ void visitFields(ExecutiveParams& p, Visitor& v)
       param("collision_topic", "", "`std_msgs/Bool` topic reporting a collision; empty: not subscribed (a real drone)"),
       p.collision_topic);
   v.field(param("map_frame", "", "frame of beliefs, goals and targets"), p.map_frame);
+  v.field(param("goal_transform_timeout_s", "s",
+                "a pose goal in another frame is brought into `map_frame` through tf at its stamp (the latest "
+                "transform when unstamped), waiting up to this long (sim time); missing: INVALID_GOAL naming the "
+                "frames")
+              .nonNegative(),
+          p.goal_transform_timeout_s);
   v.field(param("min_belief_rate_hz", "Hz",
                 "`/diagnostics`: `belief` below this rate is WARN, none for 5 s ERROR (sim time in simulation)")
               .positive(),

@@ -21,6 +21,7 @@ struct SimNodeParams
   std::string base_frame = "base_link";
   std::string ground_truth_frame = "base_link_ground_truth";
   bool publish_ground_truth_tf = true;
+  bool publish_odom_tf = true;
   double report_period_s = 30.0;  // wall time
   std::string map_file;
   double footprint_radius_m = 0.25;
@@ -52,6 +53,10 @@ void visitFields(SimNodeParams& p, Visitor& v)
           p.ground_truth_frame);
   v.field(param("publish_ground_truth_tf", "", "publish `map_frame` -> `ground_truth_frame`"),
           p.publish_ground_truth_tf);
+  v.field(param("publish_odom_tf", "",
+                "publish `odom_frame` -> `base_frame` from each `odom` message, at its stamp (REP-105: the odometry "
+                "source's transform)"),
+          p.publish_odom_tf);
   v.field(param("report_period_s", "s", "period of the loop report (wall time)").positive(), p.report_period_s);
   v.field(param("map_file", "",
                 "map_server YAML: its walls hide markers, and it enables `ground_truth/collision`; empty: neither"),
