@@ -353,4 +353,5 @@ install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(DIRECTORY launch config maps rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # Python nodes started by the launch files (rosrun / roslaunch find them in devel and install space).
 catkin_install_python(PROGRAMS scripts/mission_client.py scripts/bag_latched_publisher.py scripts/play_bag.py
+  scripts/static_transform.py
   scripts/plot_mission.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -76,6 +76,13 @@ transform_tolerance_s: 0.1
 # An initialpose in another frame than map_frame is brought into map_frame through tf; wait up to this long for the
 # transform, then reject it naming the frames (s, >= 0).
 transform_timeout_s: 0.1
+# The camera's mount: observations are range and bearing from the camera at the planar transform base_frame ->
+# camera_mount_frame (a level camera_link, x along the optical axis), read from tf once at start; the node waits up
+# to camera_mount_timeout_s (s of wall time, > 0) for it, then refuses to start naming both frames. Empty
+# camera_mount_frame: the camera at base_frame. navigation.launch sets camera_link (its static transform, args
+# camera_x, camera_y, camera_yaw; docs/frames.md).
+camera_mount_frame: ""
+camera_mount_timeout_s: 10.0
 
 # /diagnostics (once a second of the node's time). The prediction input (odom, or cmd_vel with prediction_source
 # cmd_vel) is WARN below min_prediction_rate_hz (Hz, > 0; the simulator's odom is 4 Hz, the Bebop's 5 Hz) and ERROR

@@ -13,6 +13,14 @@ use_cache: true               # false: estimate every time, neither read nor wri
 cache_dir: ""                 # "" = $ROS_HOME/uav_mdp_nav/transition_cache (~/.ros/... when ROS_HOME is unset
                               #      under roslaunch; ~/.cache/uav_mdp_nav/transition_cache without ROS_HOME)
 
+# --- the camera's mount (belief_model ekf): the rollouts observe from the camera at the planar transform
+# base_frame -> camera_mount_frame, read from tf once at start, as ekf_localization does (docs/frames.md). It enters
+# the cache key when not zero. Empty camera_mount_frame: the camera at base_frame. navigation.launch sets
+# camera_link (its static transform, args camera_x, camera_y, camera_yaw).
+base_frame: base_link
+camera_mount_frame: ""
+camera_mount_timeout_s: 10.0  # wall time to wait for that transform (s, > 0); then the node refuses to start
+
 # --- Algorithm 1
 samples: 200                  # rollouts per directed hop (m of Algorithm 1; the maximum in adaptive mode), >= 1
 margin_m: 0.2                 # r of Algorithm 1 (m): a rollout ending >= r from s' failed, > 0

@@ -45,6 +45,13 @@ publish_ground_truth_tf: true
 # Publish tf odom_frame -> base_frame from each odom message, at its stamp (REP-105: the odometry source's tf; the
 # EKF publishes map -> odom on top of it).
 publish_odom_tf: true
+# The camera's mount: frames are rendered (ideal observations sampled) from the camera at the planar transform base_frame ->
+# camera_mount_frame (a level camera_link, x along the optical axis), read from tf once at start; the node waits up
+# to camera_mount_timeout_s (s of wall time, > 0) for it, then refuses to start naming both frames. Empty
+# camera_mount_frame: the camera at base_frame. navigation.launch sets camera_link (its static transform, args
+# camera_x, camera_y, camera_yaw; docs/frames.md).
+camera_mount_frame: ""
+camera_mount_timeout_s: 10.0
 
 # Loop report: every this many seconds of wall time the simulator logs how fast sim time really ran against wall
 # time (and the camera's frame count); it warns when below 90% of real_time_factor (s, > 0).
@@ -73,8 +80,8 @@ publish_images: true
 # true (with publish_images false): publish markers/observations directly, sampled from eq. 5-6 with the eq. 6 noise
 # below, for fast runs without rendering and detection. Exactly one of the two must be true.
 publish_ideal_observations: false
-# frame_id of the image, camera_info and observations: the camera at the drone's (x, y) and camera_height_m,
-# looking along the heading (no tf is published for it; range and bearing are horizontal).
+# frame_id of the image, camera_info and observations: the camera at its mount (camera_mount_frame above; at the
+# drone's (x, y) when empty) and camera_height_m, looking along its yaw (range and bearing are horizontal).
 camera_frame: camera
 # Image size (px, > 0). 640x480 as in the paper; the Bebop2 driver's default stream is 856x480.
 image_width_px: 640

@@ -21,6 +21,13 @@
   <arg name="prediction_source" default="odom" doc="the EKF's prediction: odom | cmd_vel"/>
   <arg name="collision_topic" default="ground_truth/collision" doc="'' on a real drone"/>
   <arg name="diagnostics_aggregator" default="true" doc="group every node's /diagnostics on /diagnostics_agg"/>
+  <arg name="camera_x" default="0.0" doc="the camera's mount in base_link: forward offset (m; docs/frames.md)"/>
+  <arg name="camera_y" default="0.0" doc="... left offset (m)"/>
+  <arg name="camera_yaw" default="0.0" doc="... yaw of its optical axis from the heading (rad)"/>
+
+  <!-- The camera's mount, base_link -> camera_link: the EKF, the planner's rollouts and the simulator read it. -->
+  <node pkg="uav_mdp_nav" type="static_transform.py" name="camera_mount_tf"
+        args="$(arg camera_x) $(arg camera_y) 0 $(arg camera_yaw) 0 0 base_link camera_link"/>
 
   <node unless="$(arg ideal_observations)" pkg="uav_mdp_nav" type="aruco_detector" name="aruco_detector"
         output="screen">
@@ -38,6 +45,7 @@
     <param name="start_state" value="$(arg start)"/>
     <param name="roadmap_file" value="$(arg roadmap_file)"/>
     <param name="initial_theta" value="$(arg start_theta)"/>
+    <param name="camera_mount_frame" value="camera_link"/>
   </node>
 
   <node pkg="uav_mdp_nav" type="roadmap_builder" name="roadmap_builder" output="screen">
@@ -55,6 +63,7 @@
     <param name="map_file" value="$(arg map_file)"/>
     <!-- The rollouts' EKF sees these markers (belief_model ekf, the calibrated default of mdp_planner.yaml). -->
     <param name="marker_map_file" value="$(arg marker_map_file)"/>
+    <param name="camera_mount_frame" value="camera_link"/>
     <param name="belief_model" value="$(arg belief_model)"/>
     <param name="samples" value="$(arg samples)"/>
     <param name="seed" value="$(arg seed)"/>

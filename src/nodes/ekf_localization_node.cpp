@@ -9,7 +9,8 @@
 //             odom_frame (REP-105: belief o (odom -> base_link)^-1, stamped transform_tolerance_s ahead like amcl's;
 //             odom_frame -> base_frame is the odometry source's), /diagnostics (the prediction input's and the
 //             belief's rates, the belief's position std and marker corrections)
-// An initialpose in another frame than map_frame is brought into it through tf (docs/frames.md).
+// An initialpose in another frame than map_frame is brought into it through tf; observations are range and bearing
+// from the camera, mounted where tf's base_frame -> camera_mount_frame says (docs/frames.md).
 // Inputs with NaN/inf are rejected (throttled error naming the field); the belief goes on predicting. Parameters:
 // see config/ekf_localization.yaml.
 #include <algorithm>
@@ -51,9 +52,12 @@ namespace
 /// The clock going back more than this means time restarted, not that an input is late.
 constexpr double kClockJumpBackS = 1.0;
 
-TimedEkfParams loadTimedEkfParams(const ros::NodeHandle& pnh)
+/// The filter's parameters, observations taken from the camera at camera_in_base (from tf).
+TimedEkfParams loadTimedEkfParams(const ros::NodeHandle& pnh, const Pose2D& camera_in_base)
 {
-  return loadValidFields(pnh, localizationNodeFilterDefaults());
+  TimedEkfParams params = loadValidFields(pnh, localizationNodeFilterDefaults());
+  params.ekf.camera_in_base = camera_in_base;
+  return params;
 }
 }  // namespace
 
@@ -63,10 +67,11 @@ public:
   EkfLocalizationNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(nh),
       diagnostics_(nh, pnh),
+      settings_(loadValidFields<EkfNodeParams>(pnh)),
       markers_(loadMarkerMapParam(pnh, "marker_map_file", true)),
-      filter_(loadTimedEkfParams(pnh))
+      filter_(loadTimedEkfParams(
+          pnh, waitForCameraMount(tf_buffer_, settings_.base_frame, settings_.camera_mount, "ekf_localization")))
   {
-    settings_ = loadValidFields<EkfNodeParams>(pnh);
     prediction_rate_ = &diagnostics_.addRate(settings_.prediction_source, settings_.min_prediction_rate_hz);
     belief_rate_ = &diagnostics_.addRate("belief", 0.5 * settings_.publish_rate_hz);
     diagnostics_.add("belief", [this](DiagnosticStatus& status) { reportBelief(status); });
@@ -332,6 +337,7 @@ private:
   StreamRate *prediction_rate_ = nullptr, *belief_rate_ = nullptr;
   double position_std_m_ = 0.0;  // of the last belief published
 
+  const EkfNodeParams settings_;
   const MarkerMap markers_;
   TimedEkf filter_;
   std::set<std::uint32_t> reported_unknown_ids_;
@@ -341,8 +347,6 @@ private:
   bool has_odom_ = false;
   std::optional<double> prediction_only_since_s_;
   bool warned_prediction_only_ = false;
-
-  EkfNodeParams settings_;
 };
 }  // namespace uav_mdp_nav
 

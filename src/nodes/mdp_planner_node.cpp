@@ -21,6 +21,8 @@
 
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include "uav_mdp_nav/Plan.h"
@@ -30,6 +32,7 @@
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/planning/planner.h"
 #include "uav_mdp_nav/core/estimation/roadmap_estimation.h"
+#include "uav_mdp_nav/ros/frame_transforms.h"
 #include "uav_mdp_nav/ros/map_conversions.h"
 #include "uav_mdp_nav/ros/node_diagnostics.h"
 #include "uav_mdp_nav/ros/node_main.h"
@@ -54,6 +57,14 @@ public:
     const std::string& map_file = settings.map_file;
     footprint_radius_m_ = settings.footprint_radius_m;
     estimator_params_ = loadTransitionEstimatorParams(pnh);
+    if (estimator_params_.belief_model == BeliefModel::Ekf)
+    {
+      // The rollouts observe from where the flown EKF does: the camera's mount, in the estimate's key when not zero.
+      tf2_ros::Buffer buffer;
+      tf2_ros::TransformListener listener(buffer);
+      estimator_params_.ekf_rollout.filter.ekf.camera_in_base =
+          waitForCameraMount(buffer, settings.base_frame, settings.camera_mount, "mdp_planner");
+    }
     planner_params_ = loadPlannerParams(pnh, estimator_params_);
     map_yaml_bytes_ = readFileBytes(map_file);
     map_ = std::make_unique<OccupancyMap>(OccupancyMap::loadFromYaml(map_file));

@@ -10,7 +10,8 @@
 //             With marker_map_file set, the front camera at camera_rate_hz: camera/image_raw (sensor_msgs/Image mono8)
 //             + camera/camera_info (K, P, no distortion), rendered with the map's ArUco markers (walls of map_file
 //             hide them), or with publish_ideal_observations markers/observations (uav_mdp_nav/MarkerObservationArray)
-//             sampled from eq. 5-6; all stamped with the sim time of the pose they show, frame camera_frame.
+//             sampled from eq. 5-6, from the camera mounted where tf's base_frame -> camera_mount_frame says; all
+//             stamped with the sim time of the pose they show, frame camera_frame.
 // The camera (SimCamera, sim_camera.h) renders on its own thread, so the 100 Hz loop never waits for it.
 // Fault injection: sim/camera_blackout (std_msgs/Float64, seconds from now during which no marker is seen),
 // sim/camera_stop (std_msgs/Float64, seconds from now during which no camera frame is published at all).
@@ -29,12 +30,15 @@
 #include <rosgraph_msgs/Clock.h>
 #include <std_msgs/Bool.h>
 #include <std_msgs/Float64.h>
+#include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_broadcaster.h>
+#include <tf2_ros/transform_listener.h>
 
 #include "uav_mdp_nav/core/map/footprint_collision.h"
 #include "uav_mdp_nav/core/map/line_of_sight.h"
 #include "uav_mdp_nav/core/localization/localization_flight.h"
 #include "uav_mdp_nav/core/localization/marker_map.h"
+#include "uav_mdp_nav/core/localization/observation_model.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/motion/unicycle_simulator.h"
 #include "uav_mdp_nav/ros/conversions.h"
@@ -135,7 +139,7 @@ public:
         }
         if (!stopped)
         {
-          camera_->requestFrame(pose, stamp);
+          camera_->requestFrame(observation::cameraPose(pose, camera_in_base_), stamp);
           camera_rate_->tick();
         }
       }
@@ -229,6 +233,11 @@ private:
     {
       ROS_INFO("unicycle_sim: no marker_map_file: no camera");
       return;
+    }
+    {
+      tf2_ros::Buffer buffer;
+      tf2_ros::TransformListener listener(buffer);
+      camera_in_base_ = waitForCameraMount(buffer, settings_.base_frame, settings_.camera_mount, "unicycle_sim");
     }
     camera_ = std::make_unique<SimCamera>(nh_, camera, markers, line_of_sight);
     camera_rate_ = &diagnostics_.addRate("camera", 0.5 * camera_->rateHz());
@@ -398,6 +407,7 @@ private:
   UnicycleSimulator simulator_;
   double now_s_ = 0.0;
   Pose2D dead_reckoned_;
+  Pose2D camera_in_base_;  // the camera's mount: frames are rendered / sampled from there
 
   SimNodeParams settings_;
   bool use_sim_time_ = false;

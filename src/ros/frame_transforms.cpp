@@ -1,11 +1,18 @@
 #include "uav_mdp_nav/ros/frame_transforms.h"
 
+#include <cmath>
 #include <cstdio>
+
+#include <ros/console.h>
+#include <ros/duration.h>
+#include <tf2/LinearMath/Matrix3x3.h>
+#include <tf2/LinearMath/Quaternion.h>
 
 #include <tf2/exceptions.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
 #include "uav_mdp_nav/ros/conversions.h"
+#include "uav_mdp_nav/ros/param_loading.h"
 
 namespace uav_mdp_nav
 {
@@ -85,6 +92,55 @@ std::string transformToFrame(const tf2_ros::Buffer& buffer, const std::string& t
                              geometry_msgs::PoseWithCovarianceStamped* msg)
 {
   return transformStamped(buffer, target_frame, timeout_s, msg);
+}
+
+core::Pose2D waitForCameraMount(const tf2_ros::Buffer& buffer, const std::string& base_frame,
+                                const CameraMountParams& params, const std::string& node)
+{
+  const std::string& camera_frame = params.camera_mount_frame;
+  if (camera_frame.empty())
+  {
+    return {};
+  }
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(params.camera_mount_timeout_s);
+  ros::WallTime next_warning = ros::WallTime::now() + ros::WallDuration(2.0);
+  std::string why;
+  while (!buffer.canTransform(base_frame, camera_frame, ros::Time(0), &why))
+  {
+    if (ros::WallTime::now() > deadline || !ros::ok())
+    {
+      throw ParamError(node + ": parameter 'camera_mount_frame': no tf from '" + base_frame + "' to '" + camera_frame +
+                       "' within camera_mount_timeout_s " + std::to_string(params.camera_mount_timeout_s) +
+                       " s (publish the camera's static transform, or leave camera_mount_frame empty for a camera "
+                       "at " +
+                       base_frame + "): " + why);
+    }
+    if (ros::WallTime::now() > next_warning)
+    {
+      ROS_WARN("%s: waiting for tf %s -> %s (the camera's mount)", node.c_str(), base_frame.c_str(),
+               camera_frame.c_str());
+      next_warning += ros::WallDuration(2.0);
+    }
+    ros::WallDuration(0.05).sleep();
+  }
+  const geometry_msgs::TransformStamped tf = buffer.lookupTransform(base_frame, camera_frame, ros::Time(0));
+  const geometry_msgs::Quaternion& q = tf.transform.rotation;
+  double roll = 0.0, pitch = 0.0, yaw = 0.0;
+  tf2::Matrix3x3(tf2::Quaternion(q.x, q.y, q.z, q.w)).getRPY(roll, pitch, yaw);
+  constexpr double kMaxTiltRad = 0.05;  // observations are horizontal range and bearing: a level camera
+  if (std::abs(roll) > kMaxTiltRad || std::abs(pitch) > kMaxTiltRad)
+  {
+    char text[160];
+    std::snprintf(text, sizeof(text), "roll %.3f rad, pitch %.3f rad (at most %.2f)", roll, pitch, kMaxTiltRad);
+    throw ParamError(node + ": parameter 'camera_mount_frame': the tf from '" + base_frame + "' to '" + camera_frame +
+                     "' is tilted, " + text +
+                     ": give a level camera_link (x along the optical axis), not an "
+                     "optical frame");
+  }
+  const core::Pose2D mount{tf.transform.translation.x, tf.transform.translation.y, yaw};
+  ROS_INFO("%s: camera mount %s in %s: (%.3f m, %.3f m, %.3f rad)", node.c_str(), camera_frame.c_str(),
+           base_frame.c_str(), mount.x, mount.y, mount.theta);
+  return mount;
 }
 
 }  // namespace uav_mdp_nav

@@ -144,7 +144,8 @@ class InstallSpaceTest(unittest.TestCase):
             installed = sorted(os.path.relpath(p, self.share) for p in glob.glob(
                 os.path.join(self.share, folder, "**", "*"), recursive=True) if os.path.isfile(p))
             self.assertEqual(shipped, installed)
-        for script in ("mission_client.py", "bag_latched_publisher.py", "play_bag.py", "plot_mission.py"):
+        for script in ("mission_client.py", "bag_latched_publisher.py", "play_bag.py", "plot_mission.py",
+                       "static_transform.py"):
             self.assertTrue(os.access(os.path.join(self.lib, script), os.X_OK), script)
 
     def test_rospack_finds_the_installed_package(self):

@@ -201,6 +201,11 @@ class LocalizationBadInputTest(unittest.TestCase):
             ("unicycle_sim", [("marker_map_file", MARKERS), ("fx_px", "-5.0")], "fx_px"),
             ("unicycle_sim", [("marker_map_file", MARKERS), ("camera_rate_hz", "0.0")], "camera_rate_hz"),
             ("unicycle_sim", [("marker_map_file", MARKERS), ("map_file", "/nonexistent/map.yaml")], "map_file"),
+            # A camera mount nobody publishes: refused after camera_mount_timeout_s, naming both frames.
+            ("ekf_localization", [("marker_map_file", MARKERS), ("camera_mount_frame", "no_camera_link"),
+                                  ("camera_mount_timeout_s", "1.0")], "no tf from 'base_link' to 'no_camera_link'"),
+            ("unicycle_sim", [("marker_map_file", MARKERS), ("camera_mount_frame", "no_camera_link"),
+                              ("camera_mount_timeout_s", "1.0")], "no tf from 'base_link' to 'no_camera_link'"),
         ]
         for node_type, params, name in cases:
             code, output = run_node(node_type, *params)

@@ -54,12 +54,17 @@ class MissionGoalFramesTest(unittest.TestCase):
 
     def test_1_rep105_tree(self):
         o = self.observer
-        frames = yaml.safe_load(self.tf_buffer.all_frames_as_yaml()) if wait_for(
-            lambda: "base_link" in self.tf_buffer.all_frames_as_yaml(), 60.0) else {}
+        def frames_now():
+            return yaml.safe_load(self.tf_buffer.all_frames_as_yaml()) or {}
+
+        # Every child frame of the tree heard from (static camera_link first, the others once the sim runs).
+        wait_for(lambda: all(f in frames_now() for f in ("base_link", "odom", "camera_link")), 60.0)
+        frames = frames_now()
         self.assertEqual(frames["base_link"]["parent"], "odom", frames)
         self.assertEqual(frames["base_link"]["broadcaster"], "/unicycle_sim", frames)
         self.assertEqual(frames["odom"]["parent"], "map", frames)
         self.assertEqual(frames["odom"]["broadcaster"], "/ekf_localization", frames)
+        self.assertEqual(frames["camera_link"]["parent"], "base_link", frames)  # navigation.launch's camera mount
         # map -> odom is the start pose (the dead reckoning starts at zero there), up to the odometry's drift.
         mx, my, myaw = planar(self.lookup("map", "odom"))
         self.assertLess(math.hypot(mx - 1.2, my + 0.4), 0.1, (mx, my, myaw))

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "uav_mdp_nav/core/common/param_fields.h"
+#include "uav_mdp_nav/ros/camera_mount_params.h"
 
 namespace uav_mdp_nav
 {
@@ -26,6 +27,7 @@ struct EkfNodeParams
   bool publish_map_odom_tf = true;
   double transform_tolerance_s = 0.1;
   double transform_timeout_s = 0.1;
+  CameraMountParams camera_mount;
   double min_prediction_rate_hz = 2.0;
   double position_std_warn_m = 0.3;
   double position_std_error_m = 0.5;
@@ -79,6 +81,7 @@ void visitFields(EkfNodeParams& p, Visitor& v)
                 "rejected with the frames named when it is missing")
               .nonNegative(),
           p.transform_timeout_s);
+  v.group("", p.camera_mount);
   v.field(param("min_prediction_rate_hz", "Hz",
                 "`/diagnostics`: the prediction input (`odom` or `cmd_vel`) below this rate is WARN, none for 5 s "
                 "ERROR")

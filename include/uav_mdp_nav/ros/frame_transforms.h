@@ -13,6 +13,7 @@
 #include <tf2_ros/buffer.h>
 
 #include "uav_mdp_nav/core/common/pose2d.h"
+#include "uav_mdp_nav/ros/camera_mount_params.h"
 
 namespace uav_mdp_nav
 {
@@ -30,5 +31,12 @@ std::string transformToFrame(const tf2_ros::Buffer& buffer, const std::string& t
                              geometry_msgs::PoseStamped* msg);
 std::string transformToFrame(const tf2_ros::Buffer& buffer, const std::string& target_frame, double timeout_s,
                              geometry_msgs::PoseWithCovarianceStamped* msg);
+
+/// The camera's planar pose in base_frame (x, y, yaw) from tf, for `node`: zero when params.camera_mount_frame is
+/// empty; otherwise the latest base_frame -> camera_mount_frame transform, waiting up to camera_mount_timeout_s of
+/// wall time (a WARN every 2 s says what it waits for). Throws ParamError naming the parameter and both frames when
+/// the transform does not come, or when the camera frame is tilted (an optical frame, z along the axis).
+core::Pose2D waitForCameraMount(const tf2_ros::Buffer& buffer, const std::string& base_frame,
+                                const CameraMountParams& params, const std::string& node);
 
 }  // namespace uav_mdp_nav

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "uav_mdp_nav/core/common/param_fields.h"
+#include "uav_mdp_nav/ros/camera_mount_params.h"
 #include "uav_mdp_nav/core/estimation/transition_estimator.h"
 #include "uav_mdp_nav/core/planning/planner.h"
 
@@ -23,6 +24,8 @@ struct PlannerNodeParams
   double footprint_radius_m = 0.0;  // 0: the roadmap message's
   bool use_cache = true;
   std::string cache_dir;  // empty: defaultTransitionCacheDir()
+  std::string base_frame = "base_link";
+  CameraMountParams camera_mount;
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
@@ -44,6 +47,11 @@ void visitFields(PlannerNodeParams& p, Visitor& v)
                 "cache directory; empty = `$ROS_HOME/uav_mdp_nav/transition_cache` (`~/.ros/...` under roslaunch), "
                 "`~/.cache/uav_mdp_nav/transition_cache` without `ROS_HOME`"),
           p.cache_dir);
+  v.field(param("base_frame", "",
+                "the drone's body frame: the camera mount is read from tf `base_frame` -> "
+                "`camera_mount_frame` (belief_model ekf only)"),
+          p.base_frame);
+  v.group("", p.camera_mount);
 }
 
 /// Every declared key of PlannerNodeParams that is set overrides its default, then validate(); throws ParamError

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "uav_mdp_nav/core/common/param_fields.h"
+#include "uav_mdp_nav/ros/camera_mount_params.h"
 
 namespace uav_mdp_nav
 {
@@ -22,6 +23,7 @@ struct SimNodeParams
   std::string ground_truth_frame = "base_link_ground_truth";
   bool publish_ground_truth_tf = true;
   bool publish_odom_tf = true;
+  CameraMountParams camera_mount;
   double report_period_s = 30.0;  // wall time
   std::string map_file;
   double footprint_radius_m = 0.25;
@@ -57,6 +59,7 @@ void visitFields(SimNodeParams& p, Visitor& v)
                 "publish `odom_frame` -> `base_frame` from each `odom` message, at its stamp (REP-105: the odometry "
                 "source's transform)"),
           p.publish_odom_tf);
+  v.group("", p.camera_mount);
   v.field(param("report_period_s", "s", "period of the loop report (wall time)").positive(), p.report_period_s);
   v.field(param("map_file", "",
                 "map_server YAML: its walls hide markers, and it enables `ground_truth/collision`; empty: neither"),

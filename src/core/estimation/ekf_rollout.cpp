@@ -104,7 +104,8 @@ Velocity2D EkfRollout::reading(double distance_m, double turn_rad, double period
 void EkfRollout::observe(double time_s, const Pose2D& truth, RandomSource& rng, EkfRolloutResult* result)
 {
   const MarkerMap& markers = *params_.markers;
-  sampleIdealObservations(truth, markers, params_.observations, rng, params_.line_of_sight, &observations_);
+  sampleIdealObservations(observation::cameraPose(truth, params_.filter.ekf.camera_in_base), markers,
+                          params_.observations, rng, params_.line_of_sight, &observations_);
   CorrectionCounts counts;
   correctWithFrame(filter_, time_s, observations_, markers, &counts);
   result->observations += counts.observations;

@@ -169,6 +169,12 @@ nlohmann::json estimateKeyJson(const TransitionEstimatorParams& params)
       eraseKeysStartingWith(&json, "ekf_hop_start_pilot_");
     }
     json["ekf_markers"] = markersJson(params.ekf_rollout.markers.get());
+    // The camera's mount moves every observation; at base_link (the default) it leaves the key as it was.
+    const Pose2D& camera = params.ekf_rollout.filter.ekf.camera_in_base;
+    if (!observation::cameraAtBase(camera))
+    {
+      json["ekf_camera_in_base"] = {camera.x, camera.y, camera.theta};
+    }
   }
   if (!params.supervision.estimate_phases)
   {

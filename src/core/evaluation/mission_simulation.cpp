@@ -426,13 +426,14 @@ void flyMission(const MissionConfig& config, const MissionPlan& plan, const Miss
     if (sensors.frameDue(time_s))
     {
       observations.clear();
+      const Pose2D camera = observation::cameraPose(truth, config.ekf.ekf.camera_in_base);
       if (config.observations == ObservationSource::Ideal)
       {
-        sampleIdealObservations(truth, *world.markers, ideal, observation_rng, line_of_sight, &observations);
+        sampleIdealObservations(camera, *world.markers, ideal, observation_rng, line_of_sight, &observations);
       }
-      else if (anyMarkerDetectable(truth, *world.markers, config.detector, config.renderer, line_of_sight))
+      else if (anyMarkerDetectable(camera, *world.markers, config.detector, config.renderer, line_of_sight))
       {
-        observations = detector->detect(renderer->render(truth)).observations;
+        observations = detector->detect(renderer->render(camera)).observations;
         ++result.frames;
       }
       correctWithFrame(ekf, time_s, observations, *world.markers, &corrections);

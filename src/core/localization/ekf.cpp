@@ -43,7 +43,11 @@ bool isSymmetricPositiveDefinite(const Eigen::Matrix2d& m)
 
 std::string EkfParams::validate() const
 {
-  return checkFields("ekf", *this).error();
+  return checkFields("ekf", *this)
+      .require(
+          std::isfinite(camera_in_base.x) && std::isfinite(camera_in_base.y) && std::isfinite(camera_in_base.theta),
+          "'camera_in_base' (the camera's pose in base_link) must be finite")
+      .error();
 }
 
 const char* toString(CorrectionStatus status)
@@ -166,8 +170,11 @@ CorrectionResult EkfLocalizer::correct(const MarkerObservation& observation, con
   }
   // eq. 5 and the H of eq. 12 from one (dx, dy), with the same expressions as observation::predict (hypot) and
   // observation::jacobian (sqrt), so z-hat and H are theirs bit for bit; hypot serves the coincidence check too.
-  const double dx = landmark.x() - mean_(0);
-  const double dy = landmark.y() - mean_(1);
+  // With a camera off base_link they are taken at the camera's pose, H then times d camera / d pose.
+  const bool at_base = observation::cameraAtBase(params_.camera_in_base);
+  const Pose2D camera = at_base ? pose() : observation::cameraPose(pose(), params_.camera_in_base);
+  const double dx = landmark.x() - camera.x;
+  const double dy = landmark.y() - camera.y;
   const double expected_range = std::hypot(dx, dy);
   if (expected_range < 1e-6)
   {
@@ -175,13 +182,17 @@ CorrectionResult EkfLocalizer::correct(const MarkerObservation& observation, con
         "ekf correct: estimate coincides with marker " + std::to_string(observation.id) + " (bearing undefined)";
     return result;
   }
-  const double expected_bearing = wrapAngle(std::atan2(dy, dx) - mean_(2));
+  const double expected_bearing = wrapAngle(std::atan2(dy, dx) - camera.theta);
   const Eigen::Vector2d innovation(observation.range_m - expected_range,
                                    wrapAngle(observation.bearing_rad - expected_bearing));
   const double range_sq = dx * dx + dy * dy;
   const double range = std::sqrt(range_sq);
   Eigen::Matrix<double, 2, 3> h;
   h << -dx / range, -dy / range, 0.0, dy / range_sq, -dx / range_sq, -1.0;
+  if (!at_base)
+  {
+    h = (h * observation::cameraPoseJacobian(pose(), params_.camera_in_base)).eval();
+  }
 
   // Sigma H^T serves both S and K (eq. 17).
   const Eigen::Matrix<double, 3, 2> sigma_ht = covariance_ * h.transpose();

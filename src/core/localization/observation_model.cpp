@@ -37,6 +37,16 @@ Eigen::Matrix<double, 2, 3> jacobian(const Pose2D& pose, const Eigen::Vector2d& 
   return h;
 }
 
+Eigen::Matrix3d cameraPoseJacobian(const Pose2D& pose, const Pose2D& camera_in_base)
+{
+  // camera = (x + c bx - s by, y + s bx + c by, theta + b_theta) with (c, s) of theta and b = camera_in_base.
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  Eigen::Matrix3d j = Eigen::Matrix3d::Identity();
+  j(0, 2) = -s * camera_in_base.x - c * camera_in_base.y;
+  j(1, 2) = c * camera_in_base.x - s * camera_in_base.y;
+  return j;
+}
+
 Eigen::Matrix2d noiseCovariance(const ObservationNoiseParams& params, double range_m, double incidence_rad)
 {
   const double incidence = std::abs(incidence_rad);

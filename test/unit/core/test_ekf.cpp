@@ -148,6 +148,49 @@ TEST(Ekf, CorrectionIsJosephFormAndSymmetric)
   EXPECT_LT(ekf.covariance().trace(), prior.trace());
 }
 
+// With a camera off base_link the filter predicts z from the camera's pose and corrects through H times d camera /
+// d pose: an observation taken from the mounted camera at the true pose pulls the estimate to the truth, and the
+// same observation read as if the camera sat at base_link pulls it elsewhere.
+TEST(Ekf, CorrectionObservesFromTheCameraMount)
+{
+  const Pose2D truth{1.0, 1.0, 0.3};
+  const Pose2D mount{0.25, -0.1, 0.5};
+  const std::vector<Eigen::Vector2d> landmarks = {{3.0, 2.5}, {2.5, 3.5}, {3.5, 1.0}};
+  auto runFilter = [&](const Pose2D& camera_in_base)
+  {
+    EkfParams params;
+    params.camera_in_base = camera_in_base;
+    params.gate_chi2 = 1e9;  // this test is about where the corrections pull, not about the gate
+    EkfLocalizer ekf(params);
+    EXPECT_EQ(ekf.initialize({1.1, 0.9, 0.35}, Eigen::Vector3d(0.04, 0.04, 0.01).asDiagonal()), "");
+    for (int round = 0; round < 20; ++round)
+    {
+      for (std::size_t i = 0; i < landmarks.size(); ++i)
+      {
+        MarkerObservation o;
+        o.id = static_cast<int>(i);
+        const Eigen::Vector2d z = observation::predict(observation::cameraPose(truth, mount), landmarks[i]);
+        o.range_m = z(0);
+        o.bearing_rad = z(1);
+        o.covariance = Eigen::Vector2d(0.01 * 0.01, 0.005 * 0.005).asDiagonal();
+        const CorrectionResult result = ekf.correct(o, landmarks[i]);
+        EXPECT_EQ(result.status, CorrectionStatus::Accepted) << result.reason;
+      }
+    }
+    return ekf.pose();
+  };
+  const Pose2D mounted = runFilter(mount);
+  EXPECT_NEAR(mounted.x, truth.x, 1e-3);
+  EXPECT_NEAR(mounted.y, truth.y, 1e-3);
+  EXPECT_NEAR(mounted.theta, truth.theta, 1e-3);
+  const Pose2D at_base = runFilter({});
+  EXPECT_GT(std::hypot(at_base.x - truth.x, at_base.y - truth.y) + std::abs(wrapAngle(at_base.theta - truth.theta)),
+            0.2);
+  EkfParams bad;
+  bad.camera_in_base.y = std::nan("");
+  EXPECT_NE(bad.validate().find("camera_in_base"), std::string::npos) << bad.validate();
+}
+
 // correct() is written for speed (closed-form 2x2 inverse, Sigma H^T shared by S and K); it must give what the
 // textbook formulation of eqs. 15-17 gives, on seeded random priors, markers and noisy observations.
 TEST(Ekf, FastCorrectionMatchesTheTextbookFormulation)

@@ -95,6 +95,47 @@ TEST(ObservationModel, JacobianIsPapersEq12H)
   EXPECT_LT((observation::jacobian(pose, landmark) - paper).cwiseAbs().maxCoeff(), 1e-12);
 }
 
+// A camera 0.2 m ahead and 0.1 m left of base_link, turned 0.3 rad left: the drone at (1, 2) facing +y puts it at
+// (0.9, 2.2) facing pi/2 + 0.3; a marker at (0.9, 4.2) is 2 m straight ahead of the drone's axis but seen -0.3 rad
+// off the camera's.
+TEST(ObservationModel, CameraMountMovesTheViewpointByTheGeometry)
+{
+  const Pose2D drone{1.0, 2.0, M_PI / 2};
+  const Pose2D mount{0.2, 0.1, 0.3};
+  const Pose2D camera = observation::cameraPose(drone, mount);
+  EXPECT_NEAR(camera.x, 0.9, 1e-12);
+  EXPECT_NEAR(camera.y, 2.2, 1e-12);
+  EXPECT_NEAR(camera.theta, M_PI / 2 + 0.3, 1e-12);
+  const Eigen::Vector2d z = observation::predict(camera, {0.9, 4.2});
+  EXPECT_NEAR(z(0), 2.0, 1e-12);
+  EXPECT_NEAR(z(1), -0.3, 1e-12);
+  EXPECT_TRUE(observation::cameraAtBase({}));
+  EXPECT_FALSE(observation::cameraAtBase(mount));
+}
+
+TEST(ObservationModel, CameraMountJacobianMatchesFiniteDifferences)
+{
+  const Pose2D mount{0.15, -0.05, -0.4};
+  const Eigen::Vector2d landmark(3.0, -1.0);
+  for (const Pose2D& drone : {Pose2D{0.0, 0.0, 0.0}, Pose2D{1.0, 2.0, 2.5}, Pose2D{-0.5, 0.3, -1.2}})
+  {
+    const Eigen::Matrix<double, 2, 3> analytic =
+        observation::jacobian(observation::cameraPose(drone, mount), landmark) *
+        observation::cameraPoseJacobian(drone, mount);
+    constexpr double kStep = 1e-6;
+    for (int j = 0; j < 3; ++j)
+    {
+      Pose2D plus = drone, minus = drone;
+      (j == 0 ? plus.x : j == 1 ? plus.y : plus.theta) += kStep;
+      (j == 0 ? minus.x : j == 1 ? minus.y : minus.theta) -= kStep;
+      const Eigen::Vector2d hp = observation::predict(observation::cameraPose(plus, mount), landmark);
+      const Eigen::Vector2d hm = observation::predict(observation::cameraPose(minus, mount), landmark);
+      EXPECT_NEAR(analytic(0, j), (hp(0) - hm(0)) / (2 * kStep), 1e-6) << j;
+      EXPECT_NEAR(analytic(1, j), wrapAngle(hp(1) - hm(1)) / (2 * kStep), 1e-6) << j;
+    }
+  }
+}
+
 TEST(ObservationModel, Eq6CovarianceGrowsWithRangeAndIncidence)
 {
   ObservationNoiseParams p;

@@ -308,6 +308,8 @@ TEST(TransitionCacheKey, BeliefModelsAndEveryEkfRolloutSettingAndTheMarkerMapCha
   expectNewKey("start offset position", [](auto& p) { p.start_offset_position_std_m = 0.03; });
   expectNewKey("start offset heading", [](auto& p) { p.start_offset_heading_std_rad = 0.02; });
   expectNewKey("hop start measured", [](auto& p) { p.hop_start = HopStartMode::Measured; });
+  expectNewKey("camera mount forward", [](auto& p) { p.filter.ekf.camera_in_base = {0.1, 0.0, 0.0}; });
+  expectNewKey("camera mount yaw", [](auto& p) { p.filter.ekf.camera_in_base = {0.0, 0.0, 0.2}; });
   expectNewKey("pilot rollouts",
                [](auto& p)
                {

@@ -29,6 +29,10 @@ struct EkfParams
   int relocalize_after_gated = 10;
   int relocalize_min_markers = 2;
   double relocalize_inflation = 4.0;
+  /// The camera's planar pose in base_link (observation::cameraPose): observations are range and bearing from it.
+  /// Not a key of config/ekf_localization.yaml: the nodes take it from tf (`camera_mount_frame`, docs/frames.md);
+  /// zero (default): the camera at base_link.
+  Pose2D camera_in_base;
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;

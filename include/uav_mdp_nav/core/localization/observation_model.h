@@ -78,6 +78,24 @@ Eigen::Vector2d predict(const Pose2D& pose, const Eigen::Vector2d& landmark);
 /// H = dh/dx (2x3) at pose; the paper's H of eq. 12 with gamma = atan2 of p - L (it is unchanged by the fix).
 Eigen::Matrix<double, 2, 3> jacobian(const Pose2D& pose, const Eigen::Vector2d& landmark);
 
+/// The camera's pose for the drone at `pose` with the camera mounted at `camera_in_base` (its planar pose in
+/// base_link: x forward, y left, yaw about z; docs/frames.md). Zero: the camera at base_link looking along the
+/// heading, eq. 5 as the paper writes it.
+inline Pose2D cameraPose(const Pose2D& pose, const Pose2D& camera_in_base)
+{
+  return compose(pose, camera_in_base);
+}
+
+/// True when the camera sits at base_link (every component exactly zero).
+inline bool cameraAtBase(const Pose2D& camera_in_base)
+{
+  return camera_in_base.x == 0.0 && camera_in_base.y == 0.0 && camera_in_base.theta == 0.0;
+}
+
+/// d cameraPose / d pose (3x3): the chain rule's factor that turns the H of eq. 12 at the camera into the H at the
+/// drone's pose.
+Eigen::Matrix3d cameraPoseJacobian(const Pose2D& pose, const Pose2D& camera_in_base);
+
 /// R of eq. 6 for a marker at range_m seen at incidence_rad.
 Eigen::Matrix2d noiseCovariance(const ObservationNoiseParams& params, double range_m, double incidence_rad);
 
