@@ -159,6 +159,33 @@ TEST(EkfRollout, AFreeHopInViewOfMarkersSucceedsAndTheBeliefStaysClose)
   EXPECT_LT(r.flight.final_error.position, params.margin_m);
 }
 
+// The camera 0.3 m ahead of base_link: the rollout samples its observations from the camera and its filter
+// corrects from there, so the belief of base_link ends as close as with the camera at base_link. Were either side
+// to ignore the mount, the belief would end about 0.3 m off.
+TEST(EkfRollout, ACameraMountedAheadObservesFromTheCamera)
+{
+  TransitionEstimatorParams params = ekfParams(wallAhead());
+  const Hop h = hop(0, 1, 0, 0, 3, 0);
+  auto finalError = [&](const Pose2D& mount)
+  {
+    params.ekf_rollout.filter.ekf.camera_in_base = mount;
+    EkfRollout rollout(params.ekf_rollout);
+    NoisyUnicycle motion(params.noise);
+    RandomSource rng(7);
+    motion.startRollout(rng);
+    const EkfRolloutResult r =
+        rollout.fly(hopStartPose(h), hopTargetPose(h), params.controller, params.dt_s, 60.0, motion, rng,
+                    [](double, const Pose2D&, const ControlOutput&) { return true; });
+    EXPECT_TRUE(r.flight.arrived);
+    EXPECT_GT(r.corrections_accepted, 50);
+    return std::hypot(r.final_belief_error.x, r.final_belief_error.y);
+  };
+  const double at_base = finalError({});
+  const double mounted = finalError({0.3, 0.0, 0.0});
+  EXPECT_LT(at_base, 0.05);
+  EXPECT_LT(mounted, 0.05);
+}
+
 TEST(EkfRollout, DeadReckoningIsRiskierThanFlyingInViewOfMarkersInANarrowPassage)
 {
   const Hop h = hop(0, 1, 0, 0, 3, 0);
