@@ -159,6 +159,7 @@ target_link_libraries(uav_mdp_nav_core PRIVATE hwy::hwy)
 # ---------------------------------------------------------------- ROS glue (conversions, parameter loading)
 add_library(uav_mdp_nav_ros
   src/ros/conversions.cpp
+  src/ros/frame_transforms.cpp
   src/ros/param_loading.cpp
   src/ros/map_conversions.cpp
   src/ros/map_source.cpp
@@ -379,6 +380,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/replay_rviz.test)
   add_rostest(test/rostest/mission_sim.test)
   add_rostest(test/rostest/mission_interfaces.test)
+  add_rostest(test/rostest/mission_goal_frames.test)
   add_rostest(test/rostest/mission_faults.test)
   add_rostest(test/rostest/sim_faults.test)
   add_rostest(test/rostest/mission_diagnostics.test)
@@ -395,4 +397,5 @@ install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(DIRECTORY launch config maps rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # Python nodes started by the launch files (rosrun / roslaunch find them in devel and install space).
 catkin_install_python(PROGRAMS scripts/mission_client.py scripts/bag_latched_publisher.py scripts/play_bag.py
+  scripts/static_transform.py
   scripts/plot_mission.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -32,6 +32,14 @@
   <arg name="ground_side" default="true" doc="start the ground station's nodes"/>
   <arg name="drone_machine" default="" doc="machine name of the drone host ('' = local)"/>
   <arg name="ground_machine" default="" doc="machine name of the ground station ('' = local)"/>
+  <arg name="camera_x" default="0.0" doc="the camera's mount in base_link: forward offset (m; docs/frames.md)"/>
+  <arg name="camera_y" default="0.0" doc="... left offset (m)"/>
+  <arg name="camera_yaw" default="0.0" doc="... yaw of its optical axis from the heading (rad)"/>
+
+  <!-- The camera's mount, base_link -> camera_link: the EKF, the planner's rollouts and the simulator read it. -->
+  <node if="$(arg drone_side)" pkg="uav_mdp_nav" type="static_transform.py" name="camera_mount_tf"
+        machine="$(arg drone_machine)"
+        args="$(arg camera_x) $(arg camera_y) 0 $(arg camera_yaw) 0 0 base_link camera_link"/>
 
   <group if="$(arg drone_side)">
   <node unless="$(arg ideal_observations)" pkg="uav_mdp_nav" type="aruco_detector" name="aruco_detector"
@@ -52,6 +60,7 @@
     <param if="$(eval arg('start_xy') != '')" name="initial_x" type="double" value="$(eval arg('start_xy').split(',')[0])"/>
     <param if="$(eval arg('start_xy') != '')" name="initial_y" type="double" value="$(eval arg('start_xy').split(',')[1])"/>
     <param name="initial_theta" value="$(arg start_theta)"/>
+    <param name="camera_mount_frame" value="camera_link"/>
   </node>
 
   </group>
@@ -73,6 +82,7 @@
     <param name="map_file" value="$(arg map_file)"/>
     <!-- The rollouts' EKF sees these markers (belief_model ekf, the calibrated default of mdp_planner.yaml). -->
     <param name="marker_map_file" command="$(arg map_bundle) --print marker_map_file"/>
+    <param name="camera_mount_frame" value="camera_link"/>
     <param name="belief_model" value="$(arg belief_model)"/>
     <param name="samples" value="$(arg samples)"/>
     <param name="seed" value="$(arg seed)"/>
