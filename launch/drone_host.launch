@@ -31,6 +31,7 @@
     <param name="camera_rate_hz" value="$(arg camera_rate_hz)"/>
     <param name="publish_images" value="$(eval not arg('ideal_observations'))"/>
     <param name="publish_ideal_observations" value="$(arg ideal_observations)"/>
+    <param name="camera_mount_frame" value="camera_link"/>
   </node>
 
   <include file="$(find uav_mdp_nav)/launch/include/navigation.launch">
