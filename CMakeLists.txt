@@ -16,16 +16,8 @@ set(ROS_COMPONENTS
 list(APPEND ROS_COMPONENTS diagnostic_msgs diagnostic_updater)  # every node's /diagnostics
 find_package(catkin REQUIRED COMPONENTS message_generation ${ROS_COMPONENTS})
 
-find_package(Eigen3 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco)
-find_package(ompl REQUIRED)
-find_package(fcl REQUIRED)
-find_package(yaml-cpp REQUIRED)
-find_package(TBB REQUIRED)
-find_package(nlohmann_json REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(Boost REQUIRED)
-find_package(hwy REQUIRED)  # Google Highway: the rollouts in SIMD lanes (estimation/rollout_lanes.h)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/core_dependencies.cmake)
+find_package(CLI11 REQUIRED)  # the tools' command lines
 
 # ---------------------------------------------------------------- messages, services, actions
 set(UAV_MSG_FILES

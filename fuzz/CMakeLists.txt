@@ -10,14 +10,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_BUILD_TYPE RelWithDebInfo)
 
-find_package(Eigen3 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco)
-find_package(ompl REQUIRED)
-find_package(fcl REQUIRED)
-find_package(yaml-cpp REQUIRED)
-find_package(TBB REQUIRED)
-find_package(nlohmann_json REQUIRED)
-find_package(Boost REQUIRED)
+include(${CMAKE_CURRENT_SOURCE_DIR}/../cmake/core_dependencies.cmake)
 
 # vptr checks need every library instrumented; the system's are not.
 set(SANITIZERS -fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all -fno-omit-frame-pointer)
@@ -29,7 +22,7 @@ target_include_directories(fuzzed_core PUBLIC ${root}/include ${EIGEN3_INCLUDE_D
 target_include_directories(fuzzed_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS} ${Boost_INCLUDE_DIRS})
 target_compile_options(fuzzed_core PUBLIC ${SANITIZERS} PRIVATE -fsanitize=fuzzer-no-link)
 target_link_libraries(fuzzed_core PUBLIC ${OpenCV_LIBS} ${OMPL_LIBRARIES} fcl yaml-cpp TBB::tbb
-                                         nlohmann_json::nlohmann_json)
+                                         nlohmann_json::nlohmann_json hwy::hwy)
 
 foreach(name fuzz_map_yaml fuzz_map_image fuzz_roadmap fuzz_marker_map fuzz_transitions)
   add_executable(${name} ${name}.cpp)

@@ -12,6 +12,7 @@
 
 #include "supervisor_scenarios.h"
 #include "uav_mdp_nav/core/mission/mission_supervisor.h"
+#include "uav_mdp_nav/ros/mission_executive_params.h"  // ROS-free: the executive's declared keys
 
 namespace
 {
@@ -75,13 +76,18 @@ TEST(MissionSupervisorParams, TheShippedYamlRepeatsEveryDefaultAndListsNoOtherSu
   const nlohmann::json defaults = fieldsJson(MissionSupervisorParams{});
   ASSERT_EQ(defaults.size(), 14u) << defaults.dump();
   ASSERT_TRUE(defaults.contains("attach_radius_m")) << defaults.dump();
-  // The node's own keys (ROS I/O: rates, wall-time waits, frames, the goal inputs), loaded by
-  // ros/mission_executive_params.h; every other key of the file must be a supervisor field.
-  const std::set<std::string> node_keys = {"default_algorithm",      "update_rate_hz",     "status_rate_hz",
-                                           "startup_timeout_s",      "plan_timeout_s",     "plan_retry_period_s",
-                                           "goal_snap_radius_m",     "map_file",           "footprint_radius_m",
-                                           "collision_topic",        "map_frame",          "xy_goal_tolerance_m",
-                                           "yaw_goal_tolerance_rad", "min_belief_rate_hz", "heartbeat_rate_hz"};
+  // The node's own keys (ROS I/O: rates, wall-time waits, frames, the goal inputs), as the executive declares them
+  // (ros/mission_executive_params.h, ROS-free): every other key of the file must be a supervisor field.
+  const nlohmann::json executive = fieldsJson(uav_mdp_nav::ExecutiveParams{});
+  std::set<std::string> node_keys;
+  for (const auto& [key, value] : executive.items())
+  {
+    if (!defaults.contains(key))
+    {
+      node_keys.insert(key);
+    }
+  }
+  EXPECT_TRUE(node_keys.count("update_rate_hz")) << "the executive's own keys were not found";
   for (const auto& [key, value] : defaults.items())
   {
     ASSERT_TRUE(yaml[key]) << "config/mission_executive.yaml lacks the supervisor key '" << key << "'";

@@ -1,0 +1,10 @@
+# The ROS-free core's libraries, found once for the package (CMakeLists.txt) and for the fuzz targets (fuzz/).
+find_package(Eigen3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco)
+find_package(ompl REQUIRED)
+find_package(fcl REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Boost REQUIRED)
+find_package(hwy REQUIRED)  # Google Highway: the rollouts in SIMD lanes (estimation/rollout_lanes.h)
