@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <iostream>
 #include <list>
 #include <map>
 #include <set>
@@ -20,6 +21,7 @@
 
 #include "uav_mdp_nav/core/common/param_fields.h"
 #include "uav_mdp_nav/core/planning/planner.h"
+#include "uav_mdp_nav/core/roadmap/map_bundle.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
 #include "uav_mdp_nav/core/estimation/roadmap_estimation.h"
 #include "uav_mdp_nav/core/estimation/transition_estimator.h"
@@ -151,21 +153,52 @@ inline void useCalibratedBeliefModel(core::TransitionEstimatorParams* params)
   params->ekf_rollout.hop_start = core::HopStartMode::Measured;
 }
 
-/// The marker map a belief model needs: `path`, or <map dir>/<map name>_markers.yaml when empty. Throws
-/// std::invalid_argument naming --markers and the file when it does not exist.
-inline std::string requireMarkerMap(const std::string& path, const std::string& map_path, const std::string& why)
+/// The roadmap and marker map plan and evaluate fly on (docs/own_map.md): each one given, which must exist; else
+/// the map's own beside it (<map dir>/<map name>_roadmap.yaml, _markers.yaml) when there; else the map's bundle
+/// (core/roadmap/map_bundle.h): generated into `bundle_dir` (empty: defaultMapBundleDir()), checked against the map,
+/// reused by the next run. One line on stderr says what was generated unless `quiet`.
+struct MissionFiles
 {
-  std::string markers = path;
-  if (markers.empty())
+  std::string roadmap;
+  std::string markers;
+};
+inline MissionFiles missionFiles(const std::string& tool, const std::string& map_path, const std::string& roadmap,
+                                 const std::string& markers, double footprint_radius_m, const std::string& bundle_dir,
+                                 bool quiet)
+{
+  for (const auto& [flag, path] :
+       {std::pair<const char*, const std::string&>{"--roadmap", roadmap}, {"--markers", markers}})
+  {
+    if (!path.empty() && !std::filesystem::is_regular_file(path))
+    {
+      throw std::invalid_argument(std::string(flag) + ": file '" + path + "' does not exist");
+    }
+  }
+  const auto beside = [&map_path](const char* suffix)
   {
     const std::filesystem::path map(map_path);
-    markers = (map.parent_path() / (map.stem().string() + "_markers.yaml")).string();
-  }
-  if (!std::filesystem::is_regular_file(markers))
+    const std::string path = (map.parent_path() / (map.stem().string() + suffix)).string();
+    return std::filesystem::is_regular_file(path) ? path : std::string();
+  };
+  MissionFiles files{roadmap.empty() ? beside("_roadmap.yaml") : roadmap,
+                     markers.empty() ? beside("_markers.yaml") : markers};
+  if (!files.roadmap.empty() && !files.markers.empty())
   {
-    throw std::invalid_argument("--markers: file '" + markers + "' does not exist (" + why + ")");
+    return files;
   }
-  return markers;
+  core::MapBundleOptions options;
+  options.cache_dir = bundle_dir;
+  options.footprint_radius_m = footprint_radius_m;
+  const core::MapBundle bundle = core::prepareMapBundle(map_path, files.roadmap, files.markers, options);
+  if (!quiet)
+  {
+    std::cerr << tool << ": the map has no " << (files.roadmap.empty() ? "roadmap" : "marker map")
+              << (files.roadmap.empty() && files.markers.empty() ? " nor marker map" : "")
+              << " beside it: " << (bundle.roadmap_generated || bundle.markers_generated ? "generated" : "reused")
+              << " in " << bundle.generated_dir << " (" << bundle.roadmap_states << " states, " << bundle.markers
+              << " markers)" << std::endl;
+  }
+  return MissionFiles{bundle.roadmap_file, bundle.marker_map_file};
 }
 
 /// --paper: the paper's method exactly (Sec. II-B, Algorithm 1): the controller on the true pose (belief_model
@@ -256,9 +289,13 @@ inline std::string measuredHopStartText(const core::RoadmapEstimate& estimate)
 }
 
 /// --footprint-radius, --cache-dir, --no-cache.
-inline void addCacheOptions(CLI::App& app, double& footprint_radius_m, std::string& cache_dir, bool& no_cache)
+inline void addCacheOptions(CLI::App& app, double& footprint_radius_m, std::string& cache_dir, bool& no_cache,
+                            std::string& bundle_dir)
 {
   app.add_option("--footprint-radius", footprint_radius_m, "radius of the disc footprint, m")->capture_default_str();
+  app.add_option("--bundle-dir", bundle_dir,
+                 "where a roadmap or marker map the map lacks is generated and reused (default: "
+                 "$ROS_HOME/uav_mdp_nav/generated)");
   app.add_option("--cache-dir", cache_dir, "transition cache directory")->capture_default_str();
   app.add_flag("--no-cache", no_cache, "neither read nor write the transition cache");
 }

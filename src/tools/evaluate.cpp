@@ -89,13 +89,6 @@ std::string csvField(const std::string& text)
   return quoted + "\"";
 }
 
-/// maps/<name>.yaml -> maps/<name><suffix>
-std::string besideMap(const std::string& map_path, const std::string& suffix)
-{
-  const std::filesystem::path path(map_path);
-  return (path.parent_path() / (path.stem().string() + suffix)).string();
-}
-
 std::vector<PlanningAlgorithm> parseAlgorithms(const std::string& text)
 {
   std::vector<PlanningAlgorithm> algorithms;
@@ -426,8 +419,12 @@ int main(int argc, char** argv)
   MissionConfig mission;
 
   app.add_option("--map", map_path, "map_server YAML of the map")->required()->check(CLI::ExistingFile);
-  app.add_option("--roadmap", roadmap_path, "roadmap YAML (default: <map dir>/<map name>_roadmap.yaml)");
-  app.add_option("--markers", markers_path, "marker map YAML (default: <map dir>/<map name>_markers.yaml)");
+  app.add_option(
+      "--roadmap", roadmap_path,
+      "roadmap YAML (default: <map dir>/<map name>_roadmap.yaml, else one generated for the map and reused)");
+  app.add_option(
+      "--markers", markers_path,
+      "marker map YAML (default: <map dir>/<map name>_markers.yaml, else one generated for the roadmap and reused)");
   std::string sweep_path;
   auto* start_option = app.add_option("--start", start_id, "start state id (or --sweep)");
   auto* goal_option = app.add_option("--goal", goal_id, "goal state id (or --sweep)");
@@ -472,7 +469,8 @@ int main(int argc, char** argv)
   addPaperOption(app, paper);
   estimator_options.add(planner_params);  // --time-half-life
   addHopTimesOnlyOption(app, hop_times_only);
-  addCacheOptions(app, footprint_radius_m, cache_dir, no_cache);
+  std::string bundle_dir;
+  addCacheOptions(app, footprint_radius_m, cache_dir, no_cache, bundle_dir);
   app.add_flag("--calibration", calibration, "print the calibration table (always in the JSON) on stderr");
   app.add_flag("--quiet", quiet, "no progress on stderr");
   app.add_option("--inject-fault", inject_fault_run, "testing: mission RUN of every algorithm throws after 1 s");
@@ -500,19 +498,14 @@ int main(int argc, char** argv)
     {
       throw std::invalid_argument("--csv and --trajectory-run record one pair's missions: not with --sweep");
     }
-    if (roadmap_path.empty())
-    {
-      roadmap_path = besideMap(map_path, "_roadmap.yaml");
-    }
-    if (!std::filesystem::is_regular_file(roadmap_path))
-    {
-      throw std::invalid_argument("--roadmap: file '" + roadmap_path + "' does not exist");
-    }
-    markers_path = requireMarkerMap(markers_path, map_path, "the missions' observations and the EKF rollouts");
     if (!(footprint_radius_m > 0.0))
     {
       throw std::invalid_argument("--footprint-radius must be positive");
     }
+    const MissionFiles files =
+        missionFiles("evaluate", map_path, roadmap_path, markers_path, footprint_radius_m, bundle_dir, quiet);
+    roadmap_path = files.roadmap;
+    markers_path = files.markers;
     if (!std::isfinite(start_heading))
     {
       throw std::invalid_argument("--start-heading must be finite");

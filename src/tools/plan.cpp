@@ -120,7 +120,9 @@ int main(int argc, char** argv)
   std::string shard_text;
   std::vector<std::string> merge_paths;
   auto* map_option = app.add_option("--map", map_path, "map_server YAML of the map")->check(CLI::ExistingFile);
-  app.add_option("--roadmap", roadmap_path, "roadmap YAML")->required()->check(CLI::ExistingFile);
+  app.add_option("--roadmap", roadmap_path,
+                 "roadmap YAML (default: <map dir>/<map name>_roadmap.yaml, else one generated for the map and reused)")
+      ->check(CLI::ExistingFile);
   auto* start_option = app.add_option("--start", start_id, "start state id");
   app.add_option("--start-heading", start_heading,
                  "the drone's heading at the start, rad (prices the first turn; "
@@ -152,10 +154,13 @@ int main(int argc, char** argv)
   std::string markers_path;
   bool no_occlusion = false;
   EkfRolloutParams& ekf = params.ekf_rollout;
-  app.add_option("--markers", markers_path,
-                 "marker map YAML (landmarks of the EKF in the rollouts; default: <map dir>/<map name>_markers.yaml)");
+  app.add_option(
+      "--markers", markers_path,
+      "marker map YAML (landmarks of the EKF in the rollouts; default: <map dir>/<map name>_markers.yaml, else one "
+      "generated for the roadmap and reused)");
   app.add_flag("--no-occlusion", no_occlusion, "ekf: the map's walls do not hide markers");
-  addCacheOptions(app, footprint_radius_m, cache_dir, no_cache);
+  std::string bundle_dir;
+  addCacheOptions(app, footprint_radius_m, cache_dir, no_cache, bundle_dir);
   app.add_option("--export-mdp", export_mdp_path, "write the complete MDP (R2, or R1 with --algorithm mdp_r1) as JSON");
   app.add_option("--write-transitions", write_transitions_path, "write the roadmap with its transition statistics");
   app.add_flag("--json", json, "print the result as JSON");
@@ -176,6 +181,10 @@ int main(int argc, char** argv)
     }
     if (merging)
     {
+      if (roadmap_path.empty())
+      {
+        throw std::invalid_argument("--merge needs the --roadmap the parts were estimated on");
+      }
       const Roadmap roadmap = Roadmap::load(roadmap_path);
       const MergedTransitions merged = mergeTransitionsParts(merge_paths, roadmap);
       saveRoadmapWithTransitions(write_transitions_path, roadmap, merged.estimates, merged.phase_risks);
@@ -240,9 +249,12 @@ int main(int argc, char** argv)
     {
       throw std::invalid_argument("--footprint-radius must be positive");
     }
+    const MissionFiles files =
+        missionFiles("plan", map_path, roadmap_path, markers_path, footprint_radius_m, bundle_dir, quiet);
+    roadmap_path = files.roadmap;
     if (params.belief_model == BeliefModel::Ekf)
     {
-      markers_path = requireMarkerMap(markers_path, map_path, "--belief-model ekf needs a marker map");
+      markers_path = files.markers;
       ekf.markers = std::make_shared<const MarkerMap>(MarkerMap::loadYaml(markers_path));
       ekf.walls_hide_markers = !no_occlusion;
     }

@@ -262,18 +262,24 @@ TEST(EvaluateTool, BadInputIsNamed)
   expectError(runEvaluate("--start 10 --goal 14 --markers /nonexistent.yaml"), "--markers");
   expectError(uav_mdp_nav::test::runTool("evaluate", "--map /nonexistent.yaml --start 1 --goal 2"), "--map");
 
-  // A map whose roadmap / markers are not beside it; then an unreachable goal (state 2 has no edge).
+  // A map with no roadmap or marker map beside it: both generated into the bundle folder (the first run) and reused
+  // (the second); then a roadmap of its own whose state 2 has no edge, its markers generated: an unreachable goal.
   const std::string dir = freshTestDirectory("bad");
   std::filesystem::copy_file(kMaps + "paper_room.yaml", dir + "/room.yaml");
   std::filesystem::copy_file(kMaps + "paper_room.pgm", dir + "/paper_room.pgm");
-  const std::string args = "--map " + dir + "/room.yaml --start 0 --goal 2 --samples 20 --no-cache ";
-  expectError(uav_mdp_nav::test::runTool("evaluate", args), "--roadmap: file '" + dir + "/room_roadmap.yaml'");
+  const std::string args =
+      "--map " + dir + "/room.yaml --samples 20 --no-cache --bundle-dir " + dir + "/generated --start 0 ";
+  const ToolRun generated = uav_mdp_nav::test::runTool("evaluate", args + "--goal 9999");
+  expectError(generated, "--goal: state 9999 is not in the roadmap");
+  EXPECT_NE(generated.err.find("no roadmap nor marker map beside it: generated in " + dir + "/generated/"),
+            std::string::npos)
+      << generated.err;
+  const ToolRun reused = uav_mdp_nav::test::runTool("evaluate", args + "--goal 9999");
+  EXPECT_NE(reused.err.find("reused in " + dir + "/generated/"), std::string::npos) << reused.err;
   std::ofstream(dir + "/room_roadmap.yaml") << "frame_id: map\nnodes:\n  - {id: 0, x: 0.0, y: 0.0}\n"
                                                "  - {id: 1, x: 1.0, y: 0.0}\n  - {id: 2, x: 4.0, y: 0.0}\n"
                                                "edges:\n  - {from: 0, to: 1, length_m: 1.0}\n";
-  expectError(uav_mdp_nav::test::runTool("evaluate", args), "--markers: file '" + dir + "/room_markers.yaml'");
-  std::filesystem::copy_file(kMaps + "paper_room_markers.yaml", dir + "/room_markers.yaml");
-  expectError(uav_mdp_nav::test::runTool("evaluate", args), "goal state 2 is unreachable");
+  expectError(uav_mdp_nav::test::runTool("evaluate", args + "--goal 2"), "goal state 2 is unreachable");
   std::filesystem::remove_all(dir);
 }
 

@@ -174,16 +174,22 @@ TEST(PlanTool, EkfBeliefModelWithTheMarkerMap)
   EXPECT_EQ(no_markers.exit_code, 2);
   EXPECT_NE(no_markers.err.find("--markers: file '/nonexistent.yaml' does not exist"), std::string::npos)
       << no_markers.err;
-  // The default belief model (ekf) with no marker map beside the map: named, not planned on dead reckoning.
+  // No marker map beside the map: one is generated for the roadmap (not planned on dead reckoning), and with no
+  // roadmap either, both; the next run reuses them. (An unknown goal ends each run before the estimate.)
   const std::string dir = freshTestDirectory("no_markers");
   std::filesystem::copy_file(maps + "paper_room.yaml", dir + "/room.yaml");
   std::filesystem::copy_file(maps + "paper_room.pgm", dir + "/paper_room.pgm");
+  const std::string own_map = "--map " + dir + "/room.yaml --bundle-dir " + dir + "/generated --start 10 --goal 9999 ";
   const ToolRun beside =
-      uav_mdp_nav::test::runTool("plan", "--map " + dir + "/room.yaml --roadmap " + maps +
-                                             "paper_room_roadmap.yaml --start 10 --goal 14 --no-cache");
+      uav_mdp_nav::test::runTool("plan", own_map + "--roadmap " + maps + "paper_room_roadmap.yaml --no-cache");
   EXPECT_EQ(beside.exit_code, 2);
-  EXPECT_NE(beside.err.find("--markers: file '" + dir + "/room_markers.yaml' does not exist"), std::string::npos)
+  EXPECT_NE(beside.err.find("--goal: state 9999 is not in the roadmap"), std::string::npos) << beside.err;
+  EXPECT_NE(beside.err.find("no marker map beside it: generated in " + dir + "/generated/"), std::string::npos)
       << beside.err;
+  const ToolRun neither = uav_mdp_nav::test::runTool("plan", own_map + "--no-cache");
+  EXPECT_NE(neither.err.find("no roadmap nor marker map beside it: generated in"), std::string::npos) << neither.err;
+  const ToolRun again = uav_mdp_nav::test::runTool("plan", own_map + "--no-cache");
+  EXPECT_NE(again.err.find("no roadmap nor marker map beside it: reused in"), std::string::npos) << again.err;
   std::filesystem::remove_all(dir);
   const ToolRun unknown = runPlan("--start 10 --goal 14 --belief-model kalman --no-cache");
   EXPECT_EQ(unknown.exit_code, 2);
