@@ -101,10 +101,11 @@ std::string EkfLocalizer::predict(const Velocity2D& velocity, double dt)
     return {};
   }
   const Pose2D prior = pose();
-  const Eigen::Matrix3d a = unicycle::stateJacobian(prior, velocity, dt);               // eq. 12, corrected sign
-  const Eigen::Matrix<double, 3, 2> g = unicycle::noiseJacobian(prior, dt);             // errata E3: 3x2 G
+  const unicycle::HeadingTrig trig = unicycle::headingTrig(prior);          // one sincos for the mean, A and G
+  const Eigen::Matrix3d a = unicycle::stateJacobian(trig, velocity, dt);    // eq. 12, corrected sign
+  const Eigen::Matrix<double, 3, 2> g = unicycle::noiseJacobian(trig, dt);  // errata E3: 3x2 G
   const Eigen::Matrix2d q = unicycle::noiseCovariance(params_.motion_noise, velocity);  // eq. 4
-  const Pose2D predicted = unicycle::propagate(prior, velocity, dt);  // eq. 3: f(mu, u, 0), not A mu + B u
+  const Pose2D predicted = unicycle::propagate(prior, trig, velocity, dt);  // eq. 3: f(mu, u, 0), not A mu + B u
   mean_ << predicted.x, predicted.y, predicted.theta;
   covariance_ = a * covariance_ * a.transpose() + g * q * g.transpose();  // eq. 14
   covariance_ = 0.5 * (covariance_ + covariance_.transpose());

@@ -1,5 +1,6 @@
 #include "uav_mdp_nav/core/map/line_of_sight.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -80,6 +81,91 @@ bool lineOfSightFree(const OccupancyMap& map, double x0, double y0, double x1, d
       walk_y.t_next += walk_y.t_delta;
     }
   }
+}
+
+LineOfSightGrid::LineOfSightGrid(const OccupancyMap& map) : map_(map)
+{
+  // Chessboard distance to the nearest blocked cell or cell outside the grid, by the two raster passes of
+  // Rosenfeld and Pfaltz 1966 (exact for the 8-neighbourhood); the free radius is that distance minus one.
+  const int width = map.width();
+  const int height = map.height();
+  std::vector<int> distance(static_cast<std::size_t>(width) * height);
+  const auto at = [width](int ix, int iy) { return static_cast<std::size_t>(iy) * width + ix; };
+  for (int iy = 0; iy < height; ++iy)
+  {
+    for (int ix = 0; ix < width; ++ix)
+    {
+      distance[at(ix, iy)] =
+          map.isBlocked({ix, iy}) ? 0 : std::min(std::min(ix + 1, width - ix), std::min(iy + 1, height - iy));
+    }
+  }
+  const auto relax = [&](int ix, int iy, int nx, int ny)
+  {
+    if (nx >= 0 && ny >= 0 && nx < width && ny < height)
+    {
+      distance[at(ix, iy)] = std::min(distance[at(ix, iy)], distance[at(nx, ny)] + 1);
+    }
+  };
+  for (int iy = 0; iy < height; ++iy)
+  {
+    for (int ix = 0; ix < width; ++ix)
+    {
+      relax(ix, iy, ix - 1, iy);
+      relax(ix, iy, ix - 1, iy - 1);
+      relax(ix, iy, ix, iy - 1);
+      relax(ix, iy, ix + 1, iy - 1);
+    }
+  }
+  for (int iy = height - 1; iy >= 0; --iy)
+  {
+    for (int ix = width - 1; ix >= 0; --ix)
+    {
+      relax(ix, iy, ix + 1, iy);
+      relax(ix, iy, ix + 1, iy + 1);
+      relax(ix, iy, ix, iy + 1);
+      relax(ix, iy, ix - 1, iy + 1);
+    }
+  }
+  free_radius_.resize(distance.size());
+  for (std::size_t i = 0; i < distance.size(); ++i)
+  {
+    free_radius_[i] = static_cast<std::uint16_t>(std::min(std::max(distance[i] - 1, 0), 65535));
+  }
+}
+
+bool LineOfSightGrid::free(double x0, double y0, double x1, double y1) const
+{
+  if (std::isfinite(x0) && std::isfinite(y0) && std::isfinite(x1) && std::isfinite(y1))
+  {
+    const double gx0 = (x0 - map_.originX()) / map_.resolution();
+    const double gy0 = (y0 - map_.originY()) / map_.resolution();
+    const double dx = (x1 - map_.originX()) / map_.resolution() - gx0;
+    const double dy = (y1 - map_.originY()) / map_.resolution() - gy0;
+    const double extent = std::max(std::abs(dx), std::abs(dy));  // the segment's L-infinity length, cells
+    // Points of the segment within L-infinity distance k of a point of a cell of free radius k lie only in free
+    // cells; the margin covers the rounding of the points and of the traversal (far below 1e-6 cells).
+    constexpr double kMarginCells = 1e-6;
+    double t = 0.0;
+    while (extent > 0.0)
+    {
+      const CellIndex cell{static_cast<int>(std::floor(gx0 + t * dx)), static_cast<int>(std::floor(gy0 + t * dy))};
+      if (!map_.contains(cell))
+      {
+        break;
+      }
+      const int radius = freeRadius(cell);
+      if (radius == 0)
+      {
+        break;
+      }
+      t += (radius - kMarginCells) / extent;
+      if (t >= 1.0)
+      {
+        return true;
+      }
+    }
+  }
+  return lineOfSightFree(map_, x0, y0, x1, y1);
 }
 
 }  // namespace core

@@ -44,9 +44,14 @@ Eigen::Matrix2d noiseCovariance(const MotionNoiseParams& params, const Velocity2
 
 Eigen::Matrix3d stateJacobian(const Pose2D& pose, const Velocity2D& velocity, double dt)
 {
+  return stateJacobian(headingTrig(pose), velocity, dt);
+}
+
+Eigen::Matrix3d stateJacobian(const HeadingTrig& trig, const Velocity2D& velocity, double dt)
+{
   Eigen::Matrix3d a = Eigen::Matrix3d::Identity();
-  a(0, 2) = -velocity.linear * dt * std::sin(pose.theta);  // eq. 12, corrected sign
-  a(1, 2) = velocity.linear * dt * std::cos(pose.theta);
+  a(0, 2) = -velocity.linear * dt * trig.sin;  // eq. 12, corrected sign
+  a(1, 2) = velocity.linear * dt * trig.cos;
   return a;
 }
 
@@ -61,10 +66,15 @@ Eigen::Matrix<double, 3, 2> inputJacobian(const Pose2D& pose, double dt)
 
 Eigen::Matrix<double, 3, 2> noiseJacobian(const Pose2D& pose, double dt)
 {
+  return noiseJacobian(headingTrig(pose), dt);
+}
+
+Eigen::Matrix<double, 3, 2> noiseJacobian(const HeadingTrig& trig, double dt)
+{
   const double sqrt_dt = std::sqrt(dt);
   Eigen::Matrix<double, 3, 2> g = Eigen::Matrix<double, 3, 2>::Zero();
-  g(0, 0) = sqrt_dt * std::cos(pose.theta);
-  g(1, 0) = sqrt_dt * std::sin(pose.theta);
+  g(0, 0) = sqrt_dt * trig.cos;
+  g(1, 0) = sqrt_dt * trig.sin;
   g(2, 1) = sqrt_dt;
   return g;
 }

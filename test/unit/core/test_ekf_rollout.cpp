@@ -349,3 +349,52 @@ TEST(EkfRollout, ValidationNamesTheField)
   gauss_markov.ekf_rollout.camera_rate_hz = 0.0;
   EXPECT_TRUE(gauss_markov.validate().empty());
 }
+
+// The EKF rollouts' outcomes for fixed seeds, pinned: four paper_room hops (two across the central wall's gap)
+// from a start offset that makes some collide. Speedups of the rollout (the line of sight's strides, the
+// prediction's one sincos) keep every rollout as it was, so these counts and mean times do not move.
+TEST(EkfRollout, PaperRoomOutcomesForFixedSeedsArePinned)
+{
+  struct Pinned
+  {
+    int from, to, successes, collisions;
+    double mean_time_s;
+  };
+  const std::vector<Pinned> pinned = {
+      {0, 1, 60, 0, 8.4483333333333324},
+      {2, 0, 58, 2, 8.9836206896551722},
+      {6, 10, 38, 22, 9.5986842105263133},
+      {10, 6, 41, 19, 9.2585365853658548},
+  };
+  const uav_mdp_nav::test::PaperRoom& room = uav_mdp_nav::test::paperRoom();
+  std::vector<Hop> hops;
+  for (const Hop& h : directedHops(room.roadmap))
+  {
+    for (const Pinned& p : pinned)
+    {
+      if (h.from == p.from && h.to == p.to)
+      {
+        hops.push_back(h);
+      }
+    }
+  }
+  ASSERT_EQ(hops.size(), pinned.size());
+  TransitionEstimatorParams params = ekfParams(room.markers);
+  params.ekf_rollout.line_of_sight = mapLineOfSight(room.map);
+  params.ekf_rollout.start_offset_position_std_m = 0.15;
+  params.ekf_rollout.start_offset_heading_std_rad = 0.1;
+  params.samples = 60;
+  params.threads = 2;
+  const std::vector<HopEstimate> estimates = estimateTransitions(room.field, hops, params);
+  ASSERT_EQ(estimates.size(), pinned.size());
+  for (std::size_t i = 0; i < pinned.size(); ++i)
+  {
+    const HopEstimate& e = estimates[i];
+    ASSERT_EQ(e.from, pinned[i].from);
+    ASSERT_EQ(e.to, pinned[i].to);
+    EXPECT_EQ(e.successes, pinned[i].successes) << e.from << " -> " << e.to;
+    EXPECT_EQ(e.collisions, pinned[i].collisions) << e.from << " -> " << e.to;
+    EXPECT_EQ(e.misses + e.lost_localization + e.timeouts, 0) << e.from << " -> " << e.to;
+    EXPECT_NEAR(e.mean_time_s, pinned[i].mean_time_s, 1e-12) << e.from << " -> " << e.to;
+  }
+}

@@ -1,4 +1,5 @@
 // Line of sight on the occupancy grid, eq. 5-6 observations hidden by walls, and SE(2) composition.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -85,6 +86,102 @@ TEST(LineOfSight, AgreesWithDenseSamplingOnRandomSegments)
     disagreements += traversal != sampled;  // sampling missed a clipped corner
   }
   EXPECT_LE(disagreements, segments / 100);
+}
+
+// The free radius is the brute-force one: every cell within Chebyshev distance k is in the grid and free, and one
+// at distance k + 1 is not.
+TEST(LineOfSightGrid, FreeRadiusIsTheLargestBlockOfFreeCells)
+{
+  OccupancyMap map(37, 29, 0.05, 0.0, 0.0);
+  RandomSource rng(11);
+  for (int i = 0; i < 25; ++i)
+  {
+    map.setValue({static_cast<int>(rng.uniform01() * 37), static_cast<int>(rng.uniform01() * 29)}, kCellOccupied);
+  }
+  const LineOfSightGrid grid(map);
+  const auto block_free = [&map](int ix, int iy, int k)
+  {
+    for (int jy = iy - k; jy <= iy + k; ++jy)
+    {
+      for (int jx = ix - k; jx <= ix + k; ++jx)
+      {
+        if (!map.contains({jx, jy}) || map.isBlocked({jx, jy}))
+        {
+          return false;
+        }
+      }
+    }
+    return true;
+  };
+  int widest = 0;
+  for (int iy = 0; iy < 29; ++iy)
+  {
+    for (int ix = 0; ix < 37; ++ix)
+    {
+      const int k = grid.freeRadius({ix, iy});
+      if (map.isBlocked({ix, iy}))
+      {
+        EXPECT_EQ(k, 0);
+        continue;
+      }
+      EXPECT_TRUE(block_free(ix, iy, k)) << ix << ", " << iy;
+      EXPECT_FALSE(block_free(ix, iy, k + 1)) << ix << ", " << iy;
+      widest = std::max(widest, k);
+    }
+  }
+  EXPECT_GE(widest, 3);  // the strides are longer than a cell somewhere
+}
+
+// The strides through open space give lineOfSightFree's answer on every segment: random segments of a sparse map
+// and of paper_room, and segments along cell boundaries and through cell corners.
+TEST(LineOfSightGrid, AgreesWithTheTraversalOnEverySegment)
+{
+  OccupancyMap sparse(120, 90, 0.05, -1.0, -0.5);
+  RandomSource rng(7);
+  for (int i = 0; i < 40; ++i)
+  {
+    sparse.setValue({static_cast<int>(rng.uniform01() * 120), static_cast<int>(rng.uniform01() * 90)}, kCellOccupied);
+  }
+  const OccupancyMap paper_room = OccupancyMap::loadFromYaml(std::string(UAV_SOURCE_DIR) + "/maps/paper_room.yaml");
+  for (const OccupancyMap* map : {&sparse, &paper_room})
+  {
+    const LineOfSightGrid grid(*map);
+    const double x_min = map->originX() - 0.2, y_min = map->originY() - 0.2;
+    const double x_span = map->sizeX() + 0.4, y_span = map->sizeY() + 0.4;
+    int free_segments = 0, blocked_segments = 0;
+    for (int i = 0; i < 20000; ++i)
+    {
+      const double x0 = x_min + x_span * rng.uniform01(), y0 = y_min + y_span * rng.uniform01();
+      double x1 = x_min + x_span * rng.uniform01(), y1 = y_min + y_span * rng.uniform01();
+      if (i % 4 == 1)  // short, as to a marker in range
+      {
+        x1 = x0 + 2.0 * (rng.uniform01() - 0.5);
+        y1 = y0 + 2.0 * (rng.uniform01() - 0.5);
+      }
+      else if (i % 4 == 2)  // on cell boundaries and diagonals through cell corners
+      {
+        const double r = map->resolution();
+        const double cx = map->originX() + r * std::floor(rng.uniform01() * map->width());
+        const double cy = map->originY() + r * std::floor(rng.uniform01() * map->height());
+        const int n = static_cast<int>(rng.uniform01() * 40) - 20;
+        x1 = cx + (i % 8 == 2 ? n * r : 0.0);
+        y1 = cy + n * r;
+        const double x_start = cx - (i % 8 == 2 ? n * r : 0.0);
+        const bool traversal = lineOfSightFree(*map, x_start, cy - n * r, x1, y1);
+        ASSERT_EQ(grid.free(x_start, cy - n * r, x1, y1), traversal) << i;
+        continue;
+      }
+      const bool traversal = lineOfSightFree(*map, x0, y0, x1, y1);
+      ASSERT_EQ(grid.free(x0, y0, x1, y1), traversal) << "segment " << i;
+      free_segments += traversal;
+      blocked_segments += !traversal;
+    }
+    EXPECT_GT(free_segments, 1000);  // both answers are compared often
+    EXPECT_GT(blocked_segments, 1000);
+  }
+  const LineOfSightGrid grid(sparse);
+  EXPECT_FALSE(grid.free(0.0, 0.0, std::numeric_limits<double>::quiet_NaN(), 0.0));
+  EXPECT_FALSE(grid.free(0.0, 0.0, 10.0, 0.0)) << "out of the grid";
 }
 
 TEST(LineOfSight, PaperRoomWallHidesMarkers)

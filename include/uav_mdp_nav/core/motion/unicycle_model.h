@@ -58,11 +58,28 @@ namespace unicycle
 {
 /// eq. 3 with the noise folded into the velocity: V*dt + n_v*sqrt(dt) = (V + n_v/sqrt(dt))*dt, so a noisy step
 /// is a noise-free step with an "effective" velocity (see NoisyUnicycle). The heading is wrapped to [-pi, pi).
-inline Pose2D propagate(const Pose2D& pose, const Velocity2D& velocity, double dt)
+/// cos and sin of a pose's heading, taken once by a caller that needs several of the functions below at one pose
+/// (the EKF's prediction: the mean, A and G).
+struct HeadingTrig
+{
+  double cos;
+  double sin;
+};
+inline HeadingTrig headingTrig(const Pose2D& pose)
+{
+  return {std::cos(pose.theta), std::sin(pose.theta)};
+}
+
+/// propagate(pose, velocity, dt) with the heading's trig given (trig = headingTrig(pose)).
+inline Pose2D propagate(const Pose2D& pose, const HeadingTrig& trig, const Velocity2D& velocity, double dt)
 {
   const double distance = velocity.linear * dt;
-  return {pose.x + distance * std::cos(pose.theta), pose.y + distance * std::sin(pose.theta),
-          wrapAngle(pose.theta + velocity.angular * dt)};
+  return {pose.x + distance * trig.cos, pose.y + distance * trig.sin, wrapAngle(pose.theta + velocity.angular * dt)};
+}
+
+inline Pose2D propagate(const Pose2D& pose, const Velocity2D& velocity, double dt)
+{
+  return propagate(pose, headingTrig(pose), velocity, dt);
 }
 
 /// Standard deviations of (n_v, n_w) for a command, eq. 4 (with |V|, |w|).
@@ -77,6 +94,8 @@ Eigen::Matrix2d noiseCovariance(const MotionNoiseParams& params, const Velocity2
 
 /// A = df/dX at (pose, velocity), eq. 12 with the sign the paper drops: dx'/dtheta = -V*dt*sin(theta).
 Eigen::Matrix3d stateJacobian(const Pose2D& pose, const Velocity2D& velocity, double dt);
+/// The same with the heading's trig given (trig = headingTrig(pose)).
+Eigen::Matrix3d stateJacobian(const HeadingTrig& trig, const Velocity2D& velocity, double dt);
 
 /// df/du: the Jacobian with respect to the command (V, w).
 Eigen::Matrix<double, 3, 2> inputJacobian(const Pose2D& pose, double dt);
@@ -84,6 +103,8 @@ Eigen::Matrix<double, 3, 2> inputJacobian(const Pose2D& pose, double dt);
 /// G = df/d(n_v, n_w) = [sqrt(dt) cos(theta) 0; sqrt(dt) sin(theta) 0; 0 sqrt(dt)] (errata E3: the printed 3x5 G
 /// is not usable).
 Eigen::Matrix<double, 3, 2> noiseJacobian(const Pose2D& pose, double dt);
+/// The same with the heading's trig given (trig = headingTrig(pose)).
+Eigen::Matrix<double, 3, 2> noiseJacobian(const HeadingTrig& trig, double dt);
 }  // namespace unicycle
 
 /// Draws the motion noise of eqs. 3-4 and turns a command into the velocity the drone really flies.
