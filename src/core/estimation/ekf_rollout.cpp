@@ -87,6 +87,7 @@ EkfRollout::EkfRollout(const EkfRolloutParams& params)
     sensors_(odometry_period_s_, camera_period_s_)
 {
   observations_.reserve(params_.markers->markers().size());
+  filter_.setGatedReasons(false);  // observe() counts the statuses only
 }
 
 Velocity2D EkfRollout::reading(double distance_m, double turn_rad, double period_s, RandomSource& rng) const

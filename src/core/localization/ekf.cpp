@@ -212,15 +212,19 @@ CorrectionResult EkfLocalizer::correct(const MarkerObservation& observation, con
   if (!(result.mahalanobis_sq <= params_.gate_chi2))
   {
     result.status = CorrectionStatus::Gated;
-    std::ostringstream reason;
-    reason << "marker " << observation.id << " gated out: Mahalanobis^2 " << result.mahalanobis_sq << " > "
-           << params_.gate_chi2;
-    if (noteGated(observation.id))
+    const bool relocalized = noteGated(observation.id);
+    if (gated_reasons_)
     {
-      reason << "; " << params_.relocalize_after_gated << " more gated than accepted: covariance x "
-             << params_.relocalize_inflation << " to re-localize";
+      std::ostringstream reason;
+      reason << "marker " << observation.id << " gated out: Mahalanobis^2 " << result.mahalanobis_sq << " > "
+             << params_.gate_chi2;
+      if (relocalized)
+      {
+        reason << "; " << params_.relocalize_after_gated << " more gated than accepted: covariance x "
+               << params_.relocalize_inflation << " to re-localize";
+      }
+      result.reason = reason.str();
     }
-    result.reason = reason.str();
     return result;
   }
   const Eigen::Matrix<double, 3, 2> k = sigma_ht * s_inverse;  // eq. 17: K = Sigma H^T S^-1

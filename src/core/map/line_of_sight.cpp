@@ -145,23 +145,25 @@ bool LineOfSightGrid::free(double x0, double y0, double x1, double y1) const
     // Points of the segment within L-infinity distance k of a point of a cell of free radius k lie only in free
     // cells; the margin covers the rounding of the points and of the traversal (far below 1e-6 cells).
     constexpr double kMarginCells = 1e-6;
-    double t = 0.0;
-    while (extent > 0.0)
+    // The free radius at the point of parameter t, 0 outside the grid.
+    const auto radius_at = [&](double t)
     {
       const CellIndex cell{static_cast<int>(std::floor(gx0 + t * dx)), static_cast<int>(std::floor(gy0 + t * dy))};
-      if (!map_.contains(cell))
+      return map_.contains(cell) ? freeRadius(cell) : 0;
+    };
+    const int end_radius = extent > 0.0 ? radius_at(1.0) : 0;
+    if (end_radius > 0)
+    {
+      const double t_per_cell = 1.0 / extent;
+      const double covered_from_end = 1.0 - (end_radius - kMarginCells) * t_per_cell;  // [this, 1] is free
+      double t = 0.0;
+      for (int radius = radius_at(t); radius > 0; radius = radius_at(t))
       {
-        break;
-      }
-      const int radius = freeRadius(cell);
-      if (radius == 0)
-      {
-        break;
-      }
-      t += (radius - kMarginCells) / extent;
-      if (t >= 1.0)
-      {
-        return true;
+        t += (radius - kMarginCells) * t_per_cell;  // [t before, t] is free
+        if (t >= covered_from_end)
+        {
+          return true;
+        }
       }
     }
   }

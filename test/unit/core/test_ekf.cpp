@@ -457,6 +457,46 @@ TEST(Ekf, RelocalizesWhenEveryMarkerStaysGated)
   }
 }
 
+// Without the gated corrections' messages (the rollouts' setting) the filter is the same bit for bit, through the
+// gated streak and the re-localization it triggers; only the reasons are left empty.
+TEST(Ekf, GatedReasonsOffChangesNothingButTheMessage)
+{
+  const MarkerMap map("DICT_4X4_50",
+                      {{1, 4.0, 2.5, M_PI, 0.2, {}}, {2, 4.0, 3.5, M_PI, 0.2, {}}, {3, 4.5, 3.0, M_PI, 0.2, {}}});
+  const Pose2D truth{2.0, 3.0, 0.0};
+  const Eigen::Matrix3d tight = Eigen::Vector3d(0.02 * 0.02, 0.02 * 0.02, 0.01 * 0.01).asDiagonal();
+  EkfParams params;
+  params.relocalize_after_gated = 10;
+  EkfLocalizer worded(params), silent(params);
+  silent.setGatedReasons(false);
+  ASSERT_EQ(worded.initialize({2.0, 3.6, 0.0}, tight), "");
+  ASSERT_EQ(silent.initialize({2.0, 3.6, 0.0}, tight), "");
+  RandomSource rng(3);
+  long gated = 0;
+  for (int frame = 0; frame < 100; ++frame)
+  {
+    for (const MarkerObservation& o : observe(truth, map, ObservationNoiseParams{}, rng))
+    {
+      const MarkerPose* m = map.find(o.id);
+      const CorrectionResult a = worded.correct(o, {m->x, m->y});
+      const CorrectionResult b = silent.correct(o, {m->x, m->y});
+      ASSERT_EQ(a.status, b.status);
+      EXPECT_EQ(a.mahalanobis_sq, b.mahalanobis_sq);
+      if (a.status == CorrectionStatus::Gated)
+      {
+        ++gated;
+        EXPECT_NE(a.reason.find("gated out"), std::string::npos);
+        EXPECT_EQ(b.reason, "");
+      }
+    }
+  }
+  EXPECT_GT(gated, 10);
+  EXPECT_GT(worded.relocalizations(), 0);
+  EXPECT_EQ(worded.relocalizations(), silent.relocalizations());
+  EXPECT_EQ(worded.mean(), silent.mean());
+  EXPECT_EQ(worded.covariance(), silent.covariance());
+}
+
 // One marker reported at the wrong place, again and again, with nothing else in view: the gate keeps refusing it and
 // re-localization (which needs two distinct markers) never opens the covariance to it.
 TEST(Ekf, OneWrongMarkerCannotTriggerRelocalization)

@@ -97,6 +97,10 @@ public:
   /// Correction with one marker observation at a known landmark position (eqs. 15-17); gated and Joseph-form.
   CorrectionResult correct(const MarkerObservation& observation, const Eigen::Vector2d& landmark);
 
+  /// Whether correct() words a gated correction's reason (true, the default). The Monte Carlo rollouts count the
+  /// statuses only and turn it off: formatting the message costs more than the correction itself.
+  void setGatedReasons(bool on) { gated_reasons_ = on; }
+
   bool initialized() const { return initialized_; }
   Pose2D pose() const { return {mean_(0), mean_(1), mean_(2)}; }
   const Eigen::Vector3d& mean() const { return mean_; }
@@ -116,6 +120,7 @@ private:
   int gated_streak_ = 0;        ///< gated corrections net of accepted ones, >= 0
   std::vector<int> gated_ids_;  ///< distinct markers of the streak, up to relocalize_min_markers
   long relocalizations_ = 0;
+  bool gated_reasons_ = true;
 };
 
 }  // namespace core

@@ -142,6 +142,8 @@ public:
 
   bool initialized() const { return ekf_.initialized(); }
   const EkfLocalizer& filter() const { return ekf_; }
+  /// EkfLocalizer::setGatedReasons of the filter (call it before the first input: the filter's saved states copy it).
+  void setGatedReasons(bool on) { ekf_.setGatedReasons(on); }
   /// The filter's time, or none before the first stamped input.
   std::optional<double> time() const { return time_s_; }
   /// Stamp of the last accepted correction, or none.

@@ -23,9 +23,10 @@ using LineOfSightFn = std::function<bool(double x0, double y0, double x1, double
 
 /// lineOfSightFree with a shortcut through open space, same answer: each cell holds its free radius k (every cell
 /// within Chebyshev distance k of it is inside the grid and free, from a chessboard distance transform), so from a
-/// point of that cell the segment is free for an L-infinity length just under k cells, and it is walked in such
-/// strides. A segment covered that way is free for the traversal too (it visits only cells the segment touches);
-/// one that comes next to a blocked cell (k = 0) is handed to lineOfSightFree, which decides it.
+/// point of that cell the segment is free for an L-infinity length just under k cells: it is walked in such strides
+/// from its start until they reach the part its end cell's radius covers. A segment covered that way is free for the
+/// traversal too (it visits only cells the segment touches); one that comes next to a blocked cell (k = 0) is handed
+/// to lineOfSightFree, which decides it.
 class LineOfSightGrid
 {
 public:
