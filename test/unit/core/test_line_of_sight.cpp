@@ -143,7 +143,7 @@ TEST(LineOfSightGrid, AgreesWithTheTraversalOnEverySegment)
     sparse.setValue({static_cast<int>(rng.uniform01() * 120), static_cast<int>(rng.uniform01() * 90)}, kCellOccupied);
   }
   const OccupancyMap paper_room = OccupancyMap::loadFromYaml(std::string(UAV_SOURCE_DIR) + "/maps/paper_room.yaml");
-  for (const OccupancyMap* map : {&sparse, &paper_room})
+  for (const OccupancyMap* map : {static_cast<const OccupancyMap*>(&sparse), &paper_room})
   {
     const LineOfSightGrid grid(*map);
     const double x_min = map->originX() - 0.2, y_min = map->originY() - 0.2;
