@@ -101,10 +101,11 @@ std::string EkfLocalizer::predict(const Velocity2D& velocity, double dt)
     return {};
   }
   const Pose2D prior = pose();
-  const Eigen::Matrix3d a = unicycle::stateJacobian(prior, velocity, dt);               // eq. 12, corrected sign
-  const Eigen::Matrix<double, 3, 2> g = unicycle::noiseJacobian(prior, dt);             // errata E3: 3x2 G
+  const unicycle::HeadingTrig trig = unicycle::headingTrig(prior);          // one sincos for the mean, A and G
+  const Eigen::Matrix3d a = unicycle::stateJacobian(trig, velocity, dt);    // eq. 12, corrected sign
+  const Eigen::Matrix<double, 3, 2> g = unicycle::noiseJacobian(trig, dt);  // errata E3: 3x2 G
   const Eigen::Matrix2d q = unicycle::noiseCovariance(params_.motion_noise, velocity);  // eq. 4
-  const Pose2D predicted = unicycle::propagate(prior, velocity, dt);  // eq. 3: f(mu, u, 0), not A mu + B u
+  const Pose2D predicted = unicycle::propagate(prior, trig, velocity, dt);  // eq. 3: f(mu, u, 0), not A mu + B u
   mean_ << predicted.x, predicted.y, predicted.theta;
   covariance_ = a * covariance_ * a.transpose() + g * q * g.transpose();  // eq. 14
   covariance_ = 0.5 * (covariance_ + covariance_.transpose());
@@ -211,15 +212,19 @@ CorrectionResult EkfLocalizer::correct(const MarkerObservation& observation, con
   if (!(result.mahalanobis_sq <= params_.gate_chi2))
   {
     result.status = CorrectionStatus::Gated;
-    std::ostringstream reason;
-    reason << "marker " << observation.id << " gated out: Mahalanobis^2 " << result.mahalanobis_sq << " > "
-           << params_.gate_chi2;
-    if (noteGated(observation.id))
+    const bool relocalized = noteGated(observation.id);
+    if (gated_reasons_)
     {
-      reason << "; " << params_.relocalize_after_gated << " more gated than accepted: covariance x "
-             << params_.relocalize_inflation << " to re-localize";
+      std::ostringstream reason;
+      reason << "marker " << observation.id << " gated out: Mahalanobis^2 " << result.mahalanobis_sq << " > "
+             << params_.gate_chi2;
+      if (relocalized)
+      {
+        reason << "; " << params_.relocalize_after_gated << " more gated than accepted: covariance x "
+               << params_.relocalize_inflation << " to re-localize";
+      }
+      result.reason = reason.str();
     }
-    result.reason = reason.str();
     return result;
   }
   const Eigen::Matrix<double, 3, 2> k = sigma_ht * s_inverse;  // eq. 17: K = Sigma H^T S^-1
