@@ -101,6 +101,7 @@ set(UAV_CORE_SOURCES
   # mission
   src/core/mission/heartbeat_watchdog.cpp
   src/core/mission/localization_hold.cpp
+  src/core/mission/node_liveness.cpp
   src/core/mission/mission_supervisor.cpp
   src/core/mission/planner_reply.cpp
   src/core/mission/policy_follower.cpp

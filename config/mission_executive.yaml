@@ -61,6 +61,12 @@ map_file: ""
 footprint_radius_m: 0.0
 # Abort TIMEOUT when a flight takes longer than this (s, >= 0; 0 = no limit).
 max_mission_time_s: 0.0
+# A switching controller whose status (controller/status, from a controller connected to controller/target) is
+# older than node_loss_timeout_s (s, > 0) is lost: the drone is stopped, HOLDING names it; once it is heard again
+# (respawned) the flight re-attaches and the current target is sent again. Not back within node_loss_abort_s
+# (s, > 0): NODE_LOST naming it.
+node_loss_timeout_s: 1.0
+node_loss_abort_s: 15.0
 # Refuse (NO_PLAN, the message naming this option and both numbers) a plan whose predicted success is below this
 # ([0, 1]; 0 = off: every plan flies). Explicit: R2 itself never refuses a reachable goal (docs/mdp.md).
 min_success_probability: 0.0

@@ -1,5 +1,5 @@
 <!-- The navigation stack without the drone: aruco_detector (unless ideal observations), ekf_localization
-     (respawned if it dies), roadmap_builder, mdp_planner, switching_controller on the belief, cmd_vel_watchdog and
+     (every node but the watchdog and the executive respawned if it dies: docs/node_loss.md), roadmap_builder, mdp_planner, switching_controller on the belief, cmd_vel_watchdog and
      mission_executive.
      Included by mission.launch (with unicycle_sim); a real-drone launch includes it with remaps to the driver's
      topics. Topics are relative: push it into a namespace or remap as needed. -->
@@ -43,7 +43,7 @@
 
   <group if="$(arg drone_side)">
   <node unless="$(arg ideal_observations)" pkg="uav_mdp_nav" type="aruco_detector" name="aruco_detector"
-        output="screen" machine="$(arg drone_machine)">
+        output="screen" respawn="true" respawn_delay="1" machine="$(arg drone_machine)">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/aruco_detector.yaml"/>
     <param name="marker_map_file" command="$(arg map_bundle) --print marker_map_file"/>
   </node>
@@ -67,13 +67,14 @@
 
   <group if="$(arg ground_side)">
   <node pkg="uav_mdp_nav" type="roadmap_builder" name="roadmap_builder" output="screen"
-        machine="$(arg ground_machine)">
+        respawn="true" respawn_delay="1" machine="$(arg ground_machine)">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/roadmap_builder.yaml"/>
     <param name="map_file" value="$(arg map_file)"/>
     <param name="roadmap_file" command="$(arg map_bundle) --print roadmap_file"/>
   </node>
 
-  <node pkg="uav_mdp_nav" type="mdp_planner" name="mdp_planner" output="screen" machine="$(arg ground_machine)">
+  <node pkg="uav_mdp_nav" type="mdp_planner" name="mdp_planner" output="screen" respawn="true"
+        respawn_delay="1" machine="$(arg ground_machine)">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/mdp_planner.yaml"/>
     <!-- The flown nodes' settings, from their own files: the rollouts fly this controller, EKF and detector. -->
     <rosparam command="load" file="$(find uav_mdp_nav)/config/switching_controller.yaml" ns="controller"/>
@@ -95,8 +96,10 @@
   </group>
 
   <group if="$(arg drone_side)">
+  <!-- respawn: a respawned controller starts without a target; the executive holds the drone while it is silent
+       (node_loss_timeout_s) and sends the current target again once it is back (docs/mission_supervisor.md). -->
   <node pkg="uav_mdp_nav" type="switching_controller" name="switching_controller" output="screen"
-        machine="$(arg drone_machine)">
+        respawn="true" respawn_delay="1" machine="$(arg drone_machine)">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/switching_controller.yaml"/>
     <param name="pose_topic" value="belief"/>
     <param name="pose_type" value="pose_with_covariance"/>

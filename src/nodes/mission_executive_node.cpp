@@ -85,7 +85,11 @@ public:
     belief_sub_ = nh_.subscribe("belief", 10, &MissionExecutiveNode::onBelief, this);
     controller_sub_ = nh_.subscribe<uav_mdp_nav::ControllerStatus>(
         "controller/status", 10,
-        [this](const auto& msg) { supervision_.onControllerStatus(*msg, ros::Time::now().toSec()); });
+        [this](const auto& msg)
+        {
+          supervision_.onControllerStatus(*msg, ros::Time::now().toSec(),
+                                          target_pub_.getNumSubscribers() > 0 && stop_pub_.getNumSubscribers() > 0);
+        });
     if (!params_.collision_topic.empty())
     {
       collision_sub_ = nh_.subscribe(params_.collision_topic, 10, &MissionExecutiveNode::onCollision, this);

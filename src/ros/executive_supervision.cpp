@@ -30,12 +30,17 @@ void ExecutiveSupervision::onBelief(const geometry_msgs::PoseWithCovarianceStamp
   }
 }
 
-void ExecutiveSupervision::onControllerStatus(const uav_mdp_nav::ControllerStatus& msg, double receipt_s)
+void ExecutiveSupervision::onControllerStatus(const uav_mdp_nav::ControllerStatus& msg, double receipt_s,
+                                              bool hears_targets)
 {
   std::lock_guard<std::mutex> lock(mutex_);
   status_ = msg;
   status_time_s_ = receipt_s;
   has_status_ = true;
+  if (hears_targets)
+  {
+    supervisor_.onControllerStatus(receipt_s);
+  }
 }
 
 void ExecutiveSupervision::onCollision()

@@ -41,6 +41,8 @@ const char* outcomeName(std::uint32_t outcome)
       return "OUTSIDE_GOAL_TOLERANCE";
     case uav_mdp_nav::NavigateToStateResult::LOST_LOCALIZATION:
       return "LOST_LOCALIZATION";
+    case uav_mdp_nav::NavigateToStateResult::NODE_LOST:
+      return "NODE_LOST";
     case uav_mdp_nav::NavigateToStateResult::SHUTDOWN:
       return "SHUTDOWN";
   }
@@ -93,6 +95,8 @@ std::uint32_t outcomeOf(core::MissionEnd end)
       return Result::COLLISION;
     case core::MissionEnd::Timeout:
       return Result::TIMEOUT;
+    case core::MissionEnd::NodeLost:
+      return Result::NODE_LOST;
     case core::MissionEnd::None:
       break;
   }

@@ -105,8 +105,8 @@ void MissionReporter::logStep(const core::SupervisorStep& step, const core::Foll
   using core::SupervisorEvent;
   if (step.event == SupervisorEvent::Holding)
   {
-    ROS_WARN("mission_executive: HOLDING: %s; waiting up to %.0f s for localization", step.reason.c_str(),
-             params.localization_recovery_timeout_s);
+    ROS_WARN("mission_executive: HOLDING: %s (localization waited for up to %.0f s, a node up to %.0f s)",
+             step.reason.c_str(), params.localization_recovery_timeout_s, params.node_loss_abort_s);
     setPhase(uav_mdp_nav::MissionStatus::HOLDING, "holding: " + step.reason);
   }
   else if (step.command == core::SupervisorCommand::SendReset)
@@ -122,7 +122,7 @@ void MissionReporter::logStep(const core::SupervisorStep& step, const core::Foll
   }
   else if (step.event == SupervisorEvent::Resumed)
   {
-    ROS_INFO("mission_executive: localization back after HOLDING: re-attached to state %d", out.current_state);
+    ROS_INFO("mission_executive: back after HOLDING: re-attached to state %d", out.current_state);
   }
   else if (step.event == SupervisorEvent::Hopping)
   {

@@ -23,7 +23,10 @@ public:
 
   /// A belief received at receipt_s (receipt, not stamp: a dead EKF must look stale whatever its stamps say).
   void onBelief(const geometry_msgs::PoseWithCovarianceStamped& msg, double receipt_s);
-  void onControllerStatus(const uav_mdp_nav::ControllerStatus& msg, double receipt_s);
+  /// A controller status received at receipt_s. hears_targets: the controller subscribes the target topic (a
+  /// respawned controller that has not connected yet would lose the target the resumed flight sends), only then
+  /// does the status count as the controller being alive (node_loss_timeout_s).
+  void onControllerStatus(const uav_mdp_nav::ControllerStatus& msg, double receipt_s, bool hears_targets = true);
   void onCollision();
 
   /// Empty when localization is fine at now_s (fresh, certain), otherwise why not.

@@ -76,6 +76,8 @@ const char* toString(MissionEnd end)
       return "collision";
     case MissionEnd::Timeout:
       return "timeout";
+    case MissionEnd::NodeLost:
+      return "node_lost";
   }
   return "unknown";
 }
@@ -301,6 +303,7 @@ const SupervisorStep& MissionSupervisor::start(int goal_state, double goal_headi
   jump_m_ = 0.0;
   freeze_good_ = false;
   hold_ = LocalizationHold(params_.holdParams());
+  node_hold_ = false;
   flight_start_s_ = time_s;
   const FollowerOutput& out = follower_->start(plan_.next_state, goal_state, goal_heading_rad, belief_, time_s);
   if (out.phase == FollowerPhase::Aborted)
@@ -376,6 +379,10 @@ const SupervisorStep& MissionSupervisor::step(double time_s, bool arrived, bool 
     return end(MissionEnd::Timeout, why.str());
   }
 
+  if (nodeLossStep(time_s))
+  {
+    return step_;
+  }
   bool needs_reset = false;
   if (problemNow(time_s, &needs_reset) || hold_.holding())
   {
@@ -408,22 +415,9 @@ const SupervisorStep& MissionSupervisor::step(double time_s, bool arrived, bool 
       case HoldAction::Abort:
         return end(MissionEnd::LostLocalization, hold_.reason());
       case HoldAction::Resume:
-      {
-        reattach_base_ += follower_->output().reattachments + 1;  // the follower restarts and counts from 0
-        jump_m_ = 0.0;                                            // a reset moved the belief too
+        jump_m_ = 0.0;  // a reset moved the belief too
         freeze_good_ = false;
-        // Mid-hop the nearest state may be beyond attach_radius_m: then the nearer end of the interrupted hop.
-        const int fallback = follower_->nearerEndOfCurrentHop(belief_);
-        const FollowerOutput& out =
-            follower_->start(plan_.next_state, goal_state_, goal_heading_rad_, belief_, time_s, fallback);
-        if (out.phase == FollowerPhase::Aborted)
-        {
-          return endOnAbort(false);
-        }
-        setTargetCommand(out.target);
-        step_.event = SupervisorEvent::Resumed;
-        return step_;
-      }
+        return resumeFlight(time_s);
     }
   }
 
@@ -455,6 +449,62 @@ const SupervisorStep& MissionSupervisor::step(double time_s, bool arrived, bool 
   before_ = follower_->output();
   follower_->update(belief_, settled, time_s);
   return followed(before_);
+}
+
+bool MissionSupervisor::nodeLossStep(double time_s)
+{
+  const bool lost = controller_.lost(time_s, params_.node_loss_timeout_s);
+  if (!node_hold_)
+  {
+    if (!lost)
+    {
+      return false;
+    }
+    // A controller that died flies nothing; a respawned one must not fly what it was last told: stop, then
+    // re-attach with a fresh target once it is heard again.
+    node_hold_ = true;
+    node_hold_start_s_ = time_s;
+    step_.command = SupervisorCommand::Stop;
+    step_.event = SupervisorEvent::Holding;
+    step_.reason = controller_.lossReason(time_s);
+    return true;
+  }
+  if (lost)
+  {
+    if (time_s - node_hold_start_s_ > params_.node_loss_abort_s)
+    {
+      node_hold_ = false;
+      std::ostringstream why;
+      why << controller_.lossReason(time_s) << ": not back within node_loss_abort_s (" << params_.node_loss_abort_s
+          << " s)";
+      end(MissionEnd::NodeLost, why.str());
+      return true;
+    }
+    return true;  // keep holding
+  }
+  node_hold_ = false;
+  if (hold_.holding() || !localizationProblem(time_s).empty())
+  {
+    return false;  // the localization hold decides when to re-attach
+  }
+  resumeFlight(time_s);
+  return true;
+}
+
+const SupervisorStep& MissionSupervisor::resumeFlight(double time_s)
+{
+  reattach_base_ += follower_->output().reattachments + 1;  // the follower restarts and counts from 0
+  // Mid-hop the nearest state may be beyond attach_radius_m: then the nearer end of the interrupted hop.
+  const int fallback = follower_->nearerEndOfCurrentHop(belief_);
+  const FollowerOutput& out =
+      follower_->start(plan_.next_state, goal_state_, goal_heading_rad_, belief_, time_s, fallback);
+  if (out.phase == FollowerPhase::Aborted)
+  {
+    return endOnAbort(false);
+  }
+  setTargetCommand(out.target);
+  step_.event = SupervisorEvent::Resumed;
+  return step_;
 }
 
 const SupervisorStep& superviseInProcess(MissionSupervisor& supervisor, const Pose2D& belief, double position_std_m,

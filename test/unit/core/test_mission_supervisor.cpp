@@ -73,7 +73,7 @@ TEST(MissionSupervisorParams, TheShippedYamlRepeatsEveryDefaultAndListsNoOtherSu
   const YAML::Node yaml = YAML::LoadFile(std::string(UAV_SOURCE_DIR) + "/config/mission_executive.yaml");
   // Every declared supervision key (the follower's among them, flat) with the core default.
   const nlohmann::json defaults = fieldsJson(MissionSupervisorParams{});
-  ASSERT_EQ(defaults.size(), 14u) << defaults.dump();
+  ASSERT_EQ(defaults.size(), 16u) << defaults.dump();
   ASSERT_TRUE(defaults.contains("attach_radius_m")) << defaults.dump();
   // The node's own keys (ROS I/O: rates, wall-time waits, frames, the goal inputs), loaded by
   // ros/mission_executive_params.h; every other key of the file must be a supervisor field.
@@ -251,4 +251,108 @@ TEST(MissionSupervisor, AStepWithoutAnEventAllocatesNothing)
   }
   EXPECT_GT(quiet_steps, 80);
   EXPECT_EQ(allocations_in_quiet_steps, 0);
+}
+
+namespace
+{
+/// What a flight with a controller that goes silent in [silent_from_s, silent_until_s) reported.
+struct ControllerLossFlight
+{
+  std::vector<EventRecord> events;
+  std::string hold_reason;
+  std::string end_reason;
+  long targets_after_hold = 0;  ///< SetTarget commands after the hold began
+};
+
+/// Flies the line plan as the executive does (belief and controller status each step, then the step); the drone
+/// stands still while its controller is silent (the simulator's command timeout).
+ControllerLossFlight flyWithSilentController(const MissionSupervisorParams& params, double silent_from_s,
+                                             double silent_until_s, long max_steps = 1200)
+{
+  Script script;
+  script.stuck_from_s = silent_from_s;
+  script.stuck_until_s = silent_until_s;
+  MissionSupervisor supervisor(params);
+  supervisor.setPlan(linePlan());
+  ScriptedDrone drone(script);
+  ControllerLossFlight flight;
+  supervisor.onBelief(drone.pose(), drone.positionStd(0.0), 0.0);
+  supervisor.onControllerStatus(0.0);
+  const SupervisorStep& first = supervisor.start(3, 0.0, 0.0);
+  record(0, first, supervisor.follower(), &flight.events);
+  drone.apply(first);
+  for (long k = 1; k <= max_steps && supervisor.flying(); ++k)
+  {
+    const double t = k * kDt;
+    drone.advance(t);
+    supervisor.onBelief(drone.pose(), drone.positionStd(t), t);
+    if (t < silent_from_s || t >= silent_until_s)
+    {
+      supervisor.onControllerStatus(t);
+    }
+    const SupervisorStep& s = supervisor.step(t, drone.arrived(), true);
+    record(k, s, supervisor.follower(), &flight.events);
+    if (s.event == SupervisorEvent::Holding)
+    {
+      flight.hold_reason = s.reason;
+    }
+    if (s.event == SupervisorEvent::Ended)
+    {
+      flight.end_reason = s.reason;
+    }
+    if (!flight.hold_reason.empty() && s.command == SupervisorCommand::SetTarget)
+    {
+      ++flight.targets_after_hold;
+    }
+    drone.apply(s);
+  }
+  return flight;
+}
+}  // namespace
+
+TEST(MissionSupervisor, ASilentControllerHoldsNamingItAndTheFlightResumesWithAFreshTarget)
+{
+  // Silent from 5 s (mid-hop 1 -> 2) to 8 s: the last status at 4.9 s is older than 1 s at 6.0 s.
+  const ControllerLossFlight flight = flyWithSilentController(MissionSupervisorParams{}, 5.0, 8.0);
+  const long hold = stepOf(flight.events, SupervisorEvent::Holding);
+  const long resume = stepOf(flight.events, SupervisorEvent::Resumed);
+  ASSERT_GE(hold, 0) << describe(flight.events);
+  EXPECT_NEAR(hold * kDt, 6.0, 0.15);
+  EXPECT_NE(flight.hold_reason.find("switching_controller: no status for 1.1 s"), std::string::npos)
+      << flight.hold_reason;
+  EXPECT_NEAR(resume * kDt, 8.0, 0.15) << describe(flight.events);
+  EXPECT_GE(flight.targets_after_hold, 1);  // the respawned controller is told the target again
+  // No hop timed out while held: the only re-attachment is the resumption.
+  EXPECT_EQ(stepOf(flight.events, SupervisorEvent::Reattached), -1) << describe(flight.events);
+  EXPECT_EQ(flight.events.back().end, MissionEnd::Succeeded) << describe(flight.events);
+}
+
+TEST(MissionSupervisor, AControllerSilentForGoodAbortsNodeLostNamingIt)
+{
+  MissionSupervisorParams params;
+  params.node_loss_abort_s = 5.0;
+  const ControllerLossFlight flight = flyWithSilentController(params, 5.0, kInf);
+  ASSERT_FALSE(flight.events.empty());
+  EXPECT_EQ(flight.events.back().end, MissionEnd::NodeLost) << describe(flight.events);
+  EXPECT_NEAR(flight.events.back().step * kDt, 6.0 + 5.0, 0.15);
+  EXPECT_NE(flight.end_reason.find("switching_controller: no status for"), std::string::npos) << flight.end_reason;
+  EXPECT_NE(flight.end_reason.find("node_loss_abort_s (5 s)"), std::string::npos) << flight.end_reason;
+}
+
+TEST(MissionSupervisor, AControllerNeverHeardIsNotJudged)
+{
+  // The in-process drivers never report a status: the flight must not hold on them.
+  const std::vector<EventRecord> events = flyInProcess(MissionSupervisorParams{}, Script{});
+  EXPECT_EQ(stepOf(events, SupervisorEvent::Holding), -1) << describe(events);
+  EXPECT_EQ(events.back().end, MissionEnd::Succeeded);
+}
+
+TEST(MissionSupervisorParams, NodeLossTimesMustBePositive)
+{
+  MissionSupervisorParams params;
+  params.node_loss_timeout_s = 0.0;
+  EXPECT_NE(params.validate().find("node_loss_timeout_s"), std::string::npos) << params.validate();
+  params = MissionSupervisorParams{};
+  params.node_loss_abort_s = -1.0;
+  EXPECT_NE(params.validate().find("node_loss_abort_s"), std::string::npos) << params.validate();
 }

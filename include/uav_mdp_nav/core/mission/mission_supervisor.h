@@ -14,6 +14,7 @@
 #include "uav_mdp_nav/core/common/pose2d.h"
 #include "uav_mdp_nav/core/mission/flight_plan.h"
 #include "uav_mdp_nav/core/mission/localization_hold.h"
+#include "uav_mdp_nav/core/mission/node_liveness.h"
 #include "uav_mdp_nav/core/mission/planner_reply.h"
 #include "uav_mdp_nav/core/mission/policy_follower.h"
 
@@ -35,6 +36,8 @@ struct MissionSupervisorParams
   double reinit_heading_std_rad = 0.1;
   double final_settle_s = 2.0;
   double max_mission_time_s = 0.0;
+  double node_loss_timeout_s = 1.0;
+  double node_loss_abort_s = 15.0;
   /// A plan predicted to succeed below this is not flown (minSuccessRefusal); 0: every plan flies.
   double min_success_probability = 0.0;
 
@@ -78,6 +81,12 @@ void visitFields(MissionSupervisorParams& p, Visitor& v)
           p.final_settle_s);
   v.field(param("max_mission_time_s", "s", "abort TIMEOUT beyond this flight time; 0 = no limit").nonNegative(),
           p.max_mission_time_s);
+  v.field(param("node_loss_timeout_s", "s",
+                "a controller silent for longer than this is lost: the drone is stopped, HOLDING naming it")
+              .positive(),
+          p.node_loss_timeout_s);
+  v.field(param("node_loss_abort_s", "s", "a lost node not back within this aborts NODE_LOST naming it").positive(),
+          p.node_loss_abort_s);
   v.field(param("min_success_probability", "",
                 "refuse (NO_PLAN) a plan whose predicted success is below this; 0 = fly every plan")
               .inRange(0.0, 1.0)
@@ -104,8 +113,8 @@ enum class SupervisorEvent
   Hopping,     ///< flying current_state -> next_state
   FinalAlign,  ///< at the goal, turning to its heading
   Reattached,  ///< a turn or hop timed out: going on from the nearest state (reason says which)
-  Holding,     ///< localization lost: stopped (reason says why)
-  Resumed,     ///< localization back: re-attached at current_state
+  Holding,     ///< localization or a node lost: stopped (reason says why)
+  Resumed,     ///< localization or the node back: re-attached at current_state
   Ended,       ///< the mission is over: end() says how
 };
 const char* toString(SupervisorEvent event);
@@ -123,6 +132,7 @@ enum class MissionEnd
   OffRoadmap,        ///< re-attaching in flight found no state within attach_radius_m
   MissedHops,        ///< more missed hops than max_reattachments
   LostLocalization,  ///< held longer than localization_recovery_timeout_s
+  NodeLost,          ///< a node the flight depends on stayed silent for node_loss_abort_s (reason names it)
   Collision,         ///< onCollision()
   Timeout,           ///< longer than max_mission_time_s
 };
@@ -178,13 +188,17 @@ public:
   /// A belief that could not be used (non-finite, wrong frame): the reason holds until the next good one.
   void onBeliefRejected(const std::string& why);
   void onCollision() { collided_ = true; }
+  /// A status from the controller, received at time_s, that can hear targets (connected). A controller never heard
+  /// is not judged; once heard, silence beyond node_loss_timeout_s holds the flight (in-process drivers never call
+  /// this).
+  void onControllerStatus(double time_s) { controller_.heard(time_s); }
 
   /// Empty when the latest belief is fresh and certain enough at now_s, otherwise why not. *needs_reset: the
   /// belief is missing, stale, rejected or jumped (not merely uncertain).
   std::string localizationProblem(double now_s, bool* needs_reset = nullptr) const;
 
   bool flying() const { return flying_; }
-  bool holding() const { return hold_.holding(); }
+  bool holding() const { return hold_.holding() || node_hold_; }
   const FollowerOutput& follower() const { return follower_->output(); }
   /// Re-attachments so far, resumptions after a hold included.
   int reattachments() const;
@@ -197,12 +211,19 @@ private:
   const SupervisorStep& endOnAbort(bool before_flight);
   const SupervisorStep& followed(const FollowerOutput& before);
   bool problemNow(double now_s, bool* needs_reset);
+  /// The node-loss hold at this step: true when it decided the step (step_ says what).
+  bool nodeLossStep(double time_s);
+  /// Re-attaches from the belief after a hold (the follower restarts) and sends the target.
+  const SupervisorStep& resumeFlight(double time_s);
   void setTargetCommand(const Pose2D& target);
 
   MissionSupervisorParams params_;
   FlightPlan plan_;
   std::unique_ptr<PolicyFollower> follower_;
   LocalizationHold hold_;
+  NodeLiveness controller_{"switching_controller", "status"};
+  bool node_hold_ = false;
+  double node_hold_start_s_ = 0.0;
   SupervisorStep step_;
   LocalizationSample sample_;
   FollowerOutput before_;
