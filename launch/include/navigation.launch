@@ -1,6 +1,6 @@
-<!-- The navigation stack without the drone: aruco_detector (unless ideal observations), ekf_localization
-     (every node but the watchdog and the executive respawned if it dies: docs/node_loss.md), roadmap_builder, mdp_planner, switching_controller on the belief, cmd_vel_watchdog and
-     mission_executive.
+<!-- The navigation stack without the drone: aruco_detector (unless ideal observations), ekf_localization,
+     roadmap_builder, mdp_planner, switching_controller on the belief, cmd_vel_watchdog and mission_executive; every
+     node but the executive is respawned if it dies (docs/node_loss.md).
      Included by mission.launch (with unicycle_sim); a real-drone launch includes it with remaps to the driver's
      topics. Topics are relative: push it into a namespace or remap as needed. -->
 <launch>
@@ -97,9 +97,10 @@
 
   <group if="$(arg drone_side)">
   <!-- respawn: a respawned controller starts without a target; the executive holds the drone while it is silent
-       (node_loss_timeout_s) and sends the current target again once it is back (docs/mission_supervisor.md). -->
+       (node_loss_timeout_s, 1 s) and sends the current target again once it is back (docs/node_loss.md). The delay
+       is longer than that timeout so that the executive always sees the gap. -->
   <node pkg="uav_mdp_nav" type="switching_controller" name="switching_controller" output="screen"
-        respawn="true" respawn_delay="1" machine="$(arg drone_machine)">
+        respawn="true" respawn_delay="2" machine="$(arg drone_machine)">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/switching_controller.yaml"/>
     <param name="pose_topic" value="belief"/>
     <param name="pose_type" value="pose_with_covariance"/>
@@ -108,8 +109,8 @@
 
   <!-- Between the controller and the drone: zero cmd_vel while the executive's heartbeat is older than
        heartbeat_timeout_s (a lost link to the ground station, a dead executive). -->
-  <node pkg="uav_mdp_nav" type="cmd_vel_watchdog" name="cmd_vel_watchdog" output="screen"
-        machine="$(arg drone_machine)">
+  <node pkg="uav_mdp_nav" type="cmd_vel_watchdog" name="cmd_vel_watchdog" output="screen" respawn="true"
+        respawn_delay="1" machine="$(arg drone_machine)">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/cmd_vel_watchdog.yaml"/>
     <remap from="cmd_vel_in" to="controller/cmd_vel"/>
   </node>

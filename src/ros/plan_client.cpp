@@ -57,7 +57,8 @@ PlanCall callPlanner(ros::ServiceClient& client, uav_mdp_nav::Plan* srv, double 
     }
     else
     {
-      last_problem = "the plan service is not available";
+      // A planner that died mid-call (respawned by navigation.launch) is asked again once it is back.
+      last_problem = "mdp_planner: the " + client.getService() + " service is not available";
     }
     const double waited_s = (ros::WallTime::now() - start).toSec();
     if (waited_s > timeout_s)
