@@ -77,11 +77,11 @@ TEST(MissionSupervisorParams, TheShippedYamlRepeatsEveryDefaultAndListsNoOtherSu
   ASSERT_TRUE(defaults.contains("attach_radius_m")) << defaults.dump();
   // The node's own keys (ROS I/O: rates, wall-time waits, frames, the goal inputs), loaded by
   // ros/mission_executive_params.h; every other key of the file must be a supervisor field.
-  const std::set<std::string> node_keys = {"default_algorithm",      "update_rate_hz",     "status_rate_hz",
-                                           "startup_timeout_s",      "plan_timeout_s",     "plan_retry_period_s",
-                                           "goal_snap_radius_m",     "map_file",           "footprint_radius_m",
-                                           "collision_topic",        "map_frame",          "xy_goal_tolerance_m",
-                                           "yaw_goal_tolerance_rad", "min_belief_rate_hz", "heartbeat_rate_hz"};
+  const std::set<std::string> node_keys = {
+      "default_algorithm",      "update_rate_hz",      "status_rate_hz",     "startup_timeout_s",
+      "plan_timeout_s",         "plan_retry_period_s", "goal_snap_radius_m", "map_file",
+      "footprint_radius_m",     "collision_topic",     "map_frame",          "xy_goal_tolerance_m",
+      "yaw_goal_tolerance_rad", "min_belief_rate_hz",  "heartbeat_rate_hz",  "goal_transform_timeout_s"};
   for (const auto& [key, value] : defaults.items())
   {
     ASSERT_TRUE(yaml[key]) << "config/mission_executive.yaml lacks the supervisor key '" << key << "'";

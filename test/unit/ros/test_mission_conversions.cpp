@@ -25,7 +25,8 @@ TEST(MissionConversions, EveryOutcomeHasItsOwnName)
       Result::SUCCESS,      Result::FAILURE,           Result::CANCELED,  Result::INVALID_START,
       Result::INVALID_GOAL, Result::NO_PLAN,           Result::NOT_READY, Result::INTERNAL_ERROR,
       Result::PREEMPTED,    Result::TIMEOUT,           Result::COLLISION, Result::MISSED_HOPS,
-      Result::OFF_ROADMAP,  Result::LOST_LOCALIZATION, Result::SHUTDOWN,  Result::OUTSIDE_GOAL_TOLERANCE};
+      Result::OFF_ROADMAP,  Result::LOST_LOCALIZATION, Result::SHUTDOWN,  Result::OUTSIDE_GOAL_TOLERANCE,
+      Result::NODE_LOST};
   std::set<std::string> names;
   std::set<std::uint32_t> unique_codes;
   for (std::uint32_t code : codes)
@@ -47,6 +48,8 @@ TEST(MissionConversions, FollowerAbortsAndPhases)
   EXPECT_EQ(outcomeOf(core::FollowerAbort::OffRoadmap, false), Result::OFF_ROADMAP);
   EXPECT_EQ(outcomeOf(core::FollowerAbort::NoAction, false), Result::NO_PLAN);
   EXPECT_EQ(outcomeOf(core::FollowerAbort::MissedHops, false), Result::MISSED_HOPS);
+  EXPECT_EQ(outcomeOf(core::MissionEnd::NodeLost), Result::NODE_LOST);
+  EXPECT_EQ(std::string(outcomeName(Result::NODE_LOST)), "NODE_LOST");
   EXPECT_EQ(statusPhase(core::FollowerPhase::Turning), Status::TURNING);
   EXPECT_EQ(statusPhase(core::FollowerPhase::Hopping), Status::HOPPING);
   EXPECT_EQ(statusPhase(core::FollowerPhase::FinalAlign), Status::FINAL_ALIGN);

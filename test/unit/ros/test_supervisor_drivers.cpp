@@ -180,3 +180,47 @@ TEST(SupervisorDrivers, EveryPlannerStatusIsDecidedAlikeFromTheServiceReply)
     EXPECT_EQ(from_msg.end, in_process.end) << core::toString(status);
   }
 }
+
+TEST(SupervisorDrivers, StatusesFromAControllerNotListeningToTargetsDoNotKeepItAlive)
+{
+  // From 3 s the controller's statuses come from one not (yet) subscribed to the target topic: the executive holds
+  // on it at 4 s (the last counted status at 2.9 s) and resumes, sending the target again, once it listens at 6 s.
+  ExecutiveSupervision glue(MissionSupervisorParams{}, "map");
+  glue.setPlan(linePlan());
+  ScriptedDrone drone(Script{});
+  glue.onBelief(beliefMsg(drone.pose(), 0.05), 0.0);
+  glue.onControllerStatus(statusMsg(drone), 0.0, true);
+  drone.apply(glue.start(3, 0.0, 0.0));
+  double hold_s = -1.0, resume_s = -1.0;
+  std::string reason;
+  bool target_on_resume = false;
+  for (long k = 1; k <= 1200; ++k)
+  {
+    const double t = k * kDt;
+    drone.advance(t);
+    glue.onBelief(beliefMsg(drone.pose(), 0.05), t);
+    glue.onControllerStatus(statusMsg(drone), t, t < 3.0 || t >= 6.0);
+    const SupervisorStep s = glue.step(t, true);
+    if (s.event == SupervisorEvent::Holding && hold_s < 0.0)
+    {
+      hold_s = t;
+      reason = s.reason;
+    }
+    if (s.event == SupervisorEvent::Resumed && resume_s < 0.0)
+    {
+      resume_s = t;
+      target_on_resume = s.command == SupervisorCommand::SetTarget;
+    }
+    drone.apply(s);
+    if (s.end != MissionEnd::None)
+    {
+      EXPECT_EQ(s.end, MissionEnd::Succeeded) << s.reason;
+      break;
+    }
+  }
+  EXPECT_NEAR(hold_s, 4.0, 0.15);
+  EXPECT_NE(reason.find("switching_controller"), std::string::npos) << reason;
+  EXPECT_NEAR(resume_s, 6.0, 0.15);
+  EXPECT_TRUE(target_on_resume);
+  EXPECT_TRUE(glue.follower().phase == FollowerPhase::Succeeded);
+}
