@@ -17,7 +17,6 @@ import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from uav_mdp_nav.msg import MissionStatus, NavigateToStateGoal
-from uav_mdp_nav.srv import Plan
 
 from mission_helpers import MissionObserver, outcome_name
 from rostest_helpers import wait_for
@@ -26,12 +25,15 @@ REACHED_M = 0.2
 NODE_LOSS_TIMEOUT_S = 1.0  # config/mission_executive.yaml
 DETECTION_SLACK_S = 1.0  # the executive's step and the status's rate, in sim time
 STOP_SLACK_S = 1.0  # the simulator's cmd_vel_timeout_s (0.5 s) and its odometry period
+STATUS_PERIOD_S = 0.3  # mission/status at 5 Hz, and the executive's step
 
 
 def kill(node):
-    """rosnode kill: the node shuts down (and roslaunch respawns it where navigation.launch says so)."""
+    """rosnode kill: the node shuts down (and roslaunch respawns it where navigation.launch says so). Returns the
+    sim times before and after the call: the node died in between."""
+    before = rospy.get_rostime().to_sec()
     subprocess.run(["rosnode", "kill", node], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=30)
-    return rospy.get_rostime().to_sec()
+    return before, rospy.get_rostime().to_sec()
 
 
 class MissionNodeLossTest(unittest.TestCase):
@@ -79,29 +81,36 @@ class MissionNodeLossTest(unittest.TestCase):
 
     def test_1_controller_killed_mid_hop_holds_naming_it_then_succeeds(self):
         self.start_hopping(15, math.pi / 2)
-        killed = kill("/switching_controller")
-        self.assertTrue(self.observer.wait_phase(("HOLDING",), 60.0), "no HOLDING: %s" % self.observer.phases)
-        holds = [s for s in self.statuses_since(killed) if s[1] == "HOLDING"]
-        self.assertTrue(holds, self.statuses_since(killed))
-        detected_s = holds[0][0] - killed
-        rospy.loginfo("node loss: switching_controller HOLDING %.2f s (sim) after the kill: %s", detected_s,
-                      holds[0][2])
-        self.assertIn("switching_controller: no status for", holds[0][2])
+        killed, killed_by = kill("/switching_controller")
+
+        def holds():
+            return [s for s in self.statuses_since(killed) if s[1] == "HOLDING"]
+
+        self.assertTrue(wait_for(lambda: holds(), 60.0), "no HOLDING: %s" % self.statuses_since(killed))
+        detected_s = holds()[0][0] - killed
+        held = holds()[0]
+        rospy.loginfo("node loss: switching_controller HOLDING %.2f s (sim) after the kill (%.2f s after rosnode "
+                      "kill returned): %s", detected_s, held[0] - killed_by, held[2])
+        self.assertIn("switching_controller: no status for", held[2])
         self.assertLess(detected_s, NODE_LOSS_TIMEOUT_S + DETECTION_SLACK_S)
+
+        def resumptions():
+            return [s for s in self.statuses_since(held[0]) if s[1] != "HOLDING"]
+
         # Held until the respawned controller is heard: the flown command is zero from the kill + 1 s + slack on.
-        self.assertTrue(wait_for(lambda: self.observer.status.phase_name != "HOLDING", 60.0), "never resumed")
-        resumed = [s for s in self.statuses_since(holds[0][0]) if s[1] != "HOLDING"][0][0]
-        stopped_from = killed + NODE_LOSS_TIMEOUT_S + STOP_SLACK_S
-        speeds = self.flown_speeds(stopped_from, resumed)
-        rospy.loginfo("node loss: switching_controller held %.2f s (sim), flown speeds from kill + %.1f s: max %s",
-                      resumed - holds[0][0], stopped_from - killed, max(speeds, default=None))
+        self.assertTrue(wait_for(lambda: resumptions(), 60.0), "never resumed: %s" % self.observer.describe())
+        resumed = resumptions()[0][0]
+        stopped_from = killed_by + NODE_LOSS_TIMEOUT_S + STOP_SLACK_S
+        speeds = self.flown_speeds(stopped_from, resumed - STATUS_PERIOD_S)  # the resumed target flies at once
+        rospy.loginfo("node loss: switching_controller held %.2f s (sim), flown speeds from kill + %.1f s: max %s "
+                      "over %d", resumed - held[0], stopped_from - killed, max(speeds, default=None), len(speeds))
         self.assertTrue(all(v < 1e-6 for v in speeds), speeds)
         result = self.wait_success(15)
         self.assertGreaterEqual(result.reattachments, 1)  # the resumption after HOLDING
 
     def test_2_planner_and_roadmap_builder_killed_mid_hop_are_respawned(self):
         self.start_hopping(0, 0.0)
-        killed = kill("/mdp_planner")
+        killed, _ = kill("/mdp_planner")
         kill("/roadmap_builder")
         self.wait_success(0)  # the policy in hand flies on
         self.assertFalse([s for s in self.statuses_since(killed) if s[1] == "HOLDING"])
@@ -114,8 +123,8 @@ class MissionNodeLossTest(unittest.TestCase):
 
     def test_3_executive_killed_mid_hop_the_watchdog_stops_the_drone(self):
         self.start_hopping(0, 0.0)
-        killed = kill("/mission_executive")
-        stopped_from = killed + 0.5 + STOP_SLACK_S  # cmd_vel_watchdog's heartbeat_timeout_s + slack
+        killed, killed_by = kill("/mission_executive")
+        stopped_from = killed_by + 0.5 + STOP_SLACK_S  # cmd_vel_watchdog's heartbeat_timeout_s + slack
         self.wait_sim(stopped_from + 3.0)
         speeds = self.flown_speeds(stopped_from, stopped_from + 3.0)
         rospy.loginfo("node loss: mission_executive killed, flown speeds from kill + %.1f s: max %s",
