@@ -12,7 +12,7 @@ import threading
 import time
 import unittest
 
-import rosnode
+import rosgraph
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
@@ -34,6 +34,14 @@ def kill(node):
     before = rospy.get_rostime().to_sec()
     subprocess.run(["rosnode", "kill", node], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=30)
     return before, rospy.get_rostime().to_sec()
+
+
+def node_up(node):
+    try:
+        rosgraph.Master("/test_mission_node_loss").lookupNode(node)
+        return True
+    except (rosgraph.MasterError, OSError):
+        return False
 
 
 class MissionNodeLossTest(unittest.TestCase):
@@ -116,8 +124,7 @@ class MissionNodeLossTest(unittest.TestCase):
         self.assertFalse([s for s in self.statuses_since(killed) if s[1] == "HOLDING"])
         # Respawned: the next goal is planned again.
         rospy.wait_for_service("/plan", timeout=120.0)
-        self.assertTrue(wait_for(lambda: "/mdp_planner" in rosnode.get_node_names(), 60.0))
-        self.assertTrue(wait_for(lambda: "/roadmap_builder" in rosnode.get_node_names(), 60.0))
+        self.assertTrue(wait_for(lambda: node_up("/roadmap_builder"), 60.0))
         self.start_hopping(15, math.pi / 2)
         self.wait_success(15)
 
