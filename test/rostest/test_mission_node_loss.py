@@ -75,6 +75,14 @@ class MissionNodeLossTest(unittest.TestCase):
         _, truth = self.observer.sim_logs_since(sim_from)
         return [abs(t[3]) for t in truth if t[0] <= sim_to]
 
+    def zero_from(self, sim_from, sim_to):
+        """The sim time after sim_from from which every flown speed up to sim_to is zero (None: never)."""
+        _, truth = self.observer.sim_logs_since(sim_from)
+        window = [t for t in truth if t[0] <= sim_to]
+        moving = [t[0] for t in window if abs(t[3]) >= 1e-6]
+        later = [t[0] for t in window if not moving or t[0] > moving[-1]]
+        return later[0] if later else None
+
     def wait_sim(self, sim_time, timeout_s=60.0):
         self.assertTrue(wait_for(lambda: rospy.get_rostime().to_sec() >= sim_time, timeout_s))
 
@@ -113,6 +121,9 @@ class MissionNodeLossTest(unittest.TestCase):
         rospy.loginfo("node loss: switching_controller held %.2f s (sim), flown speeds from kill + %.1f s: max %s "
                       "over %d", resumed - held[0], stopped_from - killed, max(speeds, default=None), len(speeds))
         self.assertTrue(all(v < 1e-6 for v in speeds), speeds)
+        zero = self.zero_from(killed, resumed - STATUS_PERIOD_S)
+        rospy.loginfo("node loss: switching_controller: flown command zero from %.2f s after the kill",
+                      zero - killed if zero is not None else float("nan"))
         result = self.wait_success(15)
         self.assertGreaterEqual(result.reattachments, 1)  # the resumption after HOLDING
 
@@ -136,6 +147,9 @@ class MissionNodeLossTest(unittest.TestCase):
         speeds = self.flown_speeds(stopped_from, stopped_from + 3.0)
         rospy.loginfo("node loss: mission_executive killed, flown speeds from kill + %.1f s: max %s",
                       stopped_from - killed, max(speeds, default=None))
+        zero = self.zero_from(killed, stopped_from + 3.0)
+        rospy.loginfo("node loss: mission_executive: flown command zero from %.2f s after the kill",
+                      zero - killed if zero is not None else float("nan"))
         self.assertGreater(len(speeds), 3)
         self.assertTrue(all(v < 1e-6 for v in speeds), speeds)
 
