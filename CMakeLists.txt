@@ -93,6 +93,7 @@ set(UAV_CORE_SOURCES
   # mission
   src/core/mission/heartbeat_watchdog.cpp
   src/core/mission/localization_hold.cpp
+  src/core/mission/node_liveness.cpp
   src/core/mission/mission_supervisor.cpp
   src/core/mission/planner_reply.cpp
   src/core/mission/policy_follower.cpp
@@ -374,6 +375,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/mission_interfaces.test)
   add_rostest(test/rostest/mission_goal_frames.test)
   add_rostest(test/rostest/mission_faults.test)
+  add_rostest(test/rostest/mission_node_loss.test)
   add_rostest(test/rostest/sim_faults.test)
   add_rostest(test/rostest/mission_diagnostics.test)
 endif()
