@@ -24,7 +24,7 @@ packages=(
   colcon python3-colcon-ros python3-colcon-cmake python3-colcon-bash
   python3-matplotlib python3-numpy python3-yaml
   xvfb xauth libgl1-mesa-dri imagemagick x11-utils python3-pil
-  parallel
+  parallel iproute2  # test_sharded_estimation (GNU parallel), test_two_hosts (ip netns)
   clang-14 libfuzzer-14-dev  # scripts/fuzz_parsers.sh
 )
 
