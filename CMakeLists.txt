@@ -132,6 +132,9 @@ set(UAV_CORE_SOURCES
   # visualization
   src/core/visualization/policy_arrows.cpp
   src/core/visualization/trajectory_decimator.cpp
+  # learning
+  src/core/learning/hop_attempts.cpp
+  src/core/learning/motion_noise_fit.cpp
 )
 add_library(uav_mdp_nav_core ${UAV_CORE_SOURCES})
 target_include_directories(uav_mdp_nav_core PUBLIC
@@ -169,6 +172,7 @@ add_library(uav_mdp_nav_ros
   src/ros/mission_goal_resolution.cpp
   src/ros/mission_reporter.cpp
   src/ros/node_diagnostics.cpp
+  src/ros/flight_bag.cpp
 )
 target_include_directories(uav_mdp_nav_ros PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(uav_mdp_nav_ros PUBLIC uav_mdp_nav_core ${catkin_LIBRARIES})
@@ -212,6 +216,9 @@ uav_add_tool(evaluate src/tools/evaluate.cpp)
 uav_add_tool(param_docs src/tools/param_docs.cpp)
 uav_add_tool(marker_tool src/tools/marker_tool.cpp)
 uav_add_tool(map_bundle src/tools/map_bundle.cpp)
+# Reads bags: the ROS glue's bag reader (ros/flight_bag.h), still no ROS graph.
+uav_add_tool(learn_from_bags src/tools/learn_from_bags.cpp)
+target_link_libraries(learn_from_bags uav_mdp_nav_ros)
 
 # ---------------------------------------------------------------- benchmarks (Google Benchmark)
 find_package(benchmark QUIET)
@@ -298,6 +305,8 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_policy_arrows test/unit/core/test_policy_arrows.cpp)
   uav_add_unit_test(test_mission_simulation test/unit/core/test_mission_simulation.cpp)
   uav_add_unit_test(test_mission_supervisor test/unit/core/test_mission_supervisor.cpp)
+  uav_add_unit_test(test_hop_attempts test/unit/core/test_hop_attempts.cpp)
+  uav_add_unit_test(test_motion_noise_fit test/unit/core/test_motion_noise_fit.cpp)
   uav_add_tool_test(test_evaluate_tool test/unit/tools/test_evaluate_tool.cpp evaluate)
   uav_add_unit_test(test_param_fields test/unit/core/test_param_fields.cpp)
   uav_add_tool_test(test_param_docs test/unit/tools/test_param_docs.cpp param_docs)
@@ -353,6 +362,11 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_ros_unit_test(test_plan_conversions test/unit/ros/test_plan_conversions.cpp)
   uav_add_ros_unit_test(test_visualization_conversions test/unit/ros/test_visualization_conversions.cpp)
   uav_add_ros_unit_test(test_mission_conversions test/unit/ros/test_mission_conversions.cpp)
+  # learn_from_bags on bags written from the core simulator (test/support/noise_flight.h).
+  uav_add_ros_unit_test(test_learn_from_bags test/unit/tools/test_learn_from_bags.cpp)
+  target_link_libraries(test_learn_from_bags nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_learn_from_bags PRIVATE UAV_TOOL_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
+  add_dependencies(test_learn_from_bags learn_from_bags)
   uav_add_ros_unit_test(test_supervisor_drivers test/unit/ros/test_supervisor_drivers.cpp)
 
   # Node contract and closed-loop tests with a real roscore.

@@ -1,5 +1,5 @@
 // The core is laid out by subsystem (docs/architecture.md), and dependencies run one way: a subsystem includes
-// only subsystems below it; the leaf folders (bebop, visualization) are included by nothing else in the core.
+// only subsystems below it; the leaf folders (bebop, visualization, learning) are included by nothing else in the core.
 // This test reads every core file's includes and fails on one that points the wrong way.
 #include <filesystem>
 #include <fstream>
@@ -17,14 +17,14 @@ const std::map<std::string, int>& layers()
 {
   static const std::map<std::string, int> rank = {
       {"common", 0},     {"map", 1},      {"motion", 2},     {"localization", 3}, {"roadmap", 4},       {"mission", 5},
-      {"estimation", 6}, {"planning", 7}, {"evaluation", 8}, {"bebop", 9},        {"visualization", 9},
+      {"estimation", 6}, {"planning", 7}, {"evaluation", 8}, {"bebop", 9},        {"visualization", 9}, {"learning", 9},
   };
   return rank;
 }
 
 bool isLeaf(const std::string& subsystem)
 {
-  return subsystem == "bebop" || subsystem == "visualization";
+  return subsystem == "bebop" || subsystem == "visualization" || subsystem == "learning";
 }
 
 /// Empty when `from` may include `to`, otherwise why not.
