@@ -10,6 +10,7 @@
 #include <nav_msgs/Odometry.h>
 #include <nlohmann/json.hpp>
 #include <rosbag/bag.h>
+#include <std_msgs/Bool.h>
 
 #include "noise_flight.h"
 #include "tool_runner.h"
@@ -42,6 +43,7 @@ struct BagContents
   bool odometry = true;
   bool status = true;
   bool roadmap = true;
+  double collision_s = -1.0;  ///< >= 0: ground_truth/collision turns true then
 };
 
 /// A nav_msgs/Odometry as unicycle_sim fills it (ground truth: the true pose and the command; odom: the reading).
@@ -88,6 +90,12 @@ void writeBag(const std::string& path, const test::NoiseFlight& flight, const co
     {
       bag.write("/odom", ros::Time(kBagStartS + r.time_s), odometryMsg(kBagStartS + r.time_s, "odom", {}, r.velocity));
     }
+  }
+  if (contents.collision_s >= 0.0)
+  {
+    std_msgs::Bool collided;
+    collided.data = true;
+    bag.write("/ground_truth/collision", ros::Time(kBagStartS + contents.collision_s), collided);
   }
   double t = kBagStartS;
   for (const auto& [from, to, succeeded] : hops)
@@ -179,6 +187,48 @@ TEST_F(LearnFromBags, GivesTheNoiseBackFromOdometry)
   EXPECT_EQ(high["source"], "odometry");
   expectRecovers(high, highNoise(), core::MotionNoiseParams{});
   expectRecovers(fitNoise(core::MotionNoiseParams{}, 900.0, "odometry"), core::MotionNoiseParams{}, highNoise());
+}
+
+TEST_F(LearnFromBags, TheGroundTruthEndsAtTheCollision)
+{
+  // After a collision the simulated drone lies still under the commands that follow: those poses are not eq. 3's.
+  test::NoiseFlightSettings settings;
+  settings.noise = highNoise();
+  test::NoiseFlight flight = test::flyNoiseFlight(settings);
+  const double collision_s = 200.0;
+  core::Pose2D wreck;
+  for (core::TruthSample& sample : flight.truth)
+  {
+    if (sample.time_s <= collision_s)
+    {
+      wreck = sample.pose;
+    }
+    else
+    {
+      sample.pose = wreck;
+    }
+  }
+  const std::string roadmap = file("roadmap.yaml");
+  lineRoadmap().save(roadmap);
+  BagContents contents;
+  contents.collision_s = collision_s;
+  writeBag(file("crash.bag"), flight, lineRoadmap(), {}, contents);
+  contents.collision_s = -1.0;
+  writeBag(file("crash_unmarked.bag"), flight, lineRoadmap(), {}, contents);
+  const auto fit = [&](const std::string& bag)
+  {
+    const test::ToolRun run =
+        test::runTool("learn_from_bags", "--bags " + file(bag) + " --roadmap " + roadmap + " --fit-noise");
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    return nlohmann::json::parse(run.out);
+  };
+  const nlohmann::json cut = fit("crash.bag");
+  EXPECT_NEAR(cut["bags"][0]["ground_truth"].get<double>(), 10000, 1);  // 200 s at 50 Hz
+  EXPECT_TRUE(contains(cut["noise"]["linear"]["eta_ci95"], highNoise().eta_v)) << cut.dump();
+  EXPECT_TRUE(contains(cut["noise"]["linear"]["sigma_ci95"], highNoise().sigma_v)) << cut.dump();
+  // Without the collision on record the still poses spoil the fit: the check can fail.
+  const nlohmann::json spoilt = fit("crash_unmarked.bag");
+  EXPECT_FALSE(contains(spoilt["noise"]["linear"]["sigma_ci95"], highNoise().sigma_v)) << spoilt.dump();
 }
 
 TEST_F(LearnFromBags, WritesThePosteriorOfTheFlownHops)
