@@ -135,6 +135,7 @@ set(UAV_CORE_SOURCES
   # learning
   src/core/learning/hop_attempts.cpp
   src/core/learning/motion_noise_fit.cpp
+  src/core/learning/belief_smoother.cpp
 )
 add_library(uav_mdp_nav_core ${UAV_CORE_SOURCES})
 target_include_directories(uav_mdp_nav_core PUBLIC
@@ -307,6 +308,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_mission_supervisor test/unit/core/test_mission_supervisor.cpp)
   uav_add_unit_test(test_hop_attempts test/unit/core/test_hop_attempts.cpp)
   uav_add_unit_test(test_motion_noise_fit test/unit/core/test_motion_noise_fit.cpp)
+  uav_add_unit_test(test_belief_smoother test/unit/core/test_belief_smoother.cpp)
   uav_add_tool_test(test_evaluate_tool test/unit/tools/test_evaluate_tool.cpp evaluate)
   uav_add_unit_test(test_param_fields test/unit/core/test_param_fields.cpp)
   uav_add_tool_test(test_param_docs test/unit/tools/test_param_docs.cpp param_docs)

@@ -176,61 +176,74 @@ ChannelResiduals truthResiduals(const std::vector<TruthSample>& samples, double 
   return out;
 }
 
+CommandIntegrals integrateCommands(const std::vector<CommandRecord>& commands, double start_s, double end_s,
+                                   double command_timeout_s, std::size_t* next_command)
+{
+  CommandIntegrals out;
+  std::size_t next = *next_command;  // first command after t
+  double t = start_s;
+  while (next < commands.size() && commands[next].time_s <= t)
+  {
+    ++next;
+  }
+  while (t < end_s)
+  {
+    const CommandRecord* latest = next > 0 ? &commands[next - 1] : nullptr;
+    const bool active = latest != nullptr && t < latest->time_s + command_timeout_s;
+    double segment_end = end_s;
+    if (next < commands.size())
+    {
+      segment_end = std::min(segment_end, commands[next].time_s);
+    }
+    if (active)
+    {
+      segment_end = std::min(segment_end, latest->time_s + command_timeout_s);
+    }
+    const Velocity2D u = active ? latest->command : Velocity2D{};
+    const double length = segment_end - t;
+    out.integral.linear += u.linear * length;
+    out.integral.angular += u.angular * length;
+    out.linear_squared += u.linear * u.linear * length;
+    out.linear_abs += std::abs(u.linear) * length;
+    out.angular_squared += u.angular * u.angular * length;
+    out.angular_abs += std::abs(u.angular) * length;
+    t = segment_end;
+    while (next < commands.size() && commands[next].time_s <= t)
+    {
+      ++next;
+    }
+  }
+  *next_command = next;
+  return out;
+}
+
+void appendPeriodResiduals(const Velocity2D& flown, double period_s, const CommandIntegrals& commanded,
+                           const Velocity2D& extra_variance, ChannelResiduals* out)
+{
+  const double p2 = period_s * period_s;
+  out->linear.push_back({flown.linear - commanded.integral.linear / period_s, commanded.linear_squared / p2,
+                         commanded.linear_abs / p2, period_s / p2, extra_variance.linear});
+  out->angular.push_back({flown.angular - commanded.integral.angular / period_s, commanded.angular_squared / p2,
+                          commanded.angular_abs / p2, period_s / p2, extra_variance.angular});
+}
+
 ChannelResiduals odometryResiduals(const std::vector<OdometryReading>& readings,
                                    const std::vector<CommandRecord>& commands, double command_timeout_s,
                                    const ReadingNoise& reading_noise, double max_gap_s)
 {
   ChannelResiduals out;
-  std::size_t next_command = 0;  // first command after the current time
+  const Velocity2D extra{reading_noise.linear_mps * reading_noise.linear_mps,
+                         reading_noise.angular_radps * reading_noise.angular_radps};
+  std::size_t next_command = 0;
   for (std::size_t k = 1; k < readings.size(); ++k)
   {
     const double start = readings[k - 1].time_s, end = readings[k].time_s;
-    const double period = end - start;
-    if (!(period > 0.0) || period > max_gap_s)
+    if (!(end - start > 0.0) || end - start > max_gap_s)
     {
       continue;
     }
-    // Integrals over [start, end) of the piecewise-constant command in effect: u, |u|^2, |u|.
-    Velocity2D integral;
-    double v2 = 0.0, v1 = 0.0, w2 = 0.0, w1 = 0.0;
-    double t = start;
-    while (next_command < commands.size() && commands[next_command].time_s <= t)
-    {
-      ++next_command;
-    }
-    while (t < end)
-    {
-      const CommandRecord* latest = next_command > 0 ? &commands[next_command - 1] : nullptr;
-      const bool active = latest != nullptr && t < latest->time_s + command_timeout_s;
-      double segment_end = end;
-      if (next_command < commands.size())
-      {
-        segment_end = std::min(segment_end, commands[next_command].time_s);
-      }
-      if (active)
-      {
-        segment_end = std::min(segment_end, latest->time_s + command_timeout_s);
-      }
-      const Velocity2D u = active ? latest->command : Velocity2D{};
-      const double length = segment_end - t;
-      integral.linear += u.linear * length;
-      integral.angular += u.angular * length;
-      v2 += u.linear * u.linear * length;
-      v1 += std::abs(u.linear) * length;
-      w2 += u.angular * u.angular * length;
-      w1 += std::abs(u.angular) * length;
-      t = segment_end;
-      while (next_command < commands.size() && commands[next_command].time_s <= t)
-      {
-        ++next_command;
-      }
-    }
-    const double p2 = period * period;
-    const Velocity2D& reading = readings[k].velocity;
-    out.linear.push_back({reading.linear - integral.linear / period, v2 / p2, v1 / p2, period / p2,
-                          reading_noise.linear_mps * reading_noise.linear_mps});
-    out.angular.push_back({reading.angular - integral.angular / period, w2 / p2, w1 / p2, period / p2,
-                           reading_noise.angular_radps * reading_noise.angular_radps});
+    const CommandIntegrals commanded = integrateCommands(commands, start, end, command_timeout_s, &next_command);
+    appendPeriodResiduals(readings[k].velocity, end - start, commanded, extra, &out);
   }
   return out;
 }

@@ -3,6 +3,7 @@
 // Maximum-likelihood fit of eq. 4's motion noise, std(n) = eta * |u| + sigma per channel (V, w; errata E4), from a
 // flight: from the true poses when a (simulated) flight has them, otherwise from the odometry's velocity readings
 // with their own reading noise in the likelihood (docs/learning_from_flights.md).
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -98,6 +99,23 @@ struct ReadingNoise
 ChannelResiduals odometryResiduals(const std::vector<OdometryReading>& readings,
                                    const std::vector<CommandRecord>& commands, double command_timeout_s,
                                    const ReadingNoise& reading_noise, double max_gap_s);
+
+/// Integrals over [start_s, end_s) of the piecewise-constant command in effect (the latest command, zero once older
+/// than command_timeout_s): of u, u^2 and |u| per channel.
+struct CommandIntegrals
+{
+  Velocity2D integral;
+  double linear_squared = 0.0, linear_abs = 0.0;
+  double angular_squared = 0.0, angular_abs = 0.0;
+};
+/// next_command: the index of the first command after the previous call's end (0 at first); advanced past end_s.
+CommandIntegrals integrateCommands(const std::vector<CommandRecord>& commands, double start_s, double end_s,
+                                   double command_timeout_s, std::size_t* next_command);
+
+/// Appends the residuals of a mean velocity flown over a period against the commanded integrals over it, with the
+/// measurement's own variance per channel (velocity units).
+void appendPeriodResiduals(const Velocity2D& flown, double period_s, const CommandIntegrals& commanded,
+                           const Velocity2D& extra_variance, ChannelResiduals* out);
 
 }  // namespace core
 }  // namespace uav_mdp_nav
