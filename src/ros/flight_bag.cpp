@@ -3,16 +3,19 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <std_msgs/Bool.h>
 
+#include "uav_mdp_nav/MarkerObservationArray.h"
 #include "uav_mdp_nav/MissionStatus.h"
 #include "uav_mdp_nav/Roadmap.h"
 #include "uav_mdp_nav/ros/conversions.h"
 #include "uav_mdp_nav/ros/map_conversions.h"
+#include "uav_mdp_nav/ros/observation_conversions.h"
 
 namespace uav_mdp_nav
 {
@@ -41,8 +44,8 @@ FlightBag readFlightBag(const std::string& path, const FlightBagTopics& topics)
   {
     throw std::runtime_error("bag '" + path + "': cannot be opened: " + e.what());
   }
-  const std::vector<std::string> wanted = {topics.status,   topics.ground_truth, topics.collision,
-                                           topics.odometry, topics.command,      topics.roadmap};
+  const std::vector<std::string> wanted = {topics.status,  topics.ground_truth, topics.collision,    topics.odometry,
+                                           topics.command, topics.roadmap,      topics.observations, topics.belief};
   rosbag::View view(bag, rosbag::TopicQuery(wanted));
   for (const rosbag::MessageInstance& m : view)
   {
@@ -92,6 +95,28 @@ FlightBag readFlightBag(const std::string& path, const FlightBagTopics& topics)
         const double t = m.getTime().toSec();
         requireFinite(path, topic, t, firstNonFiniteField(*msg));
         out.commands.push_back({t, fromMsg(*msg)});
+      }
+    }
+    else if (topic == topics.observations)
+    {
+      if (auto msg = m.instantiate<uav_mdp_nav::MarkerObservationArray>())
+      {
+        core::TimedObservations frame{msg->header.stamp.toSec(), {}};
+        for (const uav_mdp_nav::MarkerObservation& o : msg->observations)
+        {
+          requireFinite(path, topic, frame.time_s, firstNonFiniteField(o));
+          frame.observations.push_back(fromMsg(o));
+        }
+        out.observations.push_back(frame);
+      }
+    }
+    else if (topic == topics.belief)
+    {
+      if (auto msg = m.instantiate<geometry_msgs::PoseWithCovarianceStamped>())
+      {
+        const double t = msg->header.stamp.toSec();
+        requireFinite(path, topic, t, firstNonFiniteField(msg->pose.pose));
+        out.beliefs.push_back({t, fromMsg(msg->pose.pose), planarCovarianceFromMsg(msg->pose.covariance)});
       }
     }
     else if (topic == topics.roadmap)

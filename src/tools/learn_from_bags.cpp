@@ -1,9 +1,11 @@
 // learn_from_bags: learning from flown missions (docs/tools/learn_from_bags.md, docs/learning_from_flights.md).
 // Reads mission bags, cuts the executive's status into hop attempts and writes the Beta posterior of each flown
 // hop's success probability around the Monte Carlo prior (--transitions, --out); with --fit-noise, fits eq. 4's
-// motion noise (eta, sigma for V and w) by maximum likelihood from the ground truth or the odometry's readings.
+// motion noise (eta, sigma for V and w) by maximum likelihood from the ground truth, the odometry's readings, or the
+// belief smoothed over the whole bag (the EKF's inputs, an RTS smoother).
 // JSON summary on stdout, one progress line per bag on stderr; bad input exits 1 naming the bag and the topic.
 #include <iostream>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -12,8 +14,10 @@
 #include <nlohmann/json.hpp>
 
 #include "uav_mdp_nav/core/estimation/roadmap_transitions_file.h"
+#include "uav_mdp_nav/core/learning/belief_smoother.h"
 #include "uav_mdp_nav/core/learning/hop_attempts.h"
 #include "uav_mdp_nav/core/learning/motion_noise_fit.h"
+#include "uav_mdp_nav/core/localization/marker_map.h"
 #include "uav_mdp_nav/core/motion/unicycle_simulator.h"
 #include "uav_mdp_nav/ros/flight_bag.h"
 
@@ -43,7 +47,8 @@ int main(int argc, char** argv)
 {
   CLI::App app{"Learn from flown missions: hop success posteriors and the motion noise of eq. 4, from bags."};
   std::vector<std::string> bag_paths;
-  std::string roadmap_path, prior_path, out_path, source = "auto";
+  std::string roadmap_path, prior_path, out_path, markers_path, source = "auto";
+  Pose2D camera_in_base;
   bool fit_noise = false;
   int prior_sample_size = 20;
   const SimulatorParams sim_defaults;
@@ -58,9 +63,10 @@ int main(int argc, char** argv)
       ->capture_default_str();
   app.add_flag("--fit-noise", fit_noise, "fit eq. 4's eta and sigma for V and w");
   app.add_option("--source", source,
-                 "the fit's data: truth (ground_truth/odom), odometry (odom readings and cmd_vel), auto (truth when "
-                 "every bag has it)")
-      ->check(CLI::IsMember({"auto", "truth", "odometry"}))
+                 "the fit's data: truth (ground_truth/odom), odometry (odom readings and cmd_vel), belief (the EKF's "
+                 "inputs smoothed: odom, markers/observations, cmd_vel; needs --markers), auto (truth when every bag "
+                 "has it, else odometry)")
+      ->check(CLI::IsMember({"auto", "truth", "odometry", "belief"}))
       ->capture_default_str();
   app.add_option("--reading-noise-linear", reading_noise.linear_mps,
                  "std of the odometry's V reading noise, m/s (the simulator's reading_noise_linear_mps)")
@@ -68,6 +74,11 @@ int main(int argc, char** argv)
   app.add_option("--reading-noise-angular", reading_noise.angular_radps,
                  "std of the odometry's w reading noise, rad/s (reading_noise_angular_radps)")
       ->capture_default_str();
+  app.add_option("--markers", markers_path, "--source belief: the marker map YAML the missions flew with");
+  app.add_option("--camera-x", camera_in_base.x, "--source belief: the camera's mount in base_link, m")
+      ->capture_default_str();
+  app.add_option("--camera-y", camera_in_base.y, "the camera's mount, m")->capture_default_str();
+  app.add_option("--camera-yaw", camera_in_base.theta, "the camera's mount, rad")->capture_default_str();
   app.add_option("--cmd-vel-timeout", command_timeout_s,
                  "a command older than this flies as zero, s (the simulator's cmd_vel_timeout_s)")
       ->capture_default_str();
@@ -182,6 +193,10 @@ int main(int argc, char** argv)
         all_truth = all_truth && !bag.truth.empty();
       }
       const std::string used = source == "auto" ? (all_truth ? "truth" : "odometry") : source;
+      if (used == "belief" && markers_path.empty())
+      {
+        throw std::invalid_argument("--source belief needs --markers (the marker map the missions flew with)");
+      }
       ChannelResiduals residuals;
       for (const FlightBag& bag : bags)
       {
@@ -193,16 +208,73 @@ int main(int argc, char** argv)
         }
         else
         {
-          requireTopic(bag, bag.odometry, "/odom", "for --source odometry");
-          requireTopic(bag, bag.commands, "/cmd_vel", "for --source odometry");
+          const std::string why = "for --source " + used;
+          requireTopic(bag, bag.odometry, "/odom", why);
+          requireTopic(bag, bag.commands, "/cmd_vel", why);
           part = odometryResiduals(bag.odometry, bag.commands, command_timeout_s, reading_noise, 2.0);
         }
         append(&residuals.linear, part.linear);
         append(&residuals.angular, part.angular);
       }
-      const MotionNoiseFit fit = fitMotionNoise(residuals);
-      summary["noise"] = {{"source", used}, {"linear", channelJson(fit.linear)}, {"angular", channelJson(fit.angular)}};
-      if (used == "odometry")
+      MotionNoiseFit fit = fitMotionNoise(residuals);
+      summary["noise"] = {{"source", used}};
+      if (used == "belief")
+      {
+        // The odometry's fit starts the iteration: smooth with the noise believed, fit, smooth again.
+        std::vector<BeliefSmootherInput> inputs;
+        std::map<int, Eigen::Vector2d> landmarks;
+        const MarkerMap marker_map = MarkerMap::loadYaml(markers_path);
+        for (const MarkerPose& marker : marker_map.markers())
+        {
+          landmarks[marker.id] = Eigen::Vector2d(marker.x, marker.y);
+        }
+        for (const FlightBag& bag : bags)
+        {
+          requireTopic(bag, bag.observations, "/markers/observations", "for --source belief");
+          requireTopic(bag, bag.beliefs, "/belief", "for --source belief (its start)");
+          BeliefSmootherInput input;
+          input.readings = bag.odometry;
+          input.observations = bag.observations;
+          input.landmarks = landmarks;
+          input.reading_noise = reading_noise;
+          input.camera_in_base = camera_in_base;
+          const BeliefSample* start = &bag.beliefs.front();
+          for (const BeliefSample& b : bag.beliefs)
+          {
+            if (b.time_s <= bag.odometry.front().time_s)
+            {
+              start = &b;
+            }
+          }
+          input.initial_pose = start->pose;
+          input.initial_covariance = start->covariance;
+          inputs.push_back(input);
+        }
+        int corrections = 0, gated = 0, unknown = 0;
+        for (int iteration = 0; iteration < 2; ++iteration)
+        {
+          ChannelResiduals smoothed_residuals;
+          corrections = gated = unknown = 0;
+          for (std::size_t i = 0; i < bags.size(); ++i)
+          {
+            inputs[i].bridge_noise = {fit.linear.eta, fit.angular.eta, fit.linear.sigma, fit.angular.sigma};
+            const SmoothedFlight smoothed = smoothFlight(inputs[i], 2.0);
+            corrections += smoothed.corrections;
+            gated += smoothed.gated;
+            unknown += smoothed.unknown_markers;
+            const ChannelResiduals part = beliefResiduals(smoothed.increments, bags[i].commands, command_timeout_s);
+            append(&smoothed_residuals.linear, part.linear);
+            append(&smoothed_residuals.angular, part.angular);
+          }
+          fit = fitMotionNoise(smoothed_residuals);
+        }
+        summary["noise"]["corrections"] = corrections;
+        summary["noise"]["gated"] = gated;
+        summary["noise"]["unknown_markers"] = unknown;
+      }
+      summary["noise"]["linear"] = channelJson(fit.linear);
+      summary["noise"]["angular"] = channelJson(fit.angular);
+      if (used != "truth")
       {
         summary["noise"]["reading_noise"] = {{"linear_mps", reading_noise.linear_mps},
                                              {"angular_radps", reading_noise.angular_radps}};

@@ -3,10 +3,12 @@
 // A recorded mission (rosbag) read into the core's records for learning from flights (core/learning/): the
 // executive's status, the ground truth, the odometry, the commands and the roadmap it flew on.
 #include <limits>
+#include <stdexcept>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "uav_mdp_nav/core/learning/belief_smoother.h"
 #include "uav_mdp_nav/core/learning/hop_attempts.h"
 #include "uav_mdp_nav/core/learning/motion_noise_fit.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
@@ -22,6 +24,16 @@ struct FlightBagTopics
   std::string odometry = "/odom";
   std::string command = "/cmd_vel";
   std::string roadmap = "/roadmap";
+  std::string observations = "/markers/observations";
+  std::string belief = "/belief";
+};
+
+/// An EKF belief as published (pose and its planar covariance).
+struct BeliefSample
+{
+  double time_s = 0.0;
+  core::Pose2D pose;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
 };
 
 /// What one bag holds (empty lists: the topic is absent or has no message).
@@ -33,6 +45,8 @@ struct FlightBag
   std::vector<core::OdometryReading> odometry;
   std::vector<core::CommandRecord> commands;  ///< at the time the bag received them
   std::optional<core::Roadmap> roadmap;       ///< the last one recorded
+  std::vector<core::TimedObservations> observations;
+  std::vector<BeliefSample> beliefs;
   double collision_time_s = std::numeric_limits<double>::infinity();
 };
 

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
@@ -14,11 +15,14 @@
 
 #include "noise_flight.h"
 #include "tool_runner.h"
+#include "uav_mdp_nav/MarkerObservationArray.h"
 #include "uav_mdp_nav/MissionStatus.h"
 #include "uav_mdp_nav/core/estimation/roadmap_transitions_file.h"
 #include "uav_mdp_nav/core/learning/hop_attempts.h"
 #include "uav_mdp_nav/ros/conversions.h"
 #include "uav_mdp_nav/ros/map_conversions.h"
+#include "uav_mdp_nav/ros/observation_conversions.h"
+#include "uav_mdp_nav/core/localization/marker_map.h"
 
 namespace uav_mdp_nav
 {
@@ -44,6 +48,9 @@ struct BagContents
   bool status = true;
   bool roadmap = true;
   double collision_s = -1.0;  ///< >= 0: ground_truth/collision turns true then
+  /// Marker observations of a grid of markers (test::markerObservations) and the belief at the first reading.
+  std::vector<core::TimedObservations> observations;
+  bool belief = false;
 };
 
 /// A nav_msgs/Odometry as unicycle_sim fills it (ground truth: the true pose and the command; odom: the reading).
@@ -90,6 +97,35 @@ void writeBag(const std::string& path, const test::NoiseFlight& flight, const co
     {
       bag.write("/odom", ros::Time(kBagStartS + r.time_s), odometryMsg(kBagStartS + r.time_s, "odom", {}, r.velocity));
     }
+  }
+  for (const core::TimedObservations& frame : contents.observations)
+  {
+    uav_mdp_nav::MarkerObservationArray msg;
+    msg.header.stamp = ros::Time(kBagStartS + frame.time_s);
+    msg.header.frame_id = "camera_link";
+    for (const core::MarkerObservation& o : frame.observations)
+    {
+      msg.observations.push_back(toMsg(o));
+    }
+    bag.write("/markers/observations", msg.header.stamp, msg);
+  }
+  if (contents.belief && !flight.odometry.empty())
+  {
+    // The EKF's belief at the first reading: the true pose there, 5 cm and 0.05 rad uncertain.
+    core::Pose2D start = flight.truth.front().pose;
+    for (const core::TruthSample& sample : flight.truth)
+    {
+      if (sample.time_s <= flight.odometry.front().time_s + 1e-9)
+      {
+        start = sample.pose;
+      }
+    }
+    geometry_msgs::PoseWithCovarianceStamped msg;
+    msg.header.stamp = ros::Time(kBagStartS + flight.odometry.front().time_s);
+    msg.header.frame_id = "map";
+    msg.pose.pose = toMsg(start);
+    msg.pose.covariance = planarCovarianceToMsg(Eigen::Vector3d(0.0025, 0.0025, 0.0025).asDiagonal());
+    bag.write("/belief", msg.header.stamp, msg);
   }
   if (contents.collision_s >= 0.0)
   {
@@ -145,13 +181,29 @@ protected:
     settings.noise = noise;
     settings.duration_s = duration_s;
     const std::string bag = file("flight_" + source + ".bag");
+    const test::NoiseFlight flight = test::flyNoiseFlight(settings);
     BagContents contents;
     contents.truth = source == "truth";
-    writeBag(bag, test::flyNoiseFlight(settings), lineRoadmap(), {}, contents);
+    std::string markers_option;
+    if (source == "belief")
+    {
+      std::map<int, Eigen::Vector2d> landmarks;
+      contents.observations = test::markerObservations(flight, 2.0, 3.0, 0.01, 0.005, &landmarks, 107);
+      contents.belief = true;
+      std::vector<core::MarkerPose> markers;
+      for (const auto& [id, position] : landmarks)
+      {
+        markers.push_back({id, position.x(), position.y(), 0.0, 0.2, {}});
+      }
+      const std::string markers_file = file("markers.yaml");
+      core::MarkerMap("DICT_4X4_1000", markers).saveYaml(markers_file, "a grid of markers around the flight");
+      markers_option = " --markers " + markers_file;
+    }
+    writeBag(bag, flight, lineRoadmap(), {}, contents);
     const std::string roadmap = file("roadmap.yaml");
     lineRoadmap().save(roadmap);
-    const test::ToolRun run =
-        test::runTool("learn_from_bags", "--bags " + bag + " --roadmap " + roadmap + " --fit-noise --source " + source);
+    const test::ToolRun run = test::runTool("learn_from_bags", "--bags " + bag + " --roadmap " + roadmap +
+                                                                   " --fit-noise --source " + source + markers_option);
     EXPECT_EQ(run.exit_code, 0) << run.err;
     EXPECT_NE(run.err.find(bag), std::string::npos);  // the progress line names the bag
     return nlohmann::json::parse(run.out)["noise"];
@@ -187,6 +239,16 @@ TEST_F(LearnFromBags, GivesTheNoiseBackFromOdometry)
   EXPECT_EQ(high["source"], "odometry");
   expectRecovers(high, highNoise(), core::MotionNoiseParams{});
   expectRecovers(fitNoise(core::MotionNoiseParams{}, 900.0, "odometry"), core::MotionNoiseParams{}, highNoise());
+}
+
+TEST_F(LearnFromBags, GivesTheNoiseBackFromTheSmoothedBelief)
+{
+  const nlohmann::json high = fitNoise(highNoise(), 900.0, "belief");
+  EXPECT_EQ(high["source"], "belief");
+  EXPECT_GT(high["corrections"].get<int>(), 50000);
+  EXPECT_EQ(high["unknown_markers"], 0);
+  expectRecovers(high, highNoise(), core::MotionNoiseParams{});
+  expectRecovers(fitNoise(core::MotionNoiseParams{}, 900.0, "belief"), core::MotionNoiseParams{}, highNoise());
 }
 
 TEST_F(LearnFromBags, TheGroundTruthEndsAtTheCollision)
@@ -309,6 +371,11 @@ TEST_F(LearnFromBags, BadBagsAreNamedErrors)
                                              prior + " --out " + file("o.yaml"));
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_NE(run.err.find("hop 0 -> 2"), std::string::npos) << run.err;
+
+  run = test::runTool("learn_from_bags",
+                      "--bags " + no_status + " --roadmap " + roadmap_path + " --fit-noise --source belief");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("--source belief needs --markers"), std::string::npos) << run.err;
 
   run =
       test::runTool("learn_from_bags", "--bags " + file("missing.bag") + " --roadmap " + roadmap_path + " --fit-noise");
