@@ -39,6 +39,17 @@ struct NoiseFlightSettings
   std::uint64_t seed = 7;
 };
 
+/// A motion noise clearly apart from the shipped one (eta 0.1, sigma 0.01): what a fit must tell it from.
+inline core::MotionNoiseParams highMotionNoise()
+{
+  core::MotionNoiseParams noise;
+  noise.eta_v = 0.2;
+  noise.eta_w = 0.15;
+  noise.sigma_v = 0.02;
+  noise.sigma_w = 0.03;
+  return noise;
+}
+
 /// Flies the settings' command profile: every segment_s a (V, w) from {0, 0.15, 0.3, 0.5} m/s x {0, +-0.2, +-0.6}
 /// rad/s, sent at command_rate_hz.
 inline NoiseFlight flyNoiseFlight(const NoiseFlightSettings& settings)

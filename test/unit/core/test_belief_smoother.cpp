@@ -14,16 +14,6 @@ namespace core
 {
 namespace
 {
-MotionNoiseParams highNoise()
-{
-  MotionNoiseParams noise;
-  noise.eta_v = 0.2;
-  noise.eta_w = 0.15;
-  noise.sigma_v = 0.02;
-  noise.sigma_w = 0.03;
-  return noise;
-}
-
 MotionNoiseParams fittedNoise(const MotionNoiseFit& fit)
 {
   MotionNoiseParams noise;
@@ -74,7 +64,7 @@ TEST(BeliefSmoother, WithoutMarkersTheIncrementsAreTheReadings)
 
 TEST(BeliefSmoother, GivesTheNoiseBackFromTheSmoothedBelief)
 {
-  for (const MotionNoiseParams& noise : {MotionNoiseParams{}, highNoise()})
+  for (const MotionNoiseParams& noise : {MotionNoiseParams{}, test::highMotionNoise()})
   {
     test::NoiseFlightSettings settings;
     settings.noise = noise;
@@ -95,7 +85,8 @@ TEST(BeliefSmoother, GivesTheNoiseBackFromTheSmoothedBelief)
     }
     EXPECT_GT(smoothed.corrections, 50000);
     EXPECT_LT(smoothed.gated, smoothed.corrections / 50);
-    const MotionNoiseParams other = noise.eta_v == highNoise().eta_v ? MotionNoiseParams{} : highNoise();
+    const MotionNoiseParams other =
+        noise.eta_v == test::highMotionNoise().eta_v ? MotionNoiseParams{} : test::highMotionNoise();
     EXPECT_TRUE(inside(noise.eta_v, fit.linear.eta_ci95_low, fit.linear.eta_ci95_high)) << fit.linear.eta;
     EXPECT_TRUE(inside(noise.sigma_v, fit.linear.sigma_ci95_low, fit.linear.sigma_ci95_high)) << fit.linear.sigma;
     EXPECT_TRUE(inside(noise.eta_w, fit.angular.eta_ci95_low, fit.angular.eta_ci95_high)) << fit.angular.eta;

@@ -13,16 +13,6 @@ namespace core
 {
 namespace
 {
-core::MotionNoiseParams highNoise()
-{
-  MotionNoiseParams noise;
-  noise.eta_v = 0.2;
-  noise.eta_w = 0.15;
-  noise.sigma_v = 0.02;
-  noise.sigma_w = 0.03;
-  return noise;
-}
-
 void expectRecovers(const NoiseChannelFit& fit, double eta, double sigma, const char* what)
 {
   SCOPED_TRACE(what);
@@ -40,7 +30,7 @@ void expectRecovers(const NoiseChannelFit& fit, double eta, double sigma, const 
 
 TEST(MotionNoiseFit, RecoversTheNoiseFromTruth)
 {
-  for (const MotionNoiseParams& noise : {MotionNoiseParams{}, highNoise()})
+  for (const MotionNoiseParams& noise : {MotionNoiseParams{}, test::highMotionNoise()})
   {
     test::NoiseFlightSettings settings;
     settings.noise = noise;
@@ -53,7 +43,7 @@ TEST(MotionNoiseFit, RecoversTheNoiseFromTruth)
 
 TEST(MotionNoiseFit, RecoversTheNoiseFromOdometry)
 {
-  for (const MotionNoiseParams& noise : {MotionNoiseParams{}, highNoise()})
+  for (const MotionNoiseParams& noise : {MotionNoiseParams{}, test::highMotionNoise()})
   {
     test::NoiseFlightSettings settings;
     settings.noise = noise;

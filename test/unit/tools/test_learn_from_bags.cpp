@@ -155,16 +155,6 @@ void writeBag(const std::string& path, const test::NoiseFlight& flight, const co
   bag.close();
 }
 
-core::MotionNoiseParams highNoise()
-{
-  core::MotionNoiseParams noise;
-  noise.eta_v = 0.2;
-  noise.eta_w = 0.15;
-  noise.sigma_v = 0.02;
-  noise.sigma_w = 0.03;
-  return noise;
-}
-
 bool contains(const nlohmann::json& interval, double value)
 {
   return interval[0].get<double>() <= value && value <= interval[1].get<double>();
@@ -227,35 +217,38 @@ protected:
 
 TEST_F(LearnFromBags, GivesTheNoiseBackFromTruth)
 {
-  const nlohmann::json high = fitNoise(highNoise(), 300.0, "truth");
+  const nlohmann::json high = fitNoise(test::highMotionNoise(), 300.0, "truth");
   EXPECT_EQ(high["source"], "truth");
-  expectRecovers(high, highNoise(), core::MotionNoiseParams{});
-  expectRecovers(fitNoise(core::MotionNoiseParams{}, 300.0, "truth"), core::MotionNoiseParams{}, highNoise());
+  expectRecovers(high, test::highMotionNoise(), core::MotionNoiseParams{});
+  expectRecovers(fitNoise(core::MotionNoiseParams{}, 300.0, "truth"), core::MotionNoiseParams{},
+                 test::highMotionNoise());
 }
 
 TEST_F(LearnFromBags, GivesTheNoiseBackFromOdometry)
 {
-  const nlohmann::json high = fitNoise(highNoise(), 900.0, "odometry");
+  const nlohmann::json high = fitNoise(test::highMotionNoise(), 900.0, "odometry");
   EXPECT_EQ(high["source"], "odometry");
-  expectRecovers(high, highNoise(), core::MotionNoiseParams{});
-  expectRecovers(fitNoise(core::MotionNoiseParams{}, 900.0, "odometry"), core::MotionNoiseParams{}, highNoise());
+  expectRecovers(high, test::highMotionNoise(), core::MotionNoiseParams{});
+  expectRecovers(fitNoise(core::MotionNoiseParams{}, 900.0, "odometry"), core::MotionNoiseParams{},
+                 test::highMotionNoise());
 }
 
 TEST_F(LearnFromBags, GivesTheNoiseBackFromTheSmoothedBelief)
 {
-  const nlohmann::json high = fitNoise(highNoise(), 900.0, "belief");
+  const nlohmann::json high = fitNoise(test::highMotionNoise(), 900.0, "belief");
   EXPECT_EQ(high["source"], "belief");
   EXPECT_GT(high["corrections"].get<int>(), 50000);
   EXPECT_EQ(high["unknown_markers"], 0);
-  expectRecovers(high, highNoise(), core::MotionNoiseParams{});
-  expectRecovers(fitNoise(core::MotionNoiseParams{}, 900.0, "belief"), core::MotionNoiseParams{}, highNoise());
+  expectRecovers(high, test::highMotionNoise(), core::MotionNoiseParams{});
+  expectRecovers(fitNoise(core::MotionNoiseParams{}, 900.0, "belief"), core::MotionNoiseParams{},
+                 test::highMotionNoise());
 }
 
 TEST_F(LearnFromBags, TheGroundTruthEndsAtTheCollision)
 {
   // After a collision the simulated drone lies still under the commands that follow: those poses are not eq. 3's.
   test::NoiseFlightSettings settings;
-  settings.noise = highNoise();
+  settings.noise = test::highMotionNoise();
   test::NoiseFlight flight = test::flyNoiseFlight(settings);
   const double collision_s = 200.0;
   core::Pose2D wreck;
@@ -286,11 +279,11 @@ TEST_F(LearnFromBags, TheGroundTruthEndsAtTheCollision)
   };
   const nlohmann::json cut = fit("crash.bag");
   EXPECT_NEAR(cut["bags"][0]["ground_truth"].get<double>(), 10000, 1);  // 200 s at 50 Hz
-  EXPECT_TRUE(contains(cut["noise"]["linear"]["eta_ci95"], highNoise().eta_v)) << cut.dump();
-  EXPECT_TRUE(contains(cut["noise"]["linear"]["sigma_ci95"], highNoise().sigma_v)) << cut.dump();
+  EXPECT_TRUE(contains(cut["noise"]["linear"]["eta_ci95"], test::highMotionNoise().eta_v)) << cut.dump();
+  EXPECT_TRUE(contains(cut["noise"]["linear"]["sigma_ci95"], test::highMotionNoise().sigma_v)) << cut.dump();
   // Without the collision on record the still poses spoil the fit: the check can fail.
   const nlohmann::json spoilt = fit("crash_unmarked.bag");
-  EXPECT_FALSE(contains(spoilt["noise"]["linear"]["sigma_ci95"], highNoise().sigma_v)) << spoilt.dump();
+  EXPECT_FALSE(contains(spoilt["noise"]["linear"]["sigma_ci95"], test::highMotionNoise().sigma_v)) << spoilt.dump();
 }
 
 TEST_F(LearnFromBags, WritesThePosteriorOfTheFlownHops)
