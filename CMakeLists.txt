@@ -29,6 +29,9 @@ set(UAV_MSG_FILES
   MarkerObservationArray.msg
   Policy.msg
   MissionStatus.msg
+  # bebop_autonomy's, vendored under their own names and fields (same md5sums as the driver's): bebop_adapter
+  Ardrone3PilotingStateFlyingStateChanged.msg
+  CommonCommonStateBatteryStateChanged.msg
 )
 add_message_files(FILES ${UAV_MSG_FILES})
 add_service_files(FILES Plan.srv)
@@ -129,6 +132,12 @@ set(UAV_CORE_SOURCES
   # bebop
   src/core/bebop/bebop_command_scaling.cpp
   src/core/bebop/bebop_odometry.cpp
+  src/core/bebop/battery_monitor.cpp
+  src/core/bebop/command_mux.cpp
+  src/core/bebop/estop_latch.cpp
+  src/core/bebop/flight_phases.cpp
+  src/core/bebop/flight_state_gate.cpp
+  src/core/bebop/safe_command.cpp
   # visualization
   src/core/visualization/policy_arrows.cpp
   src/core/visualization/trajectory_decimator.cpp
@@ -293,6 +302,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_hop_start_measurement test/unit/core/test_hop_start_measurement.cpp)
   uav_add_tool_test(test_plan_tool test/unit/tools/test_plan_tool.cpp plan)
   uav_add_unit_test(test_bebop_command_scaling test/unit/core/test_bebop_command_scaling.cpp)
+  uav_add_unit_test(test_bebop_safety test/unit/core/test_bebop_safety.cpp)
   uav_add_unit_test(test_aruco_distortion test/unit/core/test_aruco_distortion.cpp)
   uav_add_unit_test(test_trajectory_decimator test/unit/core/test_trajectory_decimator.cpp)
   uav_add_unit_test(test_policy_arrows test/unit/core/test_policy_arrows.cpp)
@@ -332,6 +342,11 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(python test_rosdep_keys rosunit-test_rosdep_keys.xml
     COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/tools/test_rosdep_keys.py --gtest_output=xml:${UAV_ROSDEP_RESULT}")
 
+  # The vendored bebop_msgs definitions have the driver's md5sums (the upstream definitions' as genmsg computes them).
+  set(UAV_BEBOP_MSGS_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_vendored_bebop_msgs.xml)
+  catkin_run_tests_target(python test_vendored_bebop_msgs rosunit-test_vendored_bebop_msgs.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/tools/test_vendored_bebop_msgs.py --gtest_output=xml:${UAV_BEBOP_MSGS_RESULT}")
+
   # The install space alone (only its setup.bash sourced): no symlinks, the libraries, every launch file's files and
   # nodes, and a short ideal-observation mission. Needs the install target run first (colcon build does).
   set(UAV_INSTALL_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_install_space.xml)
@@ -369,6 +384,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/mdp_planner.test)
   add_rostest(test/rostest/map_topic.test)
   add_rostest(test/rostest/bebop_adapter.test)
+  add_rostest(test/rostest/bebop_adapter_safety.test)
   add_rostest(test/rostest/bebop_mission.test)
   add_rostest(test/rostest/replay_rviz.test)
   add_rostest(test/rostest/mission_sim.test)

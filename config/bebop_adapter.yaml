@@ -26,6 +26,15 @@ auto_takeoff: false
 takeoff_wait_s: 10.0
 # true: on Ctrl-C (SIGINT/SIGTERM) send the zero command, then bebop/land, then exit. false: only the zero command.
 land_on_shutdown: true
+# Send bebop/land once when the driver's battery report (bebop/states/common/CommonState/BatteryStateChanged) is at
+# or below this (%, in [0, 100]; 0: only when empty). Logged as an ERROR naming the percentage.
+land_battery_percent: 20.0
+# An operator's teleop/cmd_vel (the same units as cmd_vel: m/s, rad/s) younger than this (s of wall time, > 0) is
+# sent instead of cmd_vel; once it falls silent that long, cmd_vel again. Start teleop_twist_keyboard remapped:
+# cmd_vel:=teleop/cmd_vel.
+teleop_timeout_s: 0.5
+# true: send bebop/land when mission/status turns from a flight (planning .. holding) to SUCCEEDED or ABORTED.
+land_at_mission_end: false
 # Period of the INFO line with the cmd_vel count, the saturated fraction, rejected commands, timeouts and the
 # odometry counts (s of wall time, > 0).
 stats_period_s: 30.0

@@ -5,7 +5,12 @@
        navigation.launch (detector, EKF, roadmap, planner, controller, executive) with its camera topics remapped
          to the driver's; it publishes cmd_vel, which only the adapter reads.
      Start the driver yourself (namespace bebop, publish_odom_tf false, its max tilt and rotation speed equal to
-     the adapter's) or with start_driver:=true. Ctrl-C: the adapter sends the zero command and bebop/land. -->
+     the adapter's) or with start_driver:=true. Ctrl-C: the adapter sends the zero command and bebop/land.
+     The operator (docs/real_drone.md, Safety): teleop/cmd_vel (m/s, rad/s, e.g. teleop_twist_keyboard
+     cmd_vel:=teleop/cmd_vel) beats the stack's cmd_vel while fresh; `rostopic pub -1 /estop std_msgs/Empty` lands at
+     once and latches the zero command until /estop_reset (once landed) or a restart. The adapter's phase:
+     /bebop/flight_phase. record:=true writes bag_dir/bebop_mission_<date>.bag (replay.launch plays it); rviz:=true
+     shows the mission view. -->
 <launch>
   <!-- navigation.launch's arguments, passed through. -->
   <arg name="map" default="paper_room" doc="map name: maps/NAME.yaml with NAME_markers.yaml and NAME_roadmap.yaml"/>
@@ -25,6 +30,14 @@
   <arg name="max_rotation_speed_deg_s" default="100.0"/>
   <arg name="auto_takeoff" default="false" doc="send bebop/takeoff once the driver is up"/>
   <arg name="land_on_shutdown" default="true" doc="on Ctrl-C: zero command, then bebop/land"/>
+  <arg name="land_at_mission_end" default="false" doc="land when a mission succeeds or aborts"/>
+  <arg name="land_battery_percent" default="20.0" doc="land once at or below this battery percentage"/>
+  <arg name="teleop_timeout_s" default="0.5" doc="teleop/cmd_vel beats cmd_vel while younger than this (s)"/>
+
+  <arg name="record" default="false" doc="record a bag of the flight into bag_dir"/>
+  <arg name="bag_dir" default="$(env HOME)/.ros" doc="an existing directory for the bag (bebop_mission_DATE.bag)"/>
+  <arg name="record_camera" default="false" doc="also record bebop/image_raw and bebop/camera_info (large)"/>
+  <arg name="rviz" default="false" doc="rviz with the mission view (mission_visualizer + rviz/mission.rviz)"/>
 
   <arg name="start_driver" default="false" doc="also start bebop_driver (package bebop_driver must be built)"/>
   <arg name="bebop_ip" default="192.168.42.1"/>
@@ -50,7 +63,23 @@
     <param name="max_rotation_speed_deg_s" value="$(arg max_rotation_speed_deg_s)"/>
     <param name="auto_takeoff" value="$(arg auto_takeoff)"/>
     <param name="land_on_shutdown" value="$(arg land_on_shutdown)"/>
+    <param name="land_at_mission_end" value="$(arg land_at_mission_end)"/>
+    <param name="land_battery_percent" value="$(arg land_battery_percent)"/>
+    <param name="teleop_timeout_s" value="$(arg teleop_timeout_s)"/>
   </node>
+
+  <!-- What replay.launch and the plot tools read (mission.launch's list without the simulator's ground truth), the
+       driver's side of the adapter and the operator's inputs. Subscribed to explicit topics, so latched messages
+       (map, roadmap, policy, flight phase, the driver's states) reach it whenever their publishers come up. -->
+  <arg name="camera_topics" value="$(eval '/bebop/image_raw /bebop/camera_info' if arg('record_camera') else '')"/>
+  <node if="$(arg record)" pkg="rosbag" type="record" name="recorder" output="log"
+        args="-o $(arg bag_dir)/bebop_mission /tf /tf_static /cmd_vel /odom /belief /markers/observations /map
+              /roadmap /roadmap/markers /policy /plan/path /plan/markers /controller/target /controller/status
+              /mission/status /diagnostics /bebop/cmd_vel /bebop/odom /bebop/takeoff /bebop/land /bebop/flight_phase
+              /bebop/states/ardrone3/PilotingState/FlyingStateChanged
+              /bebop/states/common/CommonState/BatteryStateChanged
+              /teleop/cmd_vel /estop /estop_reset
+              $(arg camera_topics)"/>
 
   <group>
     <remap from="camera/image_raw" to="bebop/image_raw"/>
@@ -66,4 +95,9 @@
       <arg name="collision_topic" value=""/>
     </include>
   </group>
+
+  <!-- rviz/mission.rviz + mission_visualizer (the belief's trajectory, ArUco markers, policy arrows). -->
+  <include if="$(arg rviz)" file="$(find uav_mdp_nav)/launch/include/visualization.launch">
+    <arg name="marker_map_file" value="$(arg marker_map_file)"/>
+  </include>
 </launch>

@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """rostest: bebop_adapter against a fake bebop_autonomy driver (this node). The driver's 5 Hz odometry (body-frame
-twist, angular left zero, yaw in the pose) comes out on odom with V and w; cmd_vel is scaled to the driver's
-normalized bebop/cmd_vel (half the full-tilt speed -> 0.5, over-range -> clamped to +-1 and logged, NaN -> zero
-naming the field), a missing cmd_vel turns into a streamed zero (hover) command; Ctrl-C sends the zero command and
-bebop/land; auto_takeoff sends bebop/takeoff once; bad parameters stop the node naming them."""
+twist, angular left zero, yaw in the pose) comes out on odom with V and w; while the driver reports hovering,
+cmd_vel is scaled to the driver's normalized bebop/cmd_vel (half the full-tilt speed -> 0.5, over-range -> clamped
+to +-1 and logged, NaN -> zero naming the field), a missing cmd_vel turns into a streamed zero (hover) command;
+Ctrl-C sends the zero command and bebop/land; auto_takeoff sends bebop/takeoff once; bad parameters stop the node
+naming them."""
 import math
 import signal
 import subprocess
@@ -18,11 +19,20 @@ from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Log
 from std_msgs.msg import Empty
+from uav_mdp_nav.msg import Ardrone3PilotingStateFlyingStateChanged as FlyingState
 
 from recorder import Recorder
 from rostest_helpers import run_node, wait_for, wrap, yaw_of
 
 NODE = "/bebop_adapter"
+FLYING_STATE_TOPIC = "bebop/states/ardrone3/PilotingState/FlyingStateChanged"
+
+
+def flying_state_publisher(ns, state):
+    """The driver's latched flying state under namespace ns, publishing `state`."""
+    pub = rospy.Publisher(ns + "/" + FLYING_STATE_TOPIC, FlyingState, queue_size=1, latch=True)
+    pub.publish(FlyingState(state=state))
+    return pub
 
 
 def twist(v, w):
@@ -60,6 +70,8 @@ class BebopAdapterTest(unittest.TestCase):
         cls.odom = Recorder("/odom", Odometry)
         cls.cmd_pub = rospy.Publisher("/cmd_vel", Twist, queue_size=10)
         cls.driver_odom_pub = rospy.Publisher("/bebop/odom", Odometry, queue_size=20)
+        # The drone hovers: the adapter passes velocity commands only then (test_bebop_adapter_safety.py: before).
+        cls.flying_state_pub = flying_state_publisher("", FlyingState.state_hovering)
         assert wait_for(lambda: cls.cmd_pub.get_num_connections() > 0 and
                         cls.driver_odom_pub.get_num_connections() > 0, 30.0), "adapter not subscribed"
         assert wait_for(lambda: cls.bebop_cmd.count() > 0, 30.0), "no bebop/cmd_vel"
@@ -194,6 +206,7 @@ class BebopAdapterTest(unittest.TestCase):
                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
         try:
             self.assertTrue(wait_for(lambda: takeoffs.count() > 0, 30.0), "no bebop/takeoff")
+            flying_state = flying_state_publisher(ns, FlyingState.state_hovering)  # the driver: airborne
             self.assertTrue(wait_for(lambda: cmd_pub.get_num_connections() > 0, 30.0))
             for _ in range(30):
                 cmd_pub.publish(twist(0.2, 0.0))

@@ -2,7 +2,8 @@
 """rostest: bebop_mission.launch's remapping with a fake Bebop2. This node plays the bebop_autonomy driver between
 the simulator (namespace fake_bebop) and the launch: it republishes the simulator's 856x480 frames as the driver's
 rgb8 bebop/image_raw through the Bebop2's lens distortion, with its calibration on bebop/camera_info, publishes bebop/odom at 5 Hz the way the
-driver does (its own odom frame, body-frame twist, angular rate left zero), and flies bebop/cmd_vel by turning the
+driver does (its own odom frame, body-frame twist, angular rate left zero), reports the drone hovering (latched
+bebop/states/ardrone3/PilotingState/FlyingStateChanged, without which the adapter sends only zero), and flies bebop/cmd_vel by turning the
 normalized command back into m/s and rad/s for the simulator. Asserts: the detector finds the right markers at the
 right ranges in the 856x480 image (one of them only inside its wider field of view), the EKF predicts from the
 adapter's 5 Hz odometry and stays on the ground truth, and the controller's target is reached through the adapter's
@@ -23,7 +24,7 @@ from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped, Twist
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Log
 from sensor_msgs.msg import CameraInfo, Image
-from uav_mdp_nav.msg import ControllerStatus, MarkerObservationArray
+from uav_mdp_nav.msg import Ardrone3PilotingStateFlyingStateChanged, ControllerStatus, MarkerObservationArray
 
 from rostest_helpers import target_pose, wait_for, wrap, yaw_of
 
@@ -88,6 +89,11 @@ class FakeBebopDriver:
         self.info_pub = rospy.Publisher("/bebop/camera_info", CameraInfo, queue_size=2)
         self.odom_pub = rospy.Publisher("/bebop/odom", Odometry, queue_size=10)
         self.sim_cmd_pub = rospy.Publisher("/fake_bebop/cmd_vel", Twist, queue_size=10)
+        # The drone is in the air (hovering): the adapter sends velocity only then. Latched, as the driver's.
+        self.flying_state_pub = rospy.Publisher("/bebop/states/ardrone3/PilotingState/FlyingStateChanged",
+                                                Ardrone3PilotingStateFlyingStateChanged, queue_size=1, latch=True)
+        self.flying_state_pub.publish(Ardrone3PilotingStateFlyingStateChanged(
+            state=Ardrone3PilotingStateFlyingStateChanged.state_hovering))
         rospy.Subscriber("/fake_bebop/camera/image_raw", Image, self.on_image, queue_size=2, buff_size=2 ** 24)
         rospy.Subscriber("/fake_bebop/camera/camera_info", CameraInfo, self.on_info, queue_size=2)
         rospy.Subscriber("/fake_bebop/ground_truth/odom", Odometry, self.on_truth, queue_size=100)
@@ -323,6 +329,18 @@ class BebopMissionTest(unittest.TestCase):
                      "/switching_controller", "/mission_executive"):
             self.assertIn(node, nodes.split())
         self.assertNotIn("/unicycle_sim", nodes.split())
+        self.assertNotIn("/recorder", nodes.split())
+        self.assertNotIn("/rviz", nodes.split())
+        code, nodes = roslaunch("--nodes", "uav_mdp_nav", "bebop_mission.launch", "record:=true", "rviz:=true")
+        self.assertEqual(code, 0, nodes)
+        for node in ("/recorder", "/rviz", "/mission_visualizer"):
+            self.assertIn(node, nodes.split())
+        code, command = roslaunch("--args", "/recorder", "uav_mdp_nav", "bebop_mission.launch", "record:=true",
+                                  "bag_dir:=/flights")
+        self.assertEqual(code, 0, command)
+        for recorded in ("-o /flights/bebop_mission", " /odom ", " /belief ", " /mission/status ", " /bebop/cmd_vel ",
+                         " /estop ", " /teleop/cmd_vel ", " /bebop/flight_phase "):
+            self.assertIn(recorded, " ".join(command.split()) + " ")
         code, command = roslaunch("--args", "/aruco_detector", "uav_mdp_nav", "bebop_mission.launch")
         self.assertEqual(code, 0, command)
         self.assertIn("camera/image_raw:=bebop/image_raw", command)
@@ -332,6 +350,8 @@ class BebopMissionTest(unittest.TestCase):
         dumped = yaml.safe_load(params)
         self.assertEqual(dumped["/mission_executive/collision_topic"], "")
         self.assertFalse(dumped["/use_sim_time"])
+        self.assertEqual(dumped["/bebop_adapter/land_battery_percent"], 20.0)
+        self.assertFalse(dumped["/bebop_adapter/land_at_mission_end"])
 
 
 if __name__ == "__main__":

@@ -1,8 +1,9 @@
 #pragma once
 
 // bebop_adapter's own settings, declared once (docs/parameters.md; config/bebop_adapter.yaml holds each key): the
-// command stream, take-off and landing, the statistics line and the odometry's frames. The command scaling's and the
-// odometry's are core BebopCommandScalingParams and BebopOdometryParams. ROS-free, so that param_docs documents them.
+// command stream and its teleop override, take-off and landing (low battery, mission end), the statistics line and
+// the odometry's frames. The command scaling's and the odometry's are core BebopCommandScalingParams and
+// BebopOdometryParams. ROS-free, so that param_docs documents them.
 #include <string>
 
 #include "uav_mdp_nav/core/common/param_fields.h"
@@ -22,6 +23,9 @@ struct BebopAdapterParams
   bool publish_odom_tf = true;
   double min_cmd_vel_rate_hz = 5.0;
   double min_bebop_odom_rate_hz = 2.0;
+  double land_battery_percent = 20.0;
+  double teleop_timeout_s = 0.5;  // wall time
+  bool land_at_mission_end = false;
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const { return core::checkFields("bebop_adapter parameter", *this).error(); }
@@ -61,6 +65,17 @@ void visitFields(BebopAdapterParams& p, Visitor& v)
                 "ERROR")
               .positive(),
           p.min_bebop_odom_rate_hz);
+  v.field(param("land_battery_percent", "%",
+                "send `bebop/land` once when the driver's battery report is at or below this (0: only when empty)")
+              .inRange(0.0, 100.0),
+          p.land_battery_percent);
+  v.field(param("teleop_timeout_s", "s",
+                "a `teleop/cmd_vel` younger than this (wall time) is sent instead of `cmd_vel`; then `cmd_vel` again")
+              .positive(),
+          p.teleop_timeout_s);
+  v.field(param("land_at_mission_end", "",
+                "send `bebop/land` when `mission/status` turns from a flight to SUCCEEDED or ABORTED"),
+          p.land_at_mission_end);
 }
 
 }  // namespace uav_mdp_nav
