@@ -238,6 +238,8 @@ class BebopAdapterTest(unittest.TestCase):
             ("cmd_vel_timeout_s", "-1.0"),
             ("max_odom_gap_s", "0.0"),
             ("max_tilt_deg", "ten"),
+            ("land_battery_percent", "150.0"),
+            ("teleop_timeout_s", "0.0"),
         ]
         for name, value in cases:
             code, output = run_node("bebop_adapter", (name, value))
