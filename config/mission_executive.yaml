@@ -73,6 +73,9 @@ min_success_probability: 0.0
 # std_msgs/Bool topic that reports a collision (true: abort COLLISION). The simulator publishes
 # ground_truth/collision; nothing publishes it on a real drone. Empty: not subscribed.
 collision_topic: ground_truth/collision
+# std_msgs/String topic of the drone's flight phase (bebop_adapter's bebop/flight_phase; bebop_mission.launch sets
+# it): a mission waits, within startup_timeout_s, until it says airborne before its first target. '' = no wait.
+flight_phase_topic: ''
 # Frame of beliefs, goals and targets.
 map_frame: map
 # A pose goal in another frame (odom, base_link, ...) is brought into map_frame through tf at its stamp (the latest

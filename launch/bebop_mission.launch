@@ -93,6 +93,8 @@
       <arg name="algorithm" value="$(arg algorithm)"/>
       <!-- No ground truth on the real drone: nothing reports collisions. -->
       <arg name="collision_topic" value=""/>
+      <!-- Take-off as a mission phase: a mission waits (startup_timeout_s) for the adapter's airborne. -->
+      <arg name="flight_phase_topic" value="bebop/flight_phase"/>
     </include>
   </group>
 

@@ -25,6 +25,7 @@
   <arg name="ideal_observations" default="false" doc="true: no detector (the simulator publishes observations)"/>
   <arg name="prediction_source" default="odom" doc="the EKF's prediction: odom | cmd_vel"/>
   <arg name="collision_topic" default="ground_truth/collision" doc="'' on a real drone"/>
+  <arg name="flight_phase_topic" default="" doc="the drone's flight phase a mission waits for (airborne); '' = none"/>
   <arg name="diagnostics_aggregator" default="true" doc="group every node's /diagnostics on /diagnostics_agg"/>
   <!-- Two hosts (docs/two_hosts.md): the drone side (detector, EKF, controller, cmd_vel_watchdog) and the ground
        side (roadmap builder, planner, executive, aggregator), each on its <machine>; '' = the local host. -->
@@ -123,6 +124,7 @@
     <param name="default_algorithm" value="$(arg algorithm)"/>
     <param name="map_file" value="$(arg map_file)"/>
     <param name="collision_topic" value="$(arg collision_topic)"/>
+    <param name="flight_phase_topic" value="$(arg flight_phase_topic)"/>
   </node>
 
   <node if="$(arg diagnostics_aggregator)" pkg="diagnostic_aggregator" type="aggregator_node"

@@ -6,7 +6,8 @@
 // Subscribes: move_base_simple/goal (geometry_msgs/PoseStamped, rviz "2D Nav Goal": relayed to move_base/goal),
 //             roadmap (uav_mdp_nav/Roadmap), belief (geometry_msgs/PoseWithCovarianceStamped), controller/status
 //             (uav_mdp_nav/ControllerStatus), collision_topic (std_msgs/Bool; ground_truth/collision in simulation,
-//             nothing on a real drone)
+//             nothing on a real drone), flight_phase_topic (std_msgs/String; bebop_adapter's bebop/flight_phase on
+//             the Bebop: a mission waits for `airborne` before its first target)
 // Publishes:  controller/target (geometry_msgs/PoseStamped), controller/stop (std_msgs/Empty),
 //             move_base/goal (move_base_msgs/MoveBaseActionGoal: the relay of move_base_simple/goal),
 //             mission/status (uav_mdp_nav/MissionStatus at status_rate_hz), initialpose (after a localization gap),
@@ -30,6 +31,7 @@
 #include <std_msgs/Bool.h>
 #include <std_msgs/Empty.h>
 #include <std_msgs/Header.h>
+#include <std_msgs/String.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
@@ -93,6 +95,10 @@ public:
     if (!params_.collision_topic.empty())
     {
       collision_sub_ = nh_.subscribe(params_.collision_topic, 10, &MissionExecutiveNode::onCollision, this);
+    }
+    if (!params_.flight_phase_topic.empty())
+    {
+      flight_phase_sub_ = nh_.subscribe(params_.flight_phase_topic, 1, &MissionExecutiveNode::onFlightPhase, this);
     }
     plan_client_ = nh_.serviceClient<uav_mdp_nav::Plan>("plan");
     heartbeat_pub_ = nh_.advertise<std_msgs::Header>("heartbeat", 10);
@@ -315,6 +321,28 @@ private:
     return fly(in_map, call.reply, goal, result);
   }
 
+  void onFlightPhase(const std_msgs::String::ConstPtr& msg)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    flight_phase_ = msg->data;
+  }
+
+  /// With flight_phase_topic: " the drone airborne (TOPIC: PHASE)" until the drone's phase is airborne, else "".
+  std::string missingFlightPhase()
+  {
+    if (params_.flight_phase_topic.empty())
+    {
+      return {};
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (flight_phase_ == "airborne")
+    {
+      return {};
+    }
+    return " the drone airborne (" + flight_phase_sub_.getTopic() + ": " +
+           (flight_phase_.empty() ? "nothing yet" : flight_phase_) + ")";
+  }
+
   bool waitUntilReady(const Mission& m, Ending* ending)
   {
     const ros::WallTime start = ros::WallTime::now();
@@ -326,9 +354,10 @@ private:
         std::lock_guard<std::mutex> lock(mutex_);
         has_roadmap = roadmap_.has_value();
       }
-      const std::string missing =
+      std::string missing =
           supervision_.missingInputs(ros::Time::now().toSec(), has_roadmap,
                                      target_pub_.getNumSubscribers() > 0 && stop_pub_.getNumSubscribers() > 0);
+      missing += missingFlightPhase();
       if (missing.empty())
       {
         return true;
@@ -432,6 +461,7 @@ private:
   StreamRate& belief_rate_;
   ros::Publisher target_pub_, stop_pub_, initial_pose_pub_, heartbeat_pub_;
   ros::Subscriber roadmap_sub_, belief_sub_, controller_sub_, collision_sub_;
+  ros::Subscriber flight_phase_sub_;
   ros::ServiceClient plan_client_;
   ros::Timer heartbeat_timer_;
   tf2_ros::Buffer tf_buffer_;
@@ -439,6 +469,7 @@ private:
 
   std::mutex mutex_;  // guards the roadmap and its checker (spinner threads) against the worker
   std::optional<core::Roadmap> roadmap_;
+  std::string flight_phase_;  // the latest on flight_phase_topic, guarded by mutex_
   std::shared_ptr<FclCollisionChecker> checker_;
   std::atomic<bool> collided_{false}, shutting_down_{false};
   std::thread worker_;

@@ -351,6 +351,7 @@ class BebopMissionTest(unittest.TestCase):
         self.assertEqual(dumped["/mission_executive/collision_topic"], "")
         self.assertFalse(dumped["/use_sim_time"])
         self.assertEqual(dumped["/bebop_adapter/land_battery_percent"], 20.0)
+        self.assertEqual(dumped["/mission_executive/flight_phase_topic"], "bebop/flight_phase")
         self.assertFalse(dumped["/bebop_adapter/land_at_mission_end"])
 
 

@@ -31,6 +31,7 @@ struct ExecutiveParams
   std::string map_file;
   double footprint_radius_m = 0.0;  // 0: the roadmap message's
   std::string collision_topic = "ground_truth/collision";
+  std::string flight_phase_topic;  // empty: no take-off to wait for
   std::string map_frame = "map";
   double goal_transform_timeout_s = 0.5;
   double min_belief_rate_hz = 5.0;
@@ -86,6 +87,10 @@ void visitFields(ExecutiveParams& p, Visitor& v)
   v.field(
       param("collision_topic", "", "`std_msgs/Bool` topic reporting a collision; empty: not subscribed (a real drone)"),
       p.collision_topic);
+  v.field(param("flight_phase_topic", "",
+                "`std_msgs/String` topic of the drone's flight phase (`bebop_adapter`'s `bebop/flight_phase`): a "
+                "mission waits, within `startup_timeout_s`, until it says `airborne`; empty: no wait (the simulator)"),
+          p.flight_phase_topic);
   v.field(param("map_frame", "", "frame of beliefs, goals and targets"), p.map_frame);
   v.field(param("goal_transform_timeout_s", "s",
                 "a pose goal in another frame is brought into `map_frame` through tf at its stamp (the latest "
