@@ -10,6 +10,7 @@
   <arg name="start_theta" default="0.0" doc="not used here"/>
   <arg name="algorithm" default="mdp_r1" doc="not used here"/>
   <arg name="collision_topic" default="" doc="not used here"/>
+  <arg name="flight_phase_topic" default="" doc="not used here"/>
 
   <node pkg="uav_mdp_nav" type="aruco_detector" name="aruco_detector" output="screen">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/aruco_detector.yaml"/>
