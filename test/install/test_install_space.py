@@ -35,6 +35,7 @@ LAUNCH_ARGUMENTS = {
     "replay.launch": ["bag:=/nonexistent/mission.bag"],
     "localization.launch": ["record:=true"],
     "waypoints.launch": ["record:=true"],
+    "bebop_mission.launch": ["rviz:=true", "record:=true"],
 }
 MISSION_ARGUMENTS = ["start:=0", "goal:=6", "goal_theta:=nan", "ideal_observations:=true", "samples:=40",
                      "use_cache:=false", "real_time_factor:=2.0", "result_timeout_s:=400.0"]
