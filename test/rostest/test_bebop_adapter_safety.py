@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
 """rostest: bebop_adapter's safety rules against a fake bebop_autonomy driver (this node: the driver's latched
-flying state and battery reports, odometry, and what it receives on bebop/cmd_vel, bebop/land, bebop/takeoff).
-The navigation stack's cmd_vel streams at 20 Hz throughout. Asserted, in order: only zero commands until the driver
-reports hovering or flying, then the scaled command; teleop/cmd_vel beats cmd_vel and gives way once silent for
-teleop_timeout_s; a battery report at land_battery_percent lands once with an ERROR naming both; the e-stop lands
-within 0.2 s and holds the zero command, a reset is refused while airborne and accepted once landed; with
-land_at_mission_end, mission/status turning from a flight to SUCCEEDED lands; /diagnostics shows the flight."""
+flying state and battery reports, advertised under bebop_msgs' type names, and what it receives on bebop/cmd_vel,
+bebop/land, bebop/takeoff). The navigation stack's cmd_vel streams at 20 Hz throughout. Asserted, in order: only
+zero commands until the driver reports hovering or flying, then the scaled command; teleop/cmd_vel beats cmd_vel
+and gives way once silent for teleop_timeout_s; a battery report at land_battery_percent lands once with an ERROR
+naming both; the e-stop lands within 0.2 s and holds the zero command, a reset is refused while airborne and
+accepted once landed; with land_at_mission_end, mission/status turning from a flight to SUCCEEDED lands;
+/diagnostics shows the flight."""
 import sys
 import threading
 import time
@@ -25,6 +26,16 @@ from recorder import Recorder
 from rostest_helpers import wait_for
 
 NODE = "/bebop_adapter"
+
+
+class DriverFlyingState(FlyingState):
+    """The vendored message advertised under the driver's own type, as bebop_driver publishes it: the adapter's
+    subscription connects because the md5sums are equal (ROS compares those, not the type names)."""
+    _type = "bebop_msgs/Ardrone3PilotingStateFlyingStateChanged"
+
+
+class DriverBatteryState(BatteryState):
+    _type = "bebop_msgs/CommonCommonStateBatteryStateChanged"
 
 
 def twist(v, w=0.0):
@@ -65,9 +76,9 @@ class BebopAdapterSafetyTest(unittest.TestCase):
         cls.phases = Recorder("/bebop/flight_phase", String, convert=lambda m: m.data)
         cls.diagnostics = Recorder("/diagnostics", DiagnosticArray)
         cls.flying_state_pub = rospy.Publisher("/bebop/states/ardrone3/PilotingState/FlyingStateChanged",
-                                               FlyingState, queue_size=1, latch=True)
-        cls.battery_pub = rospy.Publisher("/bebop/states/common/CommonState/BatteryStateChanged", BatteryState,
-                                          queue_size=1, latch=True)
+                                               DriverFlyingState, queue_size=1, latch=True)
+        cls.battery_pub = rospy.Publisher("/bebop/states/common/CommonState/BatteryStateChanged",
+                                          DriverBatteryState, queue_size=1, latch=True)
         cls.estop_pub = rospy.Publisher("/estop", Empty, queue_size=1)
         cls.estop_reset_pub = rospy.Publisher("/estop_reset", Empty, queue_size=1)
         cls.mission_pub = rospy.Publisher("/mission/status", MissionStatus, queue_size=10)
@@ -85,7 +96,7 @@ class BebopAdapterSafetyTest(unittest.TestCase):
                    for m in self.logs.since(0.0))
 
     def report(self, state):
-        self.flying_state_pub.publish(FlyingState(state=state))
+        self.flying_state_pub.publish(DriverFlyingState(state=state))
 
     def normalized(self, fraction_of_full_tilt):
         return fraction_of_full_tilt * self.full_tilt_mps
@@ -147,15 +158,15 @@ class BebopAdapterSafetyTest(unittest.TestCase):
         self.assertTrue(wait_for(lambda: self.logged(Log.WARN, "commands from autonomy", "timed out"), 10.0))
 
     def test_3_low_battery_lands_once(self):
-        self.battery_pub.publish(BatteryState(percent=80))
+        self.battery_pub.publish(DriverBatteryState(percent=80))
         time.sleep(1.0)
         self.assertEqual(self.lands.count(), 0)
-        self.battery_pub.publish(BatteryState(percent=self.land_percent))
+        self.battery_pub.publish(DriverBatteryState(percent=self.land_percent))
         self.assertTrue(wait_for(lambda: self.lands.count() == 1, 10.0), "no bebop/land at land_battery_percent")
         self.assertTrue(wait_for(lambda: self.logged(Log.ERROR, "battery at %d%%" % self.land_percent,
                                                      "land_battery_percent"), 10.0))
         self.wait_for_phase("landing (low battery)")
-        self.battery_pub.publish(BatteryState(percent=self.land_percent - 5))
+        self.battery_pub.publish(DriverBatteryState(percent=self.land_percent - 5))
         time.sleep(1.0)
         self.assertEqual(self.lands.count(), 1)  # once
 
