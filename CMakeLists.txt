@@ -89,6 +89,7 @@ set(UAV_CORE_SOURCES
   src/core/roadmap/prm_builder.cpp
   src/core/roadmap/region_coverage.cpp
   src/core/roadmap/seeded_samplers.cpp
+  src/core/roadmap/sparse_roadmap.cpp
   src/core/roadmap/roadmap.cpp
   # mission
   src/core/mission/heartbeat_watchdog.cpp
@@ -210,7 +211,11 @@ uav_add_tool(localization_eval src/tools/localization_eval.cpp)
 uav_add_tool(plan src/tools/plan.cpp)
 uav_add_tool(evaluate src/tools/evaluate.cpp)
 uav_add_tool(param_docs src/tools/param_docs.cpp)
-uav_add_tool(marker_tool src/tools/marker_tool.cpp)
+uav_add_tool(marker_tool src/tools/marker_tool.cpp src/tools/marker_sheet_pdf.cpp)
+# The sheets' PDF (cairo's PDF surface): the tool only, the core stays without it.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+target_link_libraries(marker_tool PkgConfig::CAIRO)
 uav_add_tool(map_bundle src/tools/map_bundle.cpp)
 
 # ---------------------------------------------------------------- benchmarks (Google Benchmark)
@@ -257,6 +262,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_roadmap test/unit/core/test_roadmap.cpp)
   uav_add_unit_test(test_prm_builder test/unit/core/test_prm_builder.cpp)
   uav_add_unit_test(test_narrow_passage_roadmaps test/unit/core/test_narrow_passage_roadmaps.cpp)
+  uav_add_unit_test(test_sparse_roadmap test/unit/core/test_sparse_roadmap.cpp)
   uav_add_unit_test(test_observation_model test/unit/core/test_observation_model.cpp)
   uav_add_unit_test(test_marker_map test/unit/core/test_marker_map.cpp)
   uav_add_unit_test(test_marker_placement test/unit/core/test_marker_placement.cpp)
@@ -368,6 +374,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/sim_ideal_observations.test)
   add_rostest(test/rostest/mdp_planner.test)
   add_rostest(test/rostest/map_topic.test)
+  add_rostest(test/rostest/mission_map_topic.test)
   add_rostest(test/rostest/bebop_adapter.test)
   add_rostest(test/rostest/bebop_mission.test)
   add_rostest(test/rostest/replay_rviz.test)

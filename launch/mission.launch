@@ -35,27 +35,32 @@
 
   <arg name="package_map_file" value="$(find uav_mdp_nav)/maps/$(arg map).yaml"/>
   <arg name="map_file" default="$(arg package_map_file)" doc="map_server YAML (default: the package's map)"/>
+  <arg name="map_topic" default="" doc="e.g. /map: the navigation nodes take the map from this topic (map_file is then the simulator's world only); marker_map_file must be given, roadmap_file '' = built on the received map, start as start_xy, goal_xy sent as a pose goal"/>
   <arg name="marker_map_file" default="$(eval find('uav_mdp_nav') + '/maps/' + arg('map') + '_markers.yaml' if arg('map_file') == arg('package_map_file') else '')"
        doc="'' = generated for the map and roadmap into bundle_dir (the package's map: its own)"/>
-  <arg name="roadmap_file" default="$(eval find('uav_mdp_nav') + '/maps/' + arg('map') + '_roadmap.yaml' if arg('map_file') == arg('package_map_file') else '')"
+  <arg name="roadmap_file" default="$(eval find('uav_mdp_nav') + '/maps/' + arg('map') + '_roadmap.yaml' if arg('map_file') == arg('package_map_file') and not arg('map_topic') else '')"
        doc="'' = generated for the map into bundle_dir (the package's map: its own)"/>
   <arg name="bundle_dir" default="" doc="generated roadmaps and markers; '' = $ROS_HOME/uav_mdp_nav/generated"/>
   <!-- Checks map, roadmap and markers together and generates the missing ones (src/tools/map_bundle.cpp) while the
        launch is read, before any node starts; a mismatch stops the launch with the file named. $(find PKG)/NAME is
        the executable NAME of the devel or install space (not rosrun, which asks when it finds several). -->
-  <arg name="map_bundle" value="$(find uav_mdp_nav)/map_bundle --map '$(arg map_file)' --roadmap '$(arg roadmap_file)' --markers '$(arg marker_map_file)' --cache-dir '$(arg bundle_dir)'"/>
+  <arg name="map_bundle" value="$(find uav_mdp_nav)/map_bundle --map '$(arg map_file)' --map-topic '$(arg map_topic)' --roadmap '$(arg roadmap_file)' --markers '$(arg marker_map_file)' --cache-dir '$(arg bundle_dir)'"/>
   <arg name="start_option" value="$(eval '--start-xy ' + arg('start_xy') if arg('start_xy') else '--start ' + str(arg('start')))"/>
   <arg name="goal_option" value="$(eval '--goal-xy ' + arg('goal_xy') if arg('goal_xy') else '--goal ' + str(arg('goal')))"/>
   <arg name="start_state" value="$(eval -1 if arg('start_xy') else arg('start'))"/>
   <arg name="has_goal" value="$(eval arg('goal_xy') != '' or int(arg('goal')) >= 0)"/>
+  <!-- With map_topic a goal point cannot be snapped before the map arrives: the client sends it as a pose goal. -->
+  <arg name="goal_as_pose" value="$(eval arg('goal_xy') != '' and arg('map_topic') != '')"/>
+  <arg name="goal_by_bundle" value="$(eval int(arg('goal')) >= 0 or (arg('goal_xy') != '' and arg('map_topic') == ''))"/>
 
   <arg name="camera_topics" value="$(eval '/camera/image_raw /camera/camera_info' if arg('record_camera') else '')"/>
 
   <param name="/use_sim_time" value="true"/>
   <!-- The mission client's goal, first: the goal (and the start) checked on the roadmap, so that a goal no path
        reaches from the start stops the launch before anything else is read. -->
-  <param if="$(arg has_goal)" name="mission_client/goal_state" type="int" command="$(arg map_bundle) $(arg start_option) $(arg goal_option) --print goal_state"/>
-  <param if="$(arg has_goal)" name="mission_client/goal_snap" type="str" command="$(arg map_bundle) $(arg start_option) $(arg goal_option) --print goal_snap"/>
+  <param if="$(arg goal_by_bundle)" name="mission_client/goal_state" type="int" command="$(arg map_bundle) $(arg start_option) $(arg goal_option) --print goal_state"/>
+  <param if="$(arg goal_by_bundle)" name="mission_client/goal_snap" type="str" command="$(arg map_bundle) $(arg start_option) $(arg goal_option) --print goal_snap"/>
+  <param if="$(arg goal_as_pose)" name="mission_client/goal_xy" type="str" value="$(arg goal_xy)"/>
 
   <!-- Started with the rest but subscribed to explicit topics, so latched messages (map, roadmap, policy, ...)
        reach it whenever their publishers come up. -->
@@ -98,6 +103,7 @@
     <arg name="use_cache" value="$(arg use_cache)"/>
     <arg name="cache_dir" value="$(arg cache_dir)"/>
     <arg name="bundle_dir" value="$(arg bundle_dir)"/>
+    <arg name="map_topic" value="$(arg map_topic)"/>
     <arg name="ideal_observations" value="$(arg ideal_observations)"/>
   </include>
 

@@ -8,10 +8,13 @@
   <arg name="samples" default="200" doc="rollouts per directed hop"/>
   <arg name="belief_model" default="ekf" doc="what the rollouts' controller acts on: ekf (calibrated default) | gauss_markov | exact"/>
   <arg name="markers" default="$(find uav_mdp_nav)/maps/paper_room_markers.yaml" doc="marker map (belief_model ekf)"/>
+  <arg name="map_topic" default="" doc="e.g. /map: both nodes take the map from this topic instead of the file `map` (set roadmap:='' to build the roadmap on it)"/>
+  <arg name="nodes_map_file" value="$(eval '' if arg('map_topic') else arg('map'))"/>
 
   <node pkg="uav_mdp_nav" type="roadmap_builder" name="roadmap_builder" output="screen">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/roadmap_builder.yaml"/>
-    <param name="map_file" value="$(arg map)"/>
+    <param name="map_file" value="$(arg nodes_map_file)"/>
+    <param name="map_topic" value="$(arg map_topic)"/>
     <param name="roadmap_file" value="$(arg roadmap)"/>
   </node>
   <node pkg="uav_mdp_nav" type="mdp_planner" name="mdp_planner" output="screen">
@@ -20,7 +23,8 @@
     <rosparam command="load" file="$(find uav_mdp_nav)/config/switching_controller.yaml" ns="controller"/>
     <rosparam command="load" file="$(find uav_mdp_nav)/config/ekf_localization.yaml" ns="ekf"/>
     <rosparam command="load" file="$(find uav_mdp_nav)/config/aruco_detector.yaml" ns="detector"/>
-    <param name="map_file" value="$(arg map)"/>
+    <param name="map_file" value="$(arg nodes_map_file)"/>
+    <param name="map_topic" value="$(arg map_topic)"/>
     <param name="samples" value="$(arg samples)"/>
     <param name="belief_model" value="$(arg belief_model)"/>
     <param name="marker_map_file" value="$(arg markers)"/>

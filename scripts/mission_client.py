@@ -4,9 +4,12 @@ ONE summary line (outcome, flight time, final position and heading error against
 it to ~summary_file too, then exits (0 on SUCCESS, 1 otherwise). mission.launch starts it with goal >= 0, with
 required="true" so the launch ends with it.
 
-Parameters (private): goal_state (int, required), goal_heading_rad (float, NaN = keep the heading), algorithm
+Parameters (private): goal_state (int, required without goal_xy), goal_heading_rad (float, NaN = keep the heading), algorithm
 ('' = the executive's default), goal_snap (how a goal point was taken to goal_state, shown in the summary; ''),
-bag (shown in the summary), summary_file, result_timeout_s (wall time, 900), server_timeout_s (wall time, 120)."""
+bag (shown in the summary), summary_file, result_timeout_s (wall time, 900), server_timeout_s (wall time, 120),
+goal_xy ('x,y[,theta]' in the map frame; '' = none): sent as a pose goal instead of goal_state (mission.launch does
+so with map_topic, where the roadmap is built only when the map arrives; the executive takes it to the nearest
+state, and the summary's error is against the point)."""
 import math
 import sys
 import time
@@ -14,6 +17,7 @@ import time
 import actionlib
 import rospy
 from actionlib_msgs.msg import GoalStatus
+from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
 
 from uav_mdp_nav.msg import NavigateToStateAction, NavigateToStateGoal, NavigateToStateResult, Roadmap
@@ -40,9 +44,24 @@ class Latest:
         self.wall = time.time()
 
 
+def pose_goal(text):
+    """'x,y[,theta]' as a PoseStamped in the map frame; without theta a zero quaternion (keep the last hop's
+    heading, as the navigate action reads it)."""
+    values = [float(v) for v in text.split(",")]
+    if len(values) not in (2, 3) or not all(math.isfinite(v) for v in values):
+        raise ValueError("~goal_xy '%s': expected x,y or x,y,theta (finite numbers)" % text)
+    pose = PoseStamped()
+    pose.header.frame_id = "map"
+    pose.pose.position.x, pose.pose.position.y = values[0], values[1]
+    if len(values) == 3:
+        pose.pose.orientation.z, pose.pose.orientation.w = math.sin(values[2] / 2.0), math.cos(values[2] / 2.0)
+    return pose
+
+
 def main():
     rospy.init_node("mission_client")
-    goal_state = int(rospy.get_param("~goal_state"))
+    goal_xy = str(rospy.get_param("~goal_xy", ""))
+    goal_state = -1 if goal_xy else int(rospy.get_param("~goal_state"))
     heading = float(rospy.get_param("~goal_heading_rad", float("nan")))
     algorithm = rospy.get_param("~algorithm", "")
     goal_snap = str(rospy.get_param("~goal_snap", ""))
@@ -61,7 +80,11 @@ def main():
             return finish("mission: NOT_READY: no navigate action server after %.0f s" % server_timeout_s,
                           summary_file, False)
     goal = NavigateToStateGoal(goal_state=goal_state, algorithm=algorithm, goal_heading_rad=heading)
-    rospy.loginfo("mission_client: goal state %d (heading %s), algorithm '%s'%s", goal_state, heading, algorithm,
+    if goal_xy:
+        goal.target_pose = pose_goal(goal_xy)
+        goal_snap = "goal_xy (%s) as a pose goal" % goal_xy
+    rospy.loginfo("mission_client: goal %s (heading %s), algorithm '%s'%s",
+                  "pose " + goal_xy if goal_xy else "state %d" % goal_state, heading, algorithm,
                   " (" + goal_snap + ")" if goal_snap else "")
     client.send_goal(goal)
     wall_goal = time.time()
@@ -83,15 +106,16 @@ def main():
     error = "no ground truth"
     if truth.msg is not None and roadmap.msg is not None:
         nodes = {n.id: n for n in roadmap.msg.nodes}
-        if goal_state in nodes:
+        target = goal.target_pose.pose.position if goal_xy else nodes.get(goal_state)
+        if target is not None:
             p = truth.msg.pose.pose
-            dist = math.hypot(p.position.x - nodes[goal_state].x, p.position.y - nodes[goal_state].y)
+            dist = math.hypot(p.position.x - target.x, p.position.y - target.y)
             head = wrap(yaw_of(p.orientation) - heading) if not math.isnan(heading) else float("nan")
             error = "final error %.3f m / %.3f rad (ground truth at (%.3f, %.3f, %.3f))" % (
                 dist, head, p.position.x, p.position.y, yaw_of(p.orientation))
     name = OUTCOME_NAMES.get(result.outcome, str(result.outcome))
     line = "mission: %s (%d) to state %d%s%s, flight %.1f s sim (%.0f s wall), %s, re-attachments %d, bag %s" % (
-        name, result.outcome, goal_state, " (" + goal_snap + ")" if goal_snap.startswith("goal_xy") else "",
+        name, result.outcome, goal_state if goal_state >= 0 else result.final_state, " (" + goal_snap + ")" if goal_snap.startswith("goal_xy") else "",
         "" if not result.message else " [" + result.message + "]",
         result.flight_time_s, wall_s, error, result.reattachments, bag if bag else "none")
     return finish(line, summary_file, result.outcome == NavigateToStateResult.SUCCESS)

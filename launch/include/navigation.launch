@@ -9,8 +9,12 @@
   <arg name="marker_map_file" default="$(find uav_mdp_nav)/maps/$(arg map)_markers.yaml" doc="'' = generated"/>
   <arg name="roadmap_file" default="$(find uav_mdp_nav)/maps/$(arg map)_roadmap.yaml" doc="'' = generated"/>
   <arg name="bundle_dir" default="" doc="generated roadmaps and markers; '' = $ROS_HOME/uav_mdp_nav/generated"/>
-  <!-- The three files checked together, the missing ones generated, before any node starts (map_bundle tool). -->
-  <arg name="map_bundle" value="$(find uav_mdp_nav)/map_bundle --map '$(arg map_file)' --roadmap '$(arg roadmap_file)' --markers '$(arg marker_map_file)' --cache-dir '$(arg bundle_dir)'"/>
+  <arg name="map_topic" default="" doc="a nav_msgs/OccupancyGrid topic (e.g. /map): the nodes take the map from it instead of map_file; marker_map_file must be given, roadmap_file '' = built on the received map"/>
+  <!-- The map file the navigation nodes read: none with map_topic (roadmap_builder and mdp_planner wait for it). -->
+  <arg name="nodes_map_file" value="$(eval '' if arg('map_topic') else arg('map_file'))"/>
+  <!-- The three files checked together, the missing ones generated, before any node starts (map_bundle tool); with
+       map_topic they pass through as given. -->
+  <arg name="map_bundle" value="$(find uav_mdp_nav)/map_bundle --map '$(arg map_file)' --map-topic '$(arg map_topic)' --roadmap '$(arg roadmap_file)' --markers '$(arg marker_map_file)' --cache-dir '$(arg bundle_dir)'"/>
   <arg name="start" default="-1" doc="roadmap state the EKF starts at (-1: its initial_x/y)"/>
   <arg name="start_xy" default="" doc="x,y: the EKF starts here (with start -1)"/>
   <arg name="start_theta" default="0.0" doc="the EKF's initial heading (rad)"/>
@@ -69,8 +73,13 @@
   <node pkg="uav_mdp_nav" type="roadmap_builder" name="roadmap_builder" output="screen"
         respawn="true" respawn_delay="1" machine="$(arg ground_machine)">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/roadmap_builder.yaml"/>
-    <param name="map_file" value="$(arg map_file)"/>
+    <param name="map_file" value="$(arg nodes_map_file)"/>
+    <param name="map_topic" value="$(arg map_topic)"/>
     <param name="roadmap_file" command="$(arg map_bundle) --print roadmap_file"/>
+    <!-- A roadmap built on a received map has the size map_bundle generates for a file (40 states joined to their
+         6 nearest, grown until each free-space region is connected), so that the first estimate stays short. -->
+    <param if="$(eval arg('map_topic') != '')" name="prm_nodes" value="40"/>
+    <param if="$(eval arg('map_topic') != '')" name="prm_k_nearest" value="6"/>
   </node>
 
   <node pkg="uav_mdp_nav" type="mdp_planner" name="mdp_planner" output="screen" respawn="true"
@@ -80,7 +89,8 @@
     <rosparam command="load" file="$(find uav_mdp_nav)/config/switching_controller.yaml" ns="controller"/>
     <rosparam command="load" file="$(find uav_mdp_nav)/config/ekf_localization.yaml" ns="ekf"/>
     <rosparam command="load" file="$(find uav_mdp_nav)/config/aruco_detector.yaml" ns="detector"/>
-    <param name="map_file" value="$(arg map_file)"/>
+    <param name="map_file" value="$(arg nodes_map_file)"/>
+    <param name="map_topic" value="$(arg map_topic)"/>
     <!-- The rollouts' EKF sees these markers (belief_model ekf, the calibrated default of mdp_planner.yaml). -->
     <param name="marker_map_file" command="$(arg map_bundle) --print marker_map_file"/>
     <param name="camera_mount_frame" value="camera_link"/>
@@ -121,7 +131,8 @@
         machine="$(arg ground_machine)">
     <rosparam command="load" file="$(find uav_mdp_nav)/config/mission_executive.yaml"/>
     <param name="default_algorithm" value="$(arg algorithm)"/>
-    <param name="map_file" value="$(arg map_file)"/>
+    <!-- '' with map_topic: pose goals are then checked against the roadmap only, not the walls. -->
+    <param name="map_file" value="$(arg nodes_map_file)"/>
     <param name="collision_topic" value="$(arg collision_topic)"/>
   </node>
 

@@ -3,9 +3,13 @@
 // points snapped to the nearest state of their own free-space region). JSON on stdout; with --print FIELD only that
 // field's value (no newline), for roslaunch's <param command="...">. What was generated or snapped, and how far, is
 // logged on stderr; errors go to stderr with exit code 1 (bad input, a mismatched file, a goal no path reaches).
+// With --map-topic the nodes take the map from that topic when they start: no map file is read, the files given
+// pass through (roadmap_builder builds a missing roadmap on the received map and checks a given one), and the markers
+// must be given, as they cannot be generated before the map arrives.
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <utility>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -14,6 +18,7 @@
 #include <nlohmann/json.hpp>
 #include <ompl/util/Console.h>
 
+#include "uav_mdp_nav/core/localization/marker_map.h"
 #include "uav_mdp_nav/core/map/footprint_collision.h"
 #include "uav_mdp_nav/core/map/free_space_regions.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
@@ -99,6 +104,60 @@ nlohmann::json resolveEnd(const Roadmap& roadmap, const FreeSpaceRegions& free_s
   return end;
 }
 
+/// The report with --map-topic: the files as given, start and goal as state ids only (points need the map's free
+/// space). @throws std::invalid_argument naming the option that needs a map file.
+nlohmann::json topicMapReport(const std::string& map_topic, const std::string& roadmap_path,
+                              const std::string& markers_path, int start_id, int goal_id, const std::string& start_xy,
+                              const std::string& goal_xy)
+{
+  const std::string with_topic = "with --map-topic '" + map_topic + "' (the map arrives when the nodes start)";
+  if (markers_path.empty())
+  {
+    throw std::invalid_argument("--markers must be given " + with_topic +
+                                ": markers cannot be generated before the map exists (marker_tool --map M.yaml "
+                                "--roadmap R.yaml --out M_markers.yaml writes them)");
+  }
+  if (!start_xy.empty() || !goal_xy.empty())
+  {
+    throw std::invalid_argument(std::string(start_xy.empty() ? "--goal-xy" : "--start-xy") + " needs a map file " +
+                                with_topic + ": give the state id, or send the goal as a pose to the navigate action");
+  }
+  const std::size_t markers = MarkerMap::loadYaml(markers_path).markers().size();
+  nlohmann::json report = {{"map_file", ""},
+                           {"map_topic", map_topic},
+                           {"roadmap_file", roadmap_path},
+                           {"marker_map_file", markers_path},
+                           {"roadmap_generated", false},
+                           {"markers_generated", false},
+                           {"generated_dir", ""},
+                           {"roadmap_states", 0},
+                           {"markers", markers}};
+  report["start"] = nullptr;
+  report["goal"] = nullptr;
+  // Without a roadmap file, ids of the roadmap roadmap_builder builds on the received map (the nodes check them).
+  const Roadmap roadmap = roadmap_path.empty() ? Roadmap() : Roadmap::load(roadmap_path);
+  report["roadmap_states"] = roadmap.nodeCount();
+  for (const auto& [name, id] : {std::pair<std::string, int>{"start", start_id}, {"goal", goal_id}})
+  {
+    if (id < 0)
+    {
+      continue;
+    }
+    report[name] = {{"state", id}};
+    if (roadmap_path.empty())
+    {
+      continue;
+    }
+    if (!roadmap.hasNode(id))
+    {
+      throw std::invalid_argument("--" + name + " " + std::to_string(id) + " is not a state of the roadmap " +
+                                  roadmap_path);
+    }
+    report[name] = {{"state", id}, {"x", roadmap.node(id).x}, {"y", roadmap.node(id).y}, {"distance_m", 0.0}};
+  }
+  return report;
+}
+
 /// The value --print names, as text.
 std::string printed(const nlohmann::json& report, const std::string& field)
 {
@@ -140,6 +199,7 @@ int main(int argc, char** argv)
       "Check a map with its roadmap and marker map (generating the ones not given), and take the start and goal to "
       "roadmap states."};
   std::string map_path;
+  std::string map_topic;
   std::string roadmap_path;
   std::string markers_path;
   std::string start_xy;
@@ -149,7 +209,10 @@ int main(int argc, char** argv)
   int goal_id = -1;
   double max_start_distance_m = 0.6;
   MapBundleOptions options;
-  app.add_option("--map", map_path, "map_server YAML of the map")->required();
+  app.add_option("--map", map_path, "map_server YAML of the map (required unless --map-topic is given)");
+  app.add_option("--map-topic", map_topic,
+                 "the nodes take the map from this topic: no map is read, the files given pass through, "
+                 "--markers is required and start and goal are state ids");
   app.add_option("--roadmap", roadmap_path, "roadmap YAML; empty: generated for the map (and reused)");
   app.add_option("--markers", markers_path, "marker map YAML; empty: generated for the map and roadmap (and reused)");
   app.add_option("--cache-dir", options.cache_dir,
@@ -175,6 +238,17 @@ int main(int argc, char** argv)
     if (!(options.footprint_radius_m > 0.0))
     {
       throw std::invalid_argument("--footprint-radius must be positive");
+    }
+    if (!map_topic.empty())
+    {
+      const nlohmann::json report =
+          topicMapReport(map_topic, roadmap_path, markers_path, start_id, goal_id, start_xy, goal_xy);
+      std::cout << (print_field.empty() ? report.dump(2) + "\n" : printed(report, print_field)) << std::flush;
+      return 0;
+    }
+    if (map_path.empty())
+    {
+      throw std::invalid_argument("--map is required (a map_server YAML), or --map-topic");
     }
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
     const MapBundle bundle = prepareMapBundle(map_path, roadmap_path, markers_path, options);

@@ -20,6 +20,8 @@
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
 
+#include "marker_sheet_pdf.h"
+
 namespace
 {
 using namespace uav_mdp_nav::core;
@@ -56,8 +58,9 @@ nlohmann::json problemsReport(const std::vector<MarkerProblem>& problems, const 
   return report;
 }
 
-/// One PNG per marker, DIR/marker_<id>.png; returns how many.
-std::size_t writeSheets(const MarkerMap& markers, const std::string& dir, double dpi)
+/// One PNG per marker, DIR/marker_<id>.png, and all of them in DIR/marker_sheets.pdf (a page each, at true size):
+/// the report's "sheets" (how many) and "sheets_pdf" (the PDF's path).
+void writeSheets(const MarkerMap& markers, const std::string& dir, double dpi, nlohmann::json& report)
 {
   std::filesystem::create_directories(dir);
   for (const MarkerPose& m : markers.markers())
@@ -68,7 +71,10 @@ std::size_t writeSheets(const MarkerMap& markers, const std::string& dir, double
       throw std::runtime_error("--sheets: cannot write " + path);
     }
   }
-  return markers.markers().size();
+  const std::string pdf = (std::filesystem::path(dir) / "marker_sheets.pdf").string();
+  report["sheets"] = markers.markers().size();
+  report["sheets_pdf_pages"] = uav_mdp_nav::tools::writeMarkerSheetsPdf(markers, pdf);
+  report["sheets_pdf"] = pdf;
 }
 }  // namespace
 
@@ -76,7 +82,7 @@ int main(int argc, char** argv)
 {
   CLI::App app{
       "Place ArUco markers on a map for a roadmap (--map --roadmap --out), or check a marker map "
-      "(--map --validate [--roadmap]); --sheets writes printable PNGs."};
+      "(--map --validate [--roadmap]); --sheets writes printable PNGs and a PDF."};
   std::string map_path;
   std::string roadmap_path;
   std::string out_path;
@@ -89,7 +95,8 @@ int main(int argc, char** argv)
   app.add_option("--roadmap", roadmap_path, "roadmap YAML whose states need two markers in view");
   app.add_option("--out", out_path, "where to write the placed marker map YAML (placement mode)");
   app.add_option("--validate", validate_path, "marker map YAML to check against the map (validation mode)");
-  app.add_option("--sheets", sheets_dir, "write one printable PNG per marker into this directory");
+  app.add_option("--sheets", sheets_dir,
+                 "write one printable PNG per marker into this directory, and marker_sheets.pdf with a page each");
   app.add_option("--dpi", dpi, "print resolution of the sheets, dots per inch")->capture_default_str();
   app.add_option("--seed", seed, "random seed breaking ties between equally good positions")->capture_default_str();
   app.add_option("--size", options.size_m, "side of each marker's black square, m")->capture_default_str();
@@ -137,7 +144,7 @@ int main(int argc, char** argv)
         }
         if (!sheets_dir.empty())
         {
-          report["sheets"] = writeSheets(markers, sheets_dir, dpi);
+          writeSheets(markers, sheets_dir, dpi, report);
         }
       }
       std::cout << report.dump(2) << std::endl;
@@ -169,7 +176,7 @@ int main(int argc, char** argv)
     }
     if (!sheets_dir.empty())
     {
-      report["sheets"] = writeSheets(markers, sheets_dir, dpi);
+      writeSheets(markers, sheets_dir, dpi, report);
     }
     std::cout << report.dump(2) << std::endl;
     return 0;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <iostream>
 #include <string>
+#include <utility>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -15,6 +16,7 @@
 #include "uav_mdp_nav/core/roadmap/prm_builder.h"
 #include "uav_mdp_nav/core/roadmap/region_coverage.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
+#include "uav_mdp_nav/core/roadmap/sparse_roadmap.h"
 
 namespace
 {
@@ -112,6 +114,13 @@ int main(int argc, char** argv)
   app.add_option("--connect-time-budget", params.connect_time_budget_s,
                  "connecting growth: stop after this many seconds (0: no cap)")
       ->capture_default_str();
+  bool sparse = false;
+  uav_mdp_nav::core::SparseRoadmapParams sparse_params;
+  app.add_flag("--sparse", sparse,
+               "prune the built PRM by visibility to guards and connectors: fewer states, the same components");
+  app.add_option("--sparse-radius", sparse_params.visibility_radius_m,
+                 "--sparse: a guard stands for the states it sees within this distance, m")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   try
@@ -158,6 +167,7 @@ int main(int argc, char** argv)
     }
 
     params.validate();
+    sparse_params.validate();
     const auto start = std::chrono::steady_clock::now();
     const DistanceFieldChecker field(map, footprint_radius_m, params.edge_step_m);
     const FclCollisionChecker fcl_checker(map, footprint_radius_m);
@@ -173,6 +183,21 @@ int main(int argc, char** argv)
       throw uav_mdp_nav::core::RoadmapError(map_path + ": " + e.what());
     }
     const double build_time_s = secondsSince(build_start);
+    if (sparse)
+    {
+      const auto sparse_start = std::chrono::steady_clock::now();
+      uav_mdp_nav::core::SparseRoadmapResult pruned =
+          uav_mdp_nav::core::sparsifyRoadmap(result.roadmap, field, fcl_checker, sparse_params);
+      report["sparse_time_s"] = secondsSince(sparse_start);
+      report["dense_nodes"] = result.roadmap.nodeCount();
+      report["dense_edges"] = result.roadmap.edgeCount();
+      report["guards"] = pruned.guards;
+      report["connectors"] = pruned.connectors;
+      report["sparse_radius_m"] = sparse_params.visibility_radius_m;
+      result.roadmap = std::move(pruned.roadmap);
+      result.coverage = uav_mdp_nav::core::regionCoverage(result.roadmap, uav_mdp_nav::core::FreeSpaceRegions(field),
+                                                          params.min_region_area_m2);
+    }
     result.roadmap.save(out_path);
     report["nodes"] = result.roadmap.nodeCount();
     report["edges"] = result.roadmap.edgeCount();

@@ -17,6 +17,15 @@ int printedPixels(double length_m, double dpi)
   return static_cast<int>(std::lround(length_m / 0.0254 * dpi));
 }
 
+std::vector<std::string> markerSheetLines(const MarkerPose& marker, const MarkerMap& markers)
+{
+  char first[128];
+  char second[128];
+  std::snprintf(first, sizeof(first), "id %d  %s  %.3f m", marker.id, markers.dictionaryName().c_str(), marker.size_m);
+  std::snprintf(second, sizeof(second), "x %.2f  y %.2f  yaw %.3f", marker.x, marker.y, marker.yaw);
+  return {first, second};
+}
+
 cv::Mat markerSheet(const MarkerPose& marker, const MarkerMap& markers, double dpi)
 {
   const cv::Ptr<cv::aruco::Dictionary> dictionary = cv::aruco::getPredefinedDictionary(markers.dictionaryId());
@@ -28,10 +37,9 @@ cv::Mat markerSheet(const MarkerPose& marker, const MarkerMap& markers, double d
   // Text about 5 mm high whatever the resolution (Hershey simplex at scale 1 is about 22 px high).
   const double font_scale = 3.0 * dpi / 300.0;
   const int thickness = std::max(1, static_cast<int>(std::lround(2.0 * font_scale)));
-  char first[128];
-  char second[128];
-  std::snprintf(first, sizeof(first), "id %d  %s  %.3f m", marker.id, markers.dictionaryName().c_str(), marker.size_m);
-  std::snprintf(second, sizeof(second), "x %.2f  y %.2f  yaw %.3f", marker.x, marker.y, marker.yaw);
+  const std::vector<std::string> lines = markerSheetLines(marker, markers);
+  const std::string& first = lines[0];
+  const std::string& second = lines[1];
   int baseline = 0;
   const cv::Size first_size = cv::getTextSize(first, cv::FONT_HERSHEY_SIMPLEX, font_scale, thickness, &baseline);
   const cv::Size second_size = cv::getTextSize(second, cv::FONT_HERSHEY_SIMPLEX, font_scale, thickness, &baseline);

@@ -97,3 +97,51 @@ TEST_F(MapBundleTool, BadInputExitsOneWithTheReason)
   EXPECT_EQ(field.exit_code, 1);
   EXPECT_TRUE(contains(field.err, "--print start_state needs --start or --start-xy")) << field.err;
 }
+
+TEST_F(MapBundleTool, WithAMapTopicTheFilesPassThroughAndNoneIsGenerated)
+{
+  const std::string markers = kMaps + "paper_room_markers.yaml";
+  const std::string roadmap = kMaps + "paper_room_roadmap.yaml";
+  const std::string topic = "--map '' --map-topic /map --cache-dir " + dir_.file("generated") + " ";
+  const ToolRun built = runTool("map_bundle", topic + "--roadmap '' --markers " + markers + " --print roadmap_file");
+  ASSERT_EQ(built.exit_code, 0) << built.err;
+  EXPECT_EQ(built.out, "");  // roadmap_builder builds it on the received map
+  EXPECT_FALSE(std::filesystem::exists(dir_.file("generated")));
+  const ToolRun kept = runTool("map_bundle", topic + "--roadmap '' --markers " + markers + " --print marker_map_file");
+  EXPECT_EQ(kept.out, markers);
+  const ToolRun goal =
+      runTool("map_bundle", topic + "--roadmap '' --markers " + markers + " --goal 7 --print goal_state");
+  ASSERT_EQ(goal.exit_code, 0) << goal.err;
+  EXPECT_EQ(goal.out, "7");
+  EXPECT_EQ(runTool("map_bundle", topic + "--roadmap '' --markers " + markers + " --goal 7 --print goal_snap").out,
+            "goal state 7");
+
+  const ToolRun report = runTool("map_bundle", topic + "--roadmap " + roadmap + " --markers " + markers + " --start 0");
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  const nlohmann::json json = nlohmann::json::parse(report.out);
+  EXPECT_EQ(json["map_file"], "");
+  EXPECT_EQ(json["map_topic"], "/map");
+  EXPECT_EQ(json["roadmap_file"], roadmap);
+  EXPECT_GT(json["roadmap_states"].get<int>(), 10);
+  EXPECT_GT(json["markers"].get<int>(), 10);
+  EXPECT_EQ(json["start"]["state"], 0);
+}
+
+TEST_F(MapBundleTool, WithAMapTopicMissingMarkersAndPointsAreRefused)
+{
+  const std::string topic = "--map-topic /map --roadmap '' ";
+  const ToolRun no_markers = runTool("map_bundle", topic + "--markers '' --print marker_map_file");
+  EXPECT_EQ(no_markers.exit_code, 1);
+  EXPECT_TRUE(contains(no_markers.err, "--markers must be given with --map-topic '/map'")) << no_markers.err;
+  const std::string markers = "--markers " + kMaps + "paper_room_markers.yaml ";
+  const ToolRun point = runTool("map_bundle", topic + markers + "--goal-xy 1,2 --print goal_state");
+  EXPECT_EQ(point.exit_code, 1);
+  EXPECT_TRUE(contains(point.err, "--goal-xy needs a map file with --map-topic")) << point.err;
+  const ToolRun unknown = runTool("map_bundle", "--map-topic /map --roadmap " + kMaps + "paper_room_roadmap.yaml " +
+                                                    markers + "--goal 100000 --print goal_state");
+  EXPECT_EQ(unknown.exit_code, 1);
+  EXPECT_TRUE(contains(unknown.err, "--goal 100000 is not a state of the roadmap")) << unknown.err;
+  const ToolRun no_map = runTool("map_bundle", "--roadmap '' --markers ''");
+  EXPECT_EQ(no_map.exit_code, 1);
+  EXPECT_TRUE(contains(no_map.err, "--map is required")) << no_map.err;
+}

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -190,6 +192,47 @@ TEST(MarkerTool, ValidationNamesEveryBadMarker)
   {
     EXPECT_NE(run.err.find(fragment), std::string::npos) << fragment << " not in " << run.err;
   }
+}
+
+TEST(MarkerTool, ThePdfSheetsHaveAPagePerMarkerAtTheMarkersPrintedSize)
+{
+  const TempDir dir("uav_marker_tool_test");
+  const std::string markers = dir.file("two_sizes.yaml");
+  std::ofstream(markers) << "dictionary: DICT_4X4_50\nmarkers:\n"
+                            "  - {id: 0, x: 2.0, y: -0.9, yaw: 1.5707963, size_m: 0.2}\n"
+                            "  - {id: 3, x: 3.0, y: -0.9, yaw: 1.5707963, size_m: 0.1}\n";
+  const ToolRun run = runTool("marker_tool", "--map " + source("maps/paper_room.yaml") + " --validate " + markers +
+                                                 " --sheets " + dir.file("sheets"));
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const nlohmann::json result = jsonOf(run);
+  EXPECT_EQ(result["sheets_pdf"], dir.file("sheets/marker_sheets.pdf"));
+  EXPECT_EQ(result["sheets_pdf_pages"].get<int>(), 2);
+
+  std::ifstream in(dir.file("sheets/marker_sheets.pdf"), std::ios::binary);
+  const std::string pdf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(pdf.size(), 500u);
+  EXPECT_EQ(pdf.substr(0, 7), "%PDF-1.");
+  EXPECT_NE(pdf.find("%%EOF", pdf.size() - 16), std::string::npos) << "no trailer";
+  EXPECT_NE(pdf.find("startxref"), std::string::npos);
+  const std::regex page(R"(/Type\s*/Page[^s])");
+  EXPECT_EQ(std::distance(std::sregex_iterator(pdf.begin(), pdf.end(), page), std::sregex_iterator()), 2);
+
+  // Each page is the black square (6 cells of DICT_4X4: 4 data bits and the border) and one cell of quiet zone on
+  // either side, in points (72 per inch): 0.2 m * 8 / 6 = 755.9 pt, 0.1 m * 8 / 6 = 377.95 pt.
+  const std::regex media_box(R"(/MediaBox\s*\[\s*0\s+0\s+([0-9.]+)\s+([0-9.]+)\s*\])");
+  std::vector<double> widths;
+  std::vector<double> heights;
+  for (auto it = std::sregex_iterator(pdf.begin(), pdf.end(), media_box); it != std::sregex_iterator(); ++it)
+  {
+    widths.push_back(std::stod((*it)[1]));
+    heights.push_back(std::stod((*it)[2]));
+  }
+  ASSERT_EQ(widths.size(), 2u) << "one /MediaBox per page";
+  const double points_per_m = 72.0 / 0.0254;
+  EXPECT_NEAR(widths[0], 0.2 * 8.0 / 6.0 * points_per_m, 0.01);
+  EXPECT_NEAR(widths[1], 0.1 * 8.0 / 6.0 * points_per_m, 0.01);
+  EXPECT_GT(heights[0], widths[0]);  // the text under the square
+  EXPECT_GT(heights[1], widths[1]);
 }
 
 TEST(MarkerTool, BadInputIsAClearErrorNamingTheFile)

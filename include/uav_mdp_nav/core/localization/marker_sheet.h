@@ -1,6 +1,9 @@
 #pragma once
 
 // Printable sheets of a marker map's markers, for sticking them on real walls.
+#include <string>
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 #include "uav_mdp_nav/core/localization/marker_map.h"
@@ -11,6 +14,10 @@ namespace core
 {
 /// Pixels a length takes printed at dpi (dots per inch).
 int printedPixels(double length_m, double dpi);
+
+/// The two lines printed under a marker: "id N  DICTIONARY  S m" (to match the sheet to its place on the map) and
+/// "x X  y Y  yaw A" (where it goes).
+std::vector<std::string> markerSheetLines(const MarkerPose& marker, const MarkerMap& markers);
 
 /// One marker's sheet, a grayscale image to print at dpi without scaling: the black square exactly
 /// marker.size_m wide (the ArUco code of marker.id in the dictionary, with its one-cell black border), a white
