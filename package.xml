@@ -49,6 +49,7 @@
   <depend>yaml-cpp</depend>
   <depend>boost</depend>
   <depend>tbb</depend>
+  <depend>libcairo2-dev</depend> <!-- marker_tool's PDF sheets -->
   <build_depend>nlohmann-json-dev</build_depend>
   <build_depend>cli11</build_depend> <!-- rosdep: Debian only, no Ubuntu focal binary -->
   <!-- Google Highway (libhwy-dev, the rollouts in SIMD lanes) has no rosdep key: scripts/setup.sh installs it -->

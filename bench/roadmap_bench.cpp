@@ -18,6 +18,8 @@
 #include "uav_mdp_nav/core/map/free_space_regions.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/roadmap/prm_builder.h"
+#include "uav_mdp_nav/core/roadmap/region_coverage.h"
+#include "uav_mdp_nav/core/roadmap/sparse_roadmap.h"
 
 namespace
 {
@@ -150,6 +152,63 @@ void BM_PrmBuildNarrowPassageMaps(benchmark::State& state)
   state.counters["mean_connecting_states"] = connecting_nodes / 100.0;
 }
 BENCHMARK(BM_PrmBuildNarrowPassageMaps)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+/// The maps of the sparse roadmap's comparison (docs/tools/roadmap_tool.md), by index: three shipped maps and one
+/// random narrow-passage map of test_narrow_passage_roadmaps.
+const OccupancyMap& sparseComparisonMap(int index)
+{
+  static const std::vector<OccupancyMap> maps = {
+      OccupancyMap::loadFromYaml(std::string(UAV_SOURCE_DIR) + "/maps/paper_room.yaml"),
+      OccupancyMap::loadFromYaml(std::string(UAV_SOURCE_DIR) + "/maps/office.yaml"),
+      OccupancyMap::loadFromYaml(std::string(UAV_SOURCE_DIR) + "/maps/warehouse.yaml"),
+      uav_mdp_nav::test::randomNarrowPassageMap(1001).map};
+  return maps.at(static_cast<std::size_t>(index));
+}
+const char* const kSparseComparisonNames[] = {"paper_room", "office", "warehouse", "narrow_passages_1001"};
+
+/// The baseline of BM_SparseRoadmapPrune: the dense PRM roadmap_tool builds by default (1,000 states, seed 1).
+void BM_PrmBuildDefault(benchmark::State& state)
+{
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const OccupancyMap& map = sparseComparisonMap(static_cast<int>(state.range(0)));
+  const DistanceFieldChecker field(map);
+  const FclCollisionChecker fcl_checker(map);
+  const uav_mdp_nav::core::PrmParams params;
+  uav_mdp_nav::core::PrmResult result;
+  for (auto _ : state)
+  {
+    result = uav_mdp_nav::core::buildPrmRoadmap(map, field, &fcl_checker, params);
+  }
+  state.SetLabel(kSparseComparisonNames[state.range(0)]);
+  state.counters["states"] = static_cast<double>(result.roadmap.nodeCount());
+  state.counters["edges"] = static_cast<double>(result.roadmap.edgeCount());
+  state.counters["connected"] = result.coverage.connected() ? 1.0 : 0.0;
+}
+BENCHMARK(BM_PrmBuildDefault)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+
+/// roadmap_tool --sparse's pruning of that dense roadmap (visibility radius 1.5 m), beside its build.
+void BM_SparseRoadmapPrune(benchmark::State& state)
+{
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const OccupancyMap& map = sparseComparisonMap(static_cast<int>(state.range(0)));
+  const DistanceFieldChecker field(map);
+  const FclCollisionChecker fcl_checker(map);
+  const uav_mdp_nav::core::PrmResult dense =
+      uav_mdp_nav::core::buildPrmRoadmap(map, field, &fcl_checker, uav_mdp_nav::core::PrmParams{});
+  uav_mdp_nav::core::SparseRoadmapResult sparse;
+  for (auto _ : state)
+  {
+    sparse = uav_mdp_nav::core::sparsifyRoadmap(dense.roadmap, field, fcl_checker, {});
+  }
+  const auto coverage = uav_mdp_nav::core::regionCoverage(sparse.roadmap, uav_mdp_nav::core::FreeSpaceRegions(field),
+                                                          uav_mdp_nav::core::PrmParams{}.min_region_area_m2);
+  state.SetLabel(kSparseComparisonNames[state.range(0)]);
+  state.counters["states"] = static_cast<double>(sparse.roadmap.nodeCount());
+  state.counters["edges"] = static_cast<double>(sparse.roadmap.edgeCount());
+  state.counters["connectors"] = static_cast<double>(sparse.connectors);
+  state.counters["connected"] = coverage.connected() ? 1.0 : 0.0;
+}
+BENCHMARK(BM_SparseRoadmapPrune)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
 void BM_PrmBuildWarehouseFclVerified(benchmark::State& state)
 {

@@ -21,6 +21,7 @@ packages=(
   libcv-bridge-dev libimage-transport-dev libdynamic-reconfigure-config-init-mutex-dev rviz
   libopencv-dev libopencv-contrib-dev libompl-dev libfcl-dev libeigen3-dev libyaml-cpp-dev
   libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libtbb-dev libhwy-dev
+  libcairo2-dev  # marker_tool's PDF sheets
   colcon python3-colcon-ros python3-colcon-cmake python3-colcon-bash
   python3-matplotlib python3-numpy python3-yaml
   xvfb xauth libgl1-mesa-dri imagemagick x11-utils python3-pil

@@ -18,7 +18,7 @@ from mission_helpers import MissionObserver
 from rostest_helpers import target_pose, wait_for
 
 MAPS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "maps")
-START = (0.5, 0.5)  # mission_map_topic.test's start_xy
+START = (0.4, 1.1)  # mission_map_topic.test's start_xy
 
 
 def read_map_server_yaml(path):

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -43,7 +45,8 @@ Built buildBoth(const OccupancyMap& map, std::uint32_t seed, std::size_t nodes)
   PrmParams params;
   params.node_count = nodes;
   params.seed = seed;
-  Built built{uav_mdp_nav::core::buildPrmRoadmap(map, field, &fcl_checker, params).roadmap, {}};
+  Built built;
+  built.dense = uav_mdp_nav::core::buildPrmRoadmap(map, field, &fcl_checker, params).roadmap;
   built.sparse = uav_mdp_nav::core::sparsifyRoadmap(built.dense, field, fcl_checker, SparseRoadmapParams{});
   return built;
 }
@@ -78,7 +81,10 @@ OccupancyMap shippedMap(const std::string& name)
 
 TEST_F(SparseRoadmapTest, ShippedMapsKeepOneComponentPerRegionWithAFractionOfTheStates)
 {
-  for (const std::string name : {"paper_room", "office", "warehouse"})
+  // The warehouse's 1,000 states are about 1.9 m apart on its 60 x 60 m: the 1.5 m radius prunes less there.
+  const std::vector<std::pair<std::string, double>> maps = {
+      {"paper_room", 1.0 / 3.0}, {"office", 1.0 / 3.0}, {"corridor", 1.0 / 3.0}, {"warehouse", 0.5}};
+  for (const auto& [name, most] : maps)
   {
     const OccupancyMap map = shippedMap(name);
     const Built built = buildBoth(map, 1, 1000);
@@ -87,7 +93,7 @@ TEST_F(SparseRoadmapTest, ShippedMapsKeepOneComponentPerRegionWithAFractionOfThe
         true)
         << name;
     expectSparseOf(map, built, name);
-    EXPECT_LT(built.sparse.roadmap.nodeCount(), built.dense.nodeCount() / 3) << name;
+    EXPECT_LT(built.sparse.roadmap.nodeCount(), most * built.dense.nodeCount()) << name;
   }
 }
 
