@@ -38,7 +38,7 @@ struct Built
   SparseRoadmapResult sparse;
 };
 
-Built buildBoth(const OccupancyMap& map, std::uint32_t seed, std::size_t nodes)
+Built buildBoth(const OccupancyMap& map, std::uint32_t seed, std::size_t nodes, const SparseRoadmapParams& sparse = {})
 {
   const DistanceFieldChecker field(map);
   const FclCollisionChecker fcl_checker(map);
@@ -47,7 +47,7 @@ Built buildBoth(const OccupancyMap& map, std::uint32_t seed, std::size_t nodes)
   params.seed = seed;
   Built built;
   built.dense = uav_mdp_nav::core::buildPrmRoadmap(map, field, &fcl_checker, params).roadmap;
-  built.sparse = uav_mdp_nav::core::sparsifyRoadmap(built.dense, field, fcl_checker, SparseRoadmapParams{});
+  built.sparse = uav_mdp_nav::core::sparsifyRoadmap(built.dense, field, fcl_checker, sparse);
   return built;
 }
 
@@ -126,32 +126,24 @@ TEST_F(SparseRoadmapTest, SameSeedSameSparseRoadmapOtherSeedDiffers)
 TEST_F(SparseRoadmapTest, AWiderVisibilityRadiusKeepsFewerStates)
 {
   const OccupancyMap map = shippedMap("warehouse");
-  const DistanceFieldChecker field(map);
-  const FclCollisionChecker fcl_checker(map);
-  PrmParams params;
-  params.node_count = 800;
-  const Roadmap dense = uav_mdp_nav::core::buildPrmRoadmap(map, field, &fcl_checker, params).roadmap;
   SparseRoadmapParams narrow;
   narrow.visibility_radius_m = 0.75;
   SparseRoadmapParams wide;
   wide.visibility_radius_m = 3.0;
-  const auto few = uav_mdp_nav::core::sparsifyRoadmap(dense, field, fcl_checker, wide);
-  const auto many = uav_mdp_nav::core::sparsifyRoadmap(dense, field, fcl_checker, narrow);
-  EXPECT_LT(few.roadmap.nodeCount(), many.roadmap.nodeCount());
-  EXPECT_EQ(few.roadmap.componentCount(), dense.componentCount());
-  EXPECT_EQ(many.roadmap.componentCount(), dense.componentCount());
+  const Built few = buildBoth(map, 1, 800, wide);
+  const Built many = buildBoth(map, 1, 800, narrow);
+  EXPECT_LT(few.sparse.roadmap.nodeCount(), many.sparse.roadmap.nodeCount());
+  EXPECT_EQ(few.sparse.roadmap.componentCount(), few.dense.componentCount());
+  EXPECT_EQ(many.sparse.roadmap.componentCount(), many.dense.componentCount());
 }
 
 TEST_F(SparseRoadmapTest, RejectsABadRadius)
 {
-  const OccupancyMap map = shippedMap("paper_room");
-  const DistanceFieldChecker field(map);
-  const FclCollisionChecker fcl_checker(map);
   SparseRoadmapParams params;
   params.visibility_radius_m = 0.0;
   try
   {
-    uav_mdp_nav::core::sparsifyRoadmap(uav_mdp_nav::test::threeStateRoadmap(), field, fcl_checker, params);
+    buildBoth(shippedMap("paper_room"), 1, 50, params);
     FAIL() << "a zero radius was accepted";
   }
   catch (const std::invalid_argument& e)
