@@ -104,8 +104,8 @@ nlohmann::json resolveEnd(const Roadmap& roadmap, const FreeSpaceRegions& free_s
   return end;
 }
 
-/// The report with --map-topic: the files as given, start and goal as state ids only (points need the map's free
-/// space). @throws std::invalid_argument naming the option that needs a map file.
+/// The report with --map-topic: the files as given, start and goal as state ids, a start point as given (no state
+/// before the map arrives); a goal point needs the map's free space. @throws std::invalid_argument naming the option.
 nlohmann::json topicMapReport(const std::string& map_topic, const std::string& roadmap_path,
                               const std::string& markers_path, int start_id, int goal_id, const std::string& start_xy,
                               const std::string& goal_xy)
@@ -117,10 +117,14 @@ nlohmann::json topicMapReport(const std::string& map_topic, const std::string& r
                                 ": markers cannot be generated before the map exists (marker_tool --map M.yaml "
                                 "--roadmap R.yaml --out M_markers.yaml writes them)");
   }
-  if (!start_xy.empty() || !goal_xy.empty())
+  if (!goal_xy.empty())
   {
-    throw std::invalid_argument(std::string(start_xy.empty() ? "--goal-xy" : "--start-xy") + " needs a map file " +
-                                with_topic + ": give the state id, or send the goal as a pose to the navigate action");
+    throw std::invalid_argument("--goal-xy needs a map file " + with_topic +
+                                ": give the state id, or send the goal as a pose to the navigate action");
+  }
+  if (!start_xy.empty() && start_id >= 0)
+  {
+    throw std::invalid_argument("give --start or --start-xy, not both");
   }
   const std::size_t markers = MarkerMap::loadYaml(markers_path).markers().size();
   nlohmann::json report = {{"map_file", ""},
@@ -137,6 +141,12 @@ nlohmann::json topicMapReport(const std::string& map_topic, const std::string& r
   // Without a roadmap file, ids of the roadmap roadmap_builder builds on the received map (the nodes check them).
   const Roadmap roadmap = roadmap_path.empty() ? Roadmap() : Roadmap::load(roadmap_path);
   report["roadmap_states"] = roadmap.nodeCount();
+  if (!start_xy.empty())
+  {
+    // Where the simulator and the EKF start; the executive attaches to the nearest state once the map has come.
+    const std::vector<double> point = parsePoint(start_xy, "--start-xy", false);
+    report["start"] = {{"x", point[0]}, {"y", point[1]}};
+  }
   for (const auto& [name, id] : {std::pair<std::string, int>{"start", start_id}, {"goal", goal_id}})
   {
     if (id < 0)
@@ -183,6 +193,10 @@ std::string printed(const nlohmann::json& report, const std::string& field)
     std::ostringstream text;
     text << (which.contains("theta") ? which["theta"].get<double>() : std::nan(""));
     return text.str();
+  }
+  if (!which.contains("state"))
+  {
+    throw std::invalid_argument("--print " + field + ": a point has no state before the map arrives (--map-topic)");
   }
   const std::string state = std::to_string(which["state"].get<int>());
   if (field == end + "_snap")

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""rostest: mission.launch with map_topic:=/map. Until the map comes, roadmap_builder and mdp_planner say on /rosout
-that they wait for it and no roadmap is published; then this node publishes paper_room's grid on /map (latched), the
-roadmap is built on those cells, and a pose goal across the room's central wall flies to SUCCESS."""
+"""rostest: mission.launch with map_topic:=/map. Until the map comes, roadmap_builder and mdp_planner say on their
+/rosout that they wait for it and no roadmap is published; then this node publishes paper_room's grid on /map
+(latched), the roadmap is built on those cells, and a pose goal across the room's central wall flies to SUCCESS."""
 import math
 import os
 import sys
@@ -72,9 +72,9 @@ class MissionMapTopicTest(unittest.TestCase):
             if "waiting for the map on /map" in msg.msg:
                 waiting.add(msg.name.lstrip("/"))
 
-        rospy.Subscriber("/rosout_agg", Log, on_log)
+        # Each node's own /rosout publisher (rostest starts no rosout node); they repeat the line every 5 s.
+        rospy.Subscriber("/rosout", Log, on_log, queue_size=100)
         observer = MissionObserver()
-        # The nodes repeat the line every 5 s while they wait.
         self.assertTrue(wait_for(lambda: {"roadmap_builder", "mdp_planner"} <= waiting, 60.0), waiting)
         self.assertIsNone(observer.roadmap, "a roadmap before any map")
 

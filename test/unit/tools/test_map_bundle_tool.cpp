@@ -137,6 +137,12 @@ TEST_F(MapBundleTool, WithAMapTopicMissingMarkersAndPointsAreRefused)
   const ToolRun point = runTool("map_bundle", topic + markers + "--goal-xy 1,2 --print goal_state");
   EXPECT_EQ(point.exit_code, 1);
   EXPECT_TRUE(contains(point.err, "--goal-xy needs a map file with --map-topic")) << point.err;
+  const ToolRun start = runTool("map_bundle", topic + markers + "--start-xy 0.4,1.1 --goal 3 --print goal_state");
+  ASSERT_EQ(start.exit_code, 0) << start.err;  // the simulator and the EKF start there
+  EXPECT_EQ(start.out, "3");
+  const ToolRun start_state = runTool("map_bundle", topic + markers + "--start-xy 0.4,1.1 --print start_state");
+  EXPECT_EQ(start_state.exit_code, 1);
+  EXPECT_TRUE(contains(start_state.err, "a point has no state before the map arrives")) << start_state.err;
   const ToolRun unknown = runTool("map_bundle", "--map-topic /map --roadmap " + kMaps + "paper_room_roadmap.yaml " +
                                                     markers + "--goal 100000 --print goal_state");
   EXPECT_EQ(unknown.exit_code, 1);
