@@ -9,7 +9,8 @@
 // Service: plan (uav_mdp_nav/Plan)
 // Diagnostics: /diagnostics (the estimate: WARN until it is ready; the last plan request and its answer)
 // Parameters: config/mdp_planner.yaml. The map comes from the file `map_file` (the one roadmap_builder loads), or
-// without it from the first message on `map_topic` (waited for); the cache key hashes the cells (and the file).
+// without it from the first message on `map_topic` (waited for); the cache key hashes the cells (and the file). With
+// a topic map and belief_model ekf, a marker map whose markers are not on its walls stops the node naming the file.
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
@@ -33,6 +34,7 @@
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/planning/planner.h"
 #include "uav_mdp_nav/core/estimation/roadmap_estimation.h"
+#include "uav_mdp_nav/core/roadmap/map_bundle.h"
 #include "uav_mdp_nav/ros/frame_transforms.h"
 #include "uav_mdp_nav/ros/map_conversions.h"
 #include "uav_mdp_nav/ros/map_source.h"
@@ -71,6 +73,11 @@ public:
     map_yaml_bytes_ = std::move(source.yaml_bytes);
     map_ = std::make_unique<OccupancyMap>(std::move(source.map));
     const std::string& map_name = source.description;
+    if (source.from_topic && estimator_params_.belief_model == BeliefModel::Ekf)
+    {
+      // A marker file meets a map file in map_bundle, before the launch starts the nodes; a topic map only here.
+      checkMarkerMapFits(*map_, pnh.param<std::string>("marker_map_file", ""), "the map on " + map_name);
+    }
     if (settings.use_cache)
     {
       cache_ = std::make_unique<TransitionCache>(settings.cache_dir.empty() ? defaultTransitionCacheDir()

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """rostest: the map comes from /map, published here (latched) after the nodes started: roadmap_builder builds its
 roadmap on those cells and serves them on static_map (nav_msgs/GetMap) and map_metadata, mdp_planner estimates on
-them and plans through the door; a roadmap_builder whose map topic never comes says it waits, within a second."""
+them and plans through the door; a roadmap_builder whose map topic never comes says it waits, within a second; a
+marker map of another map stops the planner (belief_model ekf) naming the file."""
+import os
 import sys
 import unittest
 
@@ -12,8 +14,9 @@ from nav_msgs.srv import GetMap
 from uav_mdp_nav.msg import Roadmap
 from uav_mdp_nav.srv import Plan
 
-from rostest_helpers import start_node_briefly, wait_for
+from rostest_helpers import run_node, start_node_briefly, wait_for
 
+MAPS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "maps")
 WIDTH, HEIGHT, RESOLUTION = 120, 80, 0.05
 
 
@@ -82,6 +85,15 @@ class MapTopicTest(unittest.TestCase):
         self.assertTrue(reply.success, reply.message)
         self.assertEqual(reply.path[0], west.id)
         self.assertEqual(reply.path[-1], east.id)
+
+    def test_a_marker_map_of_another_map_stops_the_planner_naming_it(self):
+        # paper_room's markers are not on the walls of the two rooms published on /map.
+        markers = os.path.join(MAPS, "paper_room_markers.yaml")
+        code, output = run_node("mdp_planner", ("map_topic", "map"), ("belief_model", "ekf"),
+                                ("marker_map_file", markers))
+        self.assertNotEqual(code, 0)
+        self.assertIn("marker_map_file '%s' does not fit the map on topic /map: " % markers, output)
+        self.assertIn("markers are not on its walls", output)
 
     def test_a_map_that_never_comes_is_waited_for_with_a_message(self):
         output = start_node_briefly("roadmap_builder", "waiting for the map on", ("map_topic", "never_map"),

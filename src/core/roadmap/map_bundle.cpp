@@ -66,18 +66,6 @@ void checkRoadmap(const Roadmap& roadmap, const std::string& roadmap_file, const
                   messages);
 }
 
-void checkMarkers(const OccupancyMap& map, const std::string& marker_map_file, const std::string& map_file)
-{
-  std::vector<std::string> messages;
-  for (const MarkerProblem& problem : validateMarkerMap(map, MarkerMap::readYaml(marker_map_file)))
-  {
-    messages.push_back(problem.message);
-  }
-  throwIfProblems("marker_map_file '" + marker_map_file + "' does not fit map_file '" + map_file + "': " +
-                      std::to_string(messages.size()) + " markers are not on its walls (a marker map of another map?)",
-                  messages);
-}
-
 std::uint64_t statesHash(const Roadmap& roadmap)
 {
   StableHash hash;
@@ -129,6 +117,18 @@ PrmParams MapBundleOptions::defaultBundlePrm()
   prm.node_count = 40;
   prm.k_nearest = 6;
   return prm;
+}
+
+void checkMarkerMapFits(const OccupancyMap& map, const std::string& marker_map_file, const std::string& map_description)
+{
+  std::vector<std::string> messages;
+  for (const MarkerProblem& problem : validateMarkerMap(map, MarkerMap::readYaml(marker_map_file)))
+  {
+    messages.push_back(problem.message);
+  }
+  throwIfProblems("marker_map_file '" + marker_map_file + "' does not fit " + map_description + ": " +
+                      std::to_string(messages.size()) + " markers are not on its walls (a marker map of another map?)",
+                  messages);
 }
 
 std::string defaultMapBundleDir()
@@ -195,7 +195,7 @@ MapBundle prepareMapBundle(const std::string& map_file, const std::string& roadm
       bundle.markers_generated = true;
     }
   }
-  checkMarkers(map, bundle.marker_map_file, map_file);
+  checkMarkerMapFits(map, bundle.marker_map_file, "map_file '" + map_file + "'");
   bundle.markers = MarkerMap::loadYaml(bundle.marker_map_file).markers().size();
   return bundle;
 }

@@ -57,6 +57,12 @@ struct MapBundle
 MapBundle prepareMapBundle(const std::string& map_file, const std::string& roadmap_file,
                            const std::string& marker_map_file, const MapBundleOptions& options);
 
+/// Every marker of the file on a wall face of `map` (validateMarkerMap, the rule of marker_tool --validate).
+/// @throws MapBundleError "marker_map_file 'F' does not fit <map_description>: N markers are not on its walls (a
+/// marker map of another map?)" with the first problems; std::runtime_error naming the file when it is unreadable.
+void checkMarkerMapFits(const OccupancyMap& map, const std::string& marker_map_file,
+                        const std::string& map_description);
+
 /// $ROS_HOME/uav_mdp_nav/generated, or ~/.ros/uav_mdp_nav/generated when ROS_HOME is not set.
 std::string defaultMapBundleDir();
 
