@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace uav_mdp_nav
@@ -106,9 +108,12 @@ SparseRoadmapResult sparsifyRoadmap(const Roadmap& dense, const FootprintChecker
   result.guards = guards.size();
 
   // 2. Direct guard-to-guard edges where the dense roadmap joins their states.
-  std::unordered_map<long long, bool> checked;  // guard pair -> segment free
+  std::unordered_set<std::uint64_t> checked;  // guard pairs whose segment was checked
   const auto key = [](int a, int b)
-  { return (static_cast<long long>(std::min(a, b)) << 32) | static_cast<unsigned>(std::max(a, b)); };
+  {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::min(a, b))) << 32) |
+           static_cast<std::uint32_t>(std::max(a, b));
+  };
   for (const RoadmapEdge& edge : dense.edges())
   {
     const int gu = guard_of.at(edge.from);
@@ -118,7 +123,7 @@ SparseRoadmapResult sparsifyRoadmap(const Roadmap& dense, const FootprintChecker
       continue;
     }
     const bool free = sees(dense.node(gu), dense.node(gv));
-    checked.emplace(key(gu, gv), free);
+    checked.insert(key(gu, gv));
     if (free)
     {
       result.roadmap.addEdge(gu, gv);
