@@ -183,6 +183,41 @@ TEST(RoadmapTool, ReportsFreeSpaceComponentsAndRequiresConnected)
   EXPECT_EQ(jsonOf(run)["free_space_components"], 1);
 }
 
+TEST(RoadmapTool, SparseRoadmapIsSmallerConnectedValidAndSeeded)
+{
+  const uav_mdp_nav::test::TempDir dir("uav_roadmap_tool_test");
+  const std::string build = "--map " + source("maps/office.yaml") + " --seed 4 --sparse --out ";
+  const ToolRun first = runTool("roadmap_tool", build + dir.file("first.yaml"));
+  ASSERT_EQ(first.exit_code, 0) << first.out << first.err;
+  const nlohmann::json report = jsonOf(first);
+  EXPECT_EQ(report["dense_nodes"].get<int>(), 1000);
+  EXPECT_LT(report["nodes"].get<int>(), report["dense_nodes"].get<int>() / 3);
+  EXPECT_EQ(report["nodes"].get<int>(), report["guards"].get<int>() + report["connectors"].get<int>());
+  EXPECT_LT(report["edges"].get<int>(), report["dense_edges"].get<int>());
+  EXPECT_TRUE(report["connected"].get<bool>());
+  EXPECT_EQ(report["components"], report["free_space_components"]);
+
+  const ToolRun second = runTool("roadmap_tool", build + dir.file("second.yaml"));
+  ASSERT_EQ(second.exit_code, 0) << second.out;
+  const auto slurp = [](const std::string& path)
+  {
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  };
+  EXPECT_EQ(slurp(dir.file("first.yaml")), slurp(dir.file("second.yaml")));  // same seed, same sparse roadmap
+
+  const ToolRun check = runTool("roadmap_tool", "--map " + source("maps/office.yaml") + " --roadmap " +
+                                                    dir.file("first.yaml") + " --require-connected");
+  EXPECT_EQ(check.exit_code, 0) << check.out;
+  EXPECT_EQ(jsonOf(check)["problem_count"], 0);  // every state and edge free for FCL
+
+  const ToolRun bad = runTool("roadmap_tool", build + dir.file("never.yaml") + " --sparse-radius 0");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("visibility_radius_m"), std::string::npos) << bad.err;
+}
+
 TEST(LocalizationEvalTool, OneFlightWithWallsHidingMarkers)
 {
   const ToolRun run = runTool("localization_eval", "--markers " + source("maps/paper_room_markers.yaml") + " --map " +
