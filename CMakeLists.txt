@@ -29,6 +29,9 @@ set(UAV_MSG_FILES
   MarkerObservationArray.msg
   Policy.msg
   MissionStatus.msg
+  # bebop_autonomy's, vendored under their own names and fields (same md5sums as the driver's): bebop_adapter
+  Ardrone3PilotingStateFlyingStateChanged.msg
+  CommonCommonStateBatteryStateChanged.msg
 )
 add_message_files(FILES ${UAV_MSG_FILES})
 add_service_files(FILES Plan.srv)
@@ -89,6 +92,7 @@ set(UAV_CORE_SOURCES
   src/core/roadmap/prm_builder.cpp
   src/core/roadmap/region_coverage.cpp
   src/core/roadmap/seeded_samplers.cpp
+  src/core/roadmap/sparse_roadmap.cpp
   src/core/roadmap/roadmap.cpp
   # mission
   src/core/mission/heartbeat_watchdog.cpp
@@ -129,6 +133,12 @@ set(UAV_CORE_SOURCES
   # bebop
   src/core/bebop/bebop_command_scaling.cpp
   src/core/bebop/bebop_odometry.cpp
+  src/core/bebop/battery_monitor.cpp
+  src/core/bebop/command_mux.cpp
+  src/core/bebop/estop_latch.cpp
+  src/core/bebop/flight_phases.cpp
+  src/core/bebop/flight_state_gate.cpp
+  src/core/bebop/safe_command.cpp
   # visualization
   src/core/visualization/policy_arrows.cpp
   src/core/visualization/trajectory_decimator.cpp
@@ -215,7 +225,11 @@ uav_add_tool(localization_eval src/tools/localization_eval.cpp)
 uav_add_tool(plan src/tools/plan.cpp)
 uav_add_tool(evaluate src/tools/evaluate.cpp)
 uav_add_tool(param_docs src/tools/param_docs.cpp)
-uav_add_tool(marker_tool src/tools/marker_tool.cpp)
+uav_add_tool(marker_tool src/tools/marker_tool.cpp src/tools/marker_sheet_pdf.cpp)
+# The sheets' PDF (cairo's PDF surface): the tool only, the core stays without it.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+target_link_libraries(marker_tool PkgConfig::CAIRO)
 uav_add_tool(map_bundle src/tools/map_bundle.cpp)
 # Reads bags: the ROS glue's bag reader (ros/flight_bag.h), still no ROS graph.
 uav_add_tool(learn_from_bags src/tools/learn_from_bags.cpp)
@@ -265,6 +279,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_roadmap test/unit/core/test_roadmap.cpp)
   uav_add_unit_test(test_prm_builder test/unit/core/test_prm_builder.cpp)
   uav_add_unit_test(test_narrow_passage_roadmaps test/unit/core/test_narrow_passage_roadmaps.cpp)
+  uav_add_unit_test(test_sparse_roadmap test/unit/core/test_sparse_roadmap.cpp)
   uav_add_unit_test(test_observation_model test/unit/core/test_observation_model.cpp)
   uav_add_unit_test(test_marker_map test/unit/core/test_marker_map.cpp)
   uav_add_unit_test(test_marker_placement test/unit/core/test_marker_placement.cpp)
@@ -301,6 +316,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_hop_start_measurement test/unit/core/test_hop_start_measurement.cpp)
   uav_add_tool_test(test_plan_tool test/unit/tools/test_plan_tool.cpp plan)
   uav_add_unit_test(test_bebop_command_scaling test/unit/core/test_bebop_command_scaling.cpp)
+  uav_add_unit_test(test_bebop_safety test/unit/core/test_bebop_safety.cpp)
   uav_add_unit_test(test_aruco_distortion test/unit/core/test_aruco_distortion.cpp)
   uav_add_unit_test(test_trajectory_decimator test/unit/core/test_trajectory_decimator.cpp)
   uav_add_unit_test(test_policy_arrows test/unit/core/test_policy_arrows.cpp)
@@ -343,6 +359,11 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(python test_rosdep_keys rosunit-test_rosdep_keys.xml
     COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/tools/test_rosdep_keys.py --gtest_output=xml:${UAV_ROSDEP_RESULT}")
 
+  # The vendored bebop_msgs definitions have the driver's md5sums (the upstream definitions' as genmsg computes them).
+  set(UAV_BEBOP_MSGS_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_vendored_bebop_msgs.xml)
+  catkin_run_tests_target(python test_vendored_bebop_msgs rosunit-test_vendored_bebop_msgs.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/tools/test_vendored_bebop_msgs.py --gtest_output=xml:${UAV_BEBOP_MSGS_RESULT}")
+
   # The install space alone (only its setup.bash sourced): no symlinks, the libraries, every launch file's files and
   # nodes, and a short ideal-observation mission. Needs the install target run first (colcon build does).
   set(UAV_INSTALL_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_install_space.xml)
@@ -384,7 +405,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/sim_ideal_observations.test)
   add_rostest(test/rostest/mdp_planner.test)
   add_rostest(test/rostest/map_topic.test)
+  add_rostest(test/rostest/mission_map_topic.test)
   add_rostest(test/rostest/bebop_adapter.test)
+  add_rostest(test/rostest/bebop_adapter_safety.test)
+  add_rostest(test/rostest/mission_flight_phase.test)
   add_rostest(test/rostest/bebop_mission.test)
   add_rostest(test/rostest/replay_rviz.test)
   add_rostest(test/rostest/mission_sim.test)
