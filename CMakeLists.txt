@@ -83,6 +83,7 @@ set(UAV_CORE_SOURCES
   src/core/localization/pinhole_camera.cpp
   src/core/localization/timed_ekf.cpp
   # roadmap
+  src/core/roadmap/goal_approach.cpp
   src/core/roadmap/goal_snap.cpp
   src/core/roadmap/hop.cpp
   src/core/roadmap/map_bundle.cpp
@@ -268,6 +269,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_heartbeat_watchdog test/unit/core/test_heartbeat_watchdog.cpp)
   uav_add_unit_test(test_policy_outcomes test/unit/core/test_policy_outcomes.cpp)
   uav_add_unit_test(test_goal_snap test/unit/core/test_goal_snap.cpp)
+  uav_add_unit_test(test_goal_approach test/unit/core/test_goal_approach.cpp)
   uav_add_unit_test(test_map_bundle test/unit/core/test_map_bundle.cpp)
   # The command-line tools, run as a user would (exit codes, JSON, files): uav_add_tool_test(name file TOOLS...).
   function(uav_add_tool_test name file)
@@ -374,6 +376,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/mission_sim.test)
   add_rostest(test/rostest/mission_interfaces.test)
   add_rostest(test/rostest/mission_goal_frames.test)
+  add_rostest(test/rostest/mission_approach.test)
   add_rostest(test/rostest/mission_faults.test)
   add_rostest(test/rostest/mission_node_loss.test)
   add_rostest(test/rostest/sim_faults.test)

@@ -43,12 +43,16 @@ reinit_heading_std_rad: 0.1
 
 # A pose goal is taken to the nearest roadmap state within goal_snap_radius_m (m, > 0), else INVALID_GOAL.
 goal_snap_radius_m: 1.0
-# A pose goal flies to that state and SUCCEEDS only when the state is within xy_goal_tolerance_m (m, > 0) of the
-# requested position and the belief's heading at arrival within yaw_goal_tolerance_rad (rad, > 0) of its yaw (a zero
-# quaternion: no yaw to check); otherwise the drone stays at the state and the goal ends OUTSIDE_GOAL_TOLERANCE
-# (actionlib ABORTED). The result's message says the distances either way, e.g. "arrived at state 6 (0.41 m from the
-# requested pose); the belief is 0.43 m, 0.01 rad from it (xy_goal_tolerance 0.20 m, ...)". move_base's
-# xy/yaw_goal_tolerance; the position is the state's because there is no final approach off the roadmap.
+# A pose goal flies to that state; when the requested position is farther than xy_goal_tolerance_m (m, > 0) from it
+# and the footprint's straight segment there is free (map_file's map), a final approach follows: the phase APPROACH
+# (turn to face the pose, fly to it, with a hop's timeout; the planner prices it like a hop), then the final
+# alignment at the pose. It SUCCEEDS when the belief ends within xy_goal_tolerance_m of the request after an
+# approach (without one: the state within it) and the belief's heading within yaw_goal_tolerance_rad (rad, > 0) of
+# its yaw (a zero quaternion: no yaw to check); otherwise OUTSIDE_GOAL_TOLERANCE (actionlib ABORTED): a blocked or
+# missed approach (not retried) leaves the drone at the state. The result's message and goal_distance_m /
+# goal_yaw_error_rad say the distances either way, e.g. "arrived at state 8 (0.58 m from the requested pose); the
+# belief is 0.57 m, ... (no approach: the approach from state 8 (0.58 m) is blocked: ...)". move_base's
+# xy/yaw_goal_tolerance.
 xy_goal_tolerance_m: 0.2
 yaw_goal_tolerance_rad: 0.1
 # At the goal, a settle window of this length (s, >= 0) opens at the first ARRIVED; SUCCESS when ARRIVED holds at its

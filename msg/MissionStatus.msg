@@ -8,6 +8,7 @@ uint8 HOLDING=5       # the drone is stopped, waiting for fresh, certain localiz
 uint8 SUCCEEDED=6     # the last mission succeeded (until the next goal)
 uint8 ABORTED=7       # the last mission failed (outcome and message say why)
 uint8 CANCELED=8      # the last mission was cancelled or preempted
+uint8 APPROACH=9      # a pose goal: at the goal state, turning to face the requested pose, then flying to it
 
 Header header
 uint8 phase

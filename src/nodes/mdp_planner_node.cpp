@@ -119,6 +119,8 @@ private:
   {
     std::shared_ptr<const Planner> planner;
     std::string frame_id;
+    std::shared_ptr<const DistanceFieldChecker> checker;  ///< what the hops were estimated on (the approach too)
+    std::optional<HopStartMeasurement> hop_start;
   };
 
   void onRoadmap(const uav_mdp_nav::Roadmap::ConstPtr& msg)
@@ -179,7 +181,8 @@ private:
   {
     ROS_INFO("mdp_planner: estimating %zu directed hops of a roadmap with %zu states (%d samples each)",
              2 * roadmap.edgeCount(), roadmap.nodeCount(), estimator_params_.samples);
-    const DistanceFieldChecker checker(*map_, radius);
+    const auto shared_checker = std::make_shared<const DistanceFieldChecker>(*map_, radius);
+    const DistanceFieldChecker& checker = *shared_checker;
     std::atomic<int> last_decile{0};
     const RoadmapEstimate estimate = estimateRoadmap(
         checker, map_yaml_bytes_, *map_, roadmap, estimator_params_, cache_.get(),
@@ -228,7 +231,7 @@ private:
     }
     markers_pub_.publish(transitionMarkers(roadmap, estimate.estimates, {}, roadmap.frameId()));
     std::lock_guard<std::mutex> lock(mutex_);
-    ready_ = Estimated{planner, roadmap.frameId()};
+    ready_ = Estimated{planner, roadmap.frameId(), shared_checker, estimate.hop_start};
   }
 
   /// The estimate's state (WARN until ready) and the last plan request's answer.
@@ -295,6 +298,11 @@ private:
         return;
       }
     }
+    if (request.has_approach && !(std::isfinite(request.approach_x) && std::isfinite(request.approach_y)))
+    {
+      setFailure(PlannerStatus::BadGoal, "approach_x/approach_y must be finite with has_approach", &response);
+      return;
+    }
     if (request.use_start_heading && std::isinf(request.start_heading_rad))
     {
       setFailure(PlannerStatus::BadStart,
@@ -314,6 +322,10 @@ private:
         return;
       }
       toResponse(result, &response);
+      if (request.has_approach)
+      {
+        priceApproach(request, ready, &response);
+      }
       const ros::Time stamp = ros::Time::now();
       uav_mdp_nav::Policy policy = toPolicyMsg(result, ready.frame_id);
       policy.header.stamp = stamp;
@@ -328,6 +340,43 @@ private:
     {
       setFailure(PlannerStatus::Unreachable, e.what(), &response);
     }
+  }
+
+  /// A pose goal's final approach, estimated as a hop (core::estimateApproachHop, kept in the cache's hop store):
+  /// its success multiplies into the predicted success (the plan's and every policy state's that reaches the goal),
+  /// its mean time adds to the times to the goal.
+  void priceApproach(const uav_mdp_nav::Plan::Request& request, const Estimated& ready,
+                     uav_mdp_nav::Plan::Response* response)
+  {
+    const core::Roadmap& roadmap = ready.planner->roadmap();
+    const core::RoadmapNode& goal = roadmap.node(request.goal_state);
+    GoalApproach approach;
+    approach.fly = true;
+    approach.from_state = request.goal_state;
+    approach.from_x = goal.x;
+    approach.from_y = goal.y;
+    approach.x = request.approach_x;
+    approach.y = request.approach_y;
+    approach.distance_m = std::hypot(approach.x - goal.x, approach.y - goal.y);
+    std::string warning;
+    const HopEstimate estimate = estimateApproachHop(*ready.checker, *map_, roadmap, approach, estimator_params_,
+                                                     ready.hop_start, cache_.get(), &warning);
+    if (!warning.empty())
+    {
+      ROS_WARN("mdp_planner: %s", warning.c_str());
+    }
+    const double time_s = std::isfinite(estimate.mean_time_s) ? estimate.mean_time_s : estimate.nominal_time_s;
+    response->approach_success_probability = estimate.probability;
+    response->approach_nominal_time_s = estimate.nominal_time_s;
+    response->predicted_success_probability *= estimate.probability;
+    response->predicted_time_s += time_s;
+    for (std::size_t i = 0; i < response->policy_success_probability.size(); ++i)
+    {
+      response->policy_success_probability[i] *= estimate.probability;
+      response->policy_time_to_goal_s[i] += time_s;
+    }
+    ROS_INFO("mdp_planner: approach from state %d to (%.2f, %.2f): p %.3f in %.1f s (%d rollouts)", request.goal_state,
+             approach.x, approach.y, estimate.probability, time_s, estimate.samples);
   }
 
   double footprint_radius_m_ = 0.0;  // 0: the roadmap message's

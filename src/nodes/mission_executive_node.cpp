@@ -20,6 +20,7 @@
 // Parameters: config/mission_executive.yaml.
 #include <atomic>
 #include <csignal>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -253,6 +254,8 @@ private:
     result->final_state = -1;
     result->flight_time_s = 0.0;
     result->reattachments = 0;
+    result->goal_distance_m = std::numeric_limits<double>::quiet_NaN();
+    result->goal_yaw_error_rad = std::numeric_limits<double>::quiet_NaN();
     const std::string algorithm_text = m.algorithm.empty() ? params_.default_algorithm : m.algorithm;
     reporter_.begin(algorithm_text, "waiting for the roadmap, the belief and the controller");
     PlanningAlgorithm algorithm;
@@ -282,10 +285,12 @@ private:
     }
     core::Roadmap roadmap;
     ResolvedGoal goal;
+    GoalApproach approach;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       roadmap = *roadmap_;
       goal = resolveMissionGoal(in_map, roadmap, checker_.get(), params_.map_frame, params_.goal_snap_radius_m);
+      approach = goalApproach(in_map, goal, roadmap, checker_.get(), params_.xy_goal_tolerance_m);
     }
     if (!goal.error.empty())
     {
@@ -300,6 +305,9 @@ private:
       return {Outcome::INVALID_START, why};
     }
     uav_mdp_nav::Plan srv = planRequest(start_state, goal.goal_state, algorithm_text, supervision_.belief().theta);
+    srv.request.has_approach = approach.fly;  // the planner prices it as a hop
+    srv.request.approach_x = approach.x;
+    srv.request.approach_y = approach.y;
     reporter_.setPhase(uav_mdp_nav::MissionStatus::PLANNING, "planning " + std::to_string(start_state) + " -> " +
                                                                  std::to_string(goal.goal_state) + " (" +
                                                                  algorithm_text + ")");
@@ -312,7 +320,7 @@ private:
       return call.interrupted ? ending : Ending{outcomeOf(call.end), call.message};
     }
     supervision_.setPolicy(call.reply);
-    return fly(in_map, call.reply, goal, result);
+    return fly(in_map, call.reply, goal, approach, result);
   }
 
   bool waitUntilReady(const Mission& m, Ending* ending)
@@ -352,10 +360,11 @@ private:
     }
   }
 
-  Ending fly(const Mission& m, const PlanReply& reply, const ResolvedGoal& goal, NavigateToStateResult* result)
+  Ending fly(const Mission& m, const PlanReply& reply, const ResolvedGoal& goal, const GoalApproach& approach,
+             NavigateToStateResult* result)
   {
     const ros::Time flight_start = ros::Time::now();
-    SupervisorStep step = supervision_.start(goal.goal_state, goal.goal_heading_rad, flight_start.toSec());
+    SupervisorStep step = supervision_.start(goal.goal_state, goal.goal_heading_rad, flight_start.toSec(), &approach);
     const ros::Duration period(1.0 / params_.update_rate_hz);
     ros::Time next_step = flight_start;
     Ending ending;
@@ -367,9 +376,17 @@ private:
       result->final_state = step.end == MissionEnd::Succeeded ? goal.goal_state : out.current_state;
       result->flight_time_s = (now - flight_start).toSec();
       result->reattachments = static_cast<std::uint32_t>(supervision_.reattachments());
-      if (step.end == MissionEnd::Succeeded && m.pose_goal)
+      if (m.pose_goal && step.end != MissionEnd::None)
       {
-        return poseGoalEnding(m, goal);
+        const PoseGoalArrival arrival =
+            poseGoalArrival(m, goal, supervision_.belief(), params_.xy_goal_tolerance_m, params_.yaw_goal_tolerance_rad,
+                            supervision_.approachFlown(), approach.why_not);
+        result->goal_distance_m = arrival.xy_error_m;
+        result->goal_yaw_error_rad = arrival.yaw_error_rad;
+        if (step.end == MissionEnd::Succeeded)
+        {
+          return {arrival.within_tolerance ? Outcome::SUCCESS : Outcome::OUTSIDE_GOAL_TOLERANCE, arrival.text};
+        }
       }
       if (step.end != MissionEnd::None)
       {
@@ -411,15 +428,6 @@ private:
                    mission.phase_name + (mission.message.empty() ? "" : ": " + mission.message));
     status.add("goal state", mission.goal_state);
     status.add("current state", mission.current_state);
-  }
-
-  /// A pose goal at its state: SUCCESS only within the goal tolerances of the requested pose; the message says how
-  /// far either way.
-  Ending poseGoalEnding(const Mission& m, const ResolvedGoal& goal)
-  {
-    const PoseGoalArrival arrival =
-        poseGoalArrival(m, goal, supervision_.belief(), params_.xy_goal_tolerance_m, params_.yaw_goal_tolerance_rad);
-    return {arrival.within_tolerance ? Outcome::SUCCESS : Outcome::OUTSIDE_GOAL_TOLERANCE, arrival.text};
   }
 
   ros::NodeHandle nh_;

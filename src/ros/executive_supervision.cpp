@@ -136,10 +136,11 @@ bool ExecutiveSupervision::arrived() const
          std::abs(core::wrapAngle(status_.target.theta - t.theta)) < 1e-6;
 }
 
-core::SupervisorStep ExecutiveSupervision::start(int goal_state, double goal_heading_rad, double time_s)
+core::SupervisorStep ExecutiveSupervision::start(int goal_state, double goal_heading_rad, double time_s,
+                                                 const core::GoalApproach* approach)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  const core::SupervisorStep& step = supervisor_.start(goal_state, goal_heading_rad, time_s);
+  const core::SupervisorStep& step = supervisor_.start(goal_state, goal_heading_rad, time_s, approach);
   sent(step, time_s);
   return step;
 }
@@ -168,6 +169,12 @@ bool ExecutiveSupervision::holding() const
 {
   std::lock_guard<std::mutex> lock(mutex_);
   return supervisor_.holding();
+}
+
+bool ExecutiveSupervision::approachFlown() const
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  return supervisor_.approachFlown();
 }
 
 int ExecutiveSupervision::reattachments() const

@@ -113,6 +113,8 @@ std::uint8_t statusPhase(core::FollowerPhase phase)
       return uav_mdp_nav::MissionStatus::HOPPING;
     case core::FollowerPhase::FinalAlign:
       return uav_mdp_nav::MissionStatus::FINAL_ALIGN;
+    case core::FollowerPhase::Approach:
+      return uav_mdp_nav::MissionStatus::APPROACH;
     case core::FollowerPhase::Succeeded:
       return uav_mdp_nav::MissionStatus::SUCCEEDED;
     case core::FollowerPhase::Aborted:
@@ -125,8 +127,8 @@ std::uint8_t statusPhase(core::FollowerPhase phase)
 
 const char* missionPhaseName(std::uint8_t phase)
 {
-  static const char* const kNames[] = {"IDLE",    "PLANNING",  "TURNING", "HOPPING", "FINAL_ALIGN",
-                                       "HOLDING", "SUCCEEDED", "ABORTED", "CANCELED"};
+  static const char* const kNames[] = {"IDLE",    "PLANNING",  "TURNING", "HOPPING",  "FINAL_ALIGN",
+                                       "HOLDING", "SUCCEEDED", "ABORTED", "CANCELED", "APPROACH"};
   return phase < sizeof(kNames) / sizeof(kNames[0]) ? kNames[phase] : "UNKNOWN";
 }
 

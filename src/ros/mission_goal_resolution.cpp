@@ -88,8 +88,34 @@ ResolvedGoal resolveMissionGoal(const MissionRequest& request, const core::Roadm
   return goal;
 }
 
+core::GoalApproach goalApproach(const MissionRequest& request, const ResolvedGoal& goal, const core::Roadmap& roadmap,
+                                const core::FootprintChecker* checker, double xy_goal_tolerance_m)
+{
+  core::GoalApproach approach;
+  if (!request.pose_goal || !goal.error.empty() || !roadmap.hasNode(goal.goal_state))
+  {
+    approach.why_not = "not a pose goal";
+    return approach;
+  }
+  const core::RoadmapNode& state = roadmap.node(goal.goal_state);
+  const geometry_msgs::Point& requested = request.pose.pose.position;
+  approach =
+      core::planGoalApproach(checker, goal.goal_state, state.x, state.y, requested.x, requested.y, xy_goal_tolerance_m);
+  if (approach.fly)
+  {
+    ROS_INFO("mission_executive: final approach from state %d to (%.2f, %.2f), %.2f m", goal.goal_state, requested.x,
+             requested.y, approach.distance_m);
+  }
+  else
+  {
+    ROS_INFO("mission_executive: no final approach: %s", approach.why_not.c_str());
+  }
+  return approach;
+}
+
 PoseGoalArrival poseGoalArrival(const MissionRequest& request, const ResolvedGoal& goal, const core::Pose2D& belief,
-                                double xy_goal_tolerance_m, double yaw_goal_tolerance_rad)
+                                double xy_goal_tolerance_m, double yaw_goal_tolerance_rad, bool approach_flown,
+                                const std::string& approach_why_not)
 {
   const geometry_msgs::Point& requested = request.pose.pose.position;
   PoseGoalArrival arrival;
@@ -99,9 +125,11 @@ PoseGoalArrival poseGoalArrival(const MissionRequest& request, const ResolvedGoa
   arrival.yaw_error_rad = std::isnan(goal.goal_heading_rad)
                               ? std::numeric_limits<double>::quiet_NaN()
                               : std::abs(core::wrapAngle(belief.theta - goal.goal_heading_rad));
-  // The position is judged on the state the drone was flown to: its arrival there is the controller's (within
-  // switch_radius_m by the belief), so a belief a few cm off does not turn a goal within the tolerance into a failure.
-  const bool xy_ok = arrival.snap_distance_m <= xy_goal_tolerance_m;
+  // The position is judged where the drone was flown to. After the approach that is the requested pose, and the
+  // belief's distance to it is judged. Without one it is the state (within the tolerance, or no approach could be
+  // flown): its arrival there is the controller's (within switch_radius_m by the belief), so a belief a few cm off
+  // does not turn a goal within the tolerance into a failure.
+  const bool xy_ok = (approach_flown ? arrival.xy_error_m : arrival.snap_distance_m) <= xy_goal_tolerance_m;
   const bool yaw_ok = std::isnan(arrival.yaw_error_rad) || arrival.yaw_error_rad <= yaw_goal_tolerance_rad;
   arrival.within_tolerance = xy_ok && yaw_ok;
   char yaw_text[48] = "no yaw requested";
@@ -111,14 +139,18 @@ PoseGoalArrival poseGoalArrival(const MissionRequest& request, const ResolvedGoa
   }
   char text[320];
   std::snprintf(text, sizeof(text),
-                "arrived at state %d (%.2f m from the requested pose); the belief is %.2f m, %s from it "
+                "%s state %d (%.2f m from the requested pose); the belief is %.2f m, %s from it "
                 "(xy_goal_tolerance %.2f m, yaw_goal_tolerance %.2f rad)%s",
-                goal.goal_state, arrival.snap_distance_m, arrival.xy_error_m, yaw_text, xy_goal_tolerance_m,
-                yaw_goal_tolerance_rad,
+                approach_flown ? "flew the approach to the requested pose from" : "arrived at", goal.goal_state,
+                arrival.snap_distance_m, arrival.xy_error_m, yaw_text, xy_goal_tolerance_m, yaw_goal_tolerance_rad,
                 arrival.within_tolerance ? ""
                 : xy_ok                  ? ": outside the yaw tolerance"
                                          : ": outside the xy tolerance");
   arrival.text = text;
+  if (!approach_flown && !approach_why_not.empty() && !xy_ok)
+  {
+    arrival.text += " (no approach: " + approach_why_not + ")";
+  }
   return arrival;
 }
 

@@ -131,6 +131,11 @@ void MissionReporter::logStep(const core::SupervisorStep& step, const core::Foll
     ROS_INFO("mission_executive: hop %d -> %d (p %.3f; success from here %.3f), re-attachments %u", out.current_state,
              out.next_state, p_next > 0.0 ? p_here / p_next : kNaN, p_here, reattachments);
   }
+  else if (step.event == SupervisorEvent::Approach)
+  {
+    ROS_INFO("mission_executive: final approach from state %d (p %.3f), re-attachments %u", out.current_state,
+             plan.approach_success_probability, reattachments);
+  }
 }
 
 std::string MissionReporter::finished(const MissionEnding& ending, const NavigateToStateResult& result)

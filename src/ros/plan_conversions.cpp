@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
 #include <tf2/LinearMath/Quaternion.h>
+
+#include "uav_mdp_nav/core/roadmap/goal_approach.h"
 
 namespace uav_mdp_nav
 {
@@ -50,6 +53,8 @@ void toResponse(const core::PlanResult& result, uav_mdp_nav::Plan::Response* res
   response->policy_time_to_goal_s = result.policy_time_to_goal_s;
   response->policy_hop_time_s = result.policy_hop_time_s;
   response->policy_turn_time_s = result.policy_turn_time_s;
+  response->approach_success_probability = std::numeric_limits<double>::quiet_NaN();  // priced only when asked
+  response->approach_nominal_time_s = std::numeric_limits<double>::quiet_NaN();
 }
 
 void setFailure(core::PlannerStatus status, const std::string& message, uav_mdp_nav::Plan::Response* response)
@@ -103,6 +108,13 @@ core::PlanReply fromMsg(const uav_mdp_nav::Plan::Response& response)
       reply.plan.hop_nominal_time_s[core::hopKey(from, to)] = response.policy_hop_time_s[i];
       reply.plan.hop_turn_time_s[core::hopKey(from, to)] = response.policy_turn_time_s[i];
     }
+  }
+  reply.approach_success_probability = response.approach_success_probability;
+  if (!reply.path.empty() && std::isfinite(response.approach_nominal_time_s))
+  {
+    // The approach's timeout, as a hop's: from the goal state (the path's end) to the requested pose.
+    reply.plan.hop_nominal_time_s[core::hopKey(reply.path.back(), core::kApproachTarget)] =
+        response.approach_nominal_time_s;
   }
   return reply;
 }

@@ -168,15 +168,18 @@ inline std::string describe(const std::vector<EventRecord>& events)
 }
 
 /// Flies the script as mission_simulation does (the belief of each step, then the step); at most max_steps.
+/// approach: a pose goal's final approach from state 3 (null: none); final_pose: where the drone ended (null: not
+/// asked).
 inline std::vector<EventRecord> flyInProcess(const MissionSupervisorParams& params, const Script& script,
-                                             long max_steps = 1200)
+                                             long max_steps = 1200, const GoalApproach* approach = nullptr,
+                                             Pose2D* final_pose = nullptr)
 {
   MissionSupervisor supervisor(params);
   supervisor.setPlan(linePlan());
   ScriptedDrone drone(script);
   std::vector<EventRecord> events;
   supervisor.onBelief(drone.pose(), drone.positionStd(0.0), 0.0);
-  const SupervisorStep& first = supervisor.start(3, 0.0, 0.0);
+  const SupervisorStep& first = supervisor.start(3, 0.0, 0.0, approach);
   record(0, first, supervisor.follower(), &events);
   drone.apply(first);
   for (long k = 1; k <= max_steps && supervisor.flying(); ++k)
@@ -190,6 +193,10 @@ inline std::vector<EventRecord> flyInProcess(const MissionSupervisorParams& para
     const SupervisorStep& s = superviseInProcess(supervisor, drone.pose(), drone.positionStd(t), drone.arrived(), t);
     record(k, s, supervisor.follower(), &events);
     drone.apply(s);
+  }
+  if (final_pose != nullptr)
+  {
+    *final_pose = drone.pose();
   }
   return events;
 }

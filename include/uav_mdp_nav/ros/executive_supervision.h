@@ -46,12 +46,14 @@ public:
   void setPlan(core::FlightPlan plan);
   int nearestState(double x, double y) const;
   /// The supervisor's start (a SetTarget is taken as sent at time_s).
-  core::SupervisorStep start(int goal_state, double goal_heading_rad, double time_s);
+  core::SupervisorStep start(int goal_state, double goal_heading_rad, double time_s,
+                             const core::GoalApproach* approach = nullptr);
   /// One step: ARRIVED is the latest status at the last target sent, newer than it. reset_listener: see the core.
   core::SupervisorStep step(double time_s, bool reset_listener);
   core::SupervisorStep cancel();
   core::FollowerOutput follower() const;
   bool holding() const;
+  bool approachFlown() const;
   int reattachments() const;
 
   /// initialpose for a SendReset: the last good belief with the reinit stds added to its variances, at stamp_s.

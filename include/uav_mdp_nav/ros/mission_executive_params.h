@@ -68,8 +68,9 @@ void visitFields(ExecutiveParams& p, Visitor& v)
               .positive(),
           p.goal_snap_radius_m);
   v.field(param("xy_goal_tolerance_m", "m",
-                "a pose goal SUCCEEDS only when the state it is taken to is this close to the requested position, "
-                "else OUTSIDE_GOAL_TOLERANCE (move_base's `xy_goal_tolerance`)")
+                "a pose goal farther than this from its state flies a final approach to it (when free); it SUCCEEDS "
+                "when the belief ends this close to the requested position (without an approach: the state), else "
+                "OUTSIDE_GOAL_TOLERANCE (move_base's `xy_goal_tolerance`)")
               .positive(),
           p.xy_goal_tolerance_m);
   v.field(param("yaw_goal_tolerance_rad", "rad",
@@ -78,10 +79,10 @@ void visitFields(ExecutiveParams& p, Visitor& v)
               .positive(),
           p.yaw_goal_tolerance_rad);
   v.field(param("map_file", "",
-                "map_server YAML: a pose goal where the footprint collides is INVALID_GOAL; empty: no "
-                "check"),
+                "map_server YAML: a pose goal where the footprint collides is INVALID_GOAL, a final approach whose "
+                "segment collides is not flown; empty: no check, no approach"),
           p.map_file);
-  v.field(param("footprint_radius_m", "m", "footprint for that check; 0 = the roadmap message's").nonNegative(),
+  v.field(param("footprint_radius_m", "m", "footprint for those checks; 0 = the roadmap message's").nonNegative(),
           p.footprint_radius_m);
   v.field(
       param("collision_topic", "", "`std_msgs/Bool` topic reporting a collision; empty: not subscribed (a real drone)"),

@@ -50,6 +50,18 @@ bool readExtra(const nlohmann::json& extra, const std::string& path, bool measur
     return false;
   }
 }
+
+/// The rollouts' parameters as the map sets them: its walls hide markers (walls_hide_markers) and its free space
+/// holds the EKF rollouts' starts. `checker` must outlive the result.
+TransitionEstimatorParams withMapRules(const TransitionEstimatorParams& params, const OccupancyMap& map,
+                                       const DistanceFieldChecker& checker)
+{
+  // The EKF rollouts' walls are the map's own (hashed with it), never a function the key cannot see.
+  TransitionEstimatorParams run_params = params;
+  run_params.ekf_rollout.line_of_sight = params.ekf_rollout.walls_hide_markers ? mapLineOfSight(map) : LineOfSightFn{};
+  run_params.ekf_rollout.start_free = [&checker](double x, double y) { return checker.isFree(x, y); };
+  return run_params;
+}
 }  // namespace
 
 RoadmapEstimate estimateRoadmap(const DistanceFieldChecker& checker, const std::string& map_yaml_bytes,
@@ -75,10 +87,7 @@ RoadmapEstimate estimateRoadmap(const DistanceFieldChecker& checker, const std::
         "a sharded estimate needs the phases flown on from the hops' arrivals (belief_model ekf, hop_timeout_rule "
         "supervisor) or not estimated (estimate_phases false): the phase cells from drawn starts are not sharded");
   }
-  // The EKF rollouts' walls are the map's own (hashed with it), never a function the key cannot see.
-  TransitionEstimatorParams run_params = params;
-  run_params.ekf_rollout.line_of_sight = params.ekf_rollout.walls_hide_markers ? mapLineOfSight(map) : LineOfSightFn{};
-  run_params.ekf_rollout.start_free = [&checker](double x, double y) { return checker.isFree(x, y); };
+  TransitionEstimatorParams run_params = withMapRules(params, map, checker);
   const std::vector<Hop> all_hops = directedHops(roadmap);
   std::vector<Hop> hops;
   for (const Hop& hop : all_hops)
@@ -245,6 +254,61 @@ RoadmapEstimate estimateRoadmap(const DistanceFieldChecker& checker, const std::
     }
   }
   return result;
+}
+
+HopEstimate estimateApproachHop(const DistanceFieldChecker& checker, const OccupancyMap& map, const Roadmap& roadmap,
+                                const GoalApproach& approach, const TransitionEstimatorParams& params,
+                                const std::optional<HopStartMeasurement>& hop_start, const TransitionCache* cache,
+                                std::string* warning)
+{
+  const std::string error = params.validate();
+  if (!error.empty())
+  {
+    throw std::invalid_argument(error);
+  }
+  TransitionEstimatorParams run_params = withMapRules(params, map, checker);
+  if (hop_start && params.belief_model == BeliefModel::Ekf)
+  {
+    run_params.ekf_rollout = withHopStart(run_params.ekf_rollout, *hop_start);
+    run_params.ekf_rollout.hop_start = HopStartMode::Fixed;  // as the roadmap's hops flew
+  }
+  const std::vector<Hop> all_hops = directedHops(roadmap);
+  run_params.supervision.attach = attachRule(hopStates(all_hops), params.supervision.supervisor);
+  run_params.supervision.continue_with = nullptr;  // its final alignment is priced as the goal state's
+  const Hop hop = approachHop(approach);
+  const std::uint64_t key = hopEstimateKeys(map, all_hops, {hop}, params, run_params, checker.footprintRadius()).at(0);
+  std::optional<HopEstimateStore> store;
+  if (cache != nullptr)
+  {
+    store.emplace(cache->directory(), hopStoreKey(params, checker.footprintRadius()));
+    std::string load_warning;
+    const std::unordered_map<std::uint64_t, HopEstimate> stored = store->load(&load_warning);
+    if (warning != nullptr && !load_warning.empty())
+    {
+      *warning = load_warning;
+    }
+    const auto found = stored.find(key);
+    if (found != stored.end())
+    {
+      return found->second;
+    }
+  }
+  const HopEstimate estimate = estimateHop(checker, hop, run_params);
+  if (store)
+  {
+    try
+    {
+      store->add({{key, estimate}});
+    }
+    catch (const std::exception& e)  // the estimate stands; only the reuse is lost
+    {
+      if (warning != nullptr)
+      {
+        *warning = std::string(e.what()) + " (the approach estimate is not cached)";
+      }
+    }
+  }
+  return estimate;
 }
 
 }  // namespace core

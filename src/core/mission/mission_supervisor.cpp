@@ -36,6 +36,8 @@ const char* toString(SupervisorEvent event)
       return "hopping";
     case SupervisorEvent::FinalAlign:
       return "final_align";
+    case SupervisorEvent::Approach:
+      return "approach";
     case SupervisorEvent::Reattached:
       return "reattached";
     case SupervisorEvent::Holding:
@@ -293,7 +295,8 @@ void MissionSupervisor::setTargetCommand(const Pose2D& target)
   settle_open_ = false;  // ARRIVED must be reported for the new target
 }
 
-const SupervisorStep& MissionSupervisor::start(int goal_state, double goal_heading_rad, double time_s)
+const SupervisorStep& MissionSupervisor::start(int goal_state, double goal_heading_rad, double time_s,
+                                               const GoalApproach* approach)
 {
   step_ = SupervisorStep{};
   goal_state_ = goal_state;
@@ -305,6 +308,14 @@ const SupervisorStep& MissionSupervisor::start(int goal_state, double goal_headi
   hold_ = LocalizationHold(params_.holdParams());
   node_hold_ = false;
   flight_start_s_ = time_s;
+  if (approach != nullptr && approach->fly && approach->from_state == goal_state)
+  {
+    follower_->setApproach(approach->x, approach->y);
+  }
+  else
+  {
+    follower_->clearApproach();
+  }
   const FollowerOutput& out = follower_->start(plan_.next_state, goal_state, goal_heading_rad, belief_, time_s);
   if (out.phase == FollowerPhase::Aborted)
   {
@@ -351,9 +362,10 @@ const SupervisorStep& MissionSupervisor::followed(const FollowerOutput& before)
   else if (out.phase != before.phase || out.current_state != before.current_state ||
            out.next_state != before.next_state)
   {
-    step_.event = out.phase == FollowerPhase::Turning   ? SupervisorEvent::Turning
-                  : out.phase == FollowerPhase::Hopping ? SupervisorEvent::Hopping
-                                                        : SupervisorEvent::FinalAlign;
+    step_.event = out.phase == FollowerPhase::Turning    ? SupervisorEvent::Turning
+                  : out.phase == FollowerPhase::Hopping  ? SupervisorEvent::Hopping
+                  : out.phase == FollowerPhase::Approach ? SupervisorEvent::Approach
+                                                         : SupervisorEvent::FinalAlign;
   }
   return step_;
 }

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "uav_mdp_nav/core/roadmap/goal_approach.h"
+
 namespace uav_mdp_nav
 {
 namespace core
@@ -32,6 +34,8 @@ const char* toString(FollowerPhase phase)
       return "HOPPING";
     case FollowerPhase::FinalAlign:
       return "FINAL_ALIGN";
+    case FollowerPhase::Approach:
+      return "APPROACH";
     case FollowerPhase::Succeeded:
       return "SUCCEEDED";
     case FollowerPhase::Aborted:
@@ -53,6 +57,18 @@ PolicyFollower::PolicyFollower(std::unordered_map<int, StatePosition> states, co
 void PolicyFollower::setNominalHopTime(int from, int to, double seconds)
 {
   nominal_time_s_[hopKey(from, to)] = seconds;
+}
+
+void PolicyFollower::setApproach(double x, double y)
+{
+  has_approach_ = true;
+  approach_ = {x, y};
+  approach_turned_ = approach_flown_ = approach_missed_ = false;
+}
+
+void PolicyFollower::clearApproach()
+{
+  has_approach_ = false;
 }
 
 int PolicyFollower::nearestState(double x, double y) const
@@ -133,12 +149,28 @@ FollowerOutput PolicyFollower::attach(const Pose2D& belief, double time_s, int f
         << params_.attach_radius_m << " m) from every roadmap state";
     return abort(FollowerAbort::OffRoadmap, why.str());
   }
-  return state == goal_state_ ? alignAtGoal(belief, time_s) : headFor(state, time_s);
+  return state == goal_state_ ? arriveAtGoal(belief, time_s) : headFor(state, time_s);
+}
+
+FollowerOutput PolicyFollower::arriveAtGoal(const Pose2D& belief, double time_s)
+{
+  if (!has_approach_ || approach_missed_)
+  {
+    return alignAtGoal(belief, time_s);
+  }
+  // The approach's Markov manoeuvre, as a hop's: face the pose from the goal state, then fly to it.
+  const StatePosition& from = states_.at(goal_state_);
+  out_.current_state = goal_state_;
+  out_.next_state = -1;
+  approach_turned_ = approach_flown_ = false;
+  setTarget(FollowerPhase::Approach, {from.x, from.y, std::atan2(approach_.y - from.y, approach_.x - from.x)}, time_s,
+            params_.min_hop_timeout_s);
+  return out_;
 }
 
 FollowerOutput PolicyFollower::alignAtGoal(const Pose2D& belief, double time_s)
 {
-  const StatePosition& goal = states_.at(goal_state_);
+  const StatePosition& goal = approachFlown() ? approach_ : states_.at(goal_state_);
   out_.current_state = goal_state_;
   out_.next_state = -1;
   const double heading = std::isnan(goal_heading_rad_) ? belief.theta : goal_heading_rad_;
@@ -180,11 +212,15 @@ void PolicyFollower::setTarget(FollowerPhase phase, const Pose2D& target, double
 
 double PolicyFollower::hopTimeout(int from, int to) const
 {
-  const auto known = nominal_time_s_.find(hopKey(from, to));
   const StatePosition& a = states_.at(from);
   const StatePosition& b = states_.at(to);
-  const double nominal_s =
-      known != nominal_time_s_.end() ? known->second : std::hypot(b.x - a.x, b.y - a.y) / kFallbackSpeedMps;
+  return hopTimeout(hopKey(from, to), std::hypot(b.x - a.x, b.y - a.y));
+}
+
+double PolicyFollower::hopTimeout(std::uint64_t key, double distance_m) const
+{
+  const auto known = nominal_time_s_.find(key);
+  const double nominal_s = known != nominal_time_s_.end() ? known->second : distance_m / kFallbackSpeedMps;
   return std::max(params_.min_hop_timeout_s, params_.hop_time_factor * nominal_s);
 }
 
@@ -192,7 +228,7 @@ FollowerOutput PolicyFollower::update(const Pose2D& belief, bool arrived, double
 {
   out_.reason.clear();
   const bool active = out_.phase == FollowerPhase::Turning || out_.phase == FollowerPhase::Hopping ||
-                      out_.phase == FollowerPhase::FinalAlign;
+                      out_.phase == FollowerPhase::FinalAlign || out_.phase == FollowerPhase::Approach;
   if (!active)
   {
     return out_;
@@ -210,7 +246,21 @@ FollowerOutput PolicyFollower::update(const Pose2D& belief, bool arrived, double
         return out_;
       }
       case FollowerPhase::Hopping:
-        return out_.next_state == goal_state_ ? alignAtGoal(belief, time_s) : headFor(out_.next_state, time_s);
+        return out_.next_state == goal_state_ ? arriveAtGoal(belief, time_s) : headFor(out_.next_state, time_s);
+      case FollowerPhase::Approach:
+      {
+        if (approach_turned_)
+        {
+          approach_flown_ = true;
+          return alignAtGoal(belief, time_s);
+        }
+        approach_turned_ = true;
+        const StatePosition& from = states_.at(goal_state_);
+        setTarget(
+            FollowerPhase::Approach, {approach_.x, approach_.y, out_.target.theta}, time_s,
+            hopTimeout(hopKey(goal_state_, kApproachTarget), std::hypot(approach_.x - from.x, approach_.y - from.y)));
+        return out_;
+      }
       case FollowerPhase::FinalAlign:
         out_.phase = FollowerPhase::Succeeded;  // keeps the target: the controller holds the drone there
         return out_;
@@ -227,11 +277,18 @@ FollowerOutput PolicyFollower::update(const Pose2D& belief, bool arrived, double
                                                   " hops (max_reattachments " +
                                                   std::to_string(params_.max_reattachments) + ")");
     }
+    // A missed approach leaves the drone near the goal state: the mission finishes there (the result reports the
+    // distance to the request), the approach is not flown again.
+    const bool approach_missed = out_.phase == FollowerPhase::Approach;
+    approach_missed_ = approach_missed_ || approach_missed;
     const std::string missed =
-        std::string(toString(out_.phase)) + " towards state " +
-        std::to_string(out_.phase == FollowerPhase::Turning || out_.next_state < 0 ? out_.current_state
-                                                                                   : out_.next_state) +
-        " timed out: re-attaching to the nearest state";
+        approach_missed
+            ? std::string("APPROACH from state ") + std::to_string(goal_state_) +
+                  " to the requested pose timed out: re-attaching to the nearest state, no approach"
+            : std::string(toString(out_.phase)) + " towards state " +
+                  std::to_string(out_.phase == FollowerPhase::Turning || out_.next_state < 0 ? out_.current_state
+                                                                                             : out_.next_state) +
+                  " timed out: re-attaching to the nearest state";
     attach(belief, time_s);
     if (out_.phase != FollowerPhase::Aborted)
     {

@@ -145,6 +145,73 @@ TEST(MissionSupervisor, ACleanFlightTurnsHopsAlignsAndSucceedsAfterTheSettle)
   EXPECT_LT(unsettled.back().step, events.back().step - 15);
 }
 
+/// The approach of a pose goal 0.6 m north of the goal state 3 (4, 0).
+GoalApproach approachNorthOfTheGoal()
+{
+  GoalApproach approach;
+  approach.fly = true;
+  approach.from_state = 3;
+  approach.from_x = 4.0;
+  approach.x = 4.0;
+  approach.y = 0.6;
+  approach.distance_m = 0.6;
+  return approach;
+}
+
+TEST(MissionSupervisor, APoseGoalFliesItsApproachAfterTheLastHopThenAlignsAtTheRequest)
+{
+  MissionSupervisorParams params;
+  const GoalApproach approach = approachNorthOfTheGoal();
+  Pose2D end;
+  const std::vector<EventRecord> events = flyInProcess(params, Script{}, 1200, &approach, &end);
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().end, MissionEnd::Succeeded) << describe(events);
+  const std::vector<SupervisorEvent> expected = {
+      SupervisorEvent::Started,  SupervisorEvent::Hopping,    SupervisorEvent::Turning, SupervisorEvent::Hopping,
+      SupervisorEvent::Approach, SupervisorEvent::FinalAlign, SupervisorEvent::Ended};
+  EXPECT_EQ(kinds(events), expected) << describe(events);
+  // At the requested position with the goal heading, not at the state.
+  EXPECT_NEAR(end.x, 4.0, 1e-9);
+  EXPECT_NEAR(end.y, 0.6, 1e-9);
+  EXPECT_NEAR(end.theta, 0.0, 1e-9);
+  // The approach (a quarter turn at 1 rad/s, 0.6 m at 0.5 m/s) comes between the last hop and the alignment.
+  const long approach_step = stepOf(events, SupervisorEvent::Approach);
+  const long align_step = stepOf(events, SupervisorEvent::FinalAlign);
+  EXPECT_GE(align_step - approach_step, static_cast<long>((M_PI / 2.0 + 0.6 / 0.5) / kDt)) << describe(events);
+
+  // An approach not from the goal state, or not to be flown, is no approach: the mission ends at the state.
+  GoalApproach elsewhere = approach;
+  elsewhere.from_state = 2;
+  const std::vector<EventRecord> plain = flyInProcess(params, Script{}, 1200, &elsewhere, &end);
+  EXPECT_EQ(stepOf(plain, SupervisorEvent::Approach), -1) << describe(plain);
+  EXPECT_EQ(plain.back().end, MissionEnd::Succeeded) << describe(plain);
+  EXPECT_NEAR(end.y, 0.0, 1e-9);
+}
+
+TEST(MissionSupervisor, AMissedApproachReattachesOnceAndFinishesAtTheGoalState)
+{
+  MissionSupervisorParams params;
+  params.follower.min_hop_timeout_s = 10.0;
+  Script script;
+  script.stuck_from_s = 9.0;  // at state 3 after 8 s of hops: stuck in the approach's turn for 11 s
+  script.stuck_until_s = 20.0;
+  const GoalApproach approach = approachNorthOfTheGoal();
+  Pose2D end;
+  const std::vector<EventRecord> events = flyInProcess(params, script, 1200, &approach, &end);
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().end, MissionEnd::Succeeded) << describe(events);
+  const std::vector<SupervisorEvent> expected = {
+      SupervisorEvent::Started,  SupervisorEvent::Hopping,    SupervisorEvent::Turning, SupervisorEvent::Hopping,
+      SupervisorEvent::Approach, SupervisorEvent::Reattached, SupervisorEvent::Ended};
+  EXPECT_EQ(kinds(events), expected) << describe(events);
+  // Missed after min_hop_timeout_s, not flown again: aligned at the state (the executive reports the distance).
+  const long approach_step = stepOf(events, SupervisorEvent::Approach);
+  EXPECT_NEAR(stepOf(events, SupervisorEvent::Reattached) - approach_step, params.follower.min_hop_timeout_s / kDt, 2.0)
+      << describe(events);
+  EXPECT_NEAR(end.x, 4.0, 1e-9);
+  EXPECT_NEAR(end.y, 0.0, 1e-9);
+}
+
 TEST(MissionSupervisor, AHopTimesOutAfterFactorTimesItsNominalPlusTurnTimeAndReattaches)
 {
   MissionSupervisorParams params;

@@ -17,6 +17,25 @@ namespace
 using namespace uav_mdp_nav;
 using Result = uav_mdp_nav::NavigateToStateResult;
 using Status = uav_mdp_nav::MissionStatus;
+
+MissionRequest poseGoalAt(double x, double y)
+{
+  MissionRequest request;
+  request.pose_goal = true;
+  request.pose.pose.position.x = x;
+  request.pose.pose.position.y = y;
+  return request;
+}
+
+/// A pose goal taken to state 12, snap_distance_m from the request, with the requested yaw.
+ResolvedGoal goalAtState12(double yaw_rad, double snap_distance_m)
+{
+  ResolvedGoal goal;
+  goal.goal_state = 12;
+  goal.goal_heading_rad = yaw_rad;
+  goal.snap_distance_m = snap_distance_m;
+  return goal;
+}
 }  // namespace
 
 TEST(MissionConversions, EveryOutcomeHasItsOwnName)
@@ -59,6 +78,9 @@ TEST(MissionConversions, FollowerAbortsAndPhases)
   EXPECT_EQ(std::string(missionPhaseName(Status::HOLDING)), "HOLDING");
   EXPECT_EQ(std::string(missionPhaseName(Status::CANCELED)), "CANCELED");
   EXPECT_EQ(std::string(missionPhaseName(Status::PLANNING)), "PLANNING");
+  EXPECT_EQ(statusPhase(core::FollowerPhase::Approach), Status::APPROACH);
+  EXPECT_EQ(std::string(missionPhaseName(Status::APPROACH)), "APPROACH");
+  EXPECT_EQ(std::string(core::toString(core::FollowerPhase::Approach)), "APPROACH");
   EXPECT_EQ(std::string(missionPhaseName(200)), "UNKNOWN");
 }
 
@@ -98,14 +120,8 @@ TEST(MissionConversions, ParametersAreValidatedNamingTheField)
 
 TEST(MissionConversions, PoseGoalArrivalMeasuresTheBeliefAgainstTheRequestedPose)
 {
-  MissionRequest request;
-  request.pose_goal = true;
-  request.pose.pose.position.x = 1.0;
-  request.pose.pose.position.y = 2.0;
-  ResolvedGoal goal;
-  goal.goal_state = 12;
-  goal.goal_heading_rad = 3.0;
-  goal.snap_distance_m = 0.41;
+  const MissionRequest request = poseGoalAt(1.0, 2.0);
+  ResolvedGoal goal = goalAtState12(3.0, 0.41);
   // The belief at the state 0.41 m away, heading 0.02 rad across the +-pi seam from the requested yaw.
   PoseGoalArrival far = poseGoalArrival(request, goal, core::Pose2D{1.0, 2.41, 3.02 - 2.0 * M_PI}, 0.2, 0.1);
   EXPECT_NEAR(far.xy_error_m, 0.41, 1e-9);
@@ -133,4 +149,24 @@ TEST(MissionConversions, PoseGoalArrivalMeasuresTheBeliefAgainstTheRequestedPose
   EXPECT_TRUE(std::isnan(any_heading.yaw_error_rad));
   EXPECT_TRUE(any_heading.within_tolerance) << any_heading.text;
   EXPECT_NE(any_heading.text.find("no yaw requested"), std::string::npos) << any_heading.text;
+}
+
+TEST(MissionConversions, AfterTheApproachTheBeliefIsJudgedAgainstTheRequest)
+{
+  const MissionRequest request = poseGoalAt(1.0, 2.0);
+  const ResolvedGoal goal = goalAtState12(3.0, 0.41);  // beyond the tolerance: the approach flies to the request
+  const PoseGoalArrival there = poseGoalArrival(request, goal, core::Pose2D{1.03, 2.04, 3.0}, 0.2, 0.1, true);
+  EXPECT_NEAR(there.xy_error_m, 0.05, 1e-9);
+  EXPECT_TRUE(there.within_tolerance) << there.text;
+  EXPECT_NE(there.text.find("flew the approach to the requested pose from state 12 (0.41 m"), std::string::npos)
+      << there.text;
+  // Flown, but the belief ended beyond the tolerance of the request: outside it, whatever the state's distance.
+  const PoseGoalArrival short_of = poseGoalArrival(request, goal, core::Pose2D{1.0, 2.25, 3.0}, 0.2, 0.1, true);
+  EXPECT_FALSE(short_of.within_tolerance) << short_of.text;
+  EXPECT_NE(short_of.text.find("outside the xy tolerance"), std::string::npos) << short_of.text;
+  // Not flown (blocked): the state's distance decides, and the text says why there was no approach.
+  const PoseGoalArrival blocked =
+      poseGoalArrival(request, goal, core::Pose2D{1.0, 2.41, 3.0}, 0.2, 0.1, false, "the approach is blocked");
+  EXPECT_FALSE(blocked.within_tolerance);
+  EXPECT_NE(blocked.text.find("(no approach: the approach is blocked)"), std::string::npos) << blocked.text;
 }

@@ -11,6 +11,7 @@
 #include "uav_mdp_nav/core/map/footprint_collision.h"
 #include "uav_mdp_nav/core/estimation/hop_start_measurement.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
+#include "uav_mdp_nav/core/roadmap/goal_approach.h"
 #include "uav_mdp_nav/core/roadmap/phase_risk.h"
 #include "uav_mdp_nav/core/roadmap/roadmap.h"
 #include "uav_mdp_nav/core/estimation/transition_cache.h"
@@ -61,6 +62,17 @@ RoadmapEstimate estimateRoadmap(const DistanceFieldChecker& checker, const std::
                                 const TransitionEstimatorParams& params, const TransitionCache* cache,
                                 const std::function<void(std::size_t, std::size_t)>& progress = {},
                                 const HopShard& shard = {});
+
+/// A pose goal's final approach (roadmap/goal_approach.h: goal state -> requested position) estimated on demand as
+/// the roadmap's hops are: the same params, belief model and supervisor attach rule over the roadmap's states, and
+/// the hop start the roadmap's estimate measured (`hop_start`, with belief_model ekf). Kept in the per-hop store of
+/// `cache`'s directory under its hop key (hopEstimateKeys; null: not kept), read from it when there. Its final
+/// alignment is not flown on (the planner prices the goal state's). Throws std::invalid_argument for invalid
+/// params; `warning` (may be null): trouble with the store.
+HopEstimate estimateApproachHop(const DistanceFieldChecker& checker, const OccupancyMap& map, const Roadmap& roadmap,
+                                const GoalApproach& approach, const TransitionEstimatorParams& params,
+                                const std::optional<HopStartMeasurement>& hop_start, const TransitionCache* cache,
+                                std::string* warning = nullptr);
 
 }  // namespace core
 }  // namespace uav_mdp_nav

@@ -17,6 +17,7 @@
 #include "uav_mdp_nav/core/mission/node_liveness.h"
 #include "uav_mdp_nav/core/mission/planner_reply.h"
 #include "uav_mdp_nav/core/mission/policy_follower.h"
+#include "uav_mdp_nav/core/roadmap/goal_approach.h"
 
 namespace uav_mdp_nav
 {
@@ -112,6 +113,7 @@ enum class SupervisorEvent
   Turning,     ///< turning in place at current_state to face next_state
   Hopping,     ///< flying current_state -> next_state
   FinalAlign,  ///< at the goal, turning to its heading
+  Approach,    ///< at the goal state: turning to face the requested pose, then flying to it
   Reattached,  ///< a turn or hop timed out: going on from the nearest state (reason says which)
   Holding,     ///< localization or a node lost: stopped (reason says why)
   Resumed,     ///< localization or the node back: re-attached at current_state
@@ -174,7 +176,9 @@ public:
   int nearestState(double x, double y) const;
 
   /// Starts flying to goal_state (goal_heading_rad NaN: keep the last hop's heading) from the latest belief.
-  const SupervisorStep& start(int goal_state, double goal_heading_rad, double time_s);
+  /// approach: a pose goal's final approach from goal_state (flown when approach->fly), null: none.
+  const SupervisorStep& start(int goal_state, double goal_heading_rad, double time_s,
+                              const GoalApproach* approach = nullptr);
   /// One supervision step. arrived: the controller reports ARRIVED at the last target sent, in a status newer
   /// than that target. reset_listener: a reset sent now would be received (the localizer subscribes it).
   /// Allocates nothing on a step without an event.
@@ -200,6 +204,8 @@ public:
   bool flying() const { return flying_; }
   bool holding() const { return hold_.holding() || node_hold_; }
   const FollowerOutput& follower() const { return follower_->output(); }
+  /// Whether the mission's approach was flown to the requested pose (the final alignment is there).
+  bool approachFlown() const { return follower_->approachFlown(); }
   /// Re-attachments so far, resumptions after a hold included.
   int reattachments() const;
   const Pose2D& belief() const { return belief_; }

@@ -2,6 +2,7 @@
 
 // The planner's answer as the mission supervisor sees it: a typed status (never the message's text) and, when
 // OK, the plan to fly.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,8 @@ struct PlanReply
   double path_turn_time_s = 0.0;
   double predicted_success_probability = 0.0;  ///< PlanResult's: what the min_success_probability rule compares
   double predicted_time_s = 0.0;
+  /// A pose goal's final approach priced as a hop (included in predicted_success_probability); NaN: none.
+  double approach_success_probability = std::numeric_limits<double>::quiet_NaN();
   FlightPlan plan;  ///< states are the caller's (the reply carries ids only)
   /// Per state, following the policy: P(reach the goal) and the nominal time to it (reports).
   std::unordered_map<int, double> success_probability;

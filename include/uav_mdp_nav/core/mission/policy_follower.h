@@ -52,7 +52,8 @@ enum class FollowerPhase
   Idle,        ///< no mission
   Turning,     ///< at (or flying to) the current state, turning to face the next one
   Hopping,     ///< flying from the current state to the next one
-  FinalAlign,  ///< at the goal state, turning to the goal heading
+  FinalAlign,  ///< at the goal (its state, or the requested pose after an approach), turning to the goal heading
+  Approach,    ///< at the goal state, turning to face the requested pose, then flying to it (a pose goal's hop)
   Succeeded,
   Aborted,
 };
@@ -107,8 +108,17 @@ public:
   /// Ends the mission (Idle: hold still).
   void cancel();
 
-  /// Noise-free time estimate of a hop, used for its timeout (nominal time of the transition estimator).
+  /// Noise-free time estimate of a hop, used for its timeout (nominal time of the transition estimator); the
+  /// approach's under (goal state, kApproachTarget).
   void setNominalHopTime(int from, int to, double seconds);
+
+  /// A pose goal's final approach: at the goal state, turn to face (x, y), fly there (a hop: its timeout, its miss),
+  /// then align there. Kept over start() (a resumption re-flies it from the goal state); a missed approach is not
+  /// flown again: the mission finishes at the goal state. clearApproach(): none.
+  void setApproach(double x, double y);
+  void clearApproach();
+  /// Whether the approach was flown to its end (the final alignment is at the requested pose).
+  bool approachFlown() const { return has_approach_ && approach_flown_; }
 
   /// Of the current hop's two states (or the current state alone), the one nearer to the belief; -1 without one.
   /// The fallback of start() when a localization gap interrupted the hop.
@@ -124,8 +134,10 @@ private:
   FollowerOutput attach(const Pose2D& belief, double time_s, int fallback_state = -1);
   FollowerOutput headFor(int state, double time_s);
   FollowerOutput alignAtGoal(const Pose2D& belief, double time_s);
+  FollowerOutput arriveAtGoal(const Pose2D& belief, double time_s);
   void setTarget(FollowerPhase phase, const Pose2D& target, double time_s, double timeout_s);
   double hopTimeout(int from, int to) const;
+  double hopTimeout(std::uint64_t key, double distance_m) const;
 
   std::unordered_map<int, StatePosition> states_;
   PolicyFollowerParams params_;
@@ -134,6 +146,11 @@ private:
   int goal_state_ = -1;
   double goal_heading_rad_ = 0.0;
   double phase_deadline_s_ = 0.0;
+  bool has_approach_ = false;
+  StatePosition approach_;
+  bool approach_turned_ = false;  ///< the approach faces the pose: flying to it
+  bool approach_flown_ = false;   ///< arrived at the pose: aligning there
+  bool approach_missed_ = false;  ///< timed out: finishing at the goal state
   FollowerOutput out_;
 };
 
