@@ -113,6 +113,7 @@ set(UAV_CORE_SOURCES
   src/core/estimation/transition_estimator.cpp
   src/core/estimation/transitions_parts.cpp
   # planning
+  src/core/planning/approach_pricing.cpp
   src/core/planning/arrival_heading_mdp.cpp
   src/core/planning/astar.cpp
   src/core/planning/mdp_json.cpp

@@ -31,6 +31,7 @@
 #include "uav_mdp_nav/Roadmap.h"
 #include "uav_mdp_nav/core/map/footprint_collision.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
+#include "uav_mdp_nav/core/planning/approach_pricing.h"
 #include "uav_mdp_nav/core/planning/planner.h"
 #include "uav_mdp_nav/core/estimation/roadmap_estimation.h"
 #include "uav_mdp_nav/ros/frame_transforms.h"
@@ -314,17 +315,20 @@ private:
     {
       const double start_heading =
           request.use_start_heading ? request.start_heading_rad : std::numeric_limits<double>::quiet_NaN();
-      const PlanResult result = ready.planner->plan(request.start_state, request.goal_state, algorithm, start_heading);
+      PlanResult result = ready.planner->plan(request.start_state, request.goal_state, algorithm, start_heading);
       if (!result.worth_flying)
       {
         setFailure(PlannerStatus::NotWorthFlying, result.message, &response);
         response.value = result.value_at_start;
         return;
       }
+      const std::optional<HopEstimate> approach =
+          request.has_approach ? std::optional<HopEstimate>(priceApproach(request, ready, &result)) : std::nullopt;
       toResponse(result, &response);
-      if (request.has_approach)
+      if (approach)
       {
-        priceApproach(request, ready, &response);
+        response.approach_success_probability = approach->probability;
+        response.approach_nominal_time_s = approach->nominal_time_s;
       }
       const ros::Time stamp = ros::Time::now();
       uav_mdp_nav::Policy policy = toPolicyMsg(result, ready.frame_id);
@@ -342,11 +346,9 @@ private:
     }
   }
 
-  /// A pose goal's final approach, estimated as a hop (core::estimateApproachHop, kept in the cache's hop store):
-  /// its success multiplies into the predicted success (the plan's and every policy state's that reaches the goal),
-  /// its mean time adds to the times to the goal.
-  void priceApproach(const uav_mdp_nav::Plan::Request& request, const Estimated& ready,
-                     uav_mdp_nav::Plan::Response* response)
+  /// A pose goal's final approach, estimated as a hop (core::estimateApproachHop, kept in the cache's hop store) and
+  /// priced into the plan (core::addApproach).
+  HopEstimate priceApproach(const uav_mdp_nav::Plan::Request& request, const Estimated& ready, PlanResult* result)
   {
     const core::Roadmap& roadmap = ready.planner->roadmap();
     const core::RoadmapNode& goal = roadmap.node(request.goal_state);
@@ -365,18 +367,10 @@ private:
     {
       ROS_WARN("mdp_planner: %s", warning.c_str());
     }
-    const double time_s = std::isfinite(estimate.mean_time_s) ? estimate.mean_time_s : estimate.nominal_time_s;
-    response->approach_success_probability = estimate.probability;
-    response->approach_nominal_time_s = estimate.nominal_time_s;
-    response->predicted_success_probability *= estimate.probability;
-    response->predicted_time_s += time_s;
-    for (std::size_t i = 0; i < response->policy_success_probability.size(); ++i)
-    {
-      response->policy_success_probability[i] *= estimate.probability;
-      response->policy_time_to_goal_s[i] += time_s;
-    }
+    const double time_s = addApproach(estimate, result);
     ROS_INFO("mdp_planner: approach from state %d to (%.2f, %.2f): p %.3f in %.1f s (%d rollouts)", request.goal_state,
              approach.x, approach.y, estimate.probability, time_s, estimate.samples);
+    return estimate;
   }
 
   double footprint_radius_m_ = 0.0;  // 0: the roadmap message's

@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,7 @@
 #include "uav_mdp_nav/core/map/footprint_collision.h"
 #include "uav_mdp_nav/core/map/free_space_regions.h"
 #include "uav_mdp_nav/core/localization/marker_map.h"
+#include "uav_mdp_nav/core/planning/approach_pricing.h"
 #include "uav_mdp_nav/core/planning/mdp_json.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/planning/planner.h"
@@ -163,6 +165,12 @@ int main(int argc, char** argv)
   addCacheOptions(app, footprint_radius_m, cache_dir, no_cache, bundle_dir);
   app.add_option("--export-mdp", export_mdp_path, "write the complete MDP (R2, or R1 with --algorithm mdp_r1) as JSON");
   app.add_option("--write-transitions", write_transitions_path, "write the roadmap with its transition statistics");
+  std::vector<double> approach_xy;
+  app.add_option("--approach-xy", approach_xy,
+                 "x,y: a pose goal's final approach from the goal state to this point (its segment must be free), "
+                 "priced like a hop: its estimate multiplies into the predicted success")
+      ->expected(2)
+      ->delimiter(',');
   app.add_flag("--json", json, "print the result as JSON");
   app.add_flag("--quiet", quiet, "no progress on stderr");
   CLI11_PARSE(app, argc, argv);
@@ -348,9 +356,33 @@ int main(int argc, char** argv)
                                              {"walls_hide_markers", ekf.walls_hide_markers}};
       report["estimation"]["ekf_rollout"].update(ekfHopStartJson(ekf, estimate));
     }
+    std::optional<HopEstimate> approach;
+    if (!approach_xy.empty())
+    {
+      const RoadmapNode& goal = roadmap.node(goal_id);
+      const FclCollisionChecker fcl(map, footprint_radius_m);
+      const GoalApproach planned = planGoalApproach(&fcl, goal_id, goal.x, goal.y, approach_xy[0], approach_xy[1], 0.0);
+      if (!planned.fly)
+      {
+        throw std::invalid_argument("--approach-xy: " + planned.why_not);
+      }
+      approach =
+          estimateApproachHop(checker, map, roadmap, planned, params, estimate.hop_start, no_cache ? nullptr : &cache);
+      report["approach"] = {{"from_state", goal_id},
+                            {"x", planned.x},
+                            {"y", planned.y},
+                            {"distance_m", planned.distance_m},
+                            {"probability", approach->probability},
+                            {"samples", approach->samples},
+                            {"nominal_time_s", approach->nominal_time_s}};
+    }
     for (PlanningAlgorithm algorithm : algorithms)
     {
-      const PlanResult result = planner.plan(start_id, goal_id, algorithm, start_heading);
+      PlanResult result = planner.plan(start_id, goal_id, algorithm, start_heading);
+      if (approach)
+      {
+        addApproach(*approach, &result);
+      }
       if (!result.worth_flying)
       {
         std::cerr << "plan: " << toString(algorithm) << ": " << result.message << std::endl;

@@ -3,6 +3,7 @@
 // (estimateApproachHop): Algorithm 1 for the one directed hop, like a roadmap hop, kept in the per-hop store.
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <unordered_map>
 
@@ -12,6 +13,7 @@
 #include "temp_dir.h"
 #include "uav_mdp_nav/core/estimation/hop_estimate_store.h"
 #include "uav_mdp_nav/core/estimation/roadmap_estimation.h"
+#include "uav_mdp_nav/core/planning/approach_pricing.h"
 #include "uav_mdp_nav/core/roadmap/goal_approach.h"
 
 namespace
@@ -120,4 +122,30 @@ TEST(GoalApproachEstimate, PricedLikeAHopAndKeptInTheHopStore)
   store.add(entries);
   const HopEstimate read = estimateApproachHop(room.field, room.map, room.roadmap, open, params, {}, &cache);
   EXPECT_EQ(read.successes, 7);
+}
+
+TEST(GoalApproachEstimate, ThePlanSellsTheApproachToo)
+{
+  PlanResult plan;
+  plan.predicted_success_probability = 0.9;
+  plan.predicted_time_s = 40.0;
+  plan.policy_success_probability = {0.9, 0.0, 1.0};
+  plan.policy_time_to_goal_s = {40.0, std::numeric_limits<double>::infinity(), 0.0};
+  HopEstimate approach;
+  approach.probability = 0.8;
+  approach.mean_time_s = 3.5;
+  approach.nominal_time_s = 3.0;
+  EXPECT_DOUBLE_EQ(addApproach(approach, &plan), 3.5);
+  EXPECT_DOUBLE_EQ(plan.predicted_success_probability, 0.72);
+  EXPECT_DOUBLE_EQ(plan.predicted_time_s, 43.5);
+  EXPECT_DOUBLE_EQ(plan.policy_success_probability[0], 0.72);
+  EXPECT_DOUBLE_EQ(plan.policy_success_probability[1], 0.0);
+  EXPECT_DOUBLE_EQ(plan.policy_success_probability[2], 0.8);  // the goal state: the approach is still ahead
+  EXPECT_TRUE(std::isinf(plan.policy_time_to_goal_s[1]));
+  EXPECT_DOUBLE_EQ(plan.policy_time_to_goal_s[2], 3.5);
+  // No rollout arrived: the noise-free time.
+  approach.mean_time_s = std::nan("");
+  approach.probability = 0.0;
+  EXPECT_DOUBLE_EQ(addApproach(approach, &plan), 3.0);
+  EXPECT_DOUBLE_EQ(plan.predicted_success_probability, 0.0);
 }

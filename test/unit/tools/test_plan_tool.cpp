@@ -285,3 +285,32 @@ TEST(PlanTool, ThePaperPresetAndTheNoiseLevels)
   EXPECT_NE(unknown.err.find("--noise must be none, default, high or very_high, got 'loud'"), std::string::npos)
       << unknown.err;
 }
+
+TEST(PlanTool, AnApproachIsPricedLikeAHopOrRefusedWhenBlocked)
+{
+  const std::string cache = freshTestDirectory("cache");
+  const ToolRun plain = runPlan("--start 0 --goal 6 --algorithm mdp_r1 --json --cache-dir " + cache);
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  const nlohmann::json without = nlohmann::json::parse(plain.out);
+  EXPECT_FALSE(without.contains("approach"));
+  // 0.4 m north of state 6 (1.2, 1.0), open space.
+  const ToolRun priced =
+      runPlan("--start 0 --goal 6 --algorithm mdp_r1 --json --approach-xy 1.2,1.4 --cache-dir " + cache);
+  ASSERT_EQ(priced.exit_code, 0) << priced.err;
+  const nlohmann::json with = nlohmann::json::parse(priced.out);
+  const double p = with["approach"]["probability"].get<double>();
+  EXPECT_EQ(with["approach"]["from_state"].get<int>(), 6);
+  EXPECT_NEAR(with["approach"]["distance_m"].get<double>(), 0.4, 1e-9);
+  EXPECT_EQ(with["approach"]["samples"].get<int>(), 40);
+  EXPECT_GT(p, 0.9);
+  EXPECT_DOUBLE_EQ(with["predicted_success_probability"].get<double>(),
+                   without["predicted_success_probability"].get<double>() * p);
+  EXPECT_GT(with["predicted_time_s"].get<double>(), without["predicted_time_s"].get<double>());
+  EXPECT_EQ(with["path"], without["path"]);
+  // Through the central wall from state 15: refused, naming the flag and why.
+  const ToolRun blocked = runPlan("--start 0 --goal 15 --algorithm mdp_r1 --approach-xy 0.5,2.2 --cache-dir " + cache);
+  EXPECT_EQ(blocked.exit_code, 2);
+  EXPECT_NE(blocked.err.find("--approach-xy: the approach from state 15"), std::string::npos) << blocked.err;
+  EXPECT_NE(blocked.err.find("blocked"), std::string::npos) << blocked.err;
+  std::filesystem::remove_all(cache);
+}
