@@ -32,6 +32,7 @@
 #include "uav_mdp_nav/Roadmap.h"
 #include "uav_mdp_nav/core/map/footprint_collision.h"
 #include "uav_mdp_nav/core/map/occupancy_map.h"
+#include "uav_mdp_nav/core/planning/approach_pricing.h"
 #include "uav_mdp_nav/core/planning/planner.h"
 #include "uav_mdp_nav/core/estimation/roadmap_estimation.h"
 #include "uav_mdp_nav/core/roadmap/map_bundle.h"
@@ -126,6 +127,8 @@ private:
   {
     std::shared_ptr<const Planner> planner;
     std::string frame_id;
+    std::shared_ptr<const DistanceFieldChecker> checker;  ///< what the hops were estimated on (the approach too)
+    std::optional<HopStartMeasurement> hop_start;
   };
 
   void onRoadmap(const uav_mdp_nav::Roadmap::ConstPtr& msg)
@@ -186,7 +189,8 @@ private:
   {
     ROS_INFO("mdp_planner: estimating %zu directed hops of a roadmap with %zu states (%d samples each)",
              2 * roadmap.edgeCount(), roadmap.nodeCount(), estimator_params_.samples);
-    const DistanceFieldChecker checker(*map_, radius);
+    const auto shared_checker = std::make_shared<const DistanceFieldChecker>(*map_, radius);
+    const DistanceFieldChecker& checker = *shared_checker;
     std::atomic<int> last_decile{0};
     const RoadmapEstimate estimate = estimateRoadmap(
         checker, map_yaml_bytes_, *map_, roadmap, estimator_params_, cache_.get(),
@@ -235,7 +239,7 @@ private:
     }
     markers_pub_.publish(transitionMarkers(roadmap, estimate.estimates, {}, roadmap.frameId()));
     std::lock_guard<std::mutex> lock(mutex_);
-    ready_ = Estimated{planner, roadmap.frameId()};
+    ready_ = Estimated{planner, roadmap.frameId(), shared_checker, estimate.hop_start};
   }
 
   /// The estimate's state (WARN until ready) and the last plan request's answer.
@@ -302,6 +306,11 @@ private:
         return;
       }
     }
+    if (request.has_approach && !(std::isfinite(request.approach_x) && std::isfinite(request.approach_y)))
+    {
+      setFailure(PlannerStatus::BadGoal, "approach_x/approach_y must be finite with has_approach", &response);
+      return;
+    }
     if (request.use_start_heading && std::isinf(request.start_heading_rad))
     {
       setFailure(PlannerStatus::BadStart,
@@ -313,14 +322,21 @@ private:
     {
       const double start_heading =
           request.use_start_heading ? request.start_heading_rad : std::numeric_limits<double>::quiet_NaN();
-      const PlanResult result = ready.planner->plan(request.start_state, request.goal_state, algorithm, start_heading);
+      PlanResult result = ready.planner->plan(request.start_state, request.goal_state, algorithm, start_heading);
       if (!result.worth_flying)
       {
         setFailure(PlannerStatus::NotWorthFlying, result.message, &response);
         response.value = result.value_at_start;
         return;
       }
+      const std::optional<HopEstimate> approach =
+          request.has_approach ? std::optional<HopEstimate>(priceApproach(request, ready, &result)) : std::nullopt;
       toResponse(result, &response);
+      if (approach)
+      {
+        response.approach_success_probability = approach->probability;
+        response.approach_nominal_time_s = approach->nominal_time_s;
+      }
       const ros::Time stamp = ros::Time::now();
       uav_mdp_nav::Policy policy = toPolicyMsg(result, ready.frame_id);
       policy.header.stamp = stamp;
@@ -335,6 +351,33 @@ private:
     {
       setFailure(PlannerStatus::Unreachable, e.what(), &response);
     }
+  }
+
+  /// A pose goal's final approach, estimated as a hop (core::estimateApproachHop, kept in the cache's hop store) and
+  /// priced into the plan (core::addApproach).
+  HopEstimate priceApproach(const uav_mdp_nav::Plan::Request& request, const Estimated& ready, PlanResult* result)
+  {
+    const core::Roadmap& roadmap = ready.planner->roadmap();
+    const core::RoadmapNode& goal = roadmap.node(request.goal_state);
+    GoalApproach approach;
+    approach.fly = true;
+    approach.from_state = request.goal_state;
+    approach.from_x = goal.x;
+    approach.from_y = goal.y;
+    approach.x = request.approach_x;
+    approach.y = request.approach_y;
+    approach.distance_m = std::hypot(approach.x - goal.x, approach.y - goal.y);
+    std::string warning;
+    const HopEstimate estimate = estimateApproachHop(*ready.checker, *map_, roadmap, approach, estimator_params_,
+                                                     ready.hop_start, cache_.get(), &warning);
+    if (!warning.empty())
+    {
+      ROS_WARN("mdp_planner: %s", warning.c_str());
+    }
+    const double time_s = addApproach(estimate, result);
+    ROS_INFO("mdp_planner: approach from state %d to (%.2f, %.2f): p %.3f in %.1f s (%d rollouts)", request.goal_state,
+             approach.x, approach.y, estimate.probability, time_s, estimate.samples);
+    return estimate;
   }
 
   double footprint_radius_m_ = 0.0;  // 0: the roadmap message's
