@@ -14,6 +14,7 @@ set(ROS_COMPONENTS
   roscpp std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs actionlib_msgs move_base_msgs
   rosgraph_msgs actionlib tf2 tf2_ros tf2_geometry_msgs cv_bridge image_transport rosbag)
 list(APPEND ROS_COMPONENTS diagnostic_msgs diagnostic_updater)  # every node's /diagnostics
+list(APPEND ROS_COMPONENTS dynamic_reconfigure)  # its messages only: ros/reconfigurable_params.h serves them
 find_package(catkin REQUIRED COMPONENTS message_generation ${ROS_COMPONENTS})
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/core_dependencies.cmake)
@@ -169,6 +170,7 @@ add_library(uav_mdp_nav_ros
   src/ros/mission_goal_resolution.cpp
   src/ros/mission_reporter.cpp
   src/ros/node_diagnostics.cpp
+  src/ros/estimate_fields.cpp
 )
 target_include_directories(uav_mdp_nav_ros PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(uav_mdp_nav_ros PUBLIC uav_mdp_nav_core ${catkin_LIBRARIES})
@@ -354,6 +356,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_ros_unit_test(test_visualization_conversions test/unit/ros/test_visualization_conversions.cpp)
   uav_add_ros_unit_test(test_mission_conversions test/unit/ros/test_mission_conversions.cpp)
   uav_add_ros_unit_test(test_supervisor_drivers test/unit/ros/test_supervisor_drivers.cpp)
+  uav_add_ros_unit_test(test_reconfigurable_params test/unit/ros/test_reconfigurable_params.cpp)
 
   # Node contract and closed-loop tests with a real roscore.
   find_package(rostest REQUIRED)
@@ -378,6 +381,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/mission_node_loss.test)
   add_rostest(test/rostest/sim_faults.test)
   add_rostest(test/rostest/mission_diagnostics.test)
+  add_rostest(test/rostest/reconfigure.test)
+  add_rostest(test/rostest/estimate_mismatch.test)
 endif()
 
 # ---------------------------------------------------------------- install space

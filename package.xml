@@ -36,6 +36,7 @@
   <depend>diagnostic_msgs</depend>
   <depend>diagnostic_updater</depend>
   <exec_depend>diagnostic_aggregator</exec_depend>
+  <depend>dynamic_reconfigure</depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>roslaunch</exec_depend>

@@ -7,7 +7,8 @@
 // Publishes:  markers/observations (uav_mdp_nav/MarkerObservationArray, stamped with the image's stamp and frame),
 //             /diagnostics (the camera's rate, the camera_info)
 // Ids the marker map does not know are reported once each and dropped; images that cannot be used (encoding, size,
-// empty) are reported (throttled) and skipped. Parameters: see config/aruco_detector.yaml.
+// empty) are reported (throttled) and skipped. Parameters: see config/aruco_detector.yaml; the threshold windows and
+// the corner refinement also through dynamic_reconfigure (docs/nodes/aruco_detector.md).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -25,12 +26,14 @@
 #include "uav_mdp_nav/core/localization/aruco_detector.h"
 #include "uav_mdp_nav/core/localization/localization_flight.h"
 #include "uav_mdp_nav/ros/aruco_detector_node_params.h"
+#include "uav_mdp_nav/ros/estimate_fields.h"
 #include "uav_mdp_nav/ros/log_throttle.h"
 #include "uav_mdp_nav/ros/node_diagnostics.h"
 #include "uav_mdp_nav/ros/observation_conversions.h"
 #include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/node_main.h"
 #include "uav_mdp_nav/ros/param_loading.h"
+#include "uav_mdp_nav/ros/reconfigurable_params.h"
 
 namespace uav_mdp_nav
 {
@@ -127,6 +130,9 @@ public:
     PinholeCamera placeholder;
     placeholder.height_m = settings_.camera_height_m;
     params_ = loadArucoDetectorParams(pnh, placeholder);
+    publishEstimateFields(pnh, params_);  // eq. 6's noise: the planner's EKF rollouts must observe alike
+    reconfigure_.emplace(pnh, "aruco_detector parameter", params_,
+                         [this](const ArucoDetectorParams& accepted) { onReconfigure(accepted); });
 
     observations_pub_ = nh_.advertise<uav_mdp_nav::MarkerObservationArray>("markers/observations", 10);
     info_sub_ = nh_.subscribe("camera/camera_info", 1, &ArucoDetectorNode::onCameraInfo, this);
@@ -139,6 +145,20 @@ public:
   }
 
 private:
+  /// The detector settings changed: the camera and the lens stay those of the latest camera_info.
+  void onReconfigure(const ArucoDetectorParams& accepted)
+  {
+    const PinholeCamera camera = params_.camera;
+    const std::vector<double> distortion = params_.distortion_coefficients;
+    params_ = accepted;
+    params_.camera = camera;
+    params_.distortion_coefficients = distortion;
+    if (detector_)
+    {
+      detector_.emplace(params_, markers_);
+    }
+  }
+
   void reportCameraInfo(DiagnosticStatus& status) const
   {
     if (detector_)
@@ -303,6 +323,7 @@ private:
   const MarkerMap markers_;  // before detector_, which keeps a reference to it
   ArucoDetectorParams params_;
   std::optional<ArucoDetector> detector_;
+  std::optional<ReconfigurableParams<ArucoDetectorParams>> reconfigure_;
   ArucoDetectorNodeParams settings_;
   std::string rejected_camera_info_;  // why the latest invalid camera_info was ignored, for the waiting warning
   std::set<int> reported_unknown_ids_;

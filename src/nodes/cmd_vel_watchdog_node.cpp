@@ -6,7 +6,7 @@
 // Subscribes: cmd_vel_in (geometry_msgs/Twist, the controller's), heartbeat (std_msgs/Header, mission_executive's)
 // Publishes:  cmd_vel (geometry_msgs/Twist: cmd_vel_in while the heartbeat is fresh, else zero),
 //             /diagnostics (the heartbeat's rate; the link: WARN before the first heartbeat, ERROR while held)
-// Parameters: config/cmd_vel_watchdog.yaml.
+// Parameters: config/cmd_vel_watchdog.yaml; heartbeat_timeout_s and stop_rate_hz also through dynamic_reconfigure.
 #include <mutex>
 #include <optional>
 #include <string>
@@ -20,6 +20,7 @@
 #include "uav_mdp_nav/ros/node_diagnostics.h"
 #include "uav_mdp_nav/ros/node_main.h"
 #include "uav_mdp_nav/ros/param_fields_ros.h"
+#include "uav_mdp_nav/ros/reconfigurable_params.h"
 
 namespace uav_mdp_nav
 {
@@ -36,11 +37,20 @@ public:
     heartbeat_sub_ = nh.subscribe("heartbeat", 10, &CmdVelWatchdogNode::onHeartbeat, this);
     cmd_sub_ = nh.subscribe("cmd_vel_in", 10, &CmdVelWatchdogNode::onCommand, this);
     timer_ = nh.createTimer(ros::Duration(1.0 / settings_.stop_rate_hz), &CmdVelWatchdogNode::onTimer, this);
+    reconfigure_.emplace(pnh, "cmd_vel_watchdog parameter", settings_,
+                         [this](const CmdVelWatchdogParams& accepted) { onReconfigure(accepted); });
     ROS_INFO("cmd_vel_watchdog: %s -> %s while %s is younger than %.2f s", nh.resolveName("cmd_vel_in").c_str(),
              nh.resolveName("cmd_vel").c_str(), nh.resolveName("heartbeat").c_str(), settings_.heartbeat_timeout_s);
   }
 
 private:
+  void onReconfigure(const CmdVelWatchdogParams& accepted)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    settings_ = accepted;
+    timer_.setPeriod(ros::Duration(1.0 / settings_.stop_rate_hz));
+  }
+
   void onHeartbeat(const std_msgs::Header::ConstPtr& /*msg*/)
   {
     heartbeat_rate_.tick();
@@ -115,6 +125,7 @@ private:
   CmdVelWatchdogParams settings_;
   NodeDiagnostics diagnostics_;
   StreamRate& heartbeat_rate_;
+  std::optional<ReconfigurableParams<CmdVelWatchdogParams>> reconfigure_;
 
   std::mutex mutex_;  // callbacks and the timer may run on different spinner threads
   std::optional<double> last_heartbeat_s_;

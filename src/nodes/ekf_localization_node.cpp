@@ -35,6 +35,7 @@
 #include "uav_mdp_nav/core/motion/unicycle_model.h"
 #include "uav_mdp_nav/ros/conversions.h"
 #include "uav_mdp_nav/ros/ekf_localization_params.h"
+#include "uav_mdp_nav/ros/estimate_fields.h"
 #include "uav_mdp_nav/ros/frame_transforms.h"
 #include "uav_mdp_nav/ros/node_diagnostics.h"
 #include "uav_mdp_nav/ros/log_throttle.h"
@@ -56,6 +57,7 @@ constexpr double kClockJumpBackS = 1.0;
 TimedEkfParams loadTimedEkfParams(const ros::NodeHandle& pnh, const Pose2D& camera_in_base)
 {
   TimedEkfParams params = loadValidFields(pnh, localizationNodeFilterDefaults());
+  publishEstimateFields(pnh, params);  // the planner's rollouts must filter alike (ros/estimate_fields.h)
   params.ekf.camera_in_base = camera_in_base;
   return params;
 }

@@ -6,7 +6,8 @@
 //             (nav_msgs/OccupancyGrid)
 // Publishes (latched): policy (uav_mdp_nav/Policy), plan/path (nav_msgs/Path),
 //                      plan/markers (visualization_msgs/MarkerArray: hops red -> green by p, the path)
-// Service: plan (uav_mdp_nav/Plan)
+// Service: plan (uav_mdp_nav/Plan); ESTIMATE_MISMATCH while a flown node (switching_controller, ekf_localization,
+//          aruco_detector) publishes estimate parameters other than the estimate's (ros/estimate_fields.h)
 // Diagnostics: /diagnostics (the estimate: WARN until it is ready; the last plan request and its answer)
 // Parameters: config/mdp_planner.yaml. The map comes from the file `map_file` (the one roadmap_builder loads), or
 // without it from the first message on `map_topic` (waited for); the cache key hashes the cells (and the file).
@@ -17,6 +18,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <tuple>
 #include <thread>
 
@@ -33,6 +35,8 @@
 #include "uav_mdp_nav/core/map/occupancy_map.h"
 #include "uav_mdp_nav/core/planning/planner.h"
 #include "uav_mdp_nav/core/estimation/roadmap_estimation.h"
+#include "uav_mdp_nav/core/estimation/transition_cache.h"
+#include "uav_mdp_nav/ros/estimate_fields.h"
 #include "uav_mdp_nav/ros/frame_transforms.h"
 #include "uav_mdp_nav/ros/map_conversions.h"
 #include "uav_mdp_nav/ros/map_source.h"
@@ -67,6 +71,8 @@ public:
           waitForCameraMount(buffer, settings.base_frame, settings.camera_mount, "mdp_planner");
     }
     planner_params_ = loadPlannerParams(pnh, estimator_params_);
+    flown_nodes_nh_ = nh;
+    estimate_key_ = estimateKeyJson(estimator_params_);
     MapSource source = loadMapSource(nh, settings.map_file, settings.map_topic, "mdp_planner");
     map_yaml_bytes_ = std::move(source.yaml_bytes);
     map_ = std::make_unique<OccupancyMap>(std::move(source.map));
@@ -260,9 +266,35 @@ private:
     return true;
   }
 
+  /// False (the response an ESTIMATE_MISMATCH naming the node and the field) when a running flown node's estimate
+  /// parameters differ from the estimate's; a node that has not published them is not compared (warned once).
+  bool flownNodesAgree(uav_mdp_nav::Plan::Response* response)
+  {
+    const FlownNodesCheck check = checkFlownNodes(flown_nodes_nh_, estimate_key_, defaultFlownNodes());
+    for (const std::string& node : check.unpublished)
+    {
+      if (unpublished_warned_.insert(node).second)
+      {
+        ROS_WARN("mdp_planner: %s has not published its estimate parameters (~%s): not compared with the estimate",
+                 node.c_str(), estimateFieldsParam());
+      }
+    }
+    if (check.mismatch.empty())
+    {
+      return true;
+    }
+    ROS_ERROR_THROTTLE(5.0, "mdp_planner: refusing to plan: %s", check.mismatch.c_str());
+    setFailure(PlannerStatus::EstimateMismatch, check.mismatch, response);
+    return false;
+  }
+
   void answerPlan(const uav_mdp_nav::Plan::Request& request, uav_mdp_nav::Plan::Response& response)
   {
     setFailure(PlannerStatus::NotReady, "", &response);
+    if (!flownNodesAgree(&response))
+    {
+      return;
+    }
     Estimated ready;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -332,6 +364,9 @@ private:
 
   double footprint_radius_m_ = 0.0;  // 0: the roadmap message's
   TransitionEstimatorParams estimator_params_;
+  nlohmann::json estimate_key_;     // estimateKeyJson(estimator_params_): what the flown nodes must agree with
+  ros::NodeHandle flown_nodes_nh_;  // their names resolve here
+  std::set<std::string> unpublished_warned_;  // the service runs on the one spinner thread
   PlannerParams planner_params_;
   std::string map_yaml_bytes_;
   std::unique_ptr<OccupancyMap> map_;

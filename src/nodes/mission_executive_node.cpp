@@ -17,7 +17,8 @@
 // A pose goal in another frame than map_frame is brought into it through tf at its stamp (INVALID_GOAL naming the
 // frames when the transform is missing; docs/frames.md).
 // Goal inputs: ros/mission_goal_inbox.h, ros/mission_goal_resolution.h; status: ros/mission_reporter.h.
-// Parameters: config/mission_executive.yaml.
+// Parameters: config/mission_executive.yaml; the tolerances, timeouts and rates marked in
+// docs/nodes/mission_executive.md also through dynamic_reconfigure (a mission reads them when it uses them).
 #include <atomic>
 #include <csignal>
 #include <memory>
@@ -48,6 +49,7 @@
 #include "uav_mdp_nav/ros/node_diagnostics.h"
 #include "uav_mdp_nav/ros/param_loading.h"
 #include "uav_mdp_nav/ros/plan_client.h"
+#include "uav_mdp_nav/ros/reconfigurable_params.h"
 
 namespace uav_mdp_nav
 {
@@ -98,6 +100,9 @@ public:
     heartbeat_pub_ = nh_.advertise<std_msgs::Header>("heartbeat", 10);
     heartbeat_timer_ = nh_.createTimer(ros::Duration(1.0 / params_.heartbeat_rate_hz),
                                        [this](const ros::TimerEvent& /*event*/) { sendHeartbeat(); });
+    reconfigure_.emplace(pnh, "mission_executive parameter", params_,
+                         [this](const ExecutiveParams& accepted)
+                         { heartbeat_timer_.setPeriod(ros::Duration(1.0 / accepted.heartbeat_rate_hz)); });
     worker_ = std::thread([this] { workerLoop(); });
     ROS_INFO("mission_executive: ready (default algorithm %s, %.0f Hz, collision topic '%s')",
              params_.default_algorithm.c_str(), params_.update_rate_hz, params_.collision_topic.c_str());
@@ -253,7 +258,7 @@ private:
     result->final_state = -1;
     result->flight_time_s = 0.0;
     result->reattachments = 0;
-    const std::string algorithm_text = m.algorithm.empty() ? params_.default_algorithm : m.algorithm;
+    const std::string algorithm_text = m.algorithm.empty() ? live().default_algorithm : m.algorithm;
     reporter_.begin(algorithm_text, "waiting for the roadmap, the belief and the controller");
     PlanningAlgorithm algorithm;
     if (!parsePlanningAlgorithm(algorithm_text, &algorithm))
@@ -274,7 +279,7 @@ private:
     if (m.pose_goal)
     {
       const std::string error =
-          transformToFrame(tf_buffer_, params_.map_frame, params_.goal_transform_timeout_s, &in_map.pose);
+          transformToFrame(tf_buffer_, params_.map_frame, live().goal_transform_timeout_s, &in_map.pose);
       if (!error.empty())
       {
         return {Outcome::INVALID_GOAL, "goal pose: " + error};
@@ -285,7 +290,7 @@ private:
     {
       std::lock_guard<std::mutex> lock(mutex_);
       roadmap = *roadmap_;
-      goal = resolveMissionGoal(in_map, roadmap, checker_.get(), params_.map_frame, params_.goal_snap_radius_m);
+      goal = resolveMissionGoal(in_map, roadmap, checker_.get(), params_.map_frame, live().goal_snap_radius_m);
     }
     if (!goal.error.empty())
     {
@@ -304,7 +309,7 @@ private:
                                                                  std::to_string(goal.goal_state) + " (" +
                                                                  algorithm_text + ")");
     PlanCall call = callPlanner(
-        plan_client_, &srv, params_.plan_timeout_s, params_.plan_retry_period_s,
+        plan_client_, &srv, live().plan_timeout_s, live().plan_retry_period_s,
         params_.supervisor.min_success_probability, [&] { return pollWait(m, &ending); },
         [&](const std::string& why) { reporter_.setPhase(uav_mdp_nav::MissionStatus::PLANNING, why); });
     if (call.interrupted || !call.fly)
@@ -334,10 +339,11 @@ private:
         return true;
       }
       const double waited_s = (ros::WallTime::now() - start).toSec();
-      if (waited_s > params_.startup_timeout_s)
+      const double startup_timeout_s = live().startup_timeout_s;
+      if (waited_s > startup_timeout_s)
       {
-        *ending = {Outcome::NOT_READY, "not ready after startup_timeout_s (" +
-                                           std::to_string(params_.startup_timeout_s) + " s): waiting for" + missing};
+        *ending = {Outcome::NOT_READY, "not ready after startup_timeout_s (" + std::to_string(startup_timeout_s) +
+                                           " s): waiting for" + missing};
         return false;
       }
       if (ros::WallTime::now() > next_log)
@@ -356,7 +362,7 @@ private:
   {
     const ros::Time flight_start = ros::Time::now();
     SupervisorStep step = supervision_.start(goal.goal_state, goal.goal_heading_rad, flight_start.toSec());
-    const ros::Duration period(1.0 / params_.update_rate_hz);
+    const ros::Duration period(1.0 / live().update_rate_hz);
     ros::Time next_step = flight_start;
     Ending ending;
     while (true)
@@ -418,12 +424,17 @@ private:
   Ending poseGoalEnding(const Mission& m, const ResolvedGoal& goal)
   {
     const PoseGoalArrival arrival =
-        poseGoalArrival(m, goal, supervision_.belief(), params_.xy_goal_tolerance_m, params_.yaw_goal_tolerance_rad);
+        poseGoalArrival(m, goal, supervision_.belief(), live().xy_goal_tolerance_m, live().yaw_goal_tolerance_rad);
     return {arrival.within_tolerance ? Outcome::SUCCESS : Outcome::OUTSIDE_GOAL_TOLERANCE, arrival.text};
   }
 
+  /// The parameters in force: those that dynamic_reconfigure may change are read through this, the rest from
+  /// params_ (fixed at start).
+  ExecutiveParams live() const { return reconfigure_->current(); }
+
   ros::NodeHandle nh_;
   ExecutiveParams params_;
+  std::optional<ReconfigurableParams<ExecutiveParams>> reconfigure_;
   ExecutiveSupervision supervision_;
   MissionGoalInbox goals_;
   MissionReporter reporter_;

@@ -23,6 +23,7 @@
 #include "uav_mdp_nav/core/motion/switching_controller.h"
 #include "uav_mdp_nav/ros/conversions.h"
 #include "uav_mdp_nav/ros/node_diagnostics.h"
+#include "uav_mdp_nav/ros/estimate_fields.h"
 #include "uav_mdp_nav/ros/node_main.h"
 #include "uav_mdp_nav/ros/param_fields_ros.h"
 #include "uav_mdp_nav/ros/param_loading.h"
@@ -42,6 +43,7 @@ public:
     try
     {
       controller_.emplace(loadControllerParams(pnh));
+      publishEstimateFields(pnh, controller_->params());  // the planner's rollouts must fly alike
       settings_ = loadValidFields<SwitchingControllerNodeParams>(pnh);
     }
     catch (const ParamError& e)

@@ -114,6 +114,7 @@ std::string defaultText(const json& value)
 }
 
 /// The Markdown table of one node's declarations; the planner's says which fields enter the transition estimate.
+/// Below it, the fields dynamic_reconfigure may change.
 std::string table(const std::string& node, const json& docs)
 {
   const bool estimate_column = node == "mdp_planner";
@@ -133,6 +134,19 @@ std::string table(const std::string& node, const json& docs)
       out << (doc["estimate"].get<bool>() ? " yes |" : " — |");
     }
     out << "\n";
+  }
+  std::string reconfigurable;
+  for (const json& doc : docs)
+  {
+    if (doc["reconfigurable"].get<bool>())
+    {
+      reconfigurable += (reconfigurable.empty() ? "`" : ", `") + doc["key"].get<std::string>() + "`";
+    }
+  }
+  if (!reconfigurable.empty())
+  {
+    out << "\nAlso changeable while the node runs (`dynamic_reconfigure`, docs/parameters.md): " << reconfigurable
+        << ".\n";
   }
   return out.str();
 }

@@ -71,6 +71,7 @@ noetic_packages:
   diagnostic_msgs: common_msgs 1.13.2-1
   diagnostic_aggregator: diagnostics 1.12.1-1
   diagnostic_updater: diagnostics 1.12.1-1
+  dynamic_reconfigure: dynamic_reconfigure 1.7.5-1
   geometry_msgs: common_msgs 1.13.2-1
   image_transport: image_common 1.12.1-1
   message_generation: message_generation 0.4.1-1

@@ -24,9 +24,11 @@ void visitFields(CmdVelWatchdogParams& p, Visitor& v)
   using core::param;
   v.field(param("heartbeat_timeout_s", "s",
                 "a heartbeat older than this (by its arrival, on this node's clock) holds the drone: zero `cmd_vel`")
-              .positive(),
+              .positive()
+              .reconfigurable(),
           p.heartbeat_timeout_s);
-  v.field(param("stop_rate_hz", "Hz", "rate of the zero `cmd_vel` while the drone is held").positive(), p.stop_rate_hz);
+  v.field(param("stop_rate_hz", "Hz", "rate of the zero `cmd_vel` while the drone is held").positive().reconfigurable(),
+          p.stop_rate_hz);
   v.field(param("min_heartbeat_rate_hz", "Hz",
                 "`/diagnostics`: `heartbeat` below this rate is WARN, none for 5 s ERROR (the node's time)")
               .positive(),

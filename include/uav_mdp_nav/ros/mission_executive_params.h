@@ -46,36 +46,46 @@ void visitFields(ExecutiveParams& p, Visitor& v)
   using core::param;
   v.field(param("default_algorithm", "",
                 "algorithm of a goal whose `algorithm` is empty, and of `move_base` / `move_base_simple` goals: "
-                "`astar`, `mdp_r1` or `mdp_r2`"),
+                "`astar`, `mdp_r1` or `mdp_r2`")
+              .reconfigurable(),
           p.default_algorithm);
-  v.field(param("update_rate_hz", "Hz", "rate of the follow loop and of feedback (sim time)").positive(),
-          p.update_rate_hz);
+  v.field(
+      param("update_rate_hz", "Hz", "rate of the follow loop and of feedback (sim time)").positive().reconfigurable(),
+      p.update_rate_hz);
   v.field(param("status_rate_hz", "Hz", "rate of `mission/status` (wall time, so it runs before sim time starts)")
               .positive(),
           p.status_rate_hz);
   v.field(param("heartbeat_rate_hz", "Hz",
                 "rate of `heartbeat` (node time): the drone side's `cmd_vel_watchdog` holds the drone when it stops")
-              .positive(),
+              .positive()
+              .reconfigurable(),
           p.heartbeat_rate_hz);
   v.field(param("startup_timeout_s", "s",
                 "wall time to wait for the roadmap, a fresh certain belief and the controller before NOT_READY")
-              .positive(),
+              .positive()
+              .reconfigurable(),
           p.startup_timeout_s);
-  v.field(param("plan_timeout_s", "s", "wall time to keep retrying the plan service before NOT_READY").positive(),
+  v.field(param("plan_timeout_s", "s", "wall time to keep retrying the plan service before NOT_READY")
+              .positive()
+              .reconfigurable(),
           p.plan_timeout_s);
-  v.field(param("plan_retry_period_s", "s", "wall time between plan retries").positive(), p.plan_retry_period_s);
+  v.field(param("plan_retry_period_s", "s", "wall time between plan retries").positive().reconfigurable(),
+          p.plan_retry_period_s);
   v.field(param("goal_snap_radius_m", "m", "a pose goal is taken to the nearest state within this, else INVALID_GOAL")
-              .positive(),
+              .positive()
+              .reconfigurable(),
           p.goal_snap_radius_m);
   v.field(param("xy_goal_tolerance_m", "m",
                 "a pose goal SUCCEEDS only when the state it is taken to is this close to the requested position, "
                 "else OUTSIDE_GOAL_TOLERANCE (move_base's `xy_goal_tolerance`)")
-              .positive(),
+              .positive()
+              .reconfigurable(),
           p.xy_goal_tolerance_m);
   v.field(param("yaw_goal_tolerance_rad", "rad",
                 "... and the belief's heading at arrival this close to the requested yaw (a zero quaternion: not "
                 "checked; move_base's `yaw_goal_tolerance`)")
-              .positive(),
+              .positive()
+              .reconfigurable(),
           p.yaw_goal_tolerance_rad);
   v.field(param("map_file", "",
                 "map_server YAML: a pose goal where the footprint collides is INVALID_GOAL; empty: no "
@@ -91,7 +101,8 @@ void visitFields(ExecutiveParams& p, Visitor& v)
                 "a pose goal in another frame is brought into `map_frame` through tf at its stamp (the latest "
                 "transform when unstamped), waiting up to this long (sim time); missing: INVALID_GOAL naming the "
                 "frames")
-              .nonNegative(),
+              .nonNegative()
+              .reconfigurable(),
           p.goal_transform_timeout_s);
   v.field(param("min_belief_rate_hz", "Hz",
                 "`/diagnostics`: `belief` below this rate is WARN, none for 5 s ERROR (sim time in simulation)")

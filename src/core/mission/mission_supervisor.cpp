@@ -102,6 +102,7 @@ PlanReplyDecision decidePlanReply(PlannerStatus status)
     case PlannerStatus::BadAlgorithm:
     case PlannerStatus::Unreachable:
     case PlannerStatus::NotWorthFlying:
+    case PlannerStatus::EstimateMismatch:
       decision.end = MissionEnd::NoPlan;
       break;
   }

@@ -4,10 +4,11 @@
 //   template <class V> void visitFields(ControllerParams& p, V& v)
 //   { v.field(param("kp1", "1/s^2", "DFL proportional gain along x, eq. 19").positive().estimate(), p.kp1); ... }
 // next to the struct: the key (ROS parameter and JSON name), unit, valid range, description, whether the field enters
-// the transition estimate, and the command-line flag of plan / evaluate if it has one. A nested struct is visited
-// with v.group(prefix, p.nested): its keys get the prefix ("controller/", "ekf_"). Validation (checkFields), the
-// ROS loader (ros/param_fields_ros.h), the tools' flags, the transition cache key (estimateFieldsJson) and the
-// parameter docs (fieldDocs) are visitors over that list, so a field is written once.
+// the transition estimate, and the command-line flag of plan / evaluate if it has one; .reconfigurable() marks a
+// field dynamic_reconfigure may change while the node runs. A nested struct is visited with v.group(prefix, p.nested):
+// its keys get the prefix ("controller/", "ekf_"). Validation (checkFields), the ROS loader (ros/param_fields_ros.h),
+// the tools' flags, the transition cache key (estimateFieldsJson) and the parameter docs (fieldDocs) are visitors over
+// that list, so a field is written once.
 #include <cstdint>
 #include <sstream>
 #include <string>
@@ -46,6 +47,8 @@ struct FieldSpec
   bool in_estimate = false;  ///< changes the transition estimate when the struct is part of the estimator's
   std::string flag;          ///< command-line flag of plan / evaluate ("--samples"), empty: none
   std::string choices;       ///< enums: the names in the enum's order, '|'-separated ("per_step|per_rollout")
+  /// served by the node's dynamic_reconfigure (ros/reconfigurable_params.h); never a field in the estimate
+  bool runtime_changeable = false;
 
   FieldSpec finite() const { return withRule(FieldRule::Finite); }
   FieldSpec positive() const { return withRule(FieldRule::Positive); }
@@ -68,6 +71,13 @@ struct FieldSpec
   {
     FieldSpec spec = *this;
     spec.in_estimate = true;
+    return spec;
+  }
+  /// May change while the node runs (dynamic_reconfigure); never a field that enters the estimate.
+  FieldSpec reconfigurable() const
+  {
+    FieldSpec spec = *this;
+    spec.runtime_changeable = true;
     return spec;
   }
   FieldSpec cli(std::string flag_name) const
@@ -284,7 +294,8 @@ private:
   nlohmann::json json_ = nlohmann::json::object();
 };
 
-/// One JSON object per field: key, type, default (the value visited), unit, rule, description, estimate, flag.
+/// One JSON object per field: key, type, default (the value visited), unit, rule, description, estimate,
+/// reconfigurable, flag.
 class FieldDocWriter
 {
 public:
@@ -296,6 +307,7 @@ public:
                           {"rule", spec.ruleText()},
                           {"description", spec.description},
                           {"estimate", spec.in_estimate},
+                          {"reconfigurable", spec.runtime_changeable},
                           {"flag", spec.flag}};
     if constexpr (std::is_enum_v<T>)
     {

@@ -49,14 +49,20 @@ void visitFields(ArucoDetectorParams& p, Visitor& v)
 {
   v.group("", p.noise);
   v.field(param("max_range_m", "m", "markers estimated farther away are dropped").positive().estimate(), p.max_range_m);
-  v.field(param("threshold_window_min_px", "px", "smallest adaptive-threshold window (odd, >= 3)").atLeast(3),
+  v.field(param("threshold_window_min_px", "px", "smallest adaptive-threshold window (odd, >= 3)")
+              .atLeast(3)
+              .reconfigurable(),
           p.threshold_window_min_px);
-  v.field(param("threshold_window_max_px", "px", "largest adaptive-threshold window"), p.threshold_window_max_px);
-  v.field(param("threshold_window_step_px", "px", "step between threshold windows").atLeast(1),
+  v.field(param("threshold_window_max_px", "px", "largest adaptive-threshold window").reconfigurable(),
+          p.threshold_window_max_px);
+  v.field(param("threshold_window_step_px", "px", "step between threshold windows").atLeast(1).reconfigurable(),
           p.threshold_window_step_px);
-  v.field(param("subpixel_corners", "", "refine corners to sub-pixel (needed for cm-level range beyond ~2 m)"),
+  v.field(param("subpixel_corners", "", "refine corners to sub-pixel (needed for cm-level range beyond ~2 m)")
+              .reconfigurable(),
           p.subpixel_corners);
-  v.field(param("corner_refinement_window_px", "px", "half-size of the sub-pixel corner search window").atLeast(1),
+  v.field(param("corner_refinement_window_px", "px", "half-size of the sub-pixel corner search window")
+              .atLeast(1)
+              .reconfigurable(),
           p.corner_refinement_window_px);
 }
 

@@ -21,6 +21,8 @@ enum class PlannerStatus
   BadGoal,         ///< the goal state is not a roadmap state
   Unreachable,     ///< no path of hops with p > 0 (A*: no hop path) leads to the goal
   NotWorthFlying,  ///< not sent by the planner (R2 answers every reachable goal); ends the mission as NoPlan
+  /// a flown node's estimate parameters (gains, noise) differ from those of the estimate; ends the mission as NoPlan
+  EstimateMismatch,
 };
 const char* toString(PlannerStatus status);
 /// The status of a number (srv/Plan.srv's constant); false when it is none of them.
