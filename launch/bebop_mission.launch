@@ -29,6 +29,21 @@
   <arg name="start_driver" default="false" doc="also start bebop_driver (package bebop_driver must be built)"/>
   <arg name="bebop_ip" default="192.168.42.1"/>
 
+  <!-- The nodes' parameter files (docs/launch.md): config_dir for the whole set, or one file each. -->
+  <arg name="config_dir" default="$(find uav_mdp_nav)/config" doc="where the files below are found by default"/>
+  <arg name="bebop_adapter_config" default="$(arg config_dir)/bebop_adapter.yaml"/>
+  <arg name="aruco_detector_config" default="$(arg config_dir)/aruco_detector.yaml"/>
+  <arg name="ekf_localization_config" default="$(arg config_dir)/ekf_localization.yaml"/>
+  <arg name="roadmap_builder_config" default="$(arg config_dir)/roadmap_builder.yaml"/>
+  <arg name="mdp_planner_config" default="$(arg config_dir)/mdp_planner.yaml"/>
+  <arg name="switching_controller_config" default="$(arg config_dir)/switching_controller.yaml"/>
+  <arg name="cmd_vel_watchdog_config" default="$(arg config_dir)/cmd_vel_watchdog.yaml"/>
+  <arg name="mission_executive_config" default="$(arg config_dir)/mission_executive.yaml"/>
+  <arg name="diagnostics_aggregator_config" default="$(arg config_dir)/diagnostics_aggregator.yaml"/>
+  <arg name="camera_x" default="0.0" doc="the camera's mount in base_link: forward offset (m; docs/frames.md)"/>
+  <arg name="camera_y" default="0.0" doc="... left offset (m)"/>
+  <arg name="camera_yaw" default="0.0" doc="... yaw of its optical axis from the heading (rad)"/>
+
   <param name="/use_sim_time" value="false"/>
 
   <group if="$(arg start_driver)" ns="bebop">
@@ -44,7 +59,7 @@
   </group>
 
   <node pkg="uav_mdp_nav" type="bebop_adapter" name="bebop_adapter" output="screen">
-    <rosparam command="load" file="$(find uav_mdp_nav)/config/bebop_adapter.yaml"/>
+    <rosparam command="load" file="$(arg bebop_adapter_config)"/>
     <param name="max_tilt_deg" value="$(arg max_tilt_deg)"/>
     <param name="speed_per_tilt_mps_per_deg" value="$(arg speed_per_tilt_mps_per_deg)"/>
     <param name="max_rotation_speed_deg_s" value="$(arg max_rotation_speed_deg_s)"/>
@@ -64,6 +79,17 @@
       <arg name="algorithm" value="$(arg algorithm)"/>
       <!-- No ground truth on the real drone: nothing reports collisions. -->
       <arg name="collision_topic" value=""/>
+      <arg name="aruco_detector_config" value="$(arg aruco_detector_config)"/>
+      <arg name="ekf_localization_config" value="$(arg ekf_localization_config)"/>
+      <arg name="roadmap_builder_config" value="$(arg roadmap_builder_config)"/>
+      <arg name="mdp_planner_config" value="$(arg mdp_planner_config)"/>
+      <arg name="switching_controller_config" value="$(arg switching_controller_config)"/>
+      <arg name="cmd_vel_watchdog_config" value="$(arg cmd_vel_watchdog_config)"/>
+      <arg name="mission_executive_config" value="$(arg mission_executive_config)"/>
+      <arg name="diagnostics_aggregator_config" value="$(arg diagnostics_aggregator_config)"/>
+      <arg name="camera_x" value="$(arg camera_x)"/>
+      <arg name="camera_y" value="$(arg camera_y)"/>
+      <arg name="camera_yaw" value="$(arg camera_yaw)"/>
     </include>
   </group>
 </launch>

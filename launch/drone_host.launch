@@ -16,11 +16,23 @@
   <arg name="marker_map_file" value="$(find uav_mdp_nav)/maps/$(arg map)_markers.yaml"/>
   <arg name="roadmap_file" default="$(find uav_mdp_nav)/maps/$(arg map)_roadmap.yaml" doc="override the map's roadmap"/>
 
+  <!-- The nodes' parameter files (docs/launch.md): config_dir for the whole set, or one file each. -->
+  <arg name="config_dir" default="$(find uav_mdp_nav)/config" doc="where the files below are found by default"/>
+  <arg name="unicycle_sim_config" default="$(arg config_dir)/unicycle_sim.yaml"/>
+  <arg name="aruco_detector_config" default="$(arg config_dir)/aruco_detector.yaml"/>
+  <arg name="ekf_localization_config" default="$(arg config_dir)/ekf_localization.yaml"/>
+  <arg name="roadmap_builder_config" default="$(arg config_dir)/roadmap_builder.yaml"/>
+  <arg name="mdp_planner_config" default="$(arg config_dir)/mdp_planner.yaml"/>
+  <arg name="switching_controller_config" default="$(arg config_dir)/switching_controller.yaml"/>
+  <arg name="cmd_vel_watchdog_config" default="$(arg config_dir)/cmd_vel_watchdog.yaml"/>
+  <arg name="mission_executive_config" default="$(arg config_dir)/mission_executive.yaml"/>
+  <arg name="diagnostics_aggregator_config" default="$(arg config_dir)/diagnostics_aggregator.yaml"/>
+
   <!-- The simulator publishes /clock from this host: while the link is down the ground station's clock stops. -->
   <param name="/use_sim_time" value="true"/>
 
   <node pkg="uav_mdp_nav" type="unicycle_sim" name="unicycle_sim" output="screen">
-    <rosparam command="load" file="$(find uav_mdp_nav)/config/unicycle_sim.yaml"/>
+    <rosparam command="load" file="$(arg unicycle_sim_config)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="start_state" value="$(arg start)"/>
@@ -43,5 +55,13 @@
     <arg name="start" value="$(arg start)"/>
     <arg name="start_theta" value="$(arg start_theta)"/>
     <arg name="ideal_observations" value="$(arg ideal_observations)"/>
+    <arg name="aruco_detector_config" value="$(arg aruco_detector_config)"/>
+    <arg name="ekf_localization_config" value="$(arg ekf_localization_config)"/>
+    <arg name="roadmap_builder_config" value="$(arg roadmap_builder_config)"/>
+    <arg name="mdp_planner_config" value="$(arg mdp_planner_config)"/>
+    <arg name="switching_controller_config" value="$(arg switching_controller_config)"/>
+    <arg name="cmd_vel_watchdog_config" value="$(arg cmd_vel_watchdog_config)"/>
+    <arg name="mission_executive_config" value="$(arg mission_executive_config)"/>
+    <arg name="diagnostics_aggregator_config" value="$(arg diagnostics_aggregator_config)"/>
   </include>
 </launch>

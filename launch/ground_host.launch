@@ -21,6 +21,18 @@
   <arg name="marker_map_file" value="$(find uav_mdp_nav)/maps/$(arg map)_markers.yaml"/>
   <arg name="roadmap_file" default="$(find uav_mdp_nav)/maps/$(arg map)_roadmap.yaml" doc="override the map's roadmap"/>
 
+  <!-- The nodes' parameter files (docs/launch.md): config_dir for the whole set, or one file each. -->
+  <arg name="config_dir" default="$(find uav_mdp_nav)/config" doc="where the files below are found by default"/>
+  <arg name="aruco_detector_config" default="$(arg config_dir)/aruco_detector.yaml"/>
+  <arg name="ekf_localization_config" default="$(arg config_dir)/ekf_localization.yaml"/>
+  <arg name="roadmap_builder_config" default="$(arg config_dir)/roadmap_builder.yaml"/>
+  <arg name="mdp_planner_config" default="$(arg config_dir)/mdp_planner.yaml"/>
+  <arg name="switching_controller_config" default="$(arg config_dir)/switching_controller.yaml"/>
+  <arg name="cmd_vel_watchdog_config" default="$(arg config_dir)/cmd_vel_watchdog.yaml"/>
+  <arg name="mission_executive_config" default="$(arg config_dir)/mission_executive.yaml"/>
+  <arg name="diagnostics_aggregator_config" default="$(arg config_dir)/diagnostics_aggregator.yaml"/>
+  <arg name="mission_visualizer_config" default="$(arg config_dir)/mission_visualizer.yaml"/>
+
   <param name="/use_sim_time" value="true"/>
 
   <include file="$(find uav_mdp_nav)/launch/include/navigation.launch">
@@ -35,6 +47,14 @@
     <arg name="use_cache" value="$(arg use_cache)"/>
     <arg name="cache_dir" value="$(arg cache_dir)"/>
     <arg name="collision_topic" value="$(arg collision_topic)"/>
+    <arg name="aruco_detector_config" value="$(arg aruco_detector_config)"/>
+    <arg name="ekf_localization_config" value="$(arg ekf_localization_config)"/>
+    <arg name="roadmap_builder_config" value="$(arg roadmap_builder_config)"/>
+    <arg name="mdp_planner_config" value="$(arg mdp_planner_config)"/>
+    <arg name="switching_controller_config" value="$(arg switching_controller_config)"/>
+    <arg name="cmd_vel_watchdog_config" value="$(arg cmd_vel_watchdog_config)"/>
+    <arg name="mission_executive_config" value="$(arg mission_executive_config)"/>
+    <arg name="diagnostics_aggregator_config" value="$(arg diagnostics_aggregator_config)"/>
   </include>
 
   <node if="$(eval int(arg('goal')) >= 0)" pkg="uav_mdp_nav" type="mission_client.py" name="mission_client"
@@ -48,5 +68,6 @@
 
   <include if="$(arg rviz)" file="$(find uav_mdp_nav)/launch/include/visualization.launch">
     <arg name="marker_map_file" value="$(arg marker_map_file)"/>
+    <arg name="mission_visualizer_config" value="$(arg mission_visualizer_config)"/>
   </include>
 </launch>

@@ -3,6 +3,10 @@
      velocity readings, and the switching controller flies config/localization_waypoints.yaml on the belief. The
      waypoint follower prints the ground-truth errors and ends the launch. -->
 <launch>
+  <arg name="unicycle_sim_config" default="$(find uav_mdp_nav)/config/unicycle_sim.yaml" doc="the node's parameter file (docs/launch.md)"/>
+  <arg name="aruco_detector_config" default="$(find uav_mdp_nav)/config/aruco_detector.yaml" doc="the node's parameter file (docs/launch.md)"/>
+  <arg name="ekf_localization_config" default="$(find uav_mdp_nav)/config/ekf_localization.yaml" doc="the node's parameter file (docs/launch.md)"/>
+  <arg name="switching_controller_config" default="$(find uav_mdp_nav)/config/switching_controller.yaml" doc="the node's parameter file (docs/launch.md)"/>
   <arg name="use_sim_time" default="true" doc="drive every node by the simulator's /clock"/>
   <arg name="real_time_factor" default="1.0" doc="sim time speed-up (only with use_sim_time); rendering and detection
        at camera_rate_hz take CPU at this factor"/>
@@ -21,7 +25,7 @@
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
 
   <node pkg="uav_mdp_nav" type="unicycle_sim" name="unicycle_sim" output="screen">
-    <rosparam command="load" file="$(find uav_mdp_nav)/config/unicycle_sim.yaml"/>
+    <rosparam command="load" file="$(arg unicycle_sim_config)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="marker_map_file" value="$(arg marker_map_file)"/>
@@ -33,18 +37,18 @@
 
   <node unless="$(arg ideal_observations)" pkg="uav_mdp_nav" type="aruco_detector" name="aruco_detector"
         output="screen">
-    <rosparam command="load" file="$(find uav_mdp_nav)/config/aruco_detector.yaml"/>
+    <rosparam command="load" file="$(arg aruco_detector_config)"/>
     <param name="marker_map_file" value="$(arg marker_map_file)"/>
   </node>
 
   <node pkg="uav_mdp_nav" type="ekf_localization" name="ekf_localization" output="screen">
-    <rosparam command="load" file="$(find uav_mdp_nav)/config/ekf_localization.yaml"/>
+    <rosparam command="load" file="$(arg ekf_localization_config)"/>
     <param name="marker_map_file" value="$(arg marker_map_file)"/>
     <param name="prediction_source" value="$(arg prediction_source)"/>
   </node>
 
   <node pkg="uav_mdp_nav" type="switching_controller" name="switching_controller" output="screen">
-    <rosparam command="load" file="$(find uav_mdp_nav)/config/switching_controller.yaml"/>
+    <rosparam command="load" file="$(arg switching_controller_config)"/>
     <param name="pose_topic" value="belief"/>
     <param name="pose_type" value="pose_with_covariance"/>
   </node>

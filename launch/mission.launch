@@ -33,6 +33,22 @@
   <arg name="summary_file" default="" doc="the client also writes its summary line here"/>
   <arg name="result_timeout_s" default="900.0" doc="the client gives up after this much wall time"/>
 
+  <!-- The nodes' parameter files (docs/launch.md): config_dir for the whole set, or one file each. -->
+  <arg name="config_dir" default="$(find uav_mdp_nav)/config" doc="where the files below are found by default"/>
+  <arg name="unicycle_sim_config" default="$(arg config_dir)/unicycle_sim.yaml"/>
+  <arg name="aruco_detector_config" default="$(arg config_dir)/aruco_detector.yaml"/>
+  <arg name="ekf_localization_config" default="$(arg config_dir)/ekf_localization.yaml"/>
+  <arg name="roadmap_builder_config" default="$(arg config_dir)/roadmap_builder.yaml"/>
+  <arg name="mdp_planner_config" default="$(arg config_dir)/mdp_planner.yaml"/>
+  <arg name="switching_controller_config" default="$(arg config_dir)/switching_controller.yaml"/>
+  <arg name="cmd_vel_watchdog_config" default="$(arg config_dir)/cmd_vel_watchdog.yaml"/>
+  <arg name="mission_executive_config" default="$(arg config_dir)/mission_executive.yaml"/>
+  <arg name="diagnostics_aggregator_config" default="$(arg config_dir)/diagnostics_aggregator.yaml"/>
+  <arg name="mission_visualizer_config" default="$(arg config_dir)/mission_visualizer.yaml"/>
+  <arg name="camera_x" default="0.0" doc="the camera's mount in base_link: forward offset (m; docs/frames.md)"/>
+  <arg name="camera_y" default="0.0" doc="... left offset (m)"/>
+  <arg name="camera_yaw" default="0.0" doc="... yaw of its optical axis from the heading (rad)"/>
+
   <arg name="package_map_file" value="$(find uav_mdp_nav)/maps/$(arg map).yaml"/>
   <arg name="map_file" default="$(arg package_map_file)" doc="map_server YAML (default: the package's map)"/>
   <arg name="marker_map_file" default="$(eval find('uav_mdp_nav') + '/maps/' + arg('map') + '_markers.yaml' if arg('map_file') == arg('package_map_file') else '')"
@@ -66,7 +82,7 @@
               $(arg camera_topics)"/>
 
   <node pkg="uav_mdp_nav" type="unicycle_sim" name="unicycle_sim" output="screen">
-    <rosparam command="load" file="$(find uav_mdp_nav)/config/unicycle_sim.yaml"/>
+    <rosparam command="load" file="$(arg unicycle_sim_config)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="start_state" value="$(arg start_state)"/>
@@ -99,6 +115,17 @@
     <arg name="cache_dir" value="$(arg cache_dir)"/>
     <arg name="bundle_dir" value="$(arg bundle_dir)"/>
     <arg name="ideal_observations" value="$(arg ideal_observations)"/>
+    <arg name="aruco_detector_config" value="$(arg aruco_detector_config)"/>
+    <arg name="ekf_localization_config" value="$(arg ekf_localization_config)"/>
+    <arg name="roadmap_builder_config" value="$(arg roadmap_builder_config)"/>
+    <arg name="mdp_planner_config" value="$(arg mdp_planner_config)"/>
+    <arg name="switching_controller_config" value="$(arg switching_controller_config)"/>
+    <arg name="cmd_vel_watchdog_config" value="$(arg cmd_vel_watchdog_config)"/>
+    <arg name="mission_executive_config" value="$(arg mission_executive_config)"/>
+    <arg name="diagnostics_aggregator_config" value="$(arg diagnostics_aggregator_config)"/>
+    <arg name="camera_x" value="$(arg camera_x)"/>
+    <arg name="camera_y" value="$(arg camera_y)"/>
+    <arg name="camera_yaw" value="$(arg camera_yaw)"/>
   </include>
 
   <node if="$(arg has_goal)" pkg="uav_mdp_nav" type="mission_client.py" name="mission_client"
@@ -113,6 +140,7 @@
   <!-- rviz/mission.rviz + mission_visualizer (trajectories, ArUco markers, policy arrows). -->
   <include if="$(arg rviz)" file="$(find uav_mdp_nav)/launch/include/visualization.launch">
     <arg name="marker_map_file" value="$(arg marker_map_file)"/>
+    <arg name="mission_visualizer_config" value="$(arg mission_visualizer_config)"/>
     <arg name="map_bundle" value="$(arg map_bundle)"/>
   </include>
 </launch>

@@ -1,6 +1,8 @@
 <!-- The foundation's main job: the simulated drone flies config/waypoints.yaml with the switching controller on
      ground truth; the waypoint follower prints the final errors and ends the launch. -->
 <launch>
+  <arg name="unicycle_sim_config" default="$(find uav_mdp_nav)/config/unicycle_sim.yaml" doc="the node's parameter file (docs/launch.md)"/>
+  <arg name="switching_controller_config" default="$(find uav_mdp_nav)/config/switching_controller.yaml" doc="the node's parameter file (docs/launch.md)"/>
   <arg name="use_sim_time" default="true" doc="drive every node by the simulator's /clock"/>
   <arg name="real_time_factor" default="2.0" doc="sim time speed-up (only with use_sim_time)"/>
   <arg name="seed" default="1" doc="motion noise seed"/>
@@ -13,14 +15,14 @@
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
 
   <node pkg="uav_mdp_nav" type="unicycle_sim" name="unicycle_sim" output="screen">
-    <rosparam command="load" file="$(find uav_mdp_nav)/config/unicycle_sim.yaml"/>
+    <rosparam command="load" file="$(arg unicycle_sim_config)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="initial_theta" value="$(arg initial_theta)"/>
   </node>
 
   <node pkg="uav_mdp_nav" type="switching_controller" name="switching_controller" output="screen">
-    <rosparam command="load" file="$(find uav_mdp_nav)/config/switching_controller.yaml"/>
+    <rosparam command="load" file="$(arg switching_controller_config)"/>
   </node>
 
   <node pkg="uav_mdp_nav" type="waypoint_follower" name="waypoint_follower" output="screen" required="true">

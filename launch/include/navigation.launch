@@ -35,6 +35,17 @@
   <arg name="camera_x" default="0.0" doc="the camera's mount in base_link: forward offset (m; docs/frames.md)"/>
   <arg name="camera_y" default="0.0" doc="... left offset (m)"/>
   <arg name="camera_yaw" default="0.0" doc="... yaw of its optical axis from the heading (rad)"/>
+  <!-- Each node's parameter file (docs/launch.md): a copy with other values replaces the package's. The planner
+       reads the flown nodes' files too (its rollouts fly that controller, EKF and detector). -->
+  <arg name="config_dir" default="$(find uav_mdp_nav)/config" doc="where the files below are found by default"/>
+  <arg name="aruco_detector_config" default="$(arg config_dir)/aruco_detector.yaml"/>
+  <arg name="ekf_localization_config" default="$(arg config_dir)/ekf_localization.yaml"/>
+  <arg name="roadmap_builder_config" default="$(arg config_dir)/roadmap_builder.yaml"/>
+  <arg name="mdp_planner_config" default="$(arg config_dir)/mdp_planner.yaml"/>
+  <arg name="switching_controller_config" default="$(arg config_dir)/switching_controller.yaml"/>
+  <arg name="cmd_vel_watchdog_config" default="$(arg config_dir)/cmd_vel_watchdog.yaml"/>
+  <arg name="mission_executive_config" default="$(arg config_dir)/mission_executive.yaml"/>
+  <arg name="diagnostics_aggregator_config" default="$(arg config_dir)/diagnostics_aggregator.yaml"/>
 
   <!-- The camera's mount, base_link -> camera_link: the EKF, the planner's rollouts and the simulator read it. -->
   <node if="$(arg drone_side)" pkg="uav_mdp_nav" type="static_transform.py" name="camera_mount_tf"
@@ -44,7 +55,7 @@
   <group if="$(arg drone_side)">
   <node unless="$(arg ideal_observations)" pkg="uav_mdp_nav" type="aruco_detector" name="aruco_detector"
         output="screen" respawn="true" respawn_delay="1" machine="$(arg drone_machine)">
-    <rosparam command="load" file="$(find uav_mdp_nav)/config/aruco_detector.yaml"/>
+    <rosparam command="load" file="$(arg aruco_detector_config)"/>
     <param name="marker_map_file" command="$(arg map_bundle) --print marker_map_file"/>
   </node>
 
@@ -52,7 +63,7 @@
        initialpose with the last good belief. -->
   <node pkg="uav_mdp_nav" type="ekf_localization" name="ekf_localization" output="screen" respawn="true"
         respawn_delay="1" machine="$(arg drone_machine)">
-    <rosparam command="load" file="$(find uav_mdp_nav)/config/ekf_localization.yaml"/>
+    <rosparam command="load" file="$(arg ekf_localization_config)"/>
     <param name="marker_map_file" command="$(arg map_bundle) --print marker_map_file"/>
     <param name="prediction_source" value="$(arg prediction_source)"/>
     <param name="start_state" value="$(arg start)"/>
@@ -68,18 +79,18 @@
   <group if="$(arg ground_side)">
   <node pkg="uav_mdp_nav" type="roadmap_builder" name="roadmap_builder" output="screen"
         respawn="true" respawn_delay="1" machine="$(arg ground_machine)">
-    <rosparam command="load" file="$(find uav_mdp_nav)/config/roadmap_builder.yaml"/>
+    <rosparam command="load" file="$(arg roadmap_builder_config)"/>
     <param name="map_file" value="$(arg map_file)"/>
     <param name="roadmap_file" command="$(arg map_bundle) --print roadmap_file"/>
   </node>
 
   <node pkg="uav_mdp_nav" type="mdp_planner" name="mdp_planner" output="screen" respawn="true"
         respawn_delay="1" machine="$(arg ground_machine)">
-    <rosparam command="load" file="$(find uav_mdp_nav)/config/mdp_planner.yaml"/>
+    <rosparam command="load" file="$(arg mdp_planner_config)"/>
     <!-- The flown nodes' settings, from their own files: the rollouts fly this controller, EKF and detector. -->
-    <rosparam command="load" file="$(find uav_mdp_nav)/config/switching_controller.yaml" ns="controller"/>
-    <rosparam command="load" file="$(find uav_mdp_nav)/config/ekf_localization.yaml" ns="ekf"/>
-    <rosparam command="load" file="$(find uav_mdp_nav)/config/aruco_detector.yaml" ns="detector"/>
+    <rosparam command="load" file="$(arg switching_controller_config)" ns="controller"/>
+    <rosparam command="load" file="$(arg ekf_localization_config)" ns="ekf"/>
+    <rosparam command="load" file="$(arg aruco_detector_config)" ns="detector"/>
     <param name="map_file" value="$(arg map_file)"/>
     <!-- The rollouts' EKF sees these markers (belief_model ekf, the calibrated default of mdp_planner.yaml). -->
     <param name="marker_map_file" command="$(arg map_bundle) --print marker_map_file"/>
@@ -101,7 +112,7 @@
        is longer than that timeout so that the executive always sees the gap. -->
   <node pkg="uav_mdp_nav" type="switching_controller" name="switching_controller" output="screen"
         respawn="true" respawn_delay="2" machine="$(arg drone_machine)">
-    <rosparam command="load" file="$(find uav_mdp_nav)/config/switching_controller.yaml"/>
+    <rosparam command="load" file="$(arg switching_controller_config)"/>
     <param name="pose_topic" value="belief"/>
     <param name="pose_type" value="pose_with_covariance"/>
     <remap from="cmd_vel" to="controller/cmd_vel"/>
@@ -111,7 +122,7 @@
        heartbeat_timeout_s (a lost link to the ground station, a dead executive). -->
   <node pkg="uav_mdp_nav" type="cmd_vel_watchdog" name="cmd_vel_watchdog" output="screen" respawn="true"
         respawn_delay="1" machine="$(arg drone_machine)">
-    <rosparam command="load" file="$(find uav_mdp_nav)/config/cmd_vel_watchdog.yaml"/>
+    <rosparam command="load" file="$(arg cmd_vel_watchdog_config)"/>
     <remap from="cmd_vel_in" to="controller/cmd_vel"/>
   </node>
   </group>
@@ -119,7 +130,7 @@
   <group if="$(arg ground_side)">
   <node pkg="uav_mdp_nav" type="mission_executive" name="mission_executive" output="screen"
         machine="$(arg ground_machine)">
-    <rosparam command="load" file="$(find uav_mdp_nav)/config/mission_executive.yaml"/>
+    <rosparam command="load" file="$(arg mission_executive_config)"/>
     <param name="default_algorithm" value="$(arg algorithm)"/>
     <param name="map_file" value="$(arg map_file)"/>
     <param name="collision_topic" value="$(arg collision_topic)"/>
@@ -127,7 +138,7 @@
 
   <node if="$(arg diagnostics_aggregator)" pkg="diagnostic_aggregator" type="aggregator_node"
         name="diagnostic_aggregator" machine="$(arg ground_machine)">
-    <rosparam command="load" file="$(find uav_mdp_nav)/config/diagnostics_aggregator.yaml"/>
+    <rosparam command="load" file="$(arg diagnostics_aggregator_config)"/>
   </node>
   </group>
 </launch>

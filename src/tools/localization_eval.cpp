@@ -103,6 +103,13 @@ int main(int argc, char** argv)
       ->capture_default_str()
       ->check(CLI::IsMember({"command", "odometry"}));
   app.add_option("--camera-period", config.camera_period_s, "time between camera frames, s")->capture_default_str();
+  // The camera's mount in base_link (navigation.launch's camera_x, camera_y, camera_yaw; docs/frames.md): the flight
+  // renders and observes from there and the EKF corrects through it.
+  app.add_option("--camera-x", config.ekf.camera_in_base.x, "camera mount: forward offset from base_link, m")
+      ->capture_default_str();
+  app.add_option("--camera-y", config.ekf.camera_in_base.y, "camera mount: left offset, m")->capture_default_str();
+  app.add_option("--camera-yaw", config.ekf.camera_in_base.theta, "camera mount: yaw of the optical axis, rad")
+      ->capture_default_str();
   app.add_option("--pixel-noise", config.renderer.pixel_noise_std, "grey-level noise std")->capture_default_str();
   app.add_option("--blur", config.renderer.blur_sigma_px, "Gaussian blur sigma, px")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
@@ -173,6 +180,7 @@ int main(int argc, char** argv)
         {"flight", flight},
         {"observations", ideal ? "eq5_eq6_model" : "rendered_detector"},
         {"prediction", prediction},
+        {"camera_in_base", {config.ekf.camera_in_base.x, config.ekf.camera_in_base.y, config.ekf.camera_in_base.theta}},
         {"rmse_position_m", total.rmsePosition()},
         {"rmse_heading_rad", total.rmseHeading()},
         {"nees_mean", total.neesMean()},

@@ -10,6 +10,7 @@
 
 #include "uav_mdp_nav/core/common/angles.h"
 #include "uav_mdp_nav/core/localization/ideal_observations.h"
+#include "uav_mdp_nav/core/localization/observation_model.h"
 
 namespace uav_mdp_nav
 {
@@ -154,27 +155,29 @@ LocalizationFlightStats runLocalizationFlight(const LocalizationFlightConfig& co
       if (sensors.frameDue(time_s))
       {
         std::vector<MarkerObservation> observations;
+        // The frame is taken from the camera's mount, as the EKF observes it (config.ekf.camera_in_base).
+        const Pose2D camera = observation::cameraPose(simulator.pose(), config.ekf.camera_in_base);
         if (config.ideal_observations)
         {
-          observations = sampleIdealObservations(simulator.pose(), markers, config.detector, config.renderer,
-                                                 observation_rng, line_of_sight);
+          observations = sampleIdealObservations(camera, markers, config.detector, config.renderer, observation_rng,
+                                                 line_of_sight);
         }
         else
         {
           std::vector<int> visible;
-          const cv::Mat frame = renderer.render(simulator.pose(), &visible);
+          const cv::Mat frame = renderer.render(camera, &visible);
           const auto start = std::chrono::steady_clock::now();
           MarkerDetections detections = detector.detect(frame);
           stats.detect_ms.push_back(
               std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
           ++stats.frames;
-          // Only markers within the detector's range count as missed (farther ones are dropped on purpose).
-          const Pose2D truth = simulator.pose();
+          // Only markers within the detector's range (from the camera) count as missed (farther ones are dropped on
+          // purpose).
           visible.erase(std::remove_if(visible.begin(), visible.end(),
                                        [&](int id)
                                        {
                                          const MarkerPose* m = markers.find(id);
-                                         return std::hypot(m->x - truth.x, m->y - truth.y) >
+                                         return std::hypot(m->x - camera.x, m->y - camera.y) >
                                                 config.detector.max_range_m;
                                        }),
                         visible.end());

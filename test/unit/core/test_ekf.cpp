@@ -579,3 +579,22 @@ TEST(LocalizationFlight, ScriptedFlightInPaperRoomWithRenderedDetector)
   EXPECT_GT(stats.corrections_accepted, 500);
   EXPECT_TRUE(stats.unknown_ids.empty());
 }
+
+TEST(LocalizationFlight, ObservesFromTheCameraMount)
+{
+  // A camera 0.25 m ahead, 0.1 m left, its axis turned 0.3 rad: the flight observes from there and the EKF corrects
+  // through the same mount, so the belief stays on the truth (observations taken at base_link would be 0.3 rad off
+  // in bearing and gated or pull the belief away).
+  const MarkerMap& map = *uav_mdp_nav::test::paperRoom().markers;
+  LocalizationFlightConfig config;
+  config.simulator.initial_pose = {0.0, 0.0, 0.0};
+  config.waypoints = {{4.0, 0.0, 1.57}, {4.0, 6.0, 3.14}, {0.0, 6.0, -1.57}, {0.0, 0.0, 0.0}};
+  config.ideal_observations = true;
+  config.ekf.camera_in_base = {0.25, 0.1, 0.3};
+  const LocalizationFlightStats stats = runLocalizationFlight(config, map, 5);
+  EXPECT_EQ(stats.waypoints_reached, 4);
+  EXPECT_LT(stats.rmsePosition(), 0.10);
+  EXPECT_LT(stats.rmseHeading(), 0.05);
+  EXPECT_GT(stats.positionWithin3SigmaShare(), 0.9);
+  EXPECT_GT(stats.corrections_accepted, 500);
+}
