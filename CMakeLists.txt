@@ -333,6 +333,10 @@ if(CATKIN_ENABLE_TESTING)
   set(UAV_ROSDEP_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_rosdep_keys.xml)
   catkin_run_tests_target(python test_rosdep_keys rosunit-test_rosdep_keys.xml
     COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/tools/test_rosdep_keys.py --gtest_output=xml:${UAV_ROSDEP_RESULT}")
+  # Every config/*.yaml of the launch files is a launch argument, passed through where navigation.launch is included.
+  set(UAV_LAUNCH_ARGS_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_launch_config_args.xml)
+  catkin_run_tests_target(python test_launch_config_args rosunit-test_launch_config_args.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/tools/test_launch_config_args.py --gtest_output=xml:${UAV_LAUNCH_ARGS_RESULT}")
 
   # The install space alone (only its setup.bash sourced): no symlinks, the libraries, every launch file's files and
   # nodes, and a short ideal-observation mission. Needs the install target run first (colcon build does).

@@ -18,7 +18,7 @@ packages=(
   python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-sensor-msgs python3-visualization-msgs
   python3-actionlib-msgs python3-move-base-msgs python3-rosgraph-msgs
   python3-rostest librostest-dev rosbash python3-roslaunch python3-actionlib python3-tf2-ros
-  libcv-bridge-dev libimage-transport-dev libdynamic-reconfigure-config-init-mutex-dev rviz
+  libcv-bridge-dev libimage-transport-dev libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure rviz
   libopencv-dev libopencv-contrib-dev libompl-dev libfcl-dev libeigen3-dev libyaml-cpp-dev
   libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libtbb-dev libhwy-dev
   colcon python3-colcon-ros python3-colcon-cmake python3-colcon-bash
