@@ -21,6 +21,7 @@
   <arg name="camera_x" default="0.0" doc="not used here"/>
   <arg name="camera_y" default="0.0" doc="not used here"/>
   <arg name="camera_yaw" default="0.0" doc="not used here"/>
+  <arg name="flight_phase_topic" default="" doc="not used here"/>
 
   <node pkg="uav_mdp_nav" type="aruco_detector" name="aruco_detector" output="screen">
     <rosparam command="load" file="$(arg aruco_detector_config)"/>
