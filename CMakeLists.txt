@@ -14,6 +14,7 @@ set(ROS_COMPONENTS
   roscpp std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs actionlib_msgs move_base_msgs
   rosgraph_msgs actionlib tf2 tf2_ros tf2_geometry_msgs cv_bridge image_transport rosbag)
 list(APPEND ROS_COMPONENTS diagnostic_msgs diagnostic_updater)  # every node's /diagnostics
+list(APPEND ROS_COMPONENTS dynamic_reconfigure)  # its messages only: ros/reconfigurable_params.h serves them
 find_package(catkin REQUIRED COMPONENTS message_generation ${ROS_COMPONENTS})
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/core_dependencies.cmake)
@@ -185,6 +186,7 @@ add_library(uav_mdp_nav_ros
   src/ros/mission_goal_resolution.cpp
   src/ros/mission_reporter.cpp
   src/ros/node_diagnostics.cpp
+  src/ros/estimate_fields.cpp
   src/ros/flight_bag.cpp
 )
 target_include_directories(uav_mdp_nav_ros PUBLIC include ${catkin_INCLUDE_DIRS})
@@ -361,6 +363,10 @@ if(CATKIN_ENABLE_TESTING)
   set(UAV_ROSDEP_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_rosdep_keys.xml)
   catkin_run_tests_target(python test_rosdep_keys rosunit-test_rosdep_keys.xml
     COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/tools/test_rosdep_keys.py --gtest_output=xml:${UAV_ROSDEP_RESULT}")
+  # Every config/*.yaml of the launch files is a launch argument, passed through where navigation.launch is included.
+  set(UAV_LAUNCH_ARGS_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_launch_config_args.xml)
+  catkin_run_tests_target(python test_launch_config_args rosunit-test_launch_config_args.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/tools/test_launch_config_args.py --gtest_output=xml:${UAV_LAUNCH_ARGS_RESULT}")
 
   # The vendored bebop_msgs definitions have the driver's md5sums (the upstream definitions' as genmsg computes them).
   set(UAV_BEBOP_MSGS_RESULT ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-test_vendored_bebop_msgs.xml)
@@ -394,6 +400,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_learn_from_bags PRIVATE UAV_TOOL_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
   add_dependencies(test_learn_from_bags learn_from_bags)
   uav_add_ros_unit_test(test_supervisor_drivers test/unit/ros/test_supervisor_drivers.cpp)
+  uav_add_ros_unit_test(test_reconfigurable_params test/unit/ros/test_reconfigurable_params.cpp)
 
   # Node contract and closed-loop tests with a real roscore.
   find_package(rostest REQUIRED)
@@ -422,6 +429,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/mission_node_loss.test)
   add_rostest(test/rostest/sim_faults.test)
   add_rostest(test/rostest/mission_diagnostics.test)
+  add_rostest(test/rostest/reconfigure.test)
+  add_rostest(test/rostest/estimate_mismatch.test)
 endif()
 
 # ---------------------------------------------------------------- install space
