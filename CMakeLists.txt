@@ -92,6 +92,7 @@ set(UAV_CORE_SOURCES
   src/core/roadmap/roadmap.cpp
   # mission
   src/core/mission/heartbeat_watchdog.cpp
+  src/core/mission/hop_evidence.cpp
   src/core/mission/localization_hold.cpp
   src/core/mission/node_liveness.cpp
   src/core/mission/mission_supervisor.cpp
@@ -230,6 +231,7 @@ if(benchmark_FOUND)
   uav_add_benchmark(bench_mdp bench/mdp_bench.cpp)
   uav_add_benchmark(bench_planning bench/planning_bench.cpp)
   uav_add_benchmark(bench_mission bench/mission_bench.cpp)
+  uav_add_benchmark(bench_replan bench/replan_bench.cpp)
 else()
   message(WARNING "Google Benchmark not found (libbenchmark-dev): benchmarks are not built")
 endif()
@@ -298,6 +300,7 @@ if(CATKIN_ENABLE_TESTING)
   uav_add_unit_test(test_policy_arrows test/unit/core/test_policy_arrows.cpp)
   uav_add_unit_test(test_mission_simulation test/unit/core/test_mission_simulation.cpp)
   uav_add_unit_test(test_mission_supervisor test/unit/core/test_mission_supervisor.cpp)
+  uav_add_unit_test(test_live_replanning test/unit/core/test_live_replanning.cpp)
   uav_add_tool_test(test_evaluate_tool test/unit/tools/test_evaluate_tool.cpp evaluate)
   uav_add_unit_test(test_param_fields test/unit/core/test_param_fields.cpp)
   uav_add_tool_test(test_param_docs test/unit/tools/test_param_docs.cpp param_docs)

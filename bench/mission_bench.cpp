@@ -31,7 +31,7 @@ struct PaperRoom
     const Planner planner(roadmap, estimate.estimates);
     plan = missionPlanFor(roadmap, planner.plan(8, 19, PlanningAlgorithm::MdpR1), estimate.estimates);
   }
-  MissionWorld world() const { return {&map, &checker, &markers}; }
+  MissionWorld world() const { return {&map, &checker, &markers, nullptr}; }
 
   OccupancyMap map;
   Roadmap roadmap;

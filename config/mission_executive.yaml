@@ -70,6 +70,12 @@ node_loss_abort_s: 15.0
 # Refuse (NO_PLAN, the message naming this option and both numbers) a plan whose predicted success is below this
 # ([0, 1]; 0 = off: every plan flies). Explicit: R2 itself never refuses a reachable goal (docs/mdp.md).
 min_success_probability: 0.0
+# Live re-planning: a hop that fails in flight (missed, or held mid-hop) asks mdp_planner to re-solve from the state
+# re-attached to, the flown hops planned with their posterior success (true/false; docs/mission_supervisor.md).
+replan_on_failure: true
+# The Monte Carlo estimate's worth in flown attempts: the Beta prior's equivalent sample size (> 0). With 5, two
+# failures of a 0.93 hop plan it at 0.66, four at 0.52.
+replan_prior_strength: 5.0
 # std_msgs/Bool topic that reports a collision (true: abort COLLISION). The simulator publishes
 # ground_truth/collision; nothing publishes it on a real drone. Empty: not subscribed.
 collision_topic: ground_truth/collision

@@ -302,11 +302,31 @@ private:
                  &response);
       return;
     }
+    std::vector<HopOverride> overrides;
+    std::string override_error;
+    std::optional<Planner> overridden;  // live re-planning: the estimate with the executive's posteriors
+    const Planner* planner = ready.planner.get();
+    try
+    {
+      if (!hopOverridesFromMsg(request, &overrides, &override_error))
+      {
+        throw std::invalid_argument(override_error);
+      }
+      if (!overrides.empty())
+      {
+        planner = &overridden.emplace(ready.planner->withHopOverrides(overrides));
+      }
+    }
+    catch (const std::invalid_argument& e)
+    {
+      setFailure(PlannerStatus::BadOverride, e.what(), &response);
+      return;
+    }
     try
     {
       const double start_heading =
           request.use_start_heading ? request.start_heading_rad : std::numeric_limits<double>::quiet_NaN();
-      const PlanResult result = ready.planner->plan(request.start_state, request.goal_state, algorithm, start_heading);
+      const PlanResult result = planner->plan(request.start_state, request.goal_state, algorithm, start_heading);
       if (!result.worth_flying)
       {
         setFailure(PlannerStatus::NotWorthFlying, result.message, &response);
@@ -314,15 +334,20 @@ private:
         return;
       }
       toResponse(result, &response);
+      if (!overrides.empty())
+      {
+        ROS_INFO("mdp_planner: re-solved %d -> %d with %zu hop override(s) in %.3f s: predicted success %.3f",
+                 request.start_state, request.goal_state, overrides.size(), result.solve_time_s,
+                 result.predicted_success_probability);
+      }
       const ros::Time stamp = ros::Time::now();
       uav_mdp_nav::Policy policy = toPolicyMsg(result, ready.frame_id);
       policy.header.stamp = stamp;
       policy_pub_.publish(policy);
-      nav_msgs::Path path = toPathMsg(result, ready.planner->roadmap(), ready.frame_id);
+      nav_msgs::Path path = toPathMsg(result, planner->roadmap(), ready.frame_id);
       path.header.stamp = stamp;
       path_pub_.publish(path);
-      markers_pub_.publish(
-          transitionMarkers(ready.planner->roadmap(), ready.planner->estimates(), result.path, ready.frame_id));
+      markers_pub_.publish(transitionMarkers(planner->roadmap(), planner->estimates(), result.path, ready.frame_id));
     }
     catch (const PlanningError& e)  // unreachable goal
     {

@@ -352,8 +352,9 @@ private:
     }
   }
 
-  Ending fly(const Mission& m, const PlanReply& reply, const ResolvedGoal& goal, NavigateToStateResult* result)
+  Ending fly(const Mission& m, const PlanReply& first_reply, const ResolvedGoal& goal, NavigateToStateResult* result)
   {
+    PlanReply reply = first_reply;  // a re-plan replaces it
     const ros::Time flight_start = ros::Time::now();
     SupervisorStep step = supervision_.start(goal.goal_state, goal.goal_heading_rad, flight_start.toSec());
     const ros::Duration period(1.0 / params_.update_rate_hz);
@@ -398,7 +399,49 @@ private:
         supervision_.onCollision();
       }
       step = supervision_.step(ros::Time::now().toSec(), initial_pose_pub_.getNumSubscribers() > 0);
+      if (step.replan && !replanFlight(m, &step, &reply, &ending))
+      {
+        supervision_.cancel();
+        return ending;
+      }
     }
+  }
+
+  /// A hop failed: asks the planner to re-solve from the state re-attached to with the supervisor's posteriors; an
+  /// OK plan is flown from there (its step replaces *step, its reply *reply), otherwise the current policy flies
+  /// on. False when the mission must end meanwhile (*ending says why).
+  bool replanFlight(const Mission& m, SupervisorStep* step, PlanReply* reply, Ending* ending)
+  {
+    const ReplanRequest request = supervision_.replanRequest();
+    const std::string algorithm = m.algorithm.empty() ? params_.default_algorithm : m.algorithm;
+    uav_mdp_nav::Plan srv =
+        planRequest(request.start_state, request.goal_state, algorithm, supervision_.belief().theta);
+    setHopOverrides(request.overrides, &srv);
+    ROS_WARN("mission_executive: %s: re-planning from state %d", request.summary.c_str(), request.start_state);
+    PlanCall call = callPlanner(
+        plan_client_, &srv, params_.plan_timeout_s, params_.plan_retry_period_s,
+        params_.supervisor.min_success_probability, [&] { return pollWait(m, ending); }, [](const std::string&) {});
+    if (call.interrupted)
+    {
+      return false;
+    }
+    if (!call.fly)
+    {
+      ROS_WARN("mission_executive: re-plan not flown (%s): flying on with the current policy", call.message.c_str());
+      return true;
+    }
+    const SupervisorStep replanned = supervision_.replan(call.reply, ros::Time::now().toSec());
+    if (replanned.event == SupervisorEvent::Replanned)
+    {
+      ROS_WARN("mission_executive: re-planned after %s; predicted success %.3f", replanned.reason.c_str(),
+               call.reply.predicted_success_probability);
+      *reply = call.reply;
+    }
+    if (replanned.event == SupervisorEvent::Replanned || replanned.end != MissionEnd::None)
+    {
+      *step = replanned;  // otherwise the step's own command still stands
+    }
+    return true;
   }
 
   /// The mission's phase: OK but HOLDING (localization lost) and ABORTED (the last mission failed), WARN.

@@ -86,7 +86,7 @@ int ExecutiveSupervision::startState(const core::Roadmap& roadmap, std::string* 
   {
     states_[node.id] = {node.x, node.y};
   }
-  supervisor_.setPlan(core::FlightPlan{states_, {}, {}, {}});
+  supervisor_.setPlan(core::FlightPlan{states_, {}, {}, {}, {}});
   const core::Pose2D& belief = supervisor_.belief();
   const int start = supervisor_.nearestState(belief.x, belief.y);
   if (start < 0)
@@ -105,6 +105,22 @@ void ExecutiveSupervision::setPolicy(const core::PlanReply& reply)
   core::FlightPlan plan = reply.plan;
   plan.states = states_;
   supervisor_.setPlan(std::move(plan));
+}
+
+core::ReplanRequest ExecutiveSupervision::replanRequest() const
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  return supervisor_.replanRequest();
+}
+
+core::SupervisorStep ExecutiveSupervision::replan(const core::PlanReply& reply, double time_s)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  core::FlightPlan plan = reply.plan;
+  plan.states = states_;
+  const core::SupervisorStep step = supervisor_.replan(std::move(plan), time_s);
+  sent(step, time_s);
+  return step;
 }
 
 void ExecutiveSupervision::setPlan(core::FlightPlan plan)

@@ -15,6 +15,19 @@ uav_mdp_nav::Plan planRequest(int start_state, int goal_state, const std::string
   return srv;
 }
 
+void setHopOverrides(const std::vector<core::HopOverride>& overrides, uav_mdp_nav::Plan* srv)
+{
+  srv->request.override_from.clear();
+  srv->request.override_to.clear();
+  srv->request.override_p.clear();
+  for (const core::HopOverride& hop : overrides)
+  {
+    srv->request.override_from.push_back(hop.from);
+    srv->request.override_to.push_back(hop.to);
+    srv->request.override_p.push_back(hop.probability);
+  }
+}
+
 PlanCall callPlanner(ros::ServiceClient& client, uav_mdp_nav::Plan* srv, double timeout_s, double retry_period_s,
                      double min_success_probability, const std::function<bool()>& keep_waiting,
                      const std::function<void(const std::string&)>& on_retry)

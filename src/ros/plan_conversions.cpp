@@ -50,6 +50,32 @@ void toResponse(const core::PlanResult& result, uav_mdp_nav::Plan::Response* res
   response->policy_time_to_goal_s = result.policy_time_to_goal_s;
   response->policy_hop_time_s = result.policy_hop_time_s;
   response->policy_turn_time_s = result.policy_turn_time_s;
+  response->policy_hop_probability = result.policy_hop_probability;
+}
+
+bool hopOverridesFromMsg(const uav_mdp_nav::Plan::Request& request, std::vector<core::HopOverride>* overrides,
+                         std::string* error)
+{
+  const std::size_t n = request.override_from.size();
+  if (request.override_to.size() != n || request.override_p.size() != n)
+  {
+    *error = "plan request: 'override_from', 'override_to' and 'override_p' have " + std::to_string(n) + ", " +
+             std::to_string(request.override_to.size()) + " and " + std::to_string(request.override_p.size()) +
+             " entries";
+    return false;
+  }
+  overrides->clear();
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    if (!(request.override_p[i] >= 0.0 && request.override_p[i] <= 1.0))
+    {
+      *error = "plan request: 'override_p[" + std::to_string(i) + "]' must be in [0, 1], got " +
+               std::to_string(request.override_p[i]);
+      return false;
+    }
+    overrides->push_back({request.override_from[i], request.override_to[i], request.override_p[i]});
+  }
+  return true;
 }
 
 void setFailure(core::PlannerStatus status, const std::string& message, uav_mdp_nav::Plan::Response* response)
@@ -102,6 +128,10 @@ core::PlanReply fromMsg(const uav_mdp_nav::Plan::Response& response)
     {
       reply.plan.hop_nominal_time_s[core::hopKey(from, to)] = response.policy_hop_time_s[i];
       reply.plan.hop_turn_time_s[core::hopKey(from, to)] = response.policy_turn_time_s[i];
+    }
+    if (to >= 0 && i < response.policy_hop_probability.size() && std::isfinite(response.policy_hop_probability[i]))
+    {
+      reply.plan.hop_success_probability[core::hopKey(from, to)] = response.policy_hop_probability[i];
     }
   }
   return reply;

@@ -626,7 +626,7 @@ int main(int argc, char** argv)
         }
       }
     }
-    const MissionWorld world{&map, &checker, &markers};
+    const MissionWorld world{&map, &checker, &markers, &planner};  // the planner: live re-planning
     ProgressBar mission_progress("flying", "missions");
     std::atomic<std::size_t> done{0};
     const auto start_time = std::chrono::steady_clock::now();

@@ -50,6 +50,9 @@ public:
   /// One step: ARRIVED is the latest status at the last target sent, newer than it. reset_listener: see the core.
   core::SupervisorStep step(double time_s, bool reset_listener);
   core::SupervisorStep cancel();
+  /// After a step with replan: what to ask the planner, then the reply's policy flown from the current state.
+  core::ReplanRequest replanRequest() const;
+  core::SupervisorStep replan(const core::PlanReply& reply, double time_s);
   core::FollowerOutput follower() const;
   bool holding() const;
   int reattachments() const;

@@ -5,6 +5,7 @@
 // reply converted to the core PlanReply and decided on by the supervisor's rule (decidePlanReply), never on text.
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <ros/ros.h>
 
@@ -24,6 +25,9 @@ struct PlanCall
 
 /// The plan from start_state to goal_state with algorithm, the first turn priced from start_heading_rad.
 uav_mdp_nav::Plan planRequest(int start_state, int goal_state, const std::string& algorithm, double start_heading_rad);
+
+/// The request's hop overrides (live re-planning: the supervisor's posteriors).
+void setHopOverrides(const std::vector<core::HopOverride>& overrides, uav_mdp_nav::Plan* srv);
 
 /// keep_waiting: sleeps a short poll and returns false when the mission must end (a cancel, a newer goal).
 /// on_retry: told why the call is repeated (status text). Logs the plan it flies; a plan predicted below

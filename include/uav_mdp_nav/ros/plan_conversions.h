@@ -20,6 +20,11 @@ namespace uav_mdp_nav
 /// Fills a successful response (status OK, success = true) from a plan that is worth flying.
 void toResponse(const core::PlanResult& result, uav_mdp_nav::Plan::Response* response);
 
+/// The request's hop overrides (live re-planning); false with *error naming the field when override_from,
+/// override_to and override_p differ in length or a probability is not in [0, 1].
+bool hopOverridesFromMsg(const uav_mdp_nav::Plan::Request& request, std::vector<core::HopOverride>* overrides,
+                         std::string* error);
+
 /// Marks a response as failed: status (not Ok), success false, message.
 void setFailure(core::PlannerStatus status, const std::string& message, uav_mdp_nav::Plan::Response* response);
 

@@ -102,8 +102,10 @@ MissionPlan missionPlanFor(const Roadmap& roadmap, const PlanResult& plan, const
       mission.hop_turn_time_s[hopKey(plan.policy_states[i], plan.policy_next[i])] = plan.policy_turn_time_s[i];
     }
   }
+  mission.algorithm = plan.algorithm;
   for (const HopEstimate& e : estimates)
   {
+    mission.hop_success_probability[hopKey(e.from, e.to)] = e.probability;
     if (std::isfinite(e.nominal_time_s))
     {
       mission.nominal_time_s[hopKey(e.from, e.to)] = e.nominal_time_s;
@@ -219,6 +221,30 @@ bool anyMarkerDetectable(const Pose2D& truth, const MarkerMap& markers, const Ar
 }
 
 /// The mission itself; fills `result` as it goes, so a fault keeps what was flown.
+/// The re-solved plan for a supervisor's request, on the planner with its overrides; false with *why when the
+/// planner cannot answer (the flight goes on with the policy it has).
+bool replanInProcess(const Planner& planner, PlanningAlgorithm algorithm, const ReplanRequest& request,
+                     double heading_rad, FlightPlan* plan, std::string* why)
+{
+  try
+  {
+    const PlanResult result = planner.withHopOverrides(request.overrides)
+                                  .plan(request.start_state, request.goal_state, algorithm, heading_rad);
+    MissionPlan mission = missionPlanFor(planner.roadmap(), result, planner.estimates());
+    *plan = FlightPlan{{},
+                       std::move(mission.next_state),
+                       std::move(mission.nominal_time_s),
+                       std::move(mission.hop_turn_time_s),
+                       std::move(mission.hop_success_probability)};
+    return true;
+  }
+  catch (const std::exception& e)  // PlanningError (unreachable), std::invalid_argument (no path, a bad override)
+  {
+    *why = request.summary + ": re-plan failed (" + e.what() + "), flying on with the current policy";
+    return false;
+  }
+}
+
 void flyMission(const MissionConfig& config, const MissionPlan& plan, const MissionWorld& world, std::uint64_t seed,
                 const MissionStepHook& hook, MissionResult& result)
 {
@@ -266,7 +292,8 @@ void flyMission(const MissionConfig& config, const MissionPlan& plan, const Miss
 
   SwitchingController controller(config.controller);
   MissionSupervisor supervisor(config.supervisor);
-  supervisor.setPlan(FlightPlan{plan.states, plan.next_state, plan.nominal_time_s, plan.hop_turn_time_s});
+  supervisor.setPlan(FlightPlan{plan.states, plan.next_state, plan.nominal_time_s, plan.hop_turn_time_s,
+                                plan.hop_success_probability});
 
   double time_s = 0.0;
   Pose2D belief = ekf.filter().pose();
@@ -341,6 +368,17 @@ void flyMission(const MissionConfig& config, const MissionPlan& plan, const Miss
     }
     const SupervisorStep& decision = finite ? superviseInProcess(supervisor, belief, position_std, arrived, time_s)
                                             : supervisor.step(time_s, arrived, true);
+    if (decision.replan && world.planner != nullptr)
+    {
+      FlightPlan replanned;
+      std::string why;
+      if (replanInProcess(*world.planner, plan.algorithm, supervisor.replanRequest(), belief.theta, &replanned, &why))
+      {
+        supervisor.replan(std::move(replanned), time_s);  // decision (the supervisor's step) says what follows
+        why = decision.reason;
+      }
+      result.replans.push_back(why);
+    }
     if (out.phase == FollowerPhase::Turning || out.phase == FollowerPhase::Hopping ||
         out.phase == FollowerPhase::FinalAlign)
     {

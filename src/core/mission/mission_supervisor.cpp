@@ -44,6 +44,8 @@ const char* toString(SupervisorEvent event)
       return "resumed";
     case SupervisorEvent::Ended:
       return "ended";
+    case SupervisorEvent::Replanned:
+      return "replanned";
   }
   return "unknown";
 }
@@ -102,6 +104,7 @@ PlanReplyDecision decidePlanReply(PlannerStatus status)
     case PlannerStatus::BadAlgorithm:
     case PlannerStatus::Unreachable:
     case PlannerStatus::NotWorthFlying:
+    case PlannerStatus::BadOverride:
       decision.end = MissionEnd::NoPlan;
       break;
   }
@@ -146,6 +149,12 @@ void MissionSupervisor::setPlan(FlightPlan plan)
 {
   plan_ = std::move(plan);
   follower_ = std::make_unique<PolicyFollower>(plan_.states, params_.follower);
+  setNominalHopTimes();
+  flying_ = false;
+}
+
+void MissionSupervisor::setNominalHopTimes()
+{
   for (const auto& [key, nominal_s] : plan_.hop_nominal_time_s)
   {
     // One hop timeout rule for every driver: the hop's noise-free time plus the turn in place before it.
@@ -157,7 +166,6 @@ void MissionSupervisor::setPlan(FlightPlan plan)
                                    nominal_s + turn_s);
     }
   }
-  flying_ = false;
 }
 
 int MissionSupervisor::nearestState(double x, double y) const
@@ -305,6 +313,9 @@ const SupervisorStep& MissionSupervisor::start(int goal_state, double goal_headi
   hold_ = LocalizationHold(params_.holdParams());
   node_hold_ = false;
   flight_start_s_ = time_s;
+  evidence_.clear();
+  pending_failure_ = nullptr;
+  hold_failure_recorded_ = false;
   const FollowerOutput& out = follower_->start(plan_.next_state, goal_state, goal_heading_rad, belief_, time_s);
   if (out.phase == FollowerPhase::Aborted)
   {
@@ -364,6 +375,7 @@ const SupervisorStep& MissionSupervisor::step(double time_s, bool arrived, bool 
   step_.event = SupervisorEvent::None;
   step_.end = MissionEnd::None;
   step_.reason.clear();
+  step_.replan = false;
   if (!flying_)
   {
     return step_;
@@ -397,6 +409,7 @@ const SupervisorStep& MissionSupervisor::step(double time_s, bool arrived, bool 
       case HoldAction::Fly:
         break;
       case HoldAction::StartHold:
+        recordInterruptedHop();
         freeze_good_ = true;
         step_.command = SupervisorCommand::Stop;
         step_.event = SupervisorEvent::Holding;
@@ -447,8 +460,101 @@ const SupervisorStep& MissionSupervisor::step(double time_s, bool arrived, bool 
     settle_open_ = false;
   }
   before_ = follower_->output();
-  follower_->update(belief_, settled, time_s);
-  return followed(before_);
+  const FollowerOutput& out = follower_->update(belief_, settled, time_s);
+  // A hop is left by arriving (heading on from its end) or by missing it (its timeout re-attached or aborted).
+  recordHopOutcome(before_, out, !out.reason.empty());
+  followed(before_);
+  if (step_.event == SupervisorEvent::Reattached)
+  {
+    requestReplanIfFailed(time_s);
+  }
+  return step_;
+}
+
+void MissionSupervisor::recordHopOutcome(const FollowerOutput& before, const FollowerOutput& out, bool failed)
+{
+  if (before.phase != FollowerPhase::Hopping ||
+      (out.phase == FollowerPhase::Hopping && out.current_state == before.current_state))
+  {
+    return;
+  }
+  const auto planned = plan_.hop_success_probability.find(hopKey(before.current_state, before.next_state));
+  const double prior_p = planned != plan_.hop_success_probability.end() ? planned->second : 1.0;
+  evidence_.record(before.current_state, before.next_state, prior_p, !failed);
+  if (failed)
+  {
+    pending_failure_ = evidence_.attempts(before.current_state, before.next_state);
+  }
+}
+
+void MissionSupervisor::recordInterruptedHop()
+{
+  if (!hold_failure_recorded_)  // one failure per interruption, whichever hold (node, localization) began it
+  {
+    recordHopOutcome(follower_->output(), FollowerOutput{}, true);
+    hold_failure_recorded_ = true;
+  }
+}
+
+void MissionSupervisor::requestReplanIfFailed(double time_s)
+{
+  if (!params_.replan_on_failure || pending_failure_ == nullptr || !flying_)
+  {
+    return;
+  }
+  replan_request_.start_state = follower_->output().current_state;
+  replan_request_.goal_state = goal_state_;
+  replan_request_.time_s = time_s;
+  replan_request_.failed = *pending_failure_;
+  replan_request_.overrides = evidence_.overrides(params_.replan_prior_strength);
+  replan_request_.summary = describeHopEvidence(*pending_failure_, params_.replan_prior_strength);
+  pending_failure_ = nullptr;
+  step_.replan = true;
+}
+
+const SupervisorStep& MissionSupervisor::replan(FlightPlan plan, double time_s)
+{
+  step_ = SupervisorStep{};
+  if (!flying_)
+  {
+    return step_;
+  }
+  if (!plan.states.empty())
+  {
+    plan_.states = std::move(plan.states);
+  }
+  plan_.next_state = std::move(plan.next_state);
+  plan_.hop_nominal_time_s = std::move(plan.hop_nominal_time_s);
+  plan_.hop_turn_time_s = std::move(plan.hop_turn_time_s);
+  plan_.hop_success_probability = std::move(plan.hop_success_probability);
+  setNominalHopTimes();
+  const FollowerOutput& out = follower_->replacePolicy(plan_.next_state, belief_, time_s);
+  if (out.phase == FollowerPhase::Aborted)
+  {
+    return endOnAbort(false);
+  }
+  if (out.has_target)
+  {
+    setTargetCommand(out.target);
+  }
+  std::ostringstream why;
+  why << replan_request_.summary << "; route now " << out.current_state;
+  const std::size_t max_hops = plan_.states.size();
+  int state = out.current_state;
+  for (std::size_t hops = 0; state != goal_state_ && hops < max_hops; ++hops)
+  {
+    const auto next = plan_.next_state.find(state);
+    if (next == plan_.next_state.end() || next->second < 0)
+    {
+      why << " (no action)";
+      break;
+    }
+    state = next->second;
+    why << " -> " << state;
+  }
+  step_.event = SupervisorEvent::Replanned;
+  step_.reason = why.str();
+  return step_;
 }
 
 bool MissionSupervisor::nodeLossStep(double time_s)
@@ -462,6 +568,7 @@ bool MissionSupervisor::nodeLossStep(double time_s)
     }
     // A controller that died flies nothing; a respawned one must not fly what it was last told: stop, then
     // re-attach with a fresh target once it is heard again.
+    recordInterruptedHop();
     node_hold_ = true;
     node_hold_start_s_ = time_s;
     step_.command = SupervisorCommand::Stop;
@@ -494,6 +601,7 @@ bool MissionSupervisor::nodeLossStep(double time_s)
 const SupervisorStep& MissionSupervisor::resumeFlight(double time_s)
 {
   reattach_base_ += follower_->output().reattachments + 1;  // the follower restarts and counts from 0
+  hold_failure_recorded_ = false;
   // Mid-hop the nearest state may be beyond attach_radius_m: then the nearer end of the interrupted hop.
   const int fallback = follower_->nearerEndOfCurrentHop(belief_);
   const FollowerOutput& out =
@@ -504,6 +612,7 @@ const SupervisorStep& MissionSupervisor::resumeFlight(double time_s)
   }
   setTargetCommand(out.target);
   step_.event = SupervisorEvent::Resumed;
+  requestReplanIfFailed(time_s);
   return step_;
 }
 

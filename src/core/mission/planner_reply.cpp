@@ -22,13 +22,15 @@ const char* toString(PlannerStatus status)
       return "UNREACHABLE";
     case PlannerStatus::NotWorthFlying:
       return "NOT_WORTH_FLYING";
+    case PlannerStatus::BadOverride:
+      return "BAD_OVERRIDE";
   }
   return "UNKNOWN";
 }
 
 bool plannerStatusFromNumber(int number, PlannerStatus* status)
 {
-  if (number < static_cast<int>(PlannerStatus::Ok) || number > static_cast<int>(PlannerStatus::NotWorthFlying))
+  if (number < static_cast<int>(PlannerStatus::Ok) || number > static_cast<int>(PlannerStatus::BadOverride))
   {
     return false;
   }

@@ -110,6 +110,18 @@ void PolicyFollower::cancel()
   out_ = FollowerOutput{};
 }
 
+FollowerOutput PolicyFollower::replacePolicy(const std::unordered_map<int, int>& next_state, const Pose2D& belief,
+                                             double time_s)
+{
+  next_state_ = next_state;
+  out_.reason.clear();
+  if (states_.count(out_.current_state) == 0)
+  {
+    return attach(belief, time_s);
+  }
+  return out_.current_state == goal_state_ ? alignAtGoal(belief, time_s) : headFor(out_.current_state, time_s);
+}
+
 FollowerOutput PolicyFollower::abort(FollowerAbort kind, const std::string& reason)
 {
   out_.phase = FollowerPhase::Aborted;

@@ -288,6 +288,61 @@ PlanResult Planner::planAstar(int start, int goal, double start_heading_rad, dou
   return result;
 }
 
+Planner Planner::withHopOverrides(const std::vector<HopOverride>& overrides) const
+{
+  Planner overridden = *this;
+  for (const HopOverride& hop : overrides)
+  {
+    const std::string name = "hop override " + std::to_string(hop.from) + "->" + std::to_string(hop.to);
+    if (!(hop.probability >= 0.0 && hop.probability <= 1.0))
+    {
+      throw std::invalid_argument(name + ": probability must be in [0, 1], got " + std::to_string(hop.probability));
+    }
+    const int from = graph_.index.indexOf(hop.from);
+    const int to = graph_.index.indexOf(hop.to);
+    TransitionEdge* edge = nullptr;
+    if (from >= 0 && to >= 0)
+    {
+      for (TransitionEdge& candidate : overridden.graph_.graph.out_edges[from])
+      {
+        if (candidate.to == to)
+        {
+          edge = &candidate;
+          break;
+        }
+      }
+    }
+    if (edge == nullptr)
+    {
+      throw std::invalid_argument(name + ": not an estimated hop of the roadmap");
+    }
+    // The misses keep their ratio to the arrivals; what the override takes away fails.
+    double miss_scale = edge->success_probability > 0.0 ? hop.probability / edge->success_probability : 1.0;
+    double missed = 0.0;
+    for (const MissOutcome& miss : edge->misses)
+    {
+      missed += miss.probability;
+    }
+    if (missed > 0.0 && hop.probability + miss_scale * missed > 1.0)
+    {
+      miss_scale = (1.0 - hop.probability) / missed;
+    }
+    edge->success_probability = hop.probability;
+    for (MissOutcome& miss : edge->misses)
+    {
+      miss.probability *= miss_scale;
+    }
+    for (HopEstimate& estimate : overridden.estimates_)
+    {
+      if (estimate.from == hop.from && estimate.to == hop.to)
+      {
+        estimate.probability = hop.probability;
+      }
+    }
+  }
+  return overridden;
+}
+
 MdpModel Planner::mdpModel(int goal_id, PlanningAlgorithm algorithm) const
 {
   if (algorithm == PlanningAlgorithm::Astar)
@@ -388,6 +443,7 @@ void Planner::fillPolicy(const TransitionGraph& graph, const Policy& policy, int
   const double half_turn_s = turns_.seconds(0.0, M_PI);
   result->policy_hop_time_s.assign(n, std::numeric_limits<double>::quiet_NaN());
   result->policy_turn_time_s.assign(n, std::numeric_limits<double>::quiet_NaN());
+  result->policy_hop_probability.assign(n, std::numeric_limits<double>::quiet_NaN());
   std::vector<bool> entered(n, false);
   for (int s = 0; s < n; ++s)
   {
@@ -396,6 +452,7 @@ void Planner::fillPolicy(const TransitionGraph& graph, const Policy& policy, int
       continue;
     }
     result->policy_hop_time_s[s] = graph_.graph.findEdge(s, policy[s])->nominal_time_s;
+    result->policy_hop_probability[s] = graph_.graph.findEdge(s, policy[s])->success_probability;
     const int via = policy[s];
     if (policy[via] >= 0)  // the turn at `via` after arriving from s
     {

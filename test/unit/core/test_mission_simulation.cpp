@@ -48,7 +48,7 @@ struct StraightWorld
     checker = std::make_unique<DistanceFieldChecker>(map);
   }
 
-  MissionWorld world() const { return {&map, checker.get(), &markers}; }
+  MissionWorld world() const { return {&map, checker.get(), &markers, nullptr}; }
 
   /// 0 = (0, 0) -> 1 = (2.5, 0): one hop, then face north.
   MissionPlan plan() const
@@ -283,7 +283,7 @@ TEST(MissionSimulation, APaperRoomPlanIsFlownHopByHop)
   EXPECT_EQ(plan.states.size(), 28u);
   EXPECT_EQ(plan.next_state.size(), 28u);
   EXPECT_EQ(plan.nominal_time_s.size(), 84u);
-  const MissionWorld world{&map, &checker, &markers};
+  const MissionWorld world{&map, &checker, &markers, nullptr};
   int succeeded = 0;
   for (std::uint64_t seed = 1; seed <= 10; ++seed)
   {

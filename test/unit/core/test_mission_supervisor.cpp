@@ -74,7 +74,7 @@ TEST(MissionSupervisorParams, TheShippedYamlRepeatsEveryDefaultAndListsNoOtherSu
   const YAML::Node yaml = YAML::LoadFile(std::string(UAV_SOURCE_DIR) + "/config/mission_executive.yaml");
   // Every declared supervision key (the follower's among them, flat) with the core default.
   const nlohmann::json defaults = fieldsJson(MissionSupervisorParams{});
-  ASSERT_EQ(defaults.size(), 16u) << defaults.dump();
+  ASSERT_EQ(defaults.size(), 18u) << defaults.dump();
   ASSERT_TRUE(defaults.contains("attach_radius_m")) << defaults.dump();
   // The node's own keys (ROS I/O: rates, wall-time waits, frames, the goal inputs), as the executive declares them
   // (ros/mission_executive_params.h, ROS-free): every other key of the file must be a supervisor field.

@@ -161,7 +161,8 @@ TEST(SupervisorDrivers, EveryPlannerStatusIsDecidedAlikeFromTheServiceReply)
       {uav_mdp_nav::Plan::Response::BAD_START, core::PlannerStatus::BadStart},
       {uav_mdp_nav::Plan::Response::BAD_GOAL, core::PlannerStatus::BadGoal},
       {uav_mdp_nav::Plan::Response::UNREACHABLE, core::PlannerStatus::Unreachable},
-      {uav_mdp_nav::Plan::Response::NOT_WORTH_FLYING, core::PlannerStatus::NotWorthFlying}};
+      {uav_mdp_nav::Plan::Response::NOT_WORTH_FLYING, core::PlannerStatus::NotWorthFlying},
+      {uav_mdp_nav::Plan::Response::BAD_OVERRIDE, core::PlannerStatus::BadOverride}};
   for (const auto& [number, status] : statuses)
   {
     uav_mdp_nav::Plan::Response response;

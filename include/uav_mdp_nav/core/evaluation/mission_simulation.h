@@ -89,6 +89,10 @@ struct MissionPlan
   std::unordered_map<int, int> next_state;                    ///< the policy: next state per state (-1: none)
   std::unordered_map<std::uint64_t, double> nominal_time_s;   ///< per hop (hopKey), for the hop timeouts ...
   std::unordered_map<std::uint64_t, double> hop_turn_time_s;  ///< ... with the turn before the hop (FlightPlan)
+  /// Per hop (hopKey), the estimate's success probability: live re-planning's prior.
+  std::unordered_map<std::uint64_t, double> hop_success_probability;
+  /// What a re-plan solves with (MissionWorld::planner).
+  PlanningAlgorithm algorithm = PlanningAlgorithm::MdpR2;
   int start_state = -1;
   int goal_state = -1;
   double goal_heading_rad = 0.0;  ///< NaN: keep the heading the last hop arrives with
@@ -109,6 +113,10 @@ struct MissionWorld
   const OccupancyMap* map = nullptr;                ///< walls hide markers (null: nothing hides)
   const DistanceFieldChecker* collision = nullptr;  ///< the true footprint's collision test (required)
   const MarkerMap* markers = nullptr;               ///< required
+  /// Live re-planning (the supervisor's replan_on_failure) re-solves on it with the flown hops' posteriors, from the
+  /// state re-attached to, instantly in simulated time; null: the first plan is flown throughout. The planner's
+  /// estimates need not be of this world's map (a world with an obstacle the planner never saw).
+  const Planner* planner = nullptr;
 };
 
 /// One hop the follower flew (from its start after the turn to its end).
@@ -152,6 +160,9 @@ struct MissionResult
   std::vector<MissionHopRecord> hops;
   std::vector<int> visited_states;  ///< start, then every state a hop ended at (the path taken)
   int reattachments = 0;
+  /// Every re-plan's reason ("hop 12->15 failed 2 of 2: p 0.93 -> 0.41; route now 12 -> 14 -> 19"), or why the
+  /// planner could not answer (the flight then goes on with the policy it had).
+  std::vector<std::string> replans;
   long frames = 0;  ///< camera frames rendered and searched (Camera; frames with no marker in view skipped)
   long corrections_accepted = 0;
   long corrections_gated = 0;

@@ -13,6 +13,7 @@
 
 #include "uav_mdp_nav/core/common/pose2d.h"
 #include "uav_mdp_nav/core/mission/flight_plan.h"
+#include "uav_mdp_nav/core/mission/hop_evidence.h"
 #include "uav_mdp_nav/core/mission/localization_hold.h"
 #include "uav_mdp_nav/core/mission/node_liveness.h"
 #include "uav_mdp_nav/core/mission/planner_reply.h"
@@ -40,6 +41,10 @@ struct MissionSupervisorParams
   double node_loss_abort_s = 15.0;
   /// A plan predicted to succeed below this is not flown (minSuccessRefusal); 0: every plan flies.
   double min_success_probability = 0.0;
+  /// A hop failed in flight: ask the planner to re-solve with the hops' posteriors (replanRequest()).
+  bool replan_on_failure = true;
+  /// The Monte Carlo estimate's worth in flown attempts (the Beta prior's equivalent sample size).
+  double replan_prior_strength = 5.0;
 
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
@@ -92,6 +97,16 @@ void visitFields(MissionSupervisorParams& p, Visitor& v)
               .inRange(0.0, 1.0)
               .cli("--min-success"),
           p.min_success_probability);
+  v.field(param("replan_on_failure", "",
+                "a hop that fails in flight (missed, or held mid-hop) re-solves the plan with the flown hops' "
+                "posteriors, from the state re-attached to")
+              .cli("--replan"),
+          p.replan_on_failure);
+  v.field(param("replan_prior_strength", "",
+                "the Monte Carlo estimate's worth in flown attempts: the Beta prior's equivalent sample size")
+              .positive()
+              .cli("--replan-prior-strength"),
+          p.replan_prior_strength);
   v.group("", p.follower);
 }
 
@@ -116,6 +131,7 @@ enum class SupervisorEvent
   Holding,     ///< localization or a node lost: stopped (reason says why)
   Resumed,     ///< localization or the node back: re-attached at current_state
   Ended,       ///< the mission is over: end() says how
+  Replanned,   ///< a re-solved plan replaced the policy: heading on from current_state (reason says why)
 };
 const char* toString(SupervisorEvent event);
 
@@ -147,6 +163,20 @@ struct SupervisorStep
   SupervisorEvent event = SupervisorEvent::None;
   MissionEnd end = MissionEnd::None;
   std::string reason;  ///< Reattached, Holding, Ended (not Succeeded): why
+  /// A hop failed (replan_on_failure): ask the planner for replanRequest() and give its plan to replan(); the
+  /// flight goes on with the current policy meanwhile.
+  bool replan = false;
+};
+
+/// What a re-plan asks the planner for: from the state re-attached to, with the flown hops' posteriors.
+struct ReplanRequest
+{
+  int start_state = -1;
+  int goal_state = -1;
+  double time_s = 0.0;  ///< when the failure was decided
+  HopAttempts failed;   ///< the hop whose failure asked for it
+  std::vector<HopOverride> overrides;
+  std::string summary;  ///< "hop 12->15 failed 2 of 2: p 0.93 -> 0.41"
 };
 
 /// What the driver does with a planner reply.
@@ -181,6 +211,12 @@ public:
   const SupervisorStep& step(double time_s, bool arrived, bool reset_listener);
   /// Ends the mission (Canceled).
   const SupervisorStep& cancel();
+  /// After step().replan: the re-solved plan (same states) replaces the policy from the current state on
+  /// (Replanned, reason: the request's summary and the route). Re-attachments so far are kept.
+  const SupervisorStep& replan(FlightPlan plan, double time_s);
+  /// The latest re-plan request (valid after a step with replan).
+  const ReplanRequest& replanRequest() const { return replan_request_; }
+  const HopEvidence& hopEvidence() const { return evidence_; }
 
   /// A belief: its pose, position std (m) and receipt time. Returns whether it is a good one (certain enough and
   /// not after a jump or during a hold): the pose a later reset goes back to.
@@ -216,6 +252,13 @@ private:
   /// Re-attaches from the belief after a hold (the follower restarts) and sends the target.
   const SupervisorStep& resumeFlight(double time_s);
   void setTargetCommand(const Pose2D& target);
+  /// The flown hop's attempt, when `before` was hopping and `out` is no longer on that hop.
+  void recordHopOutcome(const FollowerOutput& before, const FollowerOutput& out, bool failed);
+  /// A hold began: the hop flown, if any, failed.
+  void recordInterruptedHop();
+  /// Marks the step a re-plan request when a hop failed since the last one and the flight goes on.
+  void requestReplanIfFailed(double time_s);
+  void setNominalHopTimes();
 
   MissionSupervisorParams params_;
   FlightPlan plan_;
@@ -236,6 +279,10 @@ private:
   int reattach_base_ = 0;
   bool settle_open_ = false;
   double settle_start_s_ = 0.0;
+  HopEvidence evidence_;
+  const HopAttempts* pending_failure_ = nullptr;  ///< a failure not yet re-planned for
+  bool hold_failure_recorded_ = false;
+  ReplanRequest replan_request_;
 
   bool has_belief_ = false;
   Pose2D belief_;

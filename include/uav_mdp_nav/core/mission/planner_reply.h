@@ -21,6 +21,7 @@ enum class PlannerStatus
   BadGoal,         ///< the goal state is not a roadmap state
   Unreachable,     ///< no path of hops with p > 0 (A*: no hop path) leads to the goal
   NotWorthFlying,  ///< not sent by the planner (R2 answers every reachable goal); ends the mission as NoPlan
+  BadOverride,     ///< the request's hop overrides are not usable (live re-planning)
 };
 const char* toString(PlannerStatus status);
 /// The status of a number (srv/Plan.srv's constant); false when it is none of them.

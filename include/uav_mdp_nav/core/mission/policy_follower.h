@@ -107,6 +107,10 @@ public:
   /// Ends the mission (Idle: hold still).
   void cancel();
 
+  /// Flies another policy from the current state on (a re-solved plan): heads for its next state (or aligns at the
+  /// goal), the re-attachments counted so far kept. Call setNominalHopTime for its hops first.
+  FollowerOutput replacePolicy(const std::unordered_map<int, int>& next_state, const Pose2D& belief, double time_s);
+
   /// Noise-free time estimate of a hop, used for its timeout (nominal time of the transition estimator).
   void setNominalHopTime(int from, int to, double seconds);
 

@@ -109,6 +109,9 @@ struct PlanResult
   /// re-attachment may face anywhere). The mission supervisor's hop timeout is based on their sum.
   std::vector<double> policy_hop_time_s;
   std::vector<double> policy_turn_time_s;
+  /// Per policy state: the success probability its hop to policy_next is planned with (the estimate's or an
+  /// override's; NaN: none): live re-planning's prior.
+  std::vector<double> policy_hop_probability;
   /// What the plan sells: P(the mission reaches the goal and settles), following the policy from the start with
   /// every phase the planner models. What evaluate compares with the measured success.
   double predicted_success_probability = 0.0;
@@ -135,6 +138,12 @@ public:
   PlanResult plan(int start_id, int goal_id, PlanningAlgorithm algorithm,
                   double start_heading_rad = std::numeric_limits<double>::quiet_NaN(),
                   double goal_heading_rad = std::numeric_limits<double>::quiet_NaN()) const;
+
+  /// This planner with the hops' success probabilities overridden (live re-planning, docs/mission_supervisor.md):
+  /// a hop's arrival probability becomes the override's, its misses scale with it (the miss : arrive split kept,
+  /// the continuing mass capped at 1) and the rest is failure; nothing is estimated again. Throws
+  /// std::invalid_argument naming the hop when it is not an estimated hop or the probability is outside [0, 1].
+  Planner withHopOverrides(const std::vector<HopOverride>& overrides) const;
 
   /// The MDP solved for `algorithm` (R1 or R2) and goal, e.g. for mdp_json.h. Throws PlanningError for an
   /// unknown goal, std::invalid_argument for A* (it has no MDP).

@@ -52,6 +52,15 @@ struct HopEstimate
   std::vector<PhaseRiskCell> final_align_after;
 };
 
+/// A hop's success probability to plan with instead of its estimate's (live re-planning: the mission supervisor's
+/// posterior after flown attempts, mission/hop_evidence.h).
+struct HopOverride
+{
+  int from = 0;
+  int to = 0;
+  double probability = 0.0;
+};
+
 /// Both directions of every roadmap edge, in edge order: (from -> to), then (to -> from). A roadmap edge is
 /// undirected, but a hop's success depends on its direction (the manoeuvre faces s', Algorithm 1), so each
 /// direction is estimated on its own.

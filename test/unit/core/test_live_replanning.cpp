@@ -1,0 +1,316 @@
+// Live re-planning (docs/mission_supervisor.md, "Re-planning"): the Beta posterior of a hop's success, the
+// supervisor's record of flown attempts and its re-plan requests, the planner's hop overrides, and a mission whose
+// first hop is blocked (an obstacle the estimate never saw holds the drone back) abandoning it for the other route
+// after its failures.
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "graph_test_support.h"
+
+#include "uav_mdp_nav/core/common/angles.h"
+#include "uav_mdp_nav/core/evaluation/mission_simulation.h"
+#include "uav_mdp_nav/core/mission/hop_evidence.h"
+#include "uav_mdp_nav/core/mission/mission_supervisor.h"
+#include "uav_mdp_nav/core/planning/planner.h"
+
+namespace
+{
+using namespace uav_mdp_nav::core;
+
+void expectErrorNaming(const std::function<void()>& call, const std::string& text)
+{
+  try
+  {
+    call();
+    ADD_FAILURE() << "no exception; expected one naming '" << text << "'";
+  }
+  catch (const std::exception& e)
+  {
+    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+  }
+}
+
+/// Start 1 (0, 0), goal 3 (4, 0): the short route via 2 (2, 0) with p 0.97 per hop, the detour via 4 (2, 2) with
+/// 0.85 per hop. R2 flies the short one; hop 1 -> 2 missing 10 of 100 rollouts re-attached to 1.
+struct TwoRoutes
+{
+  Roadmap roadmap;
+  std::vector<HopEstimate> estimates;
+
+  TwoRoutes()
+  {
+    roadmap.addNode(1, 0.0, 0.0);
+    roadmap.addNode(2, 2.0, 0.0);
+    roadmap.addNode(3, 4.0, 0.0);
+    roadmap.addNode(4, 2.0, 2.0);
+    for (const auto& [a, b, p] : {std::tuple<int, int, double>{1, 2, 0.97}, {2, 3, 0.97}, {1, 4, 0.85}, {4, 3, 0.85}})
+    {
+      roadmap.addEdge(a, b);
+      const RoadmapNode& na = roadmap.node(a);
+      const RoadmapNode& nb = roadmap.node(b);
+      const double time_s = std::hypot(nb.x - na.x, nb.y - na.y) / 0.4;
+      estimates.push_back(uav_mdp_nav::test::hopEstimate(a, b, p, time_s, 100));
+      estimates.push_back(uav_mdp_nav::test::hopEstimate(b, a, p, time_s, 100));
+    }
+    estimates[0].successes = 80;  // 1 -> 2: 80 arrived, 10 missed and re-attached to 1, 10 failed
+    estimates[0].probability = 0.8;
+    estimates[0].misses = 10;
+    estimates[0].reattached = {{1, 10}};
+  }
+};
+
+double hopP(const Planner& planner, int from, int to)
+{
+  return planner.graph().findEdge(planner.index().indexOf(from), planner.index().indexOf(to))->success_probability;
+}
+
+double missP(const Planner& planner, int from, int to)
+{
+  double total = 0.0;
+  for (const MissOutcome& miss :
+       planner.graph().findEdge(planner.index().indexOf(from), planner.index().indexOf(to))->misses)
+  {
+    total += miss.probability;
+  }
+  return total;
+}
+
+/// A drone that flies straight to its target at 0.5 m/s and turns at 1 rad/s, except that it cannot move
+/// towards `blocked` (an obstacle holds it back without a collision): the hop there times out at its start.
+class BlockedDrone
+{
+public:
+  explicit BlockedDrone(StatePosition blocked) : blocked_(blocked) {}
+
+  void apply(const SupervisorStep& step)
+  {
+    if (step.command == SupervisorCommand::SetTarget)
+    {
+      target_ = step.target;
+      has_target_ = true;
+    }
+  }
+  void advance(double dt)
+  {
+    const double dx = target_.x - pose_.x, dy = target_.y - pose_.y;
+    const double distance = std::hypot(dx, dy);
+    const double heading = distance > 1e-9 ? std::atan2(dy, dx) : target_.theta;
+    const double error = wrapAngle(heading - pose_.theta);
+    if (std::abs(error) > 1e-9)
+    {
+      pose_.theta = std::abs(error) <= dt ? heading : wrapAngle(pose_.theta + std::copysign(dt, error));
+      return;
+    }
+    const bool held_back = std::hypot(target_.x - blocked_.x, target_.y - blocked_.y) < 1e-9;
+    if (distance > 1e-9 && !held_back)
+    {
+      const double move = std::min(distance, 0.5 * dt);
+      pose_.x += move * dx / distance;
+      pose_.y += move * dy / distance;
+    }
+  }
+  bool arrived() const
+  {
+    return has_target_ && std::hypot(target_.x - pose_.x, target_.y - pose_.y) < 1e-9 &&
+           std::abs(wrapAngle(target_.theta - pose_.theta)) < 1e-9;
+  }
+  const Pose2D& pose() const { return pose_; }
+
+private:
+  StatePosition blocked_;
+  Pose2D pose_{0.0, 0.0, 0.0};
+  Pose2D target_;
+  bool has_target_ = false;
+};
+
+FlightPlan flightPlanOf(const Planner& planner, const PlanResult& result)
+{
+  const MissionPlan mission = missionPlanFor(planner.roadmap(), result, planner.estimates());
+  return FlightPlan{mission.states, mission.next_state, mission.nominal_time_s, mission.hop_turn_time_s,
+                    mission.hop_success_probability};
+}
+
+struct BlockedMission
+{
+  MissionEnd end = MissionEnd::None;
+  std::vector<int> visited;          ///< every state the follower was at
+  std::vector<std::string> replans;  ///< the Replanned steps' reasons
+  std::vector<ReplanRequest> requests;
+  int reattachments = 0;
+};
+
+/// Flies R2's plan from 1 to 3 on TwoRoutes with the drone held back from state 2, re-planning on every request.
+BlockedMission flyBlocked(const MissionSupervisorParams& params)
+{
+  const TwoRoutes world;
+  const Planner planner(world.roadmap, world.estimates);
+  const PlanResult first = planner.plan(1, 3, PlanningAlgorithm::MdpR2, 0.0);
+  MissionSupervisor supervisor(params);
+  supervisor.setPlan(flightPlanOf(planner, first));
+  BlockedDrone drone(StatePosition{2.0, 0.0});
+  BlockedMission mission;
+  constexpr double kDt = 0.1;
+  supervisor.onBelief(drone.pose(), 0.05, 0.0);
+  drone.apply(supervisor.start(3, std::nan(""), 0.0));
+  for (long k = 1; k <= 6000 && supervisor.flying(); ++k)
+  {
+    const double t = k * kDt;
+    drone.advance(kDt);
+    const SupervisorStep& step = superviseInProcess(supervisor, drone.pose(), 0.05, drone.arrived(), t);
+    if (mission.visited.empty() || mission.visited.back() != supervisor.follower().current_state)
+    {
+      mission.visited.push_back(supervisor.follower().current_state);
+    }
+    if (step.replan)
+    {
+      const ReplanRequest& request = supervisor.replanRequest();
+      mission.requests.push_back(request);
+      const PlanResult result =
+          planner.withHopOverrides(request.overrides)
+              .plan(request.start_state, request.goal_state, PlanningAlgorithm::MdpR2, drone.pose().theta);
+      supervisor.replan(flightPlanOf(planner, result), t);
+      EXPECT_EQ(step.event, SupervisorEvent::Replanned);
+      mission.replans.push_back(step.reason);
+    }
+    drone.apply(step);
+    mission.end = step.end;
+  }
+  mission.reattachments = supervisor.reattachments();
+  return mission;
+}
+
+MissionSupervisorParams quickTimeouts()
+{
+  MissionSupervisorParams params;
+  params.follower.min_hop_timeout_s = 5.0;
+  params.follower.hop_time_factor = 1.5;  // hop 1 -> 2: 1.5 x (5 s + its turn) before it misses
+  return params;
+}
+}  // namespace
+
+TEST(HopEvidence, TheBetaPosteriorMeanWeighsTheEstimateAsPriorStrengthAttempts)
+{
+  // (p n0 + successes) / (n0 + attempts)
+  EXPECT_NEAR(betaPosteriorMean(0.93, 5.0, 0, 2), 4.65 / 7.0, 1e-12);
+  EXPECT_NEAR(betaPosteriorMean(0.93, 20.0, 0, 2), 18.6 / 22.0, 1e-12);
+  EXPECT_NEAR(betaPosteriorMean(0.5, 5.0, 3, 0), 5.5 / 8.0, 1e-12);
+  EXPECT_NEAR(betaPosteriorMean(0.2, 5.0, 1, 1), 2.0 / 7.0, 1e-12);
+  EXPECT_DOUBLE_EQ(betaPosteriorMean(0.93, 5.0, 0, 0), 0.93);  // no evidence: the estimate
+  EXPECT_DOUBLE_EQ(betaPosteriorMean(1.7, 5.0, 0, 0), 1.0);    // clamped to a probability
+  // Many failures drive it to 0 whatever the prior; a stronger prior moves less.
+  EXPECT_LT(betaPosteriorMean(0.99, 5.0, 0, 1000), 0.005);
+  EXPECT_GT(betaPosteriorMean(0.93, 50.0, 0, 2), betaPosteriorMean(0.93, 5.0, 0, 2));
+}
+
+TEST(HopEvidence, AttemptsAreCountedPerDirectedHopAndOnlyFailedHopsAreOverridden)
+{
+  HopEvidence evidence;
+  evidence.record(12, 15, 0.93, false);
+  evidence.record(12, 15, 0.41, false);  // a re-solved plan's probability is not the prior
+  evidence.record(15, 12, 0.90, true);
+  evidence.record(3, 4, 0.80, true);
+  evidence.record(3, 4, 0.80, false);
+  ASSERT_NE(evidence.attempts(12, 15), nullptr);
+  EXPECT_EQ(evidence.attempts(12, 15)->failures, 2);
+  EXPECT_EQ(evidence.attempts(12, 15)->successes, 0);
+  EXPECT_DOUBLE_EQ(evidence.attempts(12, 15)->prior_p, 0.93);
+  EXPECT_EQ(evidence.attempts(15, 12)->successes, 1);
+  EXPECT_EQ(evidence.attempts(99, 12), nullptr);
+  const std::vector<HopOverride> overrides = evidence.overrides(5.0);
+  ASSERT_EQ(overrides.size(), 2u);  // 15 -> 12 never failed: it keeps its estimate
+  EXPECT_EQ(overrides[0].from, 12);
+  EXPECT_EQ(overrides[0].to, 15);
+  EXPECT_NEAR(overrides[0].probability, 4.65 / 7.0, 1e-12);
+  EXPECT_EQ(overrides[1].from, 3);
+  EXPECT_NEAR(overrides[1].probability, (4.0 + 1.0) / 7.0, 1e-12);
+  EXPECT_EQ(describeHopEvidence(*evidence.attempts(12, 15), 5.0), "hop 12->15 failed 2 of 2: p 0.93 -> 0.66");
+  evidence.clear();
+  EXPECT_TRUE(evidence.overrides(5.0).empty());
+}
+
+TEST(HopOverrides, TheArrivalTakesTheOverrideTheMissesKeepTheirShareAndTheRestFails)
+{
+  const TwoRoutes world;
+  const Planner planner(world.roadmap, world.estimates);
+  ASSERT_NEAR(hopP(planner, 1, 2), 0.8, 1e-12);
+  ASSERT_NEAR(missP(planner, 1, 2), 0.1, 1e-12);
+  const Planner lowered = planner.withHopOverrides({{1, 2, 0.4}});
+  EXPECT_NEAR(hopP(lowered, 1, 2), 0.4, 1e-12);
+  EXPECT_NEAR(missP(lowered, 1, 2), 0.05, 1e-12);                // miss : arrive stays 1 : 8; the failure grows to 0.55
+  EXPECT_NEAR(hopP(lowered, 2, 1), hopP(planner, 2, 1), 1e-12);  // the other direction is another hop
+  EXPECT_NEAR(hopP(planner, 1, 2), 0.8, 1e-12);                  // the original planner is unchanged
+  // Raised so that arrive + misses would exceed 1: the misses take what is left.
+  const Planner raised = planner.withHopOverrides({{1, 2, 0.95}});
+  EXPECT_NEAR(hopP(raised, 1, 2), 0.95, 1e-12);
+  EXPECT_NEAR(missP(raised, 1, 2), 0.05, 1e-12);
+  // The plan reports the probabilities it was solved with.
+  const PlanResult result = lowered.plan(1, 3, PlanningAlgorithm::MdpR1);
+  for (std::size_t i = 0; i < result.policy_states.size(); ++i)
+  {
+    if (result.policy_states[i] == 1)
+    {
+      EXPECT_EQ(result.policy_next[i], 4);
+      EXPECT_NEAR(result.policy_hop_probability[i], 0.85, 1e-12);
+    }
+  }
+  expectErrorNaming([&] { planner.withHopOverrides({{1, 3, 0.5}}); }, "hop override 1->3: not an estimated hop");
+  expectErrorNaming([&] { planner.withHopOverrides({{1, 2, 1.5}}); }, "hop override 1->2: probability must be in");
+  expectErrorNaming([&] { planner.withHopOverrides({{1, 2, std::nan("")}}); }, "hop override 1->2");
+}
+
+TEST(LiveReplanning, ABlockedHopIsAbandonedForTheOtherRouteAfterItsFailures)
+{
+  const BlockedMission mission = flyBlocked(quickTimeouts());
+  EXPECT_EQ(mission.end, MissionEnd::Succeeded);
+  // R2 flies 1 -> 2 -> 3 first. The first failure leaves 1 -> 2 at (0.8 x 5) / 6 = 0.67, still worth it against
+  // the detour's 0.85 x 0.85; the second takes it to 4 / 7 = 0.57: the detour.
+  ASSERT_EQ(mission.requests.size(), 2u);
+  for (std::size_t k = 0; k < mission.requests.size(); ++k)
+  {
+    EXPECT_EQ(mission.requests[k].start_state, 1);
+    EXPECT_EQ(mission.requests[k].failed.from, 1);
+    EXPECT_EQ(mission.requests[k].failed.to, 2);
+    EXPECT_EQ(mission.requests[k].failed.failures, static_cast<int>(k) + 1);
+    ASSERT_EQ(mission.requests[k].overrides.size(), 1u);
+  }
+  EXPECT_NEAR(mission.requests[0].overrides[0].probability, 4.0 / 6.0, 1e-12);
+  EXPECT_NEAR(mission.requests[1].overrides[0].probability, 4.0 / 7.0, 1e-12);
+  ASSERT_EQ(mission.replans.size(), 2u);
+  EXPECT_EQ(mission.replans[0], "hop 1->2 failed 1 of 1: p 0.80 -> 0.67; route now 1 -> 2 -> 3");
+  EXPECT_EQ(mission.replans[1], "hop 1->2 failed 2 of 2: p 0.80 -> 0.57; route now 1 -> 4 -> 3");
+  EXPECT_EQ(mission.visited, (std::vector<int>{1, 4, 3}));
+  EXPECT_EQ(mission.reattachments, 2);
+}
+
+TEST(LiveReplanning, WithoutReplanningTheBlockedHopIsRetriedUntilTheMissedHopsAbort)
+{
+  MissionSupervisorParams params = quickTimeouts();
+  params.replan_on_failure = false;
+  const BlockedMission mission = flyBlocked(params);
+  EXPECT_TRUE(mission.requests.empty());
+  EXPECT_EQ(mission.end, MissionEnd::MissedHops);
+  EXPECT_EQ(mission.visited, (std::vector<int>{1}));
+}
+
+TEST(LiveReplanning, APriorWorthManyFlightsNeedsMoreFailures)
+{
+  MissionSupervisorParams params = quickTimeouts();
+  params.replan_prior_strength = 20.0;  // 1 -> 2 after k failures: 16 / (20 + k), below the detour's from k = 5
+  BlockedMission mission = flyBlocked(params);
+  EXPECT_EQ(mission.end, MissionEnd::Succeeded);
+  ASSERT_EQ(mission.requests.size(), 5u);
+  EXPECT_EQ(mission.replans[3], "hop 1->2 failed 4 of 4: p 0.80 -> 0.67; route now 1 -> 2 -> 3");
+  EXPECT_EQ(mission.replans[4], "hop 1->2 failed 5 of 5: p 0.80 -> 0.64; route now 1 -> 4 -> 3");
+  EXPECT_EQ(mission.visited, (std::vector<int>{1, 4, 3}));
+  EXPECT_EQ(mission.reattachments, 5);
+  // One re-attachment fewer allowed: the missed hops abort before the evidence is strong enough.
+  params.follower.max_reattachments = 4;
+  mission = flyBlocked(params);
+  EXPECT_EQ(mission.end, MissionEnd::MissedHops);
+  EXPECT_EQ(mission.requests.size(), 4u);
+  EXPECT_EQ(mission.visited, (std::vector<int>{1}));
+}
