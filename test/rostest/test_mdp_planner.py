@@ -164,6 +164,40 @@ class MdpPlannerTest(unittest.TestCase):
         self.assertIn("start heading must be finite", answer.message)
         self.assertEqual(answer.status, PlanResponse.BAD_START)
 
+    def test_hop_overrides_resolve_without_the_overridden_hop(self):
+        proxy = rospy.ServiceProxy("/plan", Plan)
+        first = self.plan(10, 14, "mdp_r2")
+        self.check_plan(first, 10, 14)
+        # The response names each policy hop's probability: the first hop's is the path's first.
+        at_start = list(first.policy_states).index(10)
+        self.assertAlmostEqual(first.policy_hop_probability[at_start], first.hop_probabilities[0], places=12)
+        hop = (first.path[0], first.path[1])
+        # Live re-planning: the first hop planned as never arriving; the planner re-solves around it.
+        again = proxy(start_state=10, goal_state=14, algorithm="mdp_r2", override_from=[hop[0]],
+                      override_to=[hop[1]], override_p=[0.0])
+        if again.status == PlanResponse.UNREACHABLE:
+            self.assertIn("unreachable", again.message)
+        else:
+            self.check_plan(again, 10, 14)
+            self.assertNotEqual((again.path[0], again.path[1]), hop)
+            self.assertLess(again.predicted_success_probability, first.predicted_success_probability + 1e-12)
+            policy = dict(zip(again.policy_states, again.policy_hop_probability))
+            self.assertNotEqual(dict(zip(again.policy_states, again.policy_next))[10], hop[1])
+            self.assertGreater(policy[10], 0.0)
+        # Bad overrides are refused naming the field or the hop; nothing is planned.
+        answer = proxy(start_state=10, goal_state=14, algorithm="mdp_r2", override_from=[hop[0]], override_to=[],
+                       override_p=[0.5])
+        self.assertEqual(answer.status, PlanResponse.BAD_OVERRIDE)
+        self.assertIn("override_to", answer.message)
+        answer = proxy(start_state=10, goal_state=14, algorithm="mdp_r2", override_from=[10], override_to=[10],
+                       override_p=[0.5])
+        self.assertEqual(answer.status, PlanResponse.BAD_OVERRIDE)
+        self.assertIn("hop override 10->10: not an estimated hop", answer.message)
+        answer = proxy(start_state=10, goal_state=14, algorithm="mdp_r2", override_from=[hop[0]],
+                       override_to=[hop[1]], override_p=[1.5])
+        self.assertEqual(answer.status, PlanResponse.BAD_OVERRIDE)
+        self.assertIn("override_p[0]", answer.message)
+
     def test_bad_parameters_stop_the_node_naming_them(self):
         code, output = run_node("mdp_planner", ("map_file", os.path.join(MAPS, "paper_room.yaml")),
                                 ("samples", "0"))

@@ -461,8 +461,9 @@ const SupervisorStep& MissionSupervisor::step(double time_s, bool arrived, bool 
   }
   before_ = follower_->output();
   const FollowerOutput& out = follower_->update(belief_, settled, time_s);
-  // A hop is left by arriving (heading on from its end) or by missing it (its timeout re-attached or aborted).
-  recordHopOutcome(before_, out, !out.reason.empty());
+  // A hop is left by arriving (heading on from its end) or, not arrived, by missing it (its timeout re-attached or
+  // aborted).
+  recordHopOutcome(before_, out, !settled);
   followed(before_);
   if (step_.event == SupervisorEvent::Reattached)
   {

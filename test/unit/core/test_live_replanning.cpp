@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "graph_test_support.h"
+#include "supervisor_scenarios.h"
 
 #include "uav_mdp_nav/core/common/angles.h"
 #include "uav_mdp_nav/core/evaluation/mission_simulation.h"
@@ -313,4 +314,57 @@ TEST(LiveReplanning, APriorWorthManyFlightsNeedsMoreFailures)
   EXPECT_EQ(mission.end, MissionEnd::MissedHops);
   EXPECT_EQ(mission.requests.size(), 4u);
   EXPECT_EQ(mission.visited, (std::vector<int>{1}));
+}
+
+TEST(LiveReplanning, AHoldMidHopIsAFailureReplannedForAtTheResumption)
+{
+  using supervisor_scenarios::kDt;
+  supervisor_scenarios::Script script;
+  script.lost_from_s = 5.0;  // mid-hop 2 -> 3 (the line plan: 1 (0, 0) -> 2 (2, 0) -> 3 (4, 0); 1 -> 2 took 4.2 s)
+  script.lost_until_s = 9.0;
+  MissionSupervisor supervisor;
+  FlightPlan plan = supervisor_scenarios::linePlan();
+  plan.hop_success_probability[hopKey(2, 3)] = 0.9;
+  supervisor.setPlan(plan);
+  supervisor_scenarios::ScriptedDrone drone(script);
+  supervisor.onBelief(drone.pose(), drone.positionStd(0.0), 0.0);
+  drone.apply(supervisor.start(3, 0.0, 0.0));
+  std::vector<double> replan_times;
+  std::vector<SupervisorEvent> replan_events;
+  for (long k = 1; k <= 1200 && supervisor.flying(); ++k)
+  {
+    const double t = k * kDt;
+    drone.advance(t);
+    const SupervisorStep& step = superviseInProcess(supervisor, drone.pose(), drone.positionStd(t), drone.arrived(), t);
+    if (step.replan)
+    {
+      replan_times.push_back(t);
+      replan_events.push_back(step.event);
+    }
+    drone.apply(step);
+  }
+  // One request, at the resumption (9 s), not at the hold's start; the flight went on with its policy.
+  ASSERT_EQ(replan_times.size(), 1u);
+  EXPECT_NEAR(replan_times[0], 9.0, 0.15);
+  EXPECT_EQ(replan_events[0], SupervisorEvent::Resumed);
+  const ReplanRequest& request = supervisor.replanRequest();
+  EXPECT_EQ(request.start_state, 2);  // the nearer end of the interrupted hop
+  EXPECT_EQ(request.failed.from, 2);
+  EXPECT_EQ(request.failed.to, 3);
+  EXPECT_EQ(request.failed.failures, 1);
+  EXPECT_EQ(request.goal_state, 3);
+  ASSERT_EQ(request.overrides.size(), 1u);
+  EXPECT_NEAR(request.overrides[0].probability, 4.5 / 6.0, 1e-12);
+  EXPECT_EQ(request.summary, "hop 2->3 failed 1 of 1: p 0.90 -> 0.75");
+  // 1 -> 2 arrived (prior 1: not in the plan); 2 -> 3 flown again from 2 after the resumption arrived.
+  const HopAttempts* first = supervisor.hopEvidence().attempts(1, 2);
+  ASSERT_NE(first, nullptr);
+  EXPECT_EQ(first->successes, 1);
+  EXPECT_EQ(first->failures, 0);
+  EXPECT_DOUBLE_EQ(first->prior_p, 1.0);
+  const HopAttempts* second = supervisor.hopEvidence().attempts(2, 3);
+  ASSERT_NE(second, nullptr);
+  EXPECT_EQ(second->successes, 1);
+  EXPECT_EQ(second->failures, 1);
+  EXPECT_FALSE(supervisor.flying());
 }
