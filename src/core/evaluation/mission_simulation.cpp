@@ -438,8 +438,13 @@ void flyMission(const MissionConfig& config, const MissionPlan& plan, const Miss
     }
 
     simulator.setCommand(control.command, time_s);
+    const Pose2D last_free = simulator.pose();
     simulator.step(time_s, config.dt_s);
     time_s += config.dt_s;
+    if (config.obstacles_hold_back && !world.collision->isFree(simulator.pose().x, simulator.pose().y))
+    {
+      simulator.holdBack(last_free.x, last_free.y);
+    }
     const Pose2D& truth = simulator.pose();
     result.time_s = time_s;
     result.final_pose = truth;

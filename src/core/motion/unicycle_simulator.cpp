@@ -44,9 +44,18 @@ void UnicycleSimulator::step(double time_s, double dt)
 {
   const Velocity2D actual = motion_.actualVelocity(commandInEffect(time_s), dt, rng_);
   pose_ = unicycle::propagate(pose_, actual, dt);  // eq. 3
-  flown_distance_m_ += actual.linear * dt;
+  last_step_distance_m_ = actual.linear * dt;
+  flown_distance_m_ += last_step_distance_m_;
   flown_turn_rad_ += actual.angular * dt;
   flown_time_s_ += dt;
+}
+
+void UnicycleSimulator::holdBack(double x, double y)
+{
+  pose_.x = x;
+  pose_.y = y;
+  flown_distance_m_ -= last_step_distance_m_;
+  last_step_distance_m_ = 0.0;
 }
 
 VelocityReading UnicycleSimulator::takeVelocityReading()

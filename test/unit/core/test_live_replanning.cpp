@@ -4,6 +4,7 @@
 // after its failures.
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "supervisor_scenarios.h"
 
 #include "uav_mdp_nav/core/common/angles.h"
+#include "uav_mdp_nav/core/estimation/transition_estimator.h"
 #include "uav_mdp_nav/core/evaluation/mission_simulation.h"
 #include "uav_mdp_nav/core/mission/hop_evidence.h"
 #include "uav_mdp_nav/core/mission/mission_supervisor.h"
@@ -367,4 +369,101 @@ TEST(LiveReplanning, AHoldMidHopIsAFailureReplannedForAtTheResumption)
   EXPECT_EQ(second->successes, 1);
   EXPECT_EQ(second->failures, 1);
   EXPECT_FALSE(supervisor.flying());
+}
+
+namespace
+{
+/// A 5 x 4 m room (x in [-1, 4], y in [-2, 2]) with markers on the east, north and west walls; the simulator's copy
+/// has a block the planner's lacks (x in [0.5, 0.8], y in [-0.3, 0.3]) on the direct hop 0 (0, 0) -> 1 (2.5, 0).
+/// The detour 0 -> 2 (0, 1.2) -> 1 clears it.
+struct UnseenObstacleWorld
+{
+  OccupancyMap planner_map{100, 80, 0.05, -1.0, -2.0};
+  OccupancyMap world_map{100, 80, 0.05, -1.0, -2.0};
+  MarkerMap markers;
+  Roadmap roadmap;
+  std::vector<HopEstimate> estimates;
+  std::unique_ptr<DistanceFieldChecker> world_checker;
+
+  UnseenObstacleWorld()
+  {
+    for (OccupancyMap* map : {&planner_map, &world_map})
+    {
+      for (int ix = 0; ix < map->width(); ++ix)
+      {
+        map->setValue({ix, 0}, kCellOccupied);
+        map->setValue({ix, map->height() - 1}, kCellOccupied);
+      }
+      for (int iy = 0; iy < map->height(); ++iy)
+      {
+        map->setValue({0, iy}, kCellOccupied);
+        map->setValue({map->width() - 1, iy}, kCellOccupied);
+      }
+    }
+    for (int ix = 30; ix < 36; ++ix)  // x in [0.5, 0.8)
+    {
+      for (int iy = 34; iy < 46; ++iy)  // y in [-0.3, 0.3)
+      {
+        world_map.setValue({ix, iy}, kCellOccupied);
+      }
+    }
+    std::vector<MarkerPose> poses;
+    for (int i = 0; i < 4; ++i)
+    {
+      poses.push_back({i, 3.9, -1.2 + 0.8 * i, M_PI, 0.2, {}});
+      poses.push_back({10 + i, 0.0 + 0.9 * i, 1.9, -M_PI / 2, 0.2, {}});
+      poses.push_back({20 + i, -0.9, -1.2 + 0.8 * i, 0.0, 0.2, {}});
+    }
+    markers = MarkerMap("DICT_4X4_50", poses);
+    roadmap.addNode(0, 0.0, 0.0);
+    roadmap.addNode(1, 2.5, 0.0);
+    roadmap.addNode(2, 0.0, 1.2);
+    roadmap.addEdge(0, 1);
+    roadmap.addEdge(0, 2);
+    roadmap.addEdge(2, 1);
+    TransitionEstimatorParams params;  // Algorithm 1 on the planner's map: it never sees the block
+    params.samples = 200;
+    params.threads = 1;
+    estimates = estimateTransitions(DistanceFieldChecker(planner_map), directedHops(roadmap), params);
+    world_checker = std::make_unique<DistanceFieldChecker>(world_map);
+  }
+};
+}  // namespace
+
+TEST(LiveReplanning, AnObstacleOnlyInTheSimulatorsMapIsFlownAroundAfterItsHopFails)
+{
+  const UnseenObstacleWorld w;
+  const Planner planner(w.roadmap, w.estimates);
+  const PlanResult first = planner.plan(0, 1, PlanningAlgorithm::MdpR2, 0.0);
+  ASSERT_EQ(first.path, (std::vector<int>{0, 1})) << "the planner must believe the direct hop clear";
+  const MissionPlan plan = missionPlanFor(w.roadmap, first, w.estimates);
+  MissionConfig config;
+  config.obstacles_hold_back = true;  // held at the block, not crashed: the hop misses
+  const MissionWorld world{&w.world_map, w.world_checker.get(), &w.markers, &planner};
+  for (std::uint64_t seed = 1; seed <= 3; ++seed)
+  {
+    const MissionResult r = runMission(config, plan, world, seed);
+    ASSERT_EQ(r.outcome, MissionOutcome::Succeeded) << "seed " << seed << ": " << r.reason;
+    ASSERT_FALSE(r.replans.empty()) << "seed " << seed;
+    EXPECT_EQ(r.replans.back().find("hop 0->1 failed"), 0u) << r.replans.back();
+    EXPECT_NE(r.replans.back().find("route now 0 -> 2 -> 1"), std::string::npos) << r.replans.back();
+    ASSERT_FALSE(r.hops.empty());
+    EXPECT_EQ(r.hops.front().from, 0);
+    EXPECT_EQ(r.hops.front().to, 1);
+    EXPECT_FALSE(r.hops.front().arrived);
+    EXPECT_EQ(r.visited_states, (std::vector<int>{0, 2, 1})) << "seed " << seed;
+  }
+  // The same mission without re-planning keeps trying the blocked hop (each attempt 3 x its nominal + turn time,
+  // 57.65 s) until the simulated horizon (300 s) ends it.
+  const MissionWorld no_replanning{&w.world_map, w.world_checker.get(), &w.markers, nullptr};
+  const MissionResult stuck = runMission(config, plan, no_replanning, 1);
+  EXPECT_EQ(stuck.outcome, MissionOutcome::Timeout) << stuck.reason;
+  EXPECT_TRUE(stuck.replans.empty());
+  EXPECT_EQ(stuck.visited_states, (std::vector<int>{0}));
+  ASSERT_GE(stuck.hops.size(), 4u);
+  for (const MissionHopRecord& hop : stuck.hops)
+  {
+    EXPECT_EQ(hop.to, 1);
+    EXPECT_FALSE(hop.arrived);
+  }
 }

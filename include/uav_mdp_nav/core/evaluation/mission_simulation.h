@@ -71,6 +71,9 @@ struct MissionConfig
   /// ... plus, when set, an error drawn from it (a placement error: the ROS mission has none, its EKF starts at the
   /// simulator's initial pose).
   bool initial_belief_error = false;
+  /// An obstacle holds the drone back at its last free pose (a guarded drone against a net or a pane it was not
+  /// told of) instead of ending the mission Collision: the hop into it misses, as live re-planning's tests need.
+  bool obstacles_hold_back = false;
   bool record_trajectory = false;
   double record_period_s = 0.1;  ///< trajectory sample spacing when recorded
 

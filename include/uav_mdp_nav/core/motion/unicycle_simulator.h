@@ -75,6 +75,9 @@ public:
 
   const Pose2D& pose() const { return pose_; }
   void resetPose(const Pose2D& pose) { pose_ = pose; }
+  /// An obstacle stopped the last step's translation: the drone back at (x, y) with the step's heading (it still
+  /// turns in place), the step's distance out of the next velocity reading (the drone did not move).
+  void holdBack(double x, double y);
 
 private:
   SimulatorParams params_;
@@ -87,6 +90,7 @@ private:
   double flown_distance_m_ = 0.0;
   double flown_turn_rad_ = 0.0;
   double flown_time_s_ = 0.0;
+  double last_step_distance_m_ = 0.0;
 };
 
 }  // namespace core
