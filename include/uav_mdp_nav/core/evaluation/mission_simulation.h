@@ -163,7 +163,7 @@ struct MissionResult
   std::vector<MissionHopRecord> hops;
   std::vector<int> visited_states;  ///< start, then every state a hop ended at (the path taken)
   int reattachments = 0;
-  /// Every re-plan's reason ("hop 12->15 failed 2 of 2: p 0.93 -> 0.41; route now 12 -> 14 -> 19"), or why the
+  /// Every re-plan's reason ("hop 12->15 failed 2 of 2: p 0.93 -> 0.66; route now 12 -> 14 -> 19"), or why the
   /// planner could not answer (the flight then goes on with the policy it had).
   std::vector<std::string> replans;
   long frames = 0;  ///< camera frames rendered and searched (Camera; frames with no marker in view skipped)

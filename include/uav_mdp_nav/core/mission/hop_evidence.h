@@ -48,7 +48,7 @@ private:
   std::vector<std::uint64_t> order_;
 };
 
-/// "hop 12->15 failed 2 of 2: p 0.93 -> 0.41", the posterior at prior_strength.
+/// "hop 12->15 failed 2 of 2: p 0.93 -> 0.66", the posterior at prior_strength.
 std::string describeHopEvidence(const HopAttempts& attempts, double prior_strength);
 
 }  // namespace core

@@ -176,7 +176,7 @@ struct ReplanRequest
   double time_s = 0.0;  ///< when the failure was decided
   HopAttempts failed;   ///< the hop whose failure asked for it
   std::vector<HopOverride> overrides;
-  std::string summary;  ///< "hop 12->15 failed 2 of 2: p 0.93 -> 0.41"
+  std::string summary;  ///< "hop 12->15 failed 2 of 2: p 0.93 -> 0.66"
 };
 
 /// What the driver does with a planner reply.
