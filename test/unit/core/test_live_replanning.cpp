@@ -3,7 +3,6 @@
 // first hop is blocked (an obstacle the estimate never saw holds the drone back) abandoning it for the other route
 // after its failures.
 #include <cmath>
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,17 +23,18 @@ namespace
 {
 using namespace uav_mdp_nav::core;
 
-void expectErrorNaming(const std::function<void()>& call, const std::string& text)
+/// The message of the std::invalid_argument that withHopOverrides throws for `hop` ("" when it throws none).
+std::string overrideError(const Planner& planner, const HopOverride& hop)
 {
   try
   {
-    call();
-    ADD_FAILURE() << "no exception; expected one naming '" << text << "'";
+    planner.withHopOverrides({hop});
   }
-  catch (const std::exception& e)
+  catch (const std::invalid_argument& e)
   {
-    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    return e.what();
   }
+  return "";
 }
 
 /// Start 1 (0, 0), goal 3 (4, 0): the short route via 2 (2, 0) with p 0.97 per hop, the detour via 4 (2, 2) with
@@ -46,10 +46,11 @@ struct TwoRoutes
 
   TwoRoutes()
   {
-    roadmap.addNode(1, 0.0, 0.0);
-    roadmap.addNode(2, 2.0, 0.0);
-    roadmap.addNode(3, 4.0, 0.0);
-    roadmap.addNode(4, 2.0, 2.0);
+    for (const auto& [id, x, y] :
+         {std::tuple<int, double, double>{1, 0.0, 0.0}, {2, 2.0, 0.0}, {3, 4.0, 0.0}, {4, 2.0, 2.0}})
+    {
+      roadmap.addNode(id, x, y);
+    }
     for (const auto& [a, b, p] : {std::tuple<int, int, double>{1, 2, 0.97}, {2, 3, 0.97}, {1, 4, 0.85}, {4, 3, 0.85}})
     {
       roadmap.addEdge(a, b);
@@ -260,9 +261,13 @@ TEST(HopOverrides, TheArrivalTakesTheOverrideTheMissesKeepTheirShareAndTheRestFa
       EXPECT_NEAR(result.policy_hop_probability[i], 0.85, 1e-12);
     }
   }
-  expectErrorNaming([&] { planner.withHopOverrides({{1, 3, 0.5}}); }, "hop override 1->3: not an estimated hop");
-  expectErrorNaming([&] { planner.withHopOverrides({{1, 2, 1.5}}); }, "hop override 1->2: probability must be in");
-  expectErrorNaming([&] { planner.withHopOverrides({{1, 2, std::nan("")}}); }, "hop override 1->2");
+  for (const auto& [bad, named] :
+       {std::pair<HopOverride, std::string>{{1, 3, 0.5}, "hop override 1->3: not an estimated hop"},
+        {{1, 2, 1.5}, "hop override 1->2: probability must be in [0, 1], got 1.5"},
+        {{1, 2, std::nan("")}, "hop override 1->2: probability must be in [0, 1], got nan"}})
+  {
+    EXPECT_EQ(overrideError(planner, bad).find(named), 0u) << overrideError(planner, bad);
+  }
 }
 
 TEST(LiveReplanning, ABlockedHopIsAbandonedForTheOtherRouteAfterItsFailures)
