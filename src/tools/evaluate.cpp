@@ -197,6 +197,7 @@ json summaryJson(const Evaluation& e)
               {"final_position_error_m", statsJson(s.final_position_error_m)},
               {"final_heading_error_rad", statsJson(s.final_heading_error_rad)},
               {"mean_reattachments", s.mean_reattachments},
+              {"mean_replans", s.mean_replans},
               {"hop_attempts", s.hop_attempts},
               {"hops_within_margin", s.hops_within_margin},
               {"hop_start",

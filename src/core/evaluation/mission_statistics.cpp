@@ -151,12 +151,14 @@ MissionSummary summarizeMissions(const std::vector<MissionResult>& results, cons
   }
   int strict = 0;
   long reattachments = 0;
+  long replans = 0;
   double offset_sq_m = 0.0, offset_sq_rad = 0.0, belief_sq_m = 0.0, belief_sq_rad = 0.0;
   std::vector<double> times, position_errors, heading_errors;
   for (const MissionResult& r : results)
   {
     ++s.outcomes[r.outcome];
     reattachments += r.reattachments;
+    replans += static_cast<long>(r.replans.size());
     for (const MissionHopRecord& hop : r.hops)
     {
       ++s.hop_attempts;
@@ -186,6 +188,7 @@ MissionSummary summarizeMissions(const std::vector<MissionResult>& results, cons
   s.final_position_error_m = sampleStats(position_errors);
   s.final_heading_error_rad = sampleStats(heading_errors);
   s.mean_reattachments = s.runs > 0 ? static_cast<double>(reattachments) / s.runs : 0.0;
+  s.mean_replans = s.runs > 0 ? static_cast<double>(replans) / s.runs : 0.0;
   if (s.hop_attempts > 0)
   {
     s.hop_start_offset_rms_m = std::sqrt(offset_sq_m / s.hop_attempts);

@@ -15,6 +15,7 @@
 #include "uav_mdp_nav/core/common/angles.h"
 #include "uav_mdp_nav/core/estimation/transition_estimator.h"
 #include "uav_mdp_nav/core/evaluation/mission_simulation.h"
+#include "uav_mdp_nav/core/evaluation/mission_statistics.h"
 #include "uav_mdp_nav/core/mission/hop_evidence.h"
 #include "uav_mdp_nav/core/mission/mission_supervisor.h"
 #include "uav_mdp_nav/core/planning/planner.h"
@@ -445,9 +446,10 @@ TEST(LiveReplanning, AnObstacleOnlyInTheSimulatorsMapIsFlownAroundAfterItsHopFai
   MissionConfig config;
   config.obstacles_hold_back = true;  // held at the block, not crashed: the hop misses
   const MissionWorld world{&w.world_map, w.world_checker.get(), &w.markers, &planner};
+  std::vector<MissionResult> results;
   for (std::uint64_t seed = 1; seed <= 3; ++seed)
   {
-    const MissionResult r = runMission(config, plan, world, seed);
+    const MissionResult& r = results.emplace_back(runMission(config, plan, world, seed));
     ASSERT_EQ(r.outcome, MissionOutcome::Succeeded) << "seed " << seed << ": " << r.reason;
     ASSERT_FALSE(r.replans.empty()) << "seed " << seed;
     EXPECT_EQ(r.replans.back().find("hop 0->1 failed"), 0u) << r.replans.back();
@@ -458,6 +460,12 @@ TEST(LiveReplanning, AnObstacleOnlyInTheSimulatorsMapIsFlownAroundAfterItsHopFai
     EXPECT_FALSE(r.hops.front().arrived);
     EXPECT_EQ(r.visited_states, (std::vector<int>{0, 2, 1})) << "seed " << seed;
   }
+  double replans = 0.0;
+  for (const MissionResult& r : results)
+  {
+    replans += static_cast<double>(r.replans.size());
+  }
+  EXPECT_DOUBLE_EQ(summarizeMissions(results, plan.planned_path).mean_replans, replans / 3.0);
   // The same mission without re-planning keeps trying the blocked hop (each attempt 3 x its nominal + turn time,
   // 57.65 s) until the simulated horizon (300 s) ends it.
   const MissionWorld no_replanning{&w.world_map, w.world_checker.get(), &w.markers, nullptr};

@@ -68,6 +68,7 @@ struct MissionSummary
   SampleStats final_position_error_m;             ///< of the successful missions, ground truth
   SampleStats final_heading_error_rad;
   double mean_reattachments = 0.0;
+  double mean_replans = 0.0;  ///< live re-planning's requests per mission (MissionResult::replans)
   long hop_attempts = 0;
   long hops_within_margin = 0;
   /// RMS over the hop attempts of the true start's offset from Algorithm 1's start (per axis x, y: the position
