@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "uav_mdp_nav/ros/plan_client.h"
 #include "uav_mdp_nav/ros/plan_conversions.h"
 #include "roadmap_test_support.h"
 
@@ -34,6 +35,7 @@ core::PlanResult pathFourSevenNine()
   result.policy_time_to_goal_s = {12.5, 6.0, 0.0};
   result.policy_hop_time_s = {5.0, 6.0, std::nan("")};
   result.policy_turn_time_s = {4.5, 1.5, std::nan("")};
+  result.policy_hop_probability = {0.9, 0.5, std::nan("")};
   return result;
 }
 
@@ -170,4 +172,33 @@ TEST(PlanConversions, AFailedReplyKeepsItsStatusAndABadReplyIsNamed)
   {
     EXPECT_NE(std::string(e.what()).find("'policy_turn_time_s'"), std::string::npos) << e.what();
   }
+}
+
+TEST(PlanConversions, EachPolicyHopsProbabilityIsTheReplanningPriorAndOverridesAreChecked)
+{
+  uav_mdp_nav::Plan::Response response;
+  toResponse(pathFourSevenNine(), &response);
+  EXPECT_EQ(response.policy_hop_probability[0], 0.9);
+  const core::PlanReply reply = fromMsg(response);
+  EXPECT_EQ(reply.plan.hop_success_probability.at(core::hopKey(4, 7)), 0.9);
+  EXPECT_EQ(reply.plan.hop_success_probability.at(core::hopKey(7, 9)), 0.5);
+  EXPECT_EQ(reply.plan.hop_success_probability.size(), 2u);  // the goal has no hop
+  response.policy_hop_probability.clear();                   // an older planner: no priors, still a plan
+  EXPECT_TRUE(fromMsg(response).plan.hop_success_probability.empty());
+
+  uav_mdp_nav::Plan srv;
+  setHopOverrides({{4, 7, 0.25}, {7, 9, 0.5}}, &srv);
+  std::vector<core::HopOverride> overrides;
+  std::string error;
+  ASSERT_TRUE(hopOverridesFromMsg(srv.request, &overrides, &error)) << error;
+  ASSERT_EQ(overrides.size(), 2u);
+  EXPECT_EQ(overrides[1].from, 7);
+  EXPECT_EQ(overrides[1].to, 9);
+  EXPECT_EQ(overrides[0].probability, 0.25);
+  srv.request.override_p.pop_back();
+  EXPECT_FALSE(hopOverridesFromMsg(srv.request, &overrides, &error));
+  EXPECT_EQ(error, "plan request: 'override_from', 'override_to' and 'override_p' have 2, 2 and 1 entries");
+  srv.request.override_p = {0.25, -0.1};
+  EXPECT_FALSE(hopOverridesFromMsg(srv.request, &overrides, &error));
+  EXPECT_EQ(error.find("plan request: 'override_p[1]' must be in [0, 1], got -0.1"), 0u) << error;
 }
