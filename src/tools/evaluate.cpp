@@ -197,6 +197,7 @@ json summaryJson(const Evaluation& e)
               {"final_position_error_m", statsJson(s.final_position_error_m)},
               {"final_heading_error_rad", statsJson(s.final_heading_error_rad)},
               {"mean_reattachments", s.mean_reattachments},
+              {"mean_replans", s.mean_replans},
               {"hop_attempts", s.hop_attempts},
               {"hops_within_margin", s.hops_within_margin},
               {"hop_start",
@@ -626,7 +627,7 @@ int main(int argc, char** argv)
         }
       }
     }
-    const MissionWorld world{&map, &checker, &markers};
+    const MissionWorld world{&map, &checker, &markers, &planner};  // the planner: live re-planning
     ProgressBar mission_progress("flying", "missions");
     std::atomic<std::size_t> done{0};
     const auto start_time = std::chrono::steady_clock::now();

@@ -24,13 +24,15 @@ const char* toString(PlannerStatus status)
       return "NOT_WORTH_FLYING";
     case PlannerStatus::EstimateMismatch:
       return "ESTIMATE_MISMATCH";
+    case PlannerStatus::BadOverride:
+      return "BAD_OVERRIDE";
   }
   return "UNKNOWN";
 }
 
 bool plannerStatusFromNumber(int number, PlannerStatus* status)
 {
-  if (number < static_cast<int>(PlannerStatus::Ok) || number > static_cast<int>(PlannerStatus::EstimateMismatch))
+  if (number < static_cast<int>(PlannerStatus::Ok) || number > static_cast<int>(PlannerStatus::BadOverride))
   {
     return false;
   }

@@ -162,7 +162,8 @@ TEST(SupervisorDrivers, EveryPlannerStatusIsDecidedAlikeFromTheServiceReply)
       {uav_mdp_nav::Plan::Response::BAD_GOAL, core::PlannerStatus::BadGoal},
       {uav_mdp_nav::Plan::Response::UNREACHABLE, core::PlannerStatus::Unreachable},
       {uav_mdp_nav::Plan::Response::NOT_WORTH_FLYING, core::PlannerStatus::NotWorthFlying},
-      {uav_mdp_nav::Plan::Response::ESTIMATE_MISMATCH, core::PlannerStatus::EstimateMismatch}};
+      {uav_mdp_nav::Plan::Response::ESTIMATE_MISMATCH, core::PlannerStatus::EstimateMismatch},
+      {uav_mdp_nav::Plan::Response::BAD_OVERRIDE, core::PlannerStatus::BadOverride}};
   for (const auto& [number, status] : statuses)
   {
     uav_mdp_nav::Plan::Response response;
