@@ -395,6 +395,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/mission_node_loss.test)
   add_rostest(test/rostest/sim_faults.test)
   add_rostest(test/rostest/mission_diagnostics.test)
+  add_rostest(test/rostest/load_floods.test)
 endif()
 
 # ---------------------------------------------------------------- install space

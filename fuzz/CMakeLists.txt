@@ -24,8 +24,11 @@ target_compile_options(fuzzed_core PUBLIC ${SANITIZERS} PRIVATE -fsanitize=fuzze
 target_link_libraries(fuzzed_core PUBLIC ${OpenCV_LIBS} ${OMPL_LIBRARIES} fcl yaml-cpp TBB::tbb
                                          nlohmann_json::nlohmann_json hwy::hwy)
 
-foreach(name fuzz_map_yaml fuzz_map_image fuzz_roadmap fuzz_marker_map fuzz_transitions)
+foreach(name fuzz_map_yaml fuzz_map_image fuzz_roadmap fuzz_marker_map fuzz_transitions fuzz_cache_files
+             fuzz_transitions_parts fuzz_params)
   add_executable(${name} ${name}.cpp)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_libraries(${name} fuzzed_core ${SANITIZERS} -fsanitize=fuzzer)
+  # The mini roadmap the cache and parts targets match their inputs to.
+  target_compile_definitions(${name} PRIVATE UAV_FUZZ_SEEDS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/seeds")
 endforeach()

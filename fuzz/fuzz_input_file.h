@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
+
 #include <unistd.h>
 
 namespace uav_mdp_nav
@@ -71,6 +73,52 @@ void expectReturnsOrNamesTheFile(const std::string& path, Parse&& parse)
       std::abort();
     }
   }
+}
+
+/// Runs `parse`; a std::exception must name one of `paths` (a file name at least). Aborts otherwise.
+template <typename Parse>
+void expectReturnsOrNamesAFile(const std::vector<std::string>& paths, Parse&& parse)
+{
+  try
+  {
+    parse();
+  }
+  catch (const std::exception& e)
+  {
+    const std::string message = e.what();
+    for (const std::string& path : paths)
+    {
+      if (message.find(std::filesystem::path(path).filename().string()) != std::string::npos)
+      {
+        return;
+      }
+    }
+    std::fprintf(stderr, "fuzz: the error names none of the %zu input files: %s\n", paths.size(), message.c_str());
+    std::abort();
+  }
+}
+
+/// The first `"key": "<16 hex digits>"` of a cache file's text, 0 when there is none: the fuzzed file is stored
+/// under the key it claims, so that the loader gets past its key check.
+inline std::uint64_t claimedCacheKey(const std::string& text)
+{
+  const std::string marker = "\"key\"";
+  std::size_t at = text.find(marker);
+  if (at == std::string::npos)
+  {
+    return 0;
+  }
+  at = text.find('"', text.find(':', at + marker.size()) + 1);
+  if (at == std::string::npos || at + 17 > text.size())
+  {
+    return 0;
+  }
+  const std::string digits = text.substr(at + 1, 16);
+  if (digits.find_first_not_of("0123456789abcdef") != std::string::npos)
+  {
+    return 0;
+  }
+  return std::stoull(digits, nullptr, 16);
 }
 
 }  // namespace fuzz

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Fuzzes every file parser of the core with libFuzzer (clang-14, libfuzzer-14-dev): the map YAML, the map image,
-# the roadmap, the marker map and the transitions file (fuzz/*.cpp). Each target starts from the shipped files as
+# the roadmap, the marker map, the transitions file, the transition cache's files, the parts of a sharded estimate
+# and the nodes' parameters (fuzz/*.cpp). Each target starts from the shipped files as
 # its seed corpus and must, for every input, return or throw an error naming the file; a crash, a sanitizer report
 # (ASan, UBSan), an unclear error, a hang past --timeout or memory past 2 GiB is a finding, kept under
 # <build>/artifacts/. Deterministic: libFuzzer's -seed is fixed. docs/fuzzing.md has the figures and the commands.
@@ -31,7 +32,8 @@ while [ $# -gt 0 ]; do
 done
 case "$runs" in '' | *[!0-9]*) echo "fuzz_parsers: --runs must be a positive integer, not '$runs'" >&2; exit 2 ;; esac
 
-targets=(fuzz_map_yaml fuzz_map_image fuzz_roadmap fuzz_marker_map fuzz_transitions)
+targets=(fuzz_map_yaml fuzz_map_image fuzz_roadmap fuzz_marker_map fuzz_transitions fuzz_cache_files
+         fuzz_transitions_parts fuzz_params)
 results=()  # "target|runs|failure message or empty|seconds"
 
 write_junit() {
@@ -74,7 +76,7 @@ fi
 # ---------------------------------------------------------------- seed corpora from the shipped files
 seeds=$build/seeds
 rm -rf "$seeds"
-mkdir -p "$seeds"/{fuzz_map_yaml,fuzz_map_image,fuzz_roadmap,fuzz_marker_map,fuzz_transitions}
+for target in "${targets[@]}"; do mkdir -p "$seeds/$target"; done
 # Seeds up to 16 KB only: libFuzzer mutates small inputs far faster, and the large maps add no new structure.
 small() { [ "$(stat -c %s "$1")" -le 16384 ]; }
 for yaml in "$here"/maps/*.yaml; do
@@ -98,6 +100,45 @@ if ! "$plan_bin" --map "$here/maps/paper_room.yaml" --roadmap "$here/fuzz/seeds/
        --write-transitions "$seeds/fuzz_transitions/mini_transitions.yaml" > "$build/plan.log" 2>&1; then
   fail_all "plan could not write the transitions seed (log: $build/plan.log)"
 fi
+# The cache's two files and the two parts of a sharded estimate of the mini roadmap, as plan writes them, their
+# phase-cell lists cut to one cell (seeds up to 16 KB; the structure is all there). The parts target reads one part
+# a line: a seed of both parts reaches the checks between parts.
+scratch=$build/plan_output
+rm -rf "$scratch"
+mini=(--map "$here/maps/paper_room.yaml" --roadmap "$here/fuzz/seeds/mini_roadmap.yaml" --samples 8 --quiet)
+if ! "$plan_bin" "${mini[@]}" --start 0 --goal 6 --cache-dir "$scratch/cache" >> "$build/plan.log" 2>&1 ||
+   ! "$plan_bin" "${mini[@]}" --no-cache --shard 0/2 --write-transitions "$scratch/part0.json" >> "$build/plan.log" 2>&1 ||
+   ! "$plan_bin" "${mini[@]}" --no-cache --shard 1/2 --write-transitions "$scratch/part1.json" >> "$build/plan.log" 2>&1
+then
+  fail_all "plan could not write the cache and part seeds (log: $build/plan.log)"
+fi
+trim_seed() {  # <json file>: one line, each phase-cell list and the extra's lists cut to their first element
+  python3 - "$1" <<'PY'
+import json, sys
+def first_only(value):
+    if isinstance(value, list):
+        return [first_only(v) for v in value[:1]]
+    if isinstance(value, dict):
+        return {k: first_only(v) for k, v in value.items()}
+    return value
+def hop(h):
+    return {k: first_only(v) if k in ("turn_after", "final_align_after") else v for k, v in h.items()}
+root = json.load(open(sys.argv[1]))
+hops = root["hops"]
+root["hops"] = {k: hop(v) for k, v in hops.items()} if isinstance(hops, dict) else [hop(h) for h in hops]
+if "extra" in root:
+    root["extra"] = first_only(root["extra"])
+print(json.dumps(root, separators=(",", ":")))
+PY
+}
+for file in "$scratch"/cache/*.json; do
+  trim_seed "$file" > "$seeds/fuzz_cache_files/$(basename "$file")"
+done
+trim_seed "$scratch/part0.json" > "$seeds/fuzz_transitions_parts/part0.json"
+{ cat "$seeds/fuzz_transitions_parts/part0.json"; trim_seed "$scratch/part1.json"; } \
+  > "$seeds/fuzz_transitions_parts/both_parts.json"
+# The nodes' parameter files, as roslaunch loads them into each node's namespace.
+for yaml in "$here"/config/*.yaml; do small "$yaml" && cp "$yaml" "$seeds/fuzz_params/"; done
 
 # ---------------------------------------------------------------- fuzz
 mkdir -p "$build/artifacts"
