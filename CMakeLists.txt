@@ -396,6 +396,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/sim_faults.test)
   add_rostest(test/rostest/mission_diagnostics.test)
   add_rostest(test/rostest/load_floods.test)
+  add_rostest(test/rostest/clock_jump.test)
 endif()
 
 # ---------------------------------------------------------------- install space

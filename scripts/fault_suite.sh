@@ -44,8 +44,9 @@ done
 case "$repeats" in '' | *[!0-9]*) echo "fault_suite: --repeats must be a non-negative integer, not '$repeats'" >&2; exit 2 ;; esac
 case "$port" in '' | *[!0-9]*) echo "fault_suite: --port must be a port number, not '$port'" >&2; exit 2 ;; esac
 
-# The fault rostests: a node lost, faults injected into the sim and the mission, floods of commands and images.
-fault_tests=(mission_node_loss.test sim_faults.test mission_faults.test load_floods.test)
+# The fault rostests: a node lost, faults injected into the sim and the mission, floods of commands and images,
+# sim time jumping back.
+fault_tests=(mission_node_loss.test sim_faults.test mission_faults.test load_floods.test clock_jump.test)
 
 mkdir -p "$logs"
 summary=$logs/summary.txt

@@ -7,7 +7,8 @@
 // Publishes:  cmd_vel (geometry_msgs/Twist at control_rate_hz), controller/status (uav_mdp_nav/ControllerStatus),
 //             /diagnostics (the pose's and cmd_vel's rates, the mode: WARN while STOPPED)
 // It publishes zero velocity and says why (status.reason, log) whenever the pose is missing, stale or invalid, or
-// the target was rejected. Parameters: see config/switching_controller.yaml.
+// the target was rejected, and drops its target when time jumps back (a restarted timeline). Parameters: see
+// config/switching_controller.yaml.
 #include <limits>
 #include <mutex>
 #include <optional>
@@ -31,6 +32,9 @@
 namespace uav_mdp_nav
 {
 using namespace core;  // this file glues the core to ROS
+
+/// Sim time going back by more than this (s) is a restarted timeline (a bag looped, the simulator restarted).
+constexpr double kClockJumpBackS = 1.0;
 
 class SwitchingControllerNode
 {
@@ -186,6 +190,16 @@ private:
   {
     std::lock_guard<std::mutex> lock(mutex_);
     const ros::Time now = event.current_real;
+    if (!last_tick_.isZero() && now.toSec() < last_tick_.toSec() - kClockJumpBackS)  // seconds: no negative Time
+    {
+      // The target and the pose belong to the old timeline: drop both, zero velocity until a fresh target.
+      ROS_WARN("switching_controller: time jumped back %.1f s: target dropped, zero velocity until a new target",
+               (last_tick_ - now).toSec());
+      controller_->clearTarget();
+      stop_reason_ = "time jumped back: target dropped";
+      has_pose_ = false;
+    }
+    last_tick_ = now;
     uav_mdp_nav::ControllerStatus status;
     status.header.stamp = now;
     status.header.frame_id = settings_.world_frame;
@@ -265,6 +279,7 @@ private:
   Pose2D pose_;
   ros::Time pose_time_;
   bool has_pose_ = false;
+  ros::Time last_tick_;  // the timer's last time: a later tick before it is a jump back
   std::string pose_problem_, target_problem_, last_reason_, stop_reason_;
   ControlMode last_mode_ = ControlMode::Idle;
   uav_mdp_nav::ControllerStatus last_status_;  // for /diagnostics

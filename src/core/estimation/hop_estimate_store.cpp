@@ -47,8 +47,8 @@ std::unordered_map<std::uint64_t, HopEstimate> HopEstimateStore::load(std::strin
   try
   {
     const nlohmann::json root = nlohmann::json::parse(file);
-    if (!root.is_object() || root.value("schema", "") != kStoreSchema || root.value("version", 0) != kStoreVersion ||
-        root.value("key", "") != hexKey(store_key_))
+    if (!root.is_object() || root.value("schema", "") != kStoreSchema || !root.contains("version") ||
+        jsonInt(root.at("version"), "field 'version'") != kStoreVersion || root.value("key", "") != hexKey(store_key_))
     {
       throw std::runtime_error("unknown schema, version or key");
     }

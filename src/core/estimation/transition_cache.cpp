@@ -56,6 +56,16 @@ T requireField(const nlohmann::json& json, const char* field)
   }
 }
 
+template <>
+int requireField<int>(const nlohmann::json& json, const char* field)
+{
+  if (!json.is_object() || !json.contains(field))
+  {
+    throw std::runtime_error(std::string("missing field '") + field + "'");
+  }
+  return jsonInt(json.at(field), std::string("field '") + field + "'");
+}
+
 double numberOr(const nlohmann::json& json, const char* field, double when_null)
 {
   if (json.contains(field) && json.at(field).is_null())
@@ -106,6 +116,20 @@ std::string hexKey(std::uint64_t key)
   std::ostringstream text;
   text << std::hex << std::setw(16) << std::setfill('0') << key;
   return text.str();
+}
+
+int jsonInt(const nlohmann::json& value, const std::string& what)
+{
+  const bool in_range = value.is_number_unsigned()
+                            ? value.get<std::uint64_t>() <= static_cast<std::uint64_t>(std::numeric_limits<int>::max())
+                            : value.is_number_integer() &&
+                                  value.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+                                  value.get<std::int64_t>() <= std::numeric_limits<int>::max();
+  if (!in_range)
+  {
+    throw std::runtime_error(what + " must be an integer within int, got " + value.dump());
+  }
+  return static_cast<int>(value.get<std::int64_t>());
 }
 
 void writeFileAtomically(const std::string& path, const std::string& text, const std::string& what)
@@ -278,7 +302,9 @@ PhaseRiskCell phaseCellFromJson(const nlohmann::json& c, const std::string& wher
   cell.lost_localization = requireField<int>(c, "lost_localization");
   cell.timeouts = requireField<int>(c, "timeouts");
   cell.mean_time_s = numberOr(c, "mean_time_s", std::nan(""));
-  if (cell.samples < 0 || cell.successes + cell.collisions + cell.lost_localization + cell.timeouts != cell.samples)
+  // Summed in 64 bits: four counts within int may overflow it.
+  if (cell.samples < 0 ||
+      std::int64_t{cell.successes} + cell.collisions + cell.lost_localization + cell.timeouts != cell.samples)
   {
     throw std::runtime_error(where + ": inconsistent counts");
   }
@@ -473,16 +499,17 @@ HopEstimate hopEstimateFromJson(const nlohmann::json& json)
   estimate.misses = requireField<int>(json, "misses");
   estimate.lost_localization = countOr0(json, "lost_localization");
   estimate.timeouts = countOr0(json, "timeouts");
-  int reattached = 0;
+  std::int64_t reattached = 0;  // 64 bits: the counts of many pairs may overflow int
   if (json.contains("reattached"))
   {
     for (const nlohmann::json& pair : json.at("reattached"))
     {
-      if (!pair.is_array() || pair.size() != 2 || !pair[0].is_number_integer() || !pair[1].is_number_integer())
+      if (!pair.is_array() || pair.size() != 2)
       {
         throw std::runtime_error("field 'reattached' must hold [state, count] pairs");
       }
-      estimate.reattached.push_back({pair[0].get<int>(), pair[1].get<int>()});
+      estimate.reattached.push_back(
+          {jsonInt(pair[0], "field 'reattached': a state"), jsonInt(pair[1], "field 'reattached': a count")});
       reattached += estimate.reattached.back().count;
     }
   }
@@ -498,7 +525,8 @@ HopEstimate hopEstimateFromJson(const nlohmann::json& json)
   estimate.turn_after = phaseCellsFromJson(json, "turn_after");
   estimate.final_align_after = phaseCellsFromJson(json, "final_align_after");
   if (estimate.samples < 1 ||
-      estimate.successes + estimate.collisions + estimate.misses + estimate.lost_localization + estimate.timeouts !=
+      std::int64_t{estimate.successes} + estimate.collisions + estimate.misses + estimate.lost_localization +
+              estimate.timeouts !=
           estimate.samples ||
       reattached > estimate.misses || !(estimate.probability >= 0.0 && estimate.probability <= 1.0) ||
       std::abs(estimate.probability - static_cast<double>(estimate.successes) / estimate.samples) > 1e-12)

@@ -18,6 +18,7 @@ namespace
 {
 constexpr const char* kPartSchema = "uav_mdp_nav/transitions_part";
 constexpr int kPartVersion = 1;
+constexpr int kMaxPhaseTurnBins = 1000;  // a part's phase tables are allocated with this many bins per state
 
 struct Part
 {
@@ -25,7 +26,39 @@ struct Part
   nlohmann::json identity;
   HopShard shard;
   std::vector<HopEstimate> estimates;
+  int phase_turn_bins = 0;  ///< the phase tables' bins; 0: the estimate has none (estimate_phases false)
 };
+
+/// The identity's checks that the merge relies on: an object, a string roadmap_key, an object estimator, and the
+/// phase tables' bins when estimate_phases. Returns the bins (0: no phase tables).
+int checkIdentity(const nlohmann::json& identity)
+{
+  if (!identity.is_object() || !identity.value("roadmap_key", nlohmann::json()).is_string() ||
+      !identity.value("estimator", nlohmann::json()).is_object())
+  {
+    throw std::runtime_error(
+        "field 'identity' must be an object with a string 'roadmap_key' and an object "
+        "'estimator'");
+  }
+  const nlohmann::json& estimator = identity.at("estimator");
+  const nlohmann::json estimate_phases = estimator.value("estimate_phases", nlohmann::json(false));
+  if (!estimate_phases.is_boolean())
+  {
+    throw std::runtime_error("field 'identity/estimator/estimate_phases' must be true or false");
+  }
+  if (!estimate_phases.get<bool>())
+  {
+    return 0;
+  }
+  const int bins =
+      jsonInt(estimator.value("phase_turn_bins", nlohmann::json()), "field 'identity/estimator/phase_turn_bins'");
+  if (bins < 1 || bins > kMaxPhaseTurnBins)
+  {
+    throw std::runtime_error("field 'identity/estimator/phase_turn_bins' must be in [1, " +
+                             std::to_string(kMaxPhaseTurnBins) + "], got " + std::to_string(bins));
+  }
+  return bins;
+}
 
 Part readPart(const std::string& path)
 {
@@ -39,14 +72,16 @@ Part readPart(const std::string& path)
   try
   {
     const nlohmann::json root = nlohmann::json::parse(file);
-    if (!root.is_object() || root.value("schema", "") != kPartSchema || root.value("version", 0) != kPartVersion)
+    if (!root.is_object() || root.value("schema", "") != kPartSchema || !root.contains("version") ||
+        jsonInt(root.at("version"), "field 'version'") != kPartVersion)
     {
       throw std::runtime_error(std::string("not a transitions part (schema ") + kPartSchema + ", version " +
                                std::to_string(kPartVersion) + ")");
     }
     part.identity = root.at("identity");
-    part.shard.index = root.at("shard").at("index").get<int>();
-    part.shard.count = root.at("shard").at("count").get<int>();
+    part.phase_turn_bins = checkIdentity(part.identity);
+    part.shard.index = jsonInt(root.at("shard").at("index"), "field 'shard/index'");
+    part.shard.count = jsonInt(root.at("shard").at("count"), "field 'shard/count'");
     const nlohmann::json& hops = root.at("hops");
     for (std::size_t i = 0; i < hops.size(); ++i)
     {
@@ -151,6 +186,13 @@ MergedTransitions mergeTransitionsParts(const std::vector<std::string>& paths, c
                              hexKey(roadmapKey(roadmap)) + ")");
   }
   const int count = first.shard.count;
+  if (count < 1 || static_cast<std::size_t>(count) > parts.size())
+  {
+    // Every shard 0 .. count-1 must be given, so count cannot exceed the parts.
+    throw std::runtime_error("transitions part '" + first.path + "': shard " + std::to_string(first.shard.index) + "/" +
+                             std::to_string(count) + ", but " + std::to_string(parts.size()) +
+                             " parts are given to merge");
+  }
   std::vector<const Part*> by_index(static_cast<std::size_t>(std::max(count, 0)), nullptr);
   for (const Part& part : parts)
   {
@@ -183,16 +225,18 @@ MergedTransitions mergeTransitionsParts(const std::vector<std::string>& paths, c
   {
     if (by_index[index] == nullptr)
     {
-      throw std::runtime_error("shard " + std::to_string(index) + "/" + std::to_string(count) +
-                               " is missing from the parts to merge");
+      throw std::runtime_error("transitions part '" + first.path + "': shard " + std::to_string(index) + "/" +
+                               std::to_string(count) + " is missing from the parts to merge");
     }
   }
   std::map<std::pair<int, int>, const HopEstimate*> by_hop;
+  std::map<std::pair<int, int>, const Part*> part_of_hop;
   for (const Part& part : parts)
   {
     for (const HopEstimate& estimate : part.estimates)
     {
       by_hop[{estimate.from, estimate.to}] = &estimate;
+      part_of_hop[{estimate.from, estimate.to}] = &part;
     }
   }
   MergedTransitions merged;
@@ -209,13 +253,18 @@ MergedTransitions mergeTransitionsParts(const std::vector<std::string>& paths, c
   }
   if (by_hop.size() != merged.estimates.size())
   {
-    throw std::runtime_error("the parts hold hops the roadmap does not have");
+    for (const Hop& hop : directedHops(roadmap))
+    {
+      part_of_hop.erase({hop.from, hop.to});
+    }
+    const auto& [extra_hop, part] = *part_of_hop.begin();
+    throw std::runtime_error("transitions part '" + part->path + "': holds hop (" + std::to_string(extra_hop.first) +
+                             " -> " + std::to_string(extra_hop.second) + "), which the roadmap does not have");
   }
-  const nlohmann::json& estimator = first.identity.at("estimator");
-  if (estimator.value("estimate_phases", false))
+  if (first.phase_turn_bins > 0)
   {
     // Only phases flown on from the hops' arrivals are sharded (estimateRoadmap refuses the others).
-    merged.phase_risks = phaseRisksFromHops(merged.estimates, estimator.at("phase_turn_bins").get<int>());
+    merged.phase_risks = phaseRisksFromHops(merged.estimates, first.phase_turn_bins);
   }
   return merged;
 }

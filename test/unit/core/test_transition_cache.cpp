@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <set>
 #include <string>
 
@@ -12,7 +13,9 @@
 
 #include "uav_mdp_nav/core/planning/roadmap_graph.h"
 #include "uav_mdp_nav/core/estimation/roadmap_transitions_file.h"
+#include "uav_mdp_nav/core/estimation/cache_files.h"
 #include "uav_mdp_nav/core/estimation/transition_cache.h"
+#include "uav_mdp_nav/core/estimation/transitions_parts.h"
 #include "paper_room.h"
 #include "temp_dir.h"
 
@@ -369,4 +372,95 @@ TEST(TransitionCacheKey, BeliefModelsAndEveryEkfRolloutSettingAndTheMarkerMapCha
   TransitionEstimatorParams reloaded = ekf;
   reloaded.ekf_rollout.markers = withMarkers(shipped);
   EXPECT_EQ(key(reloaded), key(ekf));
+}
+
+// Replays of the fuzz findings (docs/fuzzing.md): a count that is a float beyond int, and counts whose int sum
+// wraps around to the samples, were converted and summed with undefined behaviour.
+TEST(TransitionCache, ACountThatIsNotAnIntIsRefusedNamingTheField)
+{
+  nlohmann::json entry = hopEstimateToJson(someEstimates(directedHops(PaperRoom().roadmap)).front());
+  entry["samples"] = 1e30;
+  try
+  {
+    (void)hopEstimateFromJson(entry);
+    FAIL() << "accepted samples 1e30";
+  }
+  catch (const std::runtime_error& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("field 'samples' must be an integer within int"), std::string::npos)
+        << e.what();
+  }
+  entry["samples"] = 4294967297ULL;  // 2^32 + 1: 1 once cut to 32 bits
+  EXPECT_THROW((void)hopEstimateFromJson(entry), std::runtime_error);
+  entry["samples"] = 2.5;
+  EXPECT_THROW((void)hopEstimateFromJson(entry), std::runtime_error);
+}
+
+TEST(TransitionCache, CountsWhoseSumOverflowsIntAreInconsistent)
+{
+  nlohmann::json entry = {{"from", 0},
+                          {"to", 1},
+                          {"probability", 1.0},
+                          {"samples", 1},
+                          {"successes", 1},
+                          {"collisions", std::numeric_limits<int>::max()},
+                          {"misses", std::numeric_limits<int>::max()},
+                          {"lost_localization", 2},
+                          {"ci95", {0.5, 1.0}}};
+  try
+  {
+    (void)hopEstimateFromJson(entry);
+    FAIL() << "accepted counts summing to 2^32 + 1 as 1 sample";
+  }
+  catch (const std::runtime_error& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("inconsistent counts"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TransitionsParts, APartsBadIdentityOrShardCountIsRefusedNamingTheFile)
+{
+  const PaperRoom room;
+  const std::string dir = freshTestDirectory("parts");
+  const std::string path = dir + "/part0.json";
+  const nlohmann::json identity = {{"roadmap_key", hexKey(roadmapKey(room.roadmap))},
+                                   {"estimator", nlohmann::json::object()}};
+  const auto refusal = [&](const nlohmann::json& part)
+  {
+    std::ofstream(path) << part.dump();
+    try
+    {
+      (void)mergeTransitionsParts({path}, room.roadmap);
+    }
+    catch (const std::runtime_error& e)
+    {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  nlohmann::json part = {{"schema", "uav_mdp_nav/transitions_part"},
+                         {"version", 1},
+                         {"identity", 5},
+                         {"shard", {{"index", 0}, {"count", 1}}},
+                         {"hops", nlohmann::json::array()}};
+  std::string message = refusal(part);
+  EXPECT_NE(message.find(path), std::string::npos) << message;
+  EXPECT_NE(message.find("'identity'"), std::string::npos) << message;
+
+  part["identity"] = identity;
+  part["shard"]["count"] = 2000000000;  // would allocate a slot per shard
+  message = refusal(part);
+  EXPECT_NE(message.find(path), std::string::npos) << message;
+  EXPECT_NE(message.find("1 parts are given"), std::string::npos) << message;
+
+  part["shard"]["count"] = 1;
+  part["identity"]["estimator"] = {{"estimate_phases", true}, {"phase_turn_bins", 1000000000}};
+  message = refusal(part);
+  EXPECT_NE(message.find(path), std::string::npos) << message;
+  EXPECT_NE(message.find("phase_turn_bins"), std::string::npos) << message;
+
+  part["version"] = 1e300;
+  message = refusal(part);
+  EXPECT_NE(message.find("field 'version' must be an integer"), std::string::npos) << message;
+  std::filesystem::remove_all(dir);
 }
