@@ -20,6 +20,7 @@ from rostest_helpers import target_pose, wait_for, wrap, yaw_of
 
 REACHED_M = 0.2  # ideal observations: belief within a few cm; this bounds belief + controller tolerance
 HEADING_RAD = 0.2
+SETTLED_S = 3.0  # sim time (s) by which every node has heard the tf tree
 GOAL_STATE = 6  # (1.2, 1.0): 1.4 m ahead of the start (state 2 facing north), i.e. (1.4, 0) in odom
 
 
@@ -83,6 +84,10 @@ class MissionGoalFramesTest(unittest.TestCase):
         rospy.loginfo("state %d (%.2f, %.2f) in map is (%.2f, %.2f, %.2f) in odom", GOAL_STATE, sx, sy, x, y, theta)
         self.assertGreater(math.hypot(x - sx, y - sy), 1.0, "odom too close to map for the test to tell them apart")
         from move_base_msgs.msg import MoveBaseGoal
+        # The goal is stamped now and transformed at its stamp: on a loaded machine the executive's tf listener may
+        # have started after the test's, with no map -> odom yet at a stamp of the first second (a flake in 1 of 26
+        # runs of scripts/fault_suite.sh --long). Sim time past the executive's start first.
+        self.assertTrue(wait_for(lambda: rospy.get_rostime().to_sec() > SETTLED_S, 60.0), "sim time stands still")
         o.move_base.send_goal(MoveBaseGoal(target_pose=target_pose(x, y, theta, frame="odom")))
         state = o.wait_done(o.move_base, 300.0)
         text = o.move_base.get_goal_status_text()
