@@ -406,7 +406,9 @@ TEST(TransitionCache, CountsWhoseSumOverflowsIntAreInconsistent)
                           {"collisions", std::numeric_limits<int>::max()},
                           {"misses", std::numeric_limits<int>::max()},
                           {"lost_localization", 2},
-                          {"ci95", {0.5, 1.0}}};
+                          {"ci95", {0.5, 1.0}},
+                          {"mean_time_s", 2.0},
+                          {"nominal_time_s", 2.0}};
   try
   {
     (void)hopEstimateFromJson(entry);
