@@ -74,3 +74,28 @@ def target_pose(x, y, theta, frame="map"):
     target.pose.orientation.z = math.sin(theta / 2.0)
     target.pose.orientation.w = math.cos(theta / 2.0)
     return target
+
+
+def node_pid(name, caller="/rostest"):
+    """A running node's pid, by the ROS master's lookupNode and the node's own getPid (XML-RPC)."""
+    import os
+    import xmlrpc.client
+
+    code, _, api = xmlrpc.client.ServerProxy(os.environ["ROS_MASTER_URI"]).lookupNode(caller, name)
+    assert code == 1, "the master does not know %s" % name
+    code, _, pid = xmlrpc.client.ServerProxy(api).getPid(caller)
+    assert code == 1, "no pid from %s" % name
+    return pid
+
+
+def paced(rate_hz, keep_going):
+    """Yields 0, 1, 2, ... at rate_hz of wall time while keep_going() (a flood's loop; it catches up after a stall)."""
+    next_time = time.time()
+    n = 0
+    while keep_going() and not rospy.is_shutdown():
+        yield n
+        n += 1
+        next_time += 1.0 / rate_hz
+        delay = next_time - time.time()
+        if delay > 0:
+            time.sleep(delay)

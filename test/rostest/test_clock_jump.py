@@ -7,7 +7,6 @@ import sys
 import threading
 import time
 import unittest
-import xmlrpc.client
 
 import rospy
 import rostest
@@ -16,7 +15,7 @@ from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock, Log
 from std_msgs.msg import Header
 
-from rostest_helpers import wait_for
+from rostest_helpers import node_pid, wait_for
 
 NODES = ("/ekf_localization", "/switching_controller", "/cmd_vel_watchdog")
 STEP_S = 0.01  # sim time per /clock message
@@ -25,15 +24,6 @@ JUMP_FROM_S = 15.0
 JUMP_TO_S = 3.0
 IN_FLIGHT_S = 0.3  # wall time after the jump for commands published before it to arrive
 HEARTBEAT_PAUSE_S = 2.0  # wall time without heartbeats after the jump
-
-
-def node_pid(name):
-    """The node's pid by the ROS master's lookupNode and the node's own getPid (XML-RPC)."""
-    code, _, api = xmlrpc.client.ServerProxy(os.environ["ROS_MASTER_URI"]).lookupNode("/test_clock_jump", name)
-    assert code == 1, "the master does not know %s" % name
-    code, _, pid = xmlrpc.client.ServerProxy(api).getPid("/test_clock_jump")
-    assert code == 1, "no pid from %s" % name
-    return pid
 
 
 def moving(twist):
@@ -117,7 +107,7 @@ class ClockJumpTest(unittest.TestCase):
     def test_clock_jump(self):
         self.assertTrue(wait_for(lambda: self.beliefs > 0, 60.0), "no belief")
         self.assertTrue(wait_for(lambda: self.target_pub.get_num_connections() > 0, 30.0), "no controller")
-        pids = {name: node_pid(name) for name in NODES}
+        pids = {name: node_pid(name, "/test_clock_jump") for name in NODES}
         start = time.time()
         self.send_target()
         self.assertTrue(wait_for(lambda: self.moving_since("watchdog", start), 30.0),
@@ -152,7 +142,7 @@ class ClockJumpTest(unittest.TestCase):
                         "a fresh target after the jump is not flown")
         for name, pid in pids.items():
             self.assertTrue(os.path.exists("/proc/%d" % pid), "%s died" % name)
-            self.assertEqual(node_pid(name), pid, "%s was restarted" % name)
+            self.assertEqual(node_pid(name, "/test_clock_jump"), pid, "%s was restarted" % name)
         print("clock_jump: no command moved the drone from %.1f s after the jump until the fresh target; "
               "%d watchdog commands in between" % (IN_FLIGHT_S, len(after)))
 

@@ -8,7 +8,6 @@ import sys
 import threading
 import time
 import unittest
-import xmlrpc.client
 
 import rospy
 import rostest
@@ -17,7 +16,7 @@ from sensor_msgs.msg import CameraInfo, Image
 from std_msgs.msg import Header
 
 from uav_mdp_nav.msg import MarkerObservationArray
-from rostest_helpers import wait_for
+from rostest_helpers import node_pid, paced, wait_for
 
 NODES = ("/unicycle_sim", "/cmd_vel_watchdog", "/aruco_detector")
 COMMAND_RATE_HZ = 1000.0
@@ -26,15 +25,6 @@ WARM_UP_S = 10.0
 MEASURE_S = 30.0
 MAX_GROWTH_KB = 4096  # after the warm-up: allocator noise, not a queue growing with the flood's 30,000 messages
 DRAIN_S = 3.0  # wall time for the flood's last message to come through a bounded backlog on 2 loaded cores
-
-
-def node_pid(name):
-    """The node's pid by the ROS master's lookupNode and the node's own getPid (XML-RPC)."""
-    code, _, api = xmlrpc.client.ServerProxy(os.environ["ROS_MASTER_URI"]).lookupNode("/test_load_floods", name)
-    assert code == 1, "the master does not know %s" % name
-    code, _, pid = xmlrpc.client.ServerProxy(api).getPid("/test_load_floods")
-    assert code == 1, "no pid from %s" % name
-    return pid
 
 
 def rss_kb(pid):
@@ -82,38 +72,22 @@ class LoadFloodsTest(unittest.TestCase):
 
     def flood_commands(self, counts):
         """1 kHz of commands into both inputs (linear.x a small ramp, so each differs) and 10 Hz of heartbeats."""
-        period = 1.0 / COMMAND_RATE_HZ
-        next_time = time.time()
-        n = 0
-        while self.flooding and not rospy.is_shutdown():
+        for n in paced(COMMAND_RATE_HZ, lambda: self.flooding):
             command = Twist()
             command.linear.x = 0.001 * (n % 50)
             self.sim_cmd.publish(command)
             self.watchdog_cmd.publish(command)
             if n % 100 == 0:
                 self.heartbeat.publish(Header(stamp=rospy.Time.now()))
-            n += 1
-            counts["commands"] = n
-            next_time += period
-            delay = next_time - time.time()
-            if delay > 0:
-                time.sleep(delay)
+            counts["commands"] = n + 1
 
     def flood_images(self, counts):
-        period = 1.0 / IMAGE_RATE_HZ
-        next_time = time.time()
-        n = 0
-        while self.flooding and not rospy.is_shutdown():
+        for n in paced(IMAGE_RATE_HZ, lambda: self.flooding):
             with self.lock:
                 image = self.image
             image.header.stamp = rospy.Time.now()
             self.flood_image.publish(image)
-            n += 1
-            counts["images"] = n
-            next_time += period
-            delay = next_time - time.time()
-            if delay > 0:
-                time.sleep(delay)
+            counts["images"] = n + 1
 
     def test_floods(self):
         assert wait_for(lambda: rospy.get_rostime().to_sec() > 0.0, 60.0), "no /clock"
@@ -123,7 +97,7 @@ class LoadFloodsTest(unittest.TestCase):
         self.assertTrue(wait_for(lambda: self.watchdog_cmd.get_num_connections() > 0 and
                                  self.sim_cmd.get_num_connections() > 0 and
                                  self.flood_image.get_num_connections() > 0, 60.0), "a node does not subscribe")
-        pids = {name: node_pid(name) for name in NODES}
+        pids = {name: node_pid(name, "/test_load_floods") for name in NODES}
         counts = {"commands": 0, "images": 0}
         floods = [threading.Thread(target=self.flood_commands, args=(counts,), daemon=True),
                   threading.Thread(target=self.flood_images, args=(counts,), daemon=True)]
@@ -175,7 +149,7 @@ class LoadFloodsTest(unittest.TestCase):
         print("load_floods: the last command and image came through in %.2f s" % (time.time() - stop))
         for name, pid in pids.items():
             self.assertTrue(os.path.exists("/proc/%d" % pid), "%s died" % name)
-            self.assertEqual(node_pid(name), pid, "%s was restarted" % name)
+            self.assertEqual(node_pid(name, "/test_load_floods"), pid, "%s was restarted" % name)
 
 
 if __name__ == "__main__":
