@@ -434,6 +434,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/mission_diagnostics.test)
   add_rostest(test/rostest/reconfigure.test)
   add_rostest(test/rostest/estimate_mismatch.test)
+  add_rostest(test/rostest/load_floods.test)
+  add_rostest(test/rostest/clock_jump.test)
 endif()
 
 # ---------------------------------------------------------------- install space
