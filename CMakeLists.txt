@@ -148,6 +148,7 @@ set(UAV_CORE_SOURCES
   src/core/visualization/trajectory_decimator.cpp
   # learning
   src/core/learning/hop_attempts.cpp
+  src/core/learning/learned_transitions.cpp
   src/core/learning/motion_noise_fit.cpp
   src/core/learning/belief_smoother.cpp
 )

@@ -16,6 +16,7 @@
 #include "uav_mdp_nav/core/estimation/roadmap_transitions_file.h"
 #include "uav_mdp_nav/core/learning/belief_smoother.h"
 #include "uav_mdp_nav/core/learning/hop_attempts.h"
+#include "uav_mdp_nav/core/learning/learned_transitions.h"
 #include "uav_mdp_nav/core/learning/motion_noise_fit.h"
 #include "uav_mdp_nav/core/localization/marker_map.h"
 #include "uav_mdp_nav/core/motion/unicycle_simulator.h"
@@ -156,10 +157,7 @@ int main(int argc, char** argv)
       const std::vector<HopEstimate> prior = loadRoadmapTransitions(prior_path, &phase_risks);
       const std::vector<HopTally> tallies = tallyHopAttempts(attempts);
       const std::vector<HopEstimate> posterior = posteriorEstimates(prior, tallies, prior_sample_size);
-      std::vector<std::string> provenance = {"Posterior: a Beta prior of the Monte Carlo estimates of '" + prior_path +
-                                             "' weighted as " + std::to_string(prior_sample_size) +
-                                             " flights, updated by " + std::to_string(attempts.size()) +
-                                             " hop attempts flown in:"};
+      std::vector<std::string> provenance = {posteriorProvenanceLine(prior_path, prior_sample_size, attempts.size())};
       for (const std::string& path : bag_paths)
       {
         provenance.push_back("  " + path);

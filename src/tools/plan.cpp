@@ -30,6 +30,7 @@
 #include "uav_mdp_nav/core/estimation/roadmap_estimation.h"
 #include "uav_mdp_nav/core/estimation/roadmap_transitions_file.h"
 #include "uav_mdp_nav/core/estimation/transitions_parts.h"
+#include "uav_mdp_nav/core/learning/learned_transitions.h"
 
 namespace
 {
@@ -111,6 +112,7 @@ int main(int argc, char** argv)
   CLI::App app{"Estimate a roadmap's transitions (Algorithm 1) and plan with A*, MDP-R1 and MDP-R2."};
   std::string map_path, roadmap_path, algorithm_name = "all", cache_dir = defaultTransitionCacheDir();
   std::string export_mdp_path, write_transitions_path, noise_preset = "default", noise_mode = "per_step";
+  std::string transitions_path;
   int start_id = 0, goal_id = 0;
   bool no_cache = false, json = false, quiet = false;
   double footprint_radius_m = kDefaultFootprintRadiusM;
@@ -165,6 +167,10 @@ int main(int argc, char** argv)
   addCacheOptions(app, footprint_radius_m, cache_dir, no_cache, bundle_dir);
   app.add_option("--export-mdp", export_mdp_path, "write the complete MDP (R2, or R1 with --algorithm mdp_r1) as JSON");
   app.add_option("--write-transitions", write_transitions_path, "write the roadmap with its transition statistics");
+  app.add_option("--transitions", transitions_path,
+                 "plan with this transitions file's estimates and phase risks (--write-transitions, learn_from_bags "
+                 "--out) instead of estimating; refused unless its roadmap is --roadmap's")
+      ->check(CLI::ExistingFile);
   std::vector<double> approach_xy;
   app.add_option("--approach-xy", approach_xy,
                  "x,y: a pose goal's final approach from the goal state to this point (its segment must be free), "
@@ -182,6 +188,12 @@ int main(int argc, char** argv)
     if ((sharded || merging) && write_transitions_path.empty())
     {
       throw std::invalid_argument(std::string(sharded ? "--shard" : "--merge") + " needs --write-transitions");
+    }
+    if (!transitions_path.empty() && (sharded || merging || !write_transitions_path.empty()))
+    {
+      throw std::invalid_argument(
+          "--transitions plans with a file's estimates: no --shard, --merge or "
+          "--write-transitions with it");
     }
     if (sharded && merging)
     {
@@ -287,17 +299,34 @@ int main(int argc, char** argv)
       }
     }
     const TransitionCache cache(cache_dir);
+    std::optional<int> learned_attempts;
+    std::string transitions_text;
     ProgressBar progress("estimating", "hops and phase cells", "rollouts", params.samples,
                          params.adaptive ? "<= " : "");
     const std::string map_yaml_bytes = readFileBytes(map_path);
-    const RoadmapEstimate estimate =
-        estimateRoadmap(checker, map_yaml_bytes, map, roadmap, params, no_cache ? nullptr : &cache,
-                        quiet ? std::function<void(std::size_t, std::size_t)>{} : std::ref(progress), shard);
+    RoadmapEstimate estimate;
+    if (transitions_path.empty())
+    {
+      estimate = estimateRoadmap(checker, map_yaml_bytes, map, roadmap, params, no_cache ? nullptr : &cache,
+                                 quiet ? std::function<void(std::size_t, std::size_t)>{} : std::ref(progress), shard);
+    }
+    else
+    {
+      LoadedTransitions loaded = loadTransitionsForRoadmap(transitions_path, roadmap);
+      transitions_text = describeLoadedTransitions(transitions_path, loaded);
+      if (!quiet)
+      {
+        std::cerr << "plan: " << transitions_text << std::endl;
+      }
+      estimate.estimates = std::move(loaded.estimates);
+      estimate.phase_risks = std::move(loaded.phase_risks);
+      learned_attempts = loaded.learned_attempts;
+    }
     for (const std::string& warning : estimate.warnings)
     {
       std::cerr << "plan: warning: " << warning << std::endl;
     }
-    if (!quiet)
+    if (!quiet && transitions_path.empty())
     {
       std::cerr << "plan: reused " << estimate.reused_hops << " of " << estimate.estimates.size() << " hops"
                 << (sharded ? " of shard " + shard_text : std::string()) << std::endl;
@@ -346,6 +375,13 @@ int main(int argc, char** argv)
             {"heading_std_rad", params.estimation_error.heading_std_rad},
             {"correlation_time_s", params.estimation_error.correlation_time_s}}}}},
         {"results", nlohmann::json::object()}};
+    if (!transitions_path.empty())
+    {
+      report["transitions_file"] = {
+          {"path", transitions_path},
+          {"hops", estimate.estimates.size()},
+          {"learned_attempts", learned_attempts ? nlohmann::json(*learned_attempts) : nlohmann::json(nullptr)}};
+    }
     if (params.belief_model == BeliefModel::Ekf)
     {
       report["estimation"]["ekf_rollout"] = {{"markers", markers_path},
@@ -413,9 +449,16 @@ int main(int argc, char** argv)
     }
     else
     {
-      std::printf("estimate: %zu hops, %s in %.2f s (reused %zu of %zu hops)\n", estimate.estimates.size(),
-                  estimate.from_cache ? "from the cache" : "estimated", estimate.estimation_time_s,
-                  estimate.reused_hops, estimate.estimates.size());
+      if (!transitions_path.empty())
+      {
+        std::printf("estimate: %s\n", transitions_text.c_str());
+      }
+      else
+      {
+        std::printf("estimate: %zu hops, %s in %.2f s (reused %zu of %zu hops)\n", estimate.estimates.size(),
+                    estimate.from_cache ? "from the cache" : "estimated", estimate.estimation_time_s,
+                    estimate.reused_hops, estimate.estimates.size());
+      }
       if (estimate.hop_start)
       {
         std::printf("%s\n", measuredHopStartText(estimate).c_str());

@@ -1,5 +1,6 @@
 // The plan tool as a user runs it: JSON fields, the cache reused by a second run (a restart), --no-cache, a
-// corrupt cache entry recomputed with a warning, --write-transitions, --export-mdp, and errors naming the id.
+// corrupt cache entry recomputed with a warning, --write-transitions, --export-mdp, --transitions (a learned file
+// planned with, a file of another roadmap refused), and errors naming the id.
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -9,11 +10,15 @@
 
 #include "temp_dir.h"
 #include "tool_runner.h"
+#include "uav_mdp_nav/core/estimation/roadmap_transitions_file.h"
+#include "uav_mdp_nav/core/learning/hop_attempts.h"
+#include "uav_mdp_nav/core/learning/learned_transitions.h"
 
 namespace
 {
 using uav_mdp_nav::test::freshTestDirectory;
 using uav_mdp_nav::test::ToolRun;
+namespace core = uav_mdp_nav::core;
 
 ToolRun runPlan(const std::string& args)
 {
@@ -97,6 +102,134 @@ TEST(PlanTool, WritesTransitionsAndTheMdp)
   const std::string text((std::istreambuf_iterator<char>(roadmap_file)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("transitions:"), std::string::npos);
   EXPECT_NE(text.find("{from: 8, to: 12, probability: "), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+/// The hop from -> to made to fail 19 times in 20 (every failure a collision).
+void makeHopFail(std::vector<core::HopEstimate>* estimates, int from, int to)
+{
+  for (core::HopEstimate& e : *estimates)
+  {
+    if (e.from == from && e.to == to)
+    {
+      e.probability = 0.05;
+      e.ci95_low = 0.01;
+      e.ci95_high = 0.2;
+      e.samples = 20;
+      e.successes = 1;
+      e.collisions = 19;
+      e.misses = e.lost_localization = e.timeouts = 0;
+      e.reattached.clear();
+      return;
+    }
+  }
+  FAIL() << "no hop " << from << " -> " << to;
+}
+
+TEST(PlanTool, PlansWithALearnedTransitionsFile)
+{
+  const std::string dir = freshTestDirectory("learned");
+  std::filesystem::create_directories(dir);
+  const std::string estimated = dir + "/estimated.yaml";
+  const ToolRun run =
+      runPlan("--start 0 --goal 15 --algorithm mdp_r1 --json --no-cache --write-transitions " + estimated);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json plan = nlohmann::json::parse(run.out);
+  const auto path = plan["path"].get<std::vector<int>>();
+  ASSERT_GE(path.size(), 3u);
+
+  // The file as written: the same plan, no estimate.
+  ToolRun again = runPlan("--start 0 --goal 15 --algorithm mdp_r1 --json --no-cache --transitions " + estimated);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  nlohmann::json replanned = nlohmann::json::parse(again.out);
+  EXPECT_EQ(replanned["path"], plan["path"]);
+  EXPECT_NEAR(replanned["path_success_probability"].get<double>(), plan["path_success_probability"].get<double>(),
+              1e-9);
+  EXPECT_EQ(replanned["estimation_time_s"].get<double>(), 0.0);
+  EXPECT_EQ(replanned["transitions_file"]["hops"].get<int>(), 84);
+  EXPECT_TRUE(replanned["transitions_file"]["learned_attempts"].is_null());
+  EXPECT_NE(again.err.find("transitions from " + estimated + " (84 hops)"), std::string::npos) << again.err;
+
+  // Flights found the policy's first hop failing: the plan goes round it, with the file's probabilities.
+  core::PhaseRisks risks;
+  std::vector<core::HopEstimate> learned = core::loadRoadmapTransitions(estimated, &risks);
+  makeHopFail(&learned, path[0], path[1]);
+  const std::string posterior = dir + "/posterior.yaml";
+  const core::Roadmap roadmap = core::Roadmap::load(estimated);
+  core::savePosteriorTransitions(posterior, roadmap, learned, risks,
+                                 {core::posteriorProvenanceLine(estimated, 20, 12), "  flight.bag"});
+  again = runPlan("--start 0 --goal 15 --algorithm mdp_r1 --json --no-cache --transitions " + posterior);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.err.find("transitions from " + posterior + " (84 hops, learned from 12 attempts)"), std::string::npos)
+      << again.err;
+  replanned = nlohmann::json::parse(again.out);
+  EXPECT_EQ(replanned["transitions_file"]["learned_attempts"].get<int>(), 12);
+  const auto detour = replanned["path"].get<std::vector<int>>();
+  ASSERT_GE(detour.size(), 2u);
+  EXPECT_EQ(detour.front(), 0);
+  EXPECT_EQ(detour.back(), 15);
+  for (std::size_t k = 0; k + 1 < detour.size(); ++k)
+  {
+    EXPECT_FALSE(detour[k] == path[0] && detour[k + 1] == path[1]) << "the failing hop is still flown";
+    for (const core::HopEstimate& e : learned)
+    {
+      if (e.from == detour[k] && e.to == detour[k + 1])
+      {
+        EXPECT_DOUBLE_EQ(replanned["edge_probabilities"][k].get<double>(), e.probability) << k;
+      }
+    }
+  }
+  EXPECT_LT(replanned["path_success_probability"].get<double>(),
+            plan["path_success_probability"].get<double>() + 1e-12);
+  EXPECT_GT(replanned["path_success_probability"].get<double>(), 0.05);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(PlanTool, ATransitionsFileOfAnotherRoadmapIsRefused)
+{
+  const std::string dir = freshTestDirectory("mismatch");
+  std::filesystem::create_directories(dir);
+  const std::string estimated = dir + "/estimated.yaml";
+  ASSERT_EQ(runPlan("--start 0 --goal 15 --algorithm astar --no-cache --write-transitions " + estimated).exit_code, 0);
+  core::PhaseRisks risks;
+  const std::vector<core::HopEstimate> estimates = core::loadRoadmapTransitions(estimated, &risks);
+  const core::Roadmap roadmap = core::Roadmap::load(estimated);
+
+  // State 3 moved by 2 mm.
+  core::Roadmap moved(roadmap.frameId());
+  for (const core::RoadmapNode& n : roadmap.nodes())
+  {
+    moved.addNode(n.id, n.x + (n.id == 3 ? 0.002 : 0.0), n.y);
+  }
+  for (const core::RoadmapEdge& e : roadmap.edges())
+  {
+    moved.addEdge(e.from, e.to);
+  }
+  const std::string other = dir + "/moved.yaml";
+  core::saveRoadmapWithTransitions(other, moved, estimates, risks);
+  ToolRun run = runPlan("--start 0 --goal 15 --no-cache --transitions " + other);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("transitions file '" + other + "' is for another roadmap: it has state 3 at"),
+            std::string::npos)
+      << run.err;
+
+  // A hop of the roadmap without its estimate.
+  std::vector<core::HopEstimate> fewer = estimates;
+  const core::HopEstimate dropped = fewer.back();
+  fewer.pop_back();
+  const std::string lacking = dir + "/lacking.yaml";
+  core::saveRoadmapWithTransitions(lacking, roadmap, fewer, risks);
+  run = runPlan("--start 0 --goal 15 --no-cache --transitions " + lacking);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("transitions file '" + lacking + "' has no estimate of hop " + std::to_string(dropped.from) +
+                         " -> " + std::to_string(dropped.to)),
+            std::string::npos)
+      << run.err;
+
+  run = runPlan("--start 0 --goal 15 --no-cache --transitions " + estimated + " --write-transitions " + dir +
+                "/again.yaml");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--transitions plans with a file's estimates"), std::string::npos) << run.err;
   std::filesystem::remove_all(dir);
 }
 
