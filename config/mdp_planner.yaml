@@ -17,6 +17,11 @@ use_cache: true               # false: estimate every time, neither read nor wri
 cache_dir: ""                 # "" = $ROS_HOME/uav_mdp_nav/transition_cache (~/.ros/... when ROS_HOME is unset
                               #      under roslaunch; ~/.cache/uav_mdp_nav/transition_cache without ROS_HOME)
 
+# A transitions file to plan with instead of estimating: its hop estimates and phase risks (plan --write-transitions,
+# or the posteriors learn_from_bags --out writes from flown missions). A roadmap other than the file's (states more
+# than 1 mm apart, other edges) or a hop without an estimate is refused, naming the file. "" = estimate.
+transitions_file: ""
+
 # --- the camera's mount (belief_model ekf): the rollouts observe from the camera at the planar transform
 # base_frame -> camera_mount_frame, read from tf once at start, as ekf_localization does (docs/frames.md). It enters
 # the cache key when not zero. Empty camera_mount_frame: the camera at base_frame. navigation.launch sets

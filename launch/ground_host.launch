@@ -12,6 +12,7 @@
   <arg name="samples" default="300" doc="rollouts per directed hop of the first estimate (then cached)"/>
   <arg name="use_cache" default="true"/>
   <arg name="cache_dir" default=""/>
+  <arg name="transitions_file" default=""/>
   <arg name="collision_topic" default="ground_truth/collision" doc="'' on a real drone"/>
   <arg name="rviz" default="false" doc="rviz with the mission view"/>
   <arg name="summary_file" default="" doc="the client also writes its summary line here"/>
@@ -46,6 +47,7 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="use_cache" value="$(arg use_cache)"/>
     <arg name="cache_dir" value="$(arg cache_dir)"/>
+    <arg name="transitions_file" value="$(arg transitions_file)"/>
     <arg name="collision_topic" value="$(arg collision_topic)"/>
     <arg name="aruco_detector_config" value="$(arg aruco_detector_config)"/>
     <arg name="ekf_localization_config" value="$(arg ekf_localization_config)"/>

@@ -24,6 +24,7 @@
   <arg name="belief_correlation_time_s" default="1.0" doc="its correlation time (s; Table I: 3)"/>
   <arg name="use_cache" default="true"/>
   <arg name="cache_dir" default=""/>
+  <arg name="transitions_file" default=""/>
   <arg name="ideal_observations" default="false" doc="true: eq. 5-6 observations instead of camera + detector"/>
   <arg name="camera_rate_hz" default="15.0" doc="camera frames per second of sim time"/>
   <arg name="rviz" default="false" doc="rviz with the mission view"/>
@@ -118,6 +119,7 @@
     <arg name="belief_correlation_time_s" value="$(arg belief_correlation_time_s)"/>
     <arg name="use_cache" value="$(arg use_cache)"/>
     <arg name="cache_dir" value="$(arg cache_dir)"/>
+    <arg name="transitions_file" value="$(arg transitions_file)"/>
     <arg name="bundle_dir" value="$(arg bundle_dir)"/>
     <arg name="map_topic" value="$(arg map_topic)"/>
     <arg name="ideal_observations" value="$(arg ideal_observations)"/>

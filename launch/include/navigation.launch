@@ -26,6 +26,7 @@
   <arg name="belief_correlation_time_s" default="1.0" doc="... and its correlation time (s)"/>
   <arg name="use_cache" default="true" doc="the planner's transition cache"/>
   <arg name="cache_dir" default="" doc="'' = $ROS_HOME/uav_mdp_nav/transition_cache"/>
+  <arg name="transitions_file" default="" doc="plan with this transitions file (learn_from_bags --out); '' = estimate"/>
   <arg name="ideal_observations" default="false" doc="true: no detector (the simulator publishes observations)"/>
   <arg name="prediction_source" default="odom" doc="the EKF's prediction: odom | cmd_vel"/>
   <arg name="collision_topic" default="ground_truth/collision" doc="'' on a real drone"/>
@@ -113,6 +114,7 @@
     <param name="belief_correlation_time_s" value="$(arg belief_correlation_time_s)"/>
     <param name="use_cache" value="$(arg use_cache)"/>
     <param name="cache_dir" value="$(arg cache_dir)"/>
+    <param name="transitions_file" value="$(arg transitions_file)"/>
   </node>
 
   </group>

@@ -12,6 +12,8 @@
 // Parameters: config/mdp_planner.yaml. The map comes from the file `map_file` (the one roadmap_builder loads), or
 // without it from the first message on `map_topic` (waited for); the cache key hashes the cells (and the file). With
 // a topic map and belief_model ekf, a marker map whose markers are not on its walls stops the node naming the file.
+// With `transitions_file` (learned posteriors, learn_from_bags) the planner uses that file's estimates instead of
+// estimating, for a roadmap that is the file's (else the roadmap is refused, naming the file).
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
@@ -38,6 +40,7 @@
 #include "uav_mdp_nav/core/planning/planner.h"
 #include "uav_mdp_nav/core/estimation/roadmap_estimation.h"
 #include "uav_mdp_nav/core/estimation/transition_cache.h"
+#include "uav_mdp_nav/core/learning/learned_transitions.h"
 #include "uav_mdp_nav/ros/estimate_fields.h"
 #include "uav_mdp_nav/core/roadmap/map_bundle.h"
 #include "uav_mdp_nav/ros/frame_transforms.h"
@@ -64,6 +67,7 @@ public:
     diagnostics_.add("estimate", [this](DiagnosticStatus& status) { reportEstimate(status); });
     const PlannerNodeParams settings = loadPlannerNodeParams(pnh);
     footprint_radius_m_ = settings.footprint_radius_m;
+    transitions_file_ = settings.transitions_file;
     estimator_params_ = loadTransitionEstimatorParams(pnh);
     if (estimator_params_.belief_model == BeliefModel::Ekf)
     {
@@ -193,6 +197,16 @@ private:
 
   void estimate(const core::Roadmap& roadmap, double radius)
   {
+    if (!transitions_file_.empty())
+    {
+      const LoadedTransitions loaded = loadTransitionsForRoadmap(transitions_file_, roadmap);
+      ROS_INFO("mdp_planner: %s", describeLoadedTransitions(transitions_file_, loaded).c_str());
+      RoadmapEstimate from_file;
+      from_file.estimates = loaded.estimates;
+      from_file.phase_risks = loaded.phase_risks;
+      usePlanner(roadmap, from_file, std::make_shared<const DistanceFieldChecker>(*map_, radius));
+      return;
+    }
     ROS_INFO("mdp_planner: estimating %zu directed hops of a roadmap with %zu states (%d samples each)",
              2 * roadmap.edgeCount(), roadmap.nodeCount(), estimator_params_.samples);
     const auto shared_checker = std::make_shared<const DistanceFieldChecker>(*map_, radius);
@@ -218,7 +232,6 @@ private:
     {
       ROS_WARN("mdp_planner: %s", warning.c_str());
     }
-    auto planner = std::make_shared<const Planner>(roadmap, estimate.estimates, planner_params_, estimate.phase_risks);
     if (estimate.from_cache)
     {
       ROS_INFO("mdp_planner: transition estimate read from the cache %s", estimate.cache_file.c_str());
@@ -238,6 +251,14 @@ private:
           m.offset_position_std_m, m.offset_heading_std_rad, m.belief_position_std_m, m.belief_heading_std_rad,
           m.rounds, m.converged ? "" : ", not converged", m.hops, m.rollouts, m.time_s);
     }
+    usePlanner(roadmap, estimate, shared_checker);
+  }
+
+  /// Makes the planner of `estimate` the one plan requests use.
+  void usePlanner(const core::Roadmap& roadmap, const RoadmapEstimate& estimate,
+                  const std::shared_ptr<const DistanceFieldChecker>& shared_checker)
+  {
+    auto planner = std::make_shared<const Planner>(roadmap, estimate.estimates, planner_params_, estimate.phase_risks);
     if (!planner->unflyableHops().empty())
     {
       ROS_WARN("mdp_planner: %zu hops never arrive even without noise and are left out",
@@ -438,6 +459,7 @@ private:
   }
 
   double footprint_radius_m_ = 0.0;  // 0: the roadmap message's
+  std::string transitions_file_;     // empty: estimate; else plan with its estimates
   TransitionEstimatorParams estimator_params_;
   nlohmann::json estimate_key_;     // estimateKeyJson(estimator_params_): what the flown nodes must agree with
   ros::NodeHandle flown_nodes_nh_;  // their names resolve here

@@ -1,5 +1,6 @@
 #include "uav_mdp_nav/ros/planner_params.h"
 
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -13,6 +14,8 @@ std::string PlannerNodeParams::validate() const
   return core::checkFields("mdp_planner parameter", *this)
       .require(!map_file.empty() || !map_topic.empty(),
                "'map_file' (a map_server YAML file) or 'map_topic' (a nav_msgs/OccupancyGrid topic) is required")
+      .require(transitions_file.empty() || std::filesystem::is_regular_file(transitions_file),
+               "'transitions_file': no file '" + transitions_file + "'")
       .error();
 }
 

@@ -17,14 +17,15 @@ class NodeHandle;
 
 namespace uav_mdp_nav
 {
-/// The node's own settings: the map and the transition cache's place.
+/// The node's own settings: the map, the transition cache's place, a transitions file planned with instead.
 struct PlannerNodeParams
 {
   std::string map_file;             // empty: the map of map_topic
   std::string map_topic;            // read only without map_file; empty: none
   double footprint_radius_m = 0.0;  // 0: the roadmap message's
   bool use_cache = true;
-  std::string cache_dir;  // empty: defaultTransitionCacheDir()
+  std::string cache_dir;         // empty: defaultTransitionCacheDir()
+  std::string transitions_file;  // empty: estimate (Algorithm 1)
   std::string base_frame = "base_link";
   CameraMountParams camera_mount;
 
@@ -52,6 +53,11 @@ void visitFields(PlannerNodeParams& p, Visitor& v)
                 "cache directory; empty = `$ROS_HOME/uav_mdp_nav/transition_cache` (`~/.ros/...` under roslaunch), "
                 "`~/.cache/uav_mdp_nav/transition_cache` without `ROS_HOME`"),
           p.cache_dir);
+  v.field(param("transitions_file", "",
+                "a transitions file (`plan --write-transitions`, the posteriors of `learn_from_bags --out`) to plan "
+                "with instead of estimating: its hop estimates and phase risks; a roadmap other than the file's is "
+                "refused, naming the file; empty = estimate"),
+          p.transitions_file);
   v.field(param("base_frame", "",
                 "the drone's body frame: the camera mount is read from tf `base_frame` -> "
                 "`camera_mount_frame` (belief_model ekf only)"),
