@@ -23,7 +23,7 @@ from rostest_helpers import start_node_briefly, wait_for
 
 MAPS = os.path.join(rospkg.RosPack().get_path("uav_mdp_nav"), "maps")
 MAP = os.path.join(MAPS, "paper_room.yaml")
-HOP_LINE = re.compile(r"^  - \{from: (\d+), to: (\d+), ")
+HOP_LINE = re.compile(r"^  - \{from: (\d+), to: (\d+), probability: ")  # a transitions entry, not an edge
 ATTEMPTS = 7
 
 
@@ -115,8 +115,9 @@ class PlannerTransitionsFileTest(unittest.TestCase):
 
     def test_a_file_of_another_roadmap_is_refused_naming_it(self):
         moved = os.path.join(self.dir, "moved.yaml")
-        rewrite(self.estimated, moved,
-                lambda line: line.replace("{id: 3, x: 2.6,", "{id: 3, x: 2.603,") if "{id: 3," in line else line)
+        rewrite(self.estimated, moved, lambda line: re.sub(r"\{id: 3, x: 2\.6,", "{id: 3, x: 2.603,", line))
+        with open(moved) as f:
+            self.assertIn("{id: 3, x: 2.603,", f.read())
         output = start_node_briefly("mdp_planner", "transition estimate failed", ("map_file", MAP),
                                     ("transitions_file", moved), ("belief_model", "gauss_markov"),
                                     ("use_cache", "false"))
