@@ -68,6 +68,10 @@ marker_map_file: ""
 # sim/camera_stop = seconds from now during which no frame is published at all (a dead camera).
 map_file: ""
 footprint_radius_m: 0.25
+# true: a step that would push the footprint into an obstacle is held at its last free pose instead (the drone
+# still turns in place; no crash, no collision message): a guarded drone against an obstacle the planner was not
+# told of (mission.launch world_map_file:=...), the hop into it missed and re-planned round.
+obstacles_hold_back: false
 # /diagnostics (once a second of sim time): cmd_vel below this rate (Hz, > 0; the controller sends 20 Hz) is WARN,
 # none for 5 s ERROR; odom and the camera below half their rates are WARN, none for 5 s ERROR.
 min_cmd_vel_rate_hz: 5.0

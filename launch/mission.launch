@@ -52,6 +52,8 @@
 
   <arg name="package_map_file" value="$(find uav_mdp_nav)/maps/$(arg map).yaml"/>
   <arg name="map_file" default="$(arg package_map_file)" doc="map_server YAML (default: the package's map)"/>
+  <arg name="world_map_file" default="$(arg map_file)" doc="the simulator's world (its walls hide markers and stop the drone): default map_file; another map draws obstacles the planner does not know"/>
+  <arg name="obstacles_hold_back" default="false" doc="the simulator holds the drone at its last free pose at an obstacle instead of crashing it"/>
   <arg name="map_topic" default="" doc="e.g. /map: the navigation nodes take the map from this topic (map_file is then the simulator's world only); marker_map_file must be given, roadmap_file '' = built on the received map, start as start_xy, goal_xy sent as a pose goal"/>
   <arg name="marker_map_file" default="$(eval find('uav_mdp_nav') + '/maps/' + arg('map') + '_markers.yaml' if arg('map_file') == arg('package_map_file') else '')"
        doc="'' = generated for the map and roadmap into bundle_dir (the package's map: its own)"/>
@@ -97,7 +99,8 @@
     <param if="$(eval arg('start_xy') != '')" name="initial_y" type="double" value="$(eval arg('start_xy').split(',')[1])"/>
     <param name="initial_theta" value="$(arg start_theta)"/>
     <param name="marker_map_file" command="$(arg map_bundle) --print marker_map_file"/>
-    <param name="map_file" value="$(arg map_file)"/>
+    <param name="map_file" value="$(arg world_map_file)"/>
+    <param name="obstacles_hold_back" value="$(arg obstacles_hold_back)"/>
     <param name="camera_rate_hz" value="$(arg camera_rate_hz)"/>
     <param name="publish_images" value="$(eval not arg('ideal_observations'))"/>
     <param name="publish_ideal_observations" value="$(arg ideal_observations)"/>

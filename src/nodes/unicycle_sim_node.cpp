@@ -104,7 +104,9 @@ public:
         std::lock_guard<std::mutex> lock(mutex_);
         if (!crashed_)  // a crashed drone lies still: no motion, and no hover noise either
         {
+          const Pose2D last_free = simulator_.pose();
           simulator_.step(time_s, step_s);
+          holdBackAtObstacle(last_free, time_s);
         }
         time_s += step_s;
         now_s_ = time_s;
@@ -278,6 +280,20 @@ private:
       ROS_WARN("unicycle_sim: camera stopped for %.1f s (until sim time %.2f s): no frame is published", msg->data,
                *until_s);
     }
+  }
+
+  /// With obstacles_hold_back, a step into an obstacle is undone: the drone stays at last_free (the mutex held).
+  void holdBackAtObstacle(const Pose2D& last_free, double time_s)
+  {
+    if (!settings_.obstacles_hold_back || !collision_checker_ ||
+        collision_checker_->isFree(simulator_.pose().x, simulator_.pose().y) ||
+        !collision_checker_->isFree(last_free.x, last_free.y))
+    {
+      return;
+    }
+    simulator_.holdBack(last_free.x, last_free.y);
+    ROS_WARN_THROTTLE(2.0, "unicycle_sim: an obstacle holds the drone back at (%.3f, %.3f), sim time %.2f s",
+                      last_free.x, last_free.y, time_s);
   }
 
   /// Once the footprint touches an occupied cell the drone has crashed: it stops dead and ignores commands.

@@ -27,6 +27,7 @@ struct SimNodeParams
   double report_period_s = 30.0;  // wall time
   std::string map_file;
   double footprint_radius_m = 0.25;
+  bool obstacles_hold_back = false;  // true: an obstacle stops the drone instead of crashing it
   double min_cmd_vel_rate_hz = 5.0;
 
   /// Empty when valid, otherwise a message naming the bad field.
@@ -65,6 +66,11 @@ void visitFields(SimNodeParams& p, Visitor& v)
                 "map_server YAML: its walls hide markers, and it enables `ground_truth/collision`; empty: neither"),
           p.map_file);
   v.field(param("footprint_radius_m", "m", "disc radius of the collision truth").positive(), p.footprint_radius_m);
+  v.field(param("obstacles_hold_back", "",
+                "with `map_file`: a step that would push the footprint into an obstacle is held at its last free pose "
+                "(the drone still turns; no crash, no `ground_truth/collision`), as the core's mission simulation "
+                "with `obstacles_hold_back` flies; false: the first touch is a crash"),
+          p.obstacles_hold_back);
   v.field(param("min_cmd_vel_rate_hz", "Hz",
                 "`/diagnostics`: `cmd_vel` below this rate is WARN, none for 5 s ERROR (sim time with `use_sim_time`)")
               .positive(),
