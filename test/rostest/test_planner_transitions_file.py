@@ -5,6 +5,7 @@ from FILE (84 hops, learned from 7 attempts)"; a file whose roadmap moved a stat
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -98,8 +99,12 @@ class PlannerTransitionsFileTest(unittest.TestCase):
             self.assertTrue(wait_for(lambda: "not ready" not in plan().message, 30, poll_s=0.2))
             answer = plan()
         finally:
-            process.terminate()
-            process.wait(timeout=10)
+            process.send_signal(signal.SIGINT)  # a clean shutdown flushes the node's buffered stdout
+            try:
+                process.wait(timeout=15)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
             reader.join(timeout=5)
         log = b"".join(output).decode(errors="replace")
         self.assertTrue(answer.success, answer.message)
