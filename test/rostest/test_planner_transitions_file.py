@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """rostest: mdp_planner with transitions_file plans with the file's estimates instead of estimating: a learned
 posterior's failing hop is avoided, the answer's hop probabilities are the file's, and the node logs "transitions
-from FILE (84 hops, learned from 7 attempts)"; a file whose roadmap moved a state is refused, naming the file."""
+from FILE (84 hops, learned from 7 attempts)"; a file whose roadmap moved a state is refused, naming the file; a
+missing file stops the node naming the parameter."""
 import os
 import re
 import shutil
@@ -20,7 +21,7 @@ import rostest
 import yaml
 from uav_mdp_nav.srv import Plan, PlanResponse
 
-from rostest_helpers import start_node_briefly, wait_for
+from rostest_helpers import run_node, start_node_briefly, wait_for
 
 MAPS = os.path.join(rospkg.RosPack().get_path("uav_mdp_nav"), "maps")
 MAP = os.path.join(MAPS, "paper_room.yaml")
@@ -127,6 +128,14 @@ class PlannerTransitionsFileTest(unittest.TestCase):
                                     ("transitions_file", moved), ("belief_model", "gauss_markov"),
                                     ("use_cache", "false"))
         self.assertIn("transitions file '%s' is for another roadmap: it has state 3 at (2.603" % moved, output)
+
+
+    def test_a_missing_file_stops_the_node_naming_the_parameter(self):
+        missing = os.path.join(self.dir, "none.yaml")
+        code, output = run_node("mdp_planner", ("map_file", MAP), ("transitions_file", missing),
+                                ("belief_model", "gauss_markov"))
+        self.assertNotEqual(code, 0)
+        self.assertIn("'transitions_file': no file '%s'" % missing, output)
 
 
 if __name__ == "__main__":
