@@ -148,6 +148,7 @@ set(UAV_CORE_SOURCES
   src/core/visualization/trajectory_decimator.cpp
   # learning
   src/core/learning/hop_attempts.cpp
+  src/core/learning/learned_transitions.cpp
   src/core/learning/motion_noise_fit.cpp
   src/core/learning/belief_smoother.cpp
 )
@@ -418,6 +419,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/sim_ideal_observations.test)
   add_rostest(test/rostest/mdp_planner.test)
   add_rostest(test/rostest/map_topic.test)
+  add_rostest(test/rostest/planner_transitions_file.test)
   add_rostest(test/rostest/mission_map_topic.test)
   add_rostest(test/rostest/bebop_adapter.test)
   add_rostest(test/rostest/bebop_adapter_safety.test)
@@ -431,6 +433,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/mission_faults.test)
   add_rostest(test/rostest/mission_node_loss.test)
   add_rostest(test/rostest/sim_faults.test)
+  add_rostest(test/rostest/sim_hold_back.test)
   add_rostest(test/rostest/mission_diagnostics.test)
   add_rostest(test/rostest/reconfigure.test)
   add_rostest(test/rostest/estimate_mismatch.test)
