@@ -27,6 +27,8 @@ base:
   gtest:
     debian: [libgtest-dev]
     ubuntu: [libgtest-dev]
+  libcairo2-dev:
+    ubuntu: [libcairo2-dev]
   libfcl-dev:
     debian: [libfcl-dev]
     ubuntu:

@@ -107,6 +107,8 @@ class MissionObserver:
     def wait_done(client, timeout_s):
         """Waits (wall time) until the goal is no longer active; returns its final actionlib state."""
         wait_for(lambda: client.get_state() not in ACTIVE, timeout_s, poll_s=0.1)
+        # The result comes on its own topic and may arrive after the status that ended the goal.
+        wait_for(lambda: client.get_result() is not None, 5.0, poll_s=0.05)
         return client.get_state()
 
     def wait_phase(self, names, timeout_s):

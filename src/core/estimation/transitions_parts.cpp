@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <map>
+#include <set>
 #include <stdexcept>
 
 #include "uav_mdp_nav/core/estimation/phase_continuation.h"
@@ -186,12 +187,28 @@ MergedTransitions mergeTransitionsParts(const std::vector<std::string>& paths, c
                              hexKey(roadmapKey(roadmap)) + ")");
   }
   const int count = first.shard.count;
-  if (count < 1 || static_cast<std::size_t>(count) > parts.size())
+  if (count < 1)
   {
-    // Every shard 0 .. count-1 must be given, so count cannot exceed the parts.
-    throw std::runtime_error("transitions part '" + first.path + "': shard " + std::to_string(first.shard.index) + "/" +
-                             std::to_string(count) + ", but " + std::to_string(parts.size()) +
-                             " parts are given to merge");
+    throw std::runtime_error("transitions part '" + first.path + "': shard count " + std::to_string(count) +
+                             " must be at least 1");
+  }
+  if (static_cast<std::size_t>(count) > parts.size())
+  {
+    // Every shard 0 .. count-1 must be given; name the first one missing without allocating count slots (a part's
+    // count is read from the file: it may be huge). It is at most parts.size().
+    std::set<int> given;
+    for (const Part& part : parts)
+    {
+      given.insert(part.shard.index);
+    }
+    int missing = 0;
+    while (given.count(missing) != 0)
+    {
+      ++missing;
+    }
+    throw std::runtime_error("transitions part '" + first.path + "': shard " + std::to_string(missing) + "/" +
+                             std::to_string(count) + " is missing from the parts to merge (" +
+                             std::to_string(parts.size()) + " parts given)");
   }
   std::vector<const Part*> by_index(static_cast<std::size_t>(std::max(count, 0)), nullptr);
   for (const Part& part : parts)

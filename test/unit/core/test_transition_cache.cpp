@@ -453,7 +453,7 @@ TEST(TransitionsParts, APartsBadIdentityOrShardCountIsRefusedNamingTheFile)
   part["shard"]["count"] = 2000000000;  // would allocate a slot per shard
   message = refusal(part);
   EXPECT_NE(message.find(path), std::string::npos) << message;
-  EXPECT_NE(message.find("1 parts are given"), std::string::npos) << message;
+  EXPECT_NE(message.find("shard 1/2000000000 is missing"), std::string::npos) << message;
 
   part["shard"]["count"] = 1;
   part["identity"]["estimator"] = {{"estimate_phases", true}, {"phase_turn_bins", 1000000000}};

@@ -24,7 +24,7 @@ enum class PlannerStatus
   NotWorthFlying,  ///< not sent by the planner (R2 answers every reachable goal); ends the mission as NoPlan
   /// a flown node's estimate parameters (gains, noise) differ from those of the estimate; ends the mission as NoPlan
   EstimateMismatch,
-  BadOverride,     ///< the request's hop overrides are not usable (live re-planning)
+  BadOverride,  ///< the request's hop overrides are not usable (live re-planning)
 };
 const char* toString(PlannerStatus status);
 /// The status of a number (srv/Plan.srv's constant); false when it is none of them.
